@@ -150,6 +150,17 @@ double tn_u64_to_double(uint64_t w);
 /* The number of threads that threads = 0 means (the online processor count). */
 unsigned tn_default_threads(void);
 
+/* Progress of a long call. The library calls fn(ctx, done, total) as work completes: done counts
+ * finished units out of total (the call documents its unit), never decreases, and the last call
+ * has done == total. Calls may come from the library's worker threads but never two at once; fn
+ * must return quickly and must not call back into the library. A NULL tn_progress, or one with
+ * a NULL fn, reports nothing. */
+typedef void (*tn_progress_fn)(void *ctx, uint64_t done, uint64_t total);
+typedef struct tn_progress {
+    tn_progress_fn fn;
+    void *ctx;
+} tn_progress;
+
 /* ---- noise ------------------------------------------------------------------------------- */
 /* The noise, exactly (every backend computes this, in float, with these operations in this order;
  * lib/tn_core.h is the code):
@@ -222,6 +233,10 @@ tn_grid tn_grid_make(uint32_t width, uint32_t height, float scale);
  * to 2^24 per side and 2^34 samples in all (TN_ERR_OVERFLOW). */
 tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
                         float *out, unsigned threads);
+
+/* tn_noise_fill reporting its progress in samples (done of width * height). */
+tn_status tn_noise_fill_progress(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
+                                 float *out, unsigned threads, const tn_progress *progress);
 
 /* ---- image and data files ---------------------------------------------------------------- */
 

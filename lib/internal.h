@@ -2,6 +2,8 @@
 #ifndef TN_INTERNAL_H
 #define TN_INTERNAL_H
 
+#include <pthread.h>
+
 #include "teanoise.h"
 #include "tn_core.h"
 
@@ -29,6 +31,18 @@ static inline int tn__rounds_ok(unsigned rounds)
  * work always completes. */
 typedef void (*tn__task_fn)(void *ctx, size_t task);
 void tn__parallel(unsigned threads, size_t ntasks, tn__task_fn fn, void *ctx);
+
+/* tn_progress behind a mutex, for reports from worker threads: init with the total, add as
+ * units finish, end once (which reports done == total if the adds fell short). */
+typedef struct tn__prog {
+    tn_progress_fn fn;
+    void *ctx;
+    uint64_t done, total;
+    pthread_mutex_t m;
+} tn__prog;
+void tn__prog_init(tn__prog *pr, const tn_progress *p, uint64_t total);
+void tn__prog_add(tn__prog *pr, uint64_t n);
+void tn__prog_end(tn__prog *pr);
 
 /* Hot loops are compiled for AVX-512, AVX2 and baseline x86-64, picked at load time. */
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(TN_NO_CLONES)

@@ -32,6 +32,7 @@ typedef struct fill_job {
     tn_core_fbm fbm;
     float *out;
     size_t tiles_x, tiles_y;
+    tn__prog *prog;
 } fill_job;
 
 /* Per-tile scratch: column data for one octave and the lattice-row caches. */
@@ -488,12 +489,14 @@ static void tile_task(void *ctx, size_t task)
 
     if (j->kind == TN_NOISE_WHITE) {
         tile_points(j, i0, i1, r0, r1);
+        tn__prog_add(j->prog, (uint64_t)n * (r1 - r0));
         return;
     }
     /* Without scratch memory the tile is still computed, only more slowly. */
     s = malloc(sizeof *s);
     if (!s) {
         tile_points(j, i0, i1, r0, r1);
+        tn__prog_add(j->prog, (uint64_t)n * (r1 - r0));
         return;
     }
     if (j->kind == TN_NOISE_GRADIENT) {
@@ -521,12 +524,20 @@ static void tile_task(void *ctx, size_t task)
         }
     }
     free(s);
+    tn__prog_add(j->prog, (uint64_t)n * (r1 - r0));
 }
 
 tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
                         float *out, unsigned threads)
 {
+    return tn_noise_fill_progress(p, kind, g, out, threads, 0);
+}
+
+tn_status tn_noise_fill_progress(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
+                                 float *out, unsigned threads, const tn_progress *progress)
+{
     fill_job j;
+    tn__prog prog;
     TN_TRY(tn__noise_request_check(p, kind, g, out));
     j.kind = kind;
     j.g = *g;
@@ -536,6 +547,9 @@ tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_g
     j.out = out;
     j.tiles_x = (g->width + TILE_W - 1) / TILE_W;
     j.tiles_y = (g->height + TILE_H - 1) / TILE_H;
+    tn__prog_init(&prog, progress, (uint64_t)g->width * g->height);
+    j.prog = &prog;
     tn__parallel(threads, j.tiles_x * j.tiles_y, tile_task, &j);
+    tn__prog_end(&prog);
     return TN_OK;
 }
