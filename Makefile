@@ -50,7 +50,30 @@ CHECK_CFLAGS := $(shell $(PKG_CONFIG) --cflags check 2>/dev/null)
 CHECK_LIBS := $(shell $(PKG_CONFIG) --libs check 2>/dev/null || echo -lcheck)
 FFTW_LIBS := $(shell $(PKG_CONFIG) --libs fftw3f fftw3 2>/dev/null || echo -lfftw3f -lfftw3)
 
-FEATURE_DEFS := -DTN_WITH_OPENCL=$(WITH_OPENCL) -DTN_WITH_EMBREE=$(WITH_EMBREE)
+# Vector variants of the kernels (lib/isa.h): per target architecture, each with its -march. The
+# kernels use GCC's vector extensions; with another compiler, or VECTORS=0, only the scalar
+# reference is built.
+ARCH := $(shell $(CC) -dumpmachine 2>/dev/null | cut -d- -f1)
+CC_IS_GCC := $(shell $(CC) --version 2>/dev/null | grep -qi clang && echo 0 || echo 1)
+VECTORS ?= $(CC_IS_GCC)
+VARIANTS :=
+ifeq ($(VECTORS),1)
+ifeq ($(ARCH),x86_64)
+VARIANTS := baseline avx2 avx512
+endif
+ifeq ($(ARCH),aarch64)
+VARIANTS := neon
+endif
+endif
+VFLAGS_baseline := -march=x86-64 -mtune=generic -DTN_VARIANT_ISA=TN__ISA_BASELINE
+VFLAGS_avx2 := -march=x86-64-v3 -mtune=generic -DTN_VARIANT_ISA=TN__ISA_AVX2
+VFLAGS_avx512 := -march=x86-64-v4 -mtune=generic -mprefer-vector-width=512 \
+                 -DTN_VARIANT_ISA=TN__ISA_AVX512
+VFLAGS_neon := -DTN_VARIANT_ISA=TN__ISA_NEON
+WITH_VECTORS := $(if $(VARIANTS),1,0)
+
+FEATURE_DEFS := -DTN_WITH_OPENCL=$(WITH_OPENCL) -DTN_WITH_EMBREE=$(WITH_EMBREE) \
+                -DTN_WITH_VECTORS=$(WITH_VECTORS)
 LIB_DEPLIBS := $(PNG_LIBS) $(EXR_LIBS) -lm -pthread
 ifeq ($(WITH_OPENCL),1)
 LIB_DEPLIBS += -lOpenCL
@@ -88,7 +111,8 @@ include cli/cli.mk
 -include bench/bench.mk
 
 obj_of = $(patsubst %.c,$(OBJDIR)/%.o,$(1))
-LIB_OBJS := $(call obj_of,$(LIB_SRCS) $(GEN_SRCS))
+KERN_OBJS := $(foreach v,$(VARIANTS),$(patsubst %.c,$(OBJDIR)/%.$(v).o,$(KERN_SRCS)))
+LIB_OBJS := $(call obj_of,$(LIB_SRCS) $(GEN_SRCS)) $(KERN_OBJS)
 CLI_OBJS := $(call obj_of,$(CLI_SRCS))
 
 
@@ -104,6 +128,14 @@ all: $(STATIC_LIB) lib/libteanoise.so lib/teanoise.pc $(TEAGEN)
 $(OBJDIR)/%.o: %.c $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(EXTRA_CFLAGS_$(subst /,_,$*)) -c $< -o $@
+
+# One compilation of a kernel source per variant: name suffix and flags of that variant.
+define kern_rule
+$$(OBJDIR)/%.$(1).o: %.c $$(FLAGS_STAMP)
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(ALL_CFLAGS) $$(VFLAGS_$(1)) -DTN_VARIANT=$(1) -c $$< -o $$@
+endef
+$(foreach v,$(VARIANTS),$(eval $(call kern_rule,$(v))))
 
 $(STATIC_LIB): $(LIB_OBJS)
 	@rm -f $@

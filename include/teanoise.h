@@ -150,6 +150,22 @@ double tn_u64_to_double(uint64_t w);
 /* The number of threads that threads = 0 means (the online processor count). */
 unsigned tn_default_threads(void);
 
+/* Vector variants. The hot loops (stream fills, noise fills) are compiled once per instruction
+ * set the build targets: "scalar" (the plain reference code, always present), "baseline"
+ * (x86-64 SSE2), "avx2" (x86-64-v3), "avx512" (x86-64-v4), "neon" (AArch64). Every variant gives
+ * the same bits. The best one the CPU runs is used, unless the environment variable TEANOISE_ISA
+ * names another runnable one (for tests, benchmarks and bug reports; an unknown or unrunnable
+ * name is ignored). */
+const char *tn_isa_name(void); /* the variant in use */
+/* 1: built in and runnable here; 0: built in or known but not runnable; -1: unknown name. */
+int tn_isa_available(const char *name);
+/* The name of variant i if this build contains it, else NULL (i from 0 up to 8). */
+const char *tn_isa_variant(unsigned i);
+/* Use variant `name` from now on (NULL: the best runnable one again). TN_ERR_INVALID_ARGUMENT
+ * for an unknown name, TN_ERR_UNSUPPORTED when this build or CPU cannot run it. Not thread-safe:
+ * call it while no other thread is inside the library. */
+tn_status tn_isa_select(const char *name);
+
 /* Progress of a long call. The library calls fn(ctx, done, total) as work completes: done counts
  * finished units out of total (the call documents its unit), never decreases, and the last call
  * has done == total. Calls may come from the library's worker threads but never two at once; fn

@@ -2,14 +2,9 @@
 #include <string.h>
 
 #include "internal.h"
+#include "isa.h"
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(TN_NO_CLONES)
-#define TN_HAVE_AVX512_KERNEL 1
-#include <immintrin.h>
-#endif
-
-/* Blocks are made TN_TILE at a time in lane arrays, so the compiler can keep a whole tile in
- * vector registers; each round is one pass over the tile. */
+/* Small conversions go through a buffer of this many blocks. */
 #define TN_TILE 64
 /* Each thread task covers this many words (256 KiB): big enough to amortise, small enough to
  * balance two to hundreds of threads. */
@@ -38,148 +33,49 @@ uint32_t tn_stream_word(const tn_stream *s, uint64_t index)
     return (index & 1) ? p.y : p.x;
 }
 
-/* One full tile: TN_TILE blocks whose low counter words lo..lo+TN_TILE-1 do not wrap. */
-TN_HOT static void tile_full(uint32_t *restrict out, uint32_t lo, uint32_t hi, tn_core_key k,
-                             unsigned rounds)
+static void scalar_blocks(uint32_t *out, uint64_t c, size_t nb, tn_core_key k, unsigned rounds)
 {
-    uint32_t a[TN_TILE], b[TN_TILE];
-    uint32_t sum = 0;
-    unsigned r, i;
-    for (i = 0; i < TN_TILE; i++) {
-        a[i] = lo + i;
-        b[i] = hi;
-    }
-    for (r = 0; r < rounds; r++) {
-        sum += TN_CORE_DELTA;
-        for (i = 0; i < TN_TILE; i++) {
-            a[i] += ((b[i] << 4) + k.k0) ^ (b[i] + sum) ^ ((b[i] >> 5) + k.k1);
-            b[i] += ((a[i] << 4) + k.k2) ^ (a[i] + sum) ^ ((a[i] >> 5) + k.k3);
-        }
-    }
-    for (i = 0; i < TN_TILE; i++) {
-        out[2 * i] = a[i];
-        out[2 * i + 1] = b[i];
+    size_t i;
+    for (i = 0; i < nb; i++) {
+        tn_core_pair p = tn_core_block(c + i, k, rounds);
+        out[2 * i] = p.x;
+        out[2 * i + 1] = p.y;
     }
 }
 
-#ifdef TN_HAVE_AVX512_KERNEL
-/* 32 blocks per step in two pairs of 16-lane registers, rounds in registers, words interleaved
- * with two permutes; streaming (non-temporal) stores for fills larger than the caches, so the
- * output is not read before it is written, as memset does. out must be 64-byte aligned when nt,
- * and lo + 32 * steps must not wrap. */
-__attribute__((target("avx512f"))) static void steps512(uint32_t *out, uint32_t lo, uint32_t hi,
-                                                         size_t steps, tn_core_key k,
-                                                         unsigned rounds, int nt)
-{
-    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m512i sixteen = _mm512_set1_epi32(16);
-    const __m512i k0 = _mm512_set1_epi32((int)k.k0), k1 = _mm512_set1_epi32((int)k.k1);
-    const __m512i k2 = _mm512_set1_epi32((int)k.k2), k3 = _mm512_set1_epi32((int)k.k3);
-    const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
-    const __m512i second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
-    __m512i base = _mm512_add_epi32(_mm512_set1_epi32((int)lo), lane);
-    const __m512i vhi = _mm512_set1_epi32((int)hi);
-    size_t t;
-    for (t = 0; t < steps; t++) {
-        __m512i a0 = base, a1 = _mm512_add_epi32(base, sixteen), b0 = vhi, b1 = vhi;
-        __m512i o[4];
-        uint32_t sum = 0;
-        unsigned r;
-        int q;
-        for (r = 0; r < rounds; r++) {
-            __m512i s;
-            sum += TN_CORE_DELTA;
-            s = _mm512_set1_epi32((int)sum);
-#define TN_HALF(x, y, ka, kb)                                                                 \
-    x = _mm512_add_epi32(                                                                     \
-        x, _mm512_xor_si512(_mm512_xor_si512(_mm512_add_epi32(_mm512_slli_epi32(y, 4), ka),   \
-                                             _mm512_add_epi32(y, s)),                         \
-                            _mm512_add_epi32(_mm512_srli_epi32(y, 5), kb)))
-            TN_HALF(a0, b0, k0, k1);
-            TN_HALF(a1, b1, k0, k1);
-            TN_HALF(b0, a0, k2, k3);
-            TN_HALF(b1, a1, k2, k3);
-#undef TN_HALF
-        }
-        {
-            __m512i l0 = _mm512_unpacklo_epi32(a0, b0), h0 = _mm512_unpackhi_epi32(a0, b0);
-            __m512i l1 = _mm512_unpacklo_epi32(a1, b1), h1 = _mm512_unpackhi_epi32(a1, b1);
-            o[0] = _mm512_permutex2var_epi64(l0, first, h0);
-            o[1] = _mm512_permutex2var_epi64(l0, second, h0);
-            o[2] = _mm512_permutex2var_epi64(l1, first, h1);
-            o[3] = _mm512_permutex2var_epi64(l1, second, h1);
-        }
-        for (q = 0; q < 4; q++) {
-            if (nt)
-                _mm512_stream_si512((void *)(out + 16 * q), o[q]);
-            else
-                _mm512_storeu_si512((void *)(out + 16 * q), o[q]);
-        }
-        out += 64;
-        base = _mm512_add_epi32(base, _mm512_set1_epi32(32));
-    }
-    if (nt)
-        _mm_sfence();
-}
-
-/* __builtin_cpu_supports reads a table filled once at load time: cheap, no state of ours. */
-static int have_avx512(void)
-{
-    return __builtin_cpu_supports("avx512f") != 0;
-}
-#endif
-
-/* nb whole blocks starting at counter c into out (2 * nb words). nt: the output is too large
- * for the caches, so write around them where the processor allows. */
+/* nb whole blocks starting at counter c into out (2 * nb words), by the active variant's kernel
+ * in whole steps that keep the low counter word from wrapping, the rest one block at a time.
+ * nt: the output is too large for the caches, so write around them where the processor allows
+ * (streaming stores need 64-byte alignment: reached with single blocks when out is
+ * block-aligned, else the stores go through the caches). */
 static void blocks(uint32_t *out, uint64_t c, size_t nb, tn_core_key k, unsigned rounds, int nt)
 {
-#ifdef TN_HAVE_AVX512_KERNEL
-    if (nb >= 64 && have_avx512()) {
-        /* Streaming stores need 64-byte alignment: reach it with scalar blocks (at most 7) when
-         * the output is block-aligned, else store unaligned and through the caches. Then whole
-         * steps that keep lo from wrapping. */
-        if (((uintptr_t)out & 7) != 0)
-            nt = 0;
-        while (nt && nb > 0 && ((uintptr_t)out & 63) != 0) {
-            tn_core_pair p = tn_core_block(c, k, rounds);
-            out[0] = p.x;
-            out[1] = p.y;
-            out += 2;
-            c++;
-            nb--;
-        }
-        while (nb >= 32) {
-            uint32_t lo = (uint32_t)c;
-            uint64_t room = ((uint64_t)UINT32_MAX - lo + 1) / 32;
-            size_t steps = nb / 32 < room ? nb / 32 : (size_t)room;
-            if (steps == 0)
-                break;
-            steps512(out, lo, (uint32_t)(c >> 32), steps, k, rounds,
-                     nt && ((uintptr_t)out & 63) == 0);
-            out += 64 * steps;
-            c += 32 * steps;
-            nb -= 32 * steps;
-        }
-    }
-#else
-    (void)nt;
-#endif
-    while (nb > 0) {
+    const tn__kern *kv = tn__kern_active();
+    size_t sb = kv ? kv->stream_step_blocks() : 0;
+    if (((uintptr_t)out & 7) != 0)
+        nt = 0;
+    while (kv && nb >= sb) {
         uint32_t lo = (uint32_t)c;
-        if (nb >= TN_TILE && lo <= UINT32_MAX - (TN_TILE - 1)) {
-            tile_full(out, lo, (uint32_t)(c >> 32), k, rounds);
-            out += 2 * TN_TILE;
-            c += TN_TILE;
-            nb -= TN_TILE;
+        uint64_t room = ((uint64_t)UINT32_MAX - lo + 1) / sb;
+        size_t steps = nb / sb < room ? nb / sb : (size_t)room, head;
+        if (nt && ((uintptr_t)out & 63) != 0) {
+            head = (64 - ((uintptr_t)out & 63)) / 8;
+            scalar_blocks(out, c, head, k, rounds);
+        } else if (steps == 0) {
+            /* Up to the wrap of the low word, then steps again. */
+            head = (size_t)((uint64_t)UINT32_MAX - lo + 1);
+            if (head > nb)
+                head = nb;
+            scalar_blocks(out, c, head, k, rounds);
         } else {
-            tn_core_pair p = tn_core_block(c, k, rounds);
-            out[0] = p.x;
-            out[1] = p.y;
-            out += 2;
-            c++;
-            nb--;
+            kv->stream_steps(out, lo, (uint32_t)(c >> 32), steps, k, rounds, nt);
+            head = steps * sb;
         }
+        out += 2 * head;
+        c += head;
+        nb -= head;
     }
+    scalar_blocks(out, c, nb, k, rounds);
 }
 
 /* Words [w, w + n) of the stream starting at block c0, single-threaded. */

@@ -1,0 +1,81 @@
+/* isa.h - vector variants of the hot kernels and the one run-time choice between them.
+ *
+ * Every kernel source under lib/kern/ is written once in GCC vector extensions (simd.h) and
+ * compiled once per variant the build targets; each compilation defines one tn__kern table.
+ * The scalar variant is the reference: the plain tn_core.h functions, no table. */
+#ifndef TN_ISA_H
+#define TN_ISA_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tn_core.h"
+
+typedef enum tn__isa {
+    TN__ISA_SCALAR = 0,
+    TN__ISA_BASELINE = 1, /* x86-64 baseline (SSE2) */
+    TN__ISA_AVX2 = 2,     /* x86-64-v3 */
+    TN__ISA_AVX512 = 3,   /* x86-64-v4 */
+    TN__ISA_NEON = 4,     /* AArch64 Advanced SIMD */
+    TN__ISA_COUNT = 5
+} tn__isa;
+
+/* What a noise row kernel reads: per sample i < n its slot (lattice column, counted from the
+ * row data's first entry), its offset in the cell and its fade; per slot the lattice data of the
+ * row(s). Slot arrays hold at least 2 * 16 entries past the last slot used. mono: the slots
+ * never decrease or never increase along the row, so a block's first and last sample bound it. */
+typedef struct tn__row {
+    size_t n;
+    const int32_t *slot;
+    const float *tx, *u;
+    int mono;
+} tn__row;
+
+/* How a value lands in the output: stored, or as fBm's running sum sum += amp * v, where the
+ * first octave starts from 0.0f exactly as tn_core_fbm_eval does. */
+enum { TN__PUT_STORE = 0, TN__PUT_FIRST = 1, TN__PUT_ADD = 2 };
+
+/* The kernels of one variant. */
+typedef struct tn__kern {
+    tn__isa isa;
+    /* Blocks per stream step. */
+    unsigned (*stream_step_blocks)(void);
+    /* steps * stream_step_blocks() blocks of counters (lo + i, hi), into out (2 words a block);
+     * lo + steps * stream_step_blocks() must not wrap. nt: streaming stores (out 64-byte
+     * aligned). */
+    void (*stream_steps)(uint32_t *out, uint32_t lo, uint32_t hi, size_t steps, tn_core_key k,
+                         unsigned rounds, int nt);
+    /* out[q] = tn_core_hash2(cellx[q], y, k, rounds) for q < n. */
+    void (*hash_row)(tn_u32 *out, const tn_u32 *cellx, int n, tn_u32 y, tn_core_key k,
+                     tn_u32 rounds);
+    /* gx[q], gy[q] = tn_core_grad2_x/y(h[q]) for q < n. */
+    void (*decode_row2)(float *gx, float *gy, const tn_u32 *h, int n);
+    /* Per sample the corner terms of tn_core_gradient2_mix that do not depend on the pixel row:
+     * c[0..3] = gx * (tx or tx - 1) of corners 00 10 01 11, c[4..7] their y gradients; from the
+     * gradient rows g[0] = gx0, g[1] = gy0 (lower lattice row), g[2] = gx1, g[3] = gy1. */
+    void (*coeffs2)(const tn__row *r, const float *const g[4], float *const c[8]);
+    /* A row of 2D gradient noise from those terms at row offset ty (fade v). */
+    void (*mix2c)(const tn__row *r, float *out, const float *const c[8], float ty, float v,
+                  float amp, int mode);
+    /* The same straight from the gradient rows. */
+    void (*mix2)(const tn__row *r, float *out, const float *const g[4], float ty, float v,
+                 float amp, int mode);
+    /* A row of 3D gradient noise from the hash rows h[0] (y0, z0), h[1] (y1, z0), h[2] (y0, z1),
+     * h[3] (y1, z1). */
+    void (*mix3)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty, float tz,
+                 float v, float w, float amp, int mode);
+} tn__kern;
+
+extern const tn__kern tn__kern_baseline, tn__kern_avx2, tn__kern_avx512, tn__kern_neon;
+
+const char *tn__isa_name(tn__isa isa);
+/* Compiled into this library. */
+int tn__isa_built(tn__isa isa);
+/* Compiled in and runnable on this CPU. */
+int tn__isa_runs(tn__isa isa);
+/* The variant in use: TEANOISE_ISA when set (and runnable), else the best runnable one. */
+tn__isa tn__isa_active(void);
+/* The active variant's kernels; NULL for scalar. */
+const tn__kern *tn__kern_active(void);
+
+#endif

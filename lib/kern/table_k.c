@@ -1,0 +1,22 @@
+/* table_k.c - one variant's kernel table (compiled once per variant, like the kernels). */
+#include "simd.h"
+
+unsigned TN_V(tn__stream_step_blocks)(void);
+void TN_V(tn__stream_steps)(uint32_t *out, uint32_t lo, uint32_t hi, size_t steps,
+                            tn_core_key k, unsigned rounds, int nt);
+void TN_V(tn__hash_row)(tn_u32 *out, const tn_u32 *cellx, int n, tn_u32 y, tn_core_key k,
+                        tn_u32 rounds);
+void TN_V(tn__decode_row2)(float *gx, float *gy, const tn_u32 *h, int n);
+void TN_V(tn__coeffs2)(const tn__row *r, const float *const g[4], float *const c[8]);
+void TN_V(tn__mix2c)(const tn__row *r, float *out, const float *const c[8], float ty, float v,
+                     float amp, int mode);
+void TN_V(tn__mix2)(const tn__row *r, float *out, const float *const g[4], float ty, float v,
+                    float amp, int mode);
+void TN_V(tn__mix3)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty, float tz,
+                    float v, float w, float amp, int mode);
+
+const tn__kern TN_V(tn__kern) = {
+    TN_VARIANT_ISA,        TN_V(tn__stream_step_blocks), TN_V(tn__stream_steps),
+    TN_V(tn__hash_row),    TN_V(tn__decode_row2),        TN_V(tn__coeffs2),
+    TN_V(tn__mix2c),       TN_V(tn__mix2),               TN_V(tn__mix3),
+};
