@@ -77,9 +77,12 @@ static const grid_case cases[] = {
     {70, 30, 2.5f, 1.0f, 0.031f, -0.07f, 3, 0.77f, 0}, /* 3D, negative dy */
 };
 
+/* Every variant this CPU runs equals the point functions (the scalar reference) bit for bit. */
 START_TEST(batch_equals_points)
 {
     const grid_case *c = &cases[_i];
+    const char *run[8], *notrun[8];
+    int nnot, nv = tn_test_variants(run, notrun, &nnot), v;
     tn_noise_params p;
     tn_grid g;
     float *out;
@@ -101,20 +104,27 @@ START_TEST(batch_equals_points)
     g.z = c->z;
     out = malloc((size_t)c->w * c->h * sizeof *out);
     ck_assert_ptr_nonnull(out);
-    for (kind = 0; kind < 3; kind++) {
-        ck_assert_int_eq(tn_noise_fill(&p, (tn_noise_kind)kind, &g, out, 0), TN_OK);
-        for (j = 0; j < c->h; j++)
-            for (i = 0; i < c->w; i++) {
-                float x = g.x0 + (float)i * g.dx, y = g.y0 + (float)j * g.dy;
-                float want = point(&p, (tn_noise_kind)kind, c->dims, x, y, g.z);
-                float got = out[j * c->w + i];
-                ck_assert_msg(to_bits(got) == to_bits(want),
-                              "case %d kind %d at (%zu, %zu): %.9g != %.9g", _i, kind, i, j, got,
-                              want);
-                /* Every value is in range, whatever the coordinates (inf and NaN too). */
-                ck_assert_msg(got >= -1.0f && got <= 1.0f, "case %d kind %d: %g", _i, kind, got);
-            }
+    for (v = 0; v < nv; v++) {
+        ck_assert_int_eq(tn_isa_select(run[v]), TN_OK);
+        for (kind = 0; kind < 3; kind++) {
+            ck_assert_int_eq(tn_noise_fill(&p, (tn_noise_kind)kind, &g, out, 0), TN_OK);
+            for (j = 0; j < c->h; j++)
+                for (i = 0; i < c->w; i++) {
+                    float x = g.x0 + (float)i * g.dx, y = g.y0 + (float)j * g.dy;
+                    float want = point(&p, (tn_noise_kind)kind, c->dims, x, y, g.z);
+                    float got = out[j * c->w + i];
+                    ck_assert_msg(to_bits(got) == to_bits(want),
+                                  "%s: case %d kind %d at (%zu, %zu): %.9g != %.9g", run[v], _i,
+                                  kind, i, j, got, want);
+                    /* Every value is in range, whatever the coordinates (inf and NaN too). */
+                    ck_assert_msg(got >= -1.0f && got <= 1.0f, "case %d kind %d: %g", _i, kind,
+                                  got);
+                }
+        }
     }
+    ck_assert_int_eq(tn_isa_select(NULL), TN_OK);
+    if (_i == 0)
+        tn_test_report_variants("noise");
     free(out);
 }
 END_TEST

@@ -210,6 +210,94 @@ START_TEST(floats_and_doubles)
 }
 END_TEST
 
+/* Every variant this CPU runs gives the scalar reference's words, bytes, floats and doubles:
+ * short and long fills, odd offsets and outputs, low-word wraps, the 2^64 end, every rounds
+ * count class, the streaming-store path. */
+typedef struct vcase {
+    unsigned rounds;
+    uint64_t counter, offset;
+    size_t n;
+    size_t misalign; /* bytes the output is shifted by */
+} vcase;
+
+static const vcase vcases[] = {
+    {8, 0, 0, 0, 0},
+    {1, 0, 0, 1, 0},
+    {2, 7, 3, 31, 4},
+    {4, 0, 1, 33, 0},
+    {8, 0xFFFFFFF0u, 0, 4099, 4},
+    {8, 0xFFFFFFFFu - 40, 5, 200003, 0},
+    {16, 3, 64, 65537, 8},
+    {32, 0x123456789ull, 1, 1000, 12},
+    {64, 1, 0, 777, 0},
+    {3, UINT64_MAX - 100, 0, 150, 0},
+    {8, 0x7FFFFFFFFFFFull, 2, (1u << 24) + 129, 0}, /* streaming stores */
+    {5, 11, 9, (1u << 24) + 7, 4},                   /* streaming stores, unaligned output */
+};
+
+static void fill_all(const vcase *c, unsigned char *buf, size_t bytes, int what)
+{
+    tn_stream s = make(c->rounds, c->counter, c->rounds & 1);
+    unsigned char *o = buf + c->misalign;
+    memset(buf, 0xA5, bytes);
+    switch (what) {
+    case 0: ck_assert_int_eq(tn_fill_u32(&s, c->offset, (uint32_t *)(void *)o, c->n, 0), TN_OK); break;
+    case 1: ck_assert_int_eq(tn_fill_bytes(&s, c->offset * 4 + 1, o + 1, c->n * 4 - 1, 2), TN_OK); break;
+    case 2: ck_assert_int_eq(tn_fill_float(&s, c->offset, (float *)(void *)o, c->n, 2), TN_OK); break;
+    default:
+        if ((c->misalign & 7) != 0)
+            o = buf; /* doubles stay 8-byte aligned */
+        ck_assert_int_eq(tn_fill_double(&s, c->offset, (double *)(void *)o, c->n / 2, 0), TN_OK);
+        break;
+    }
+}
+
+START_TEST(variants_equal_scalar)
+{
+    const vcase *c = &vcases[_i];
+    const char *run[8], *notrun[8];
+    int nnot, n = tn_test_variants(run, notrun, &nnot), v, what;
+    size_t bytes = c->n * 4 + 16;
+    unsigned char *ref = malloc(bytes), *got = malloc(bytes);
+    ck_assert_ptr_nonnull(ref);
+    ck_assert_ptr_nonnull(got);
+    ck_assert_str_eq(run[0], "scalar");
+    for (what = 0; what < 4; what++) {
+        if (what > 0 && (c->n == 0 || c->n > 300000))
+            break; /* the large cases are about the word kernel's streaming stores */
+        ck_assert_int_eq(tn_isa_select("scalar"), TN_OK);
+        fill_all(c, ref, bytes, what);
+        for (v = 1; v < n; v++) {
+            ck_assert_int_eq(tn_isa_select(run[v]), TN_OK);
+            ck_assert_str_eq(tn_isa_name(), run[v]);
+            fill_all(c, got, bytes, what);
+            ck_assert_msg(memcmp(ref, got, bytes) == 0, "variant %s differs from scalar (case %d, %s)",
+                          run[v], _i, what == 0 ? "u32" : what == 1 ? "bytes" : what == 2 ? "float" : "double");
+        }
+    }
+    for (v = 0; v < nnot; v++)
+        ck_assert_int_eq(tn_isa_select(notrun[v]), TN_ERR_UNSUPPORTED);
+    ck_assert_int_eq(tn_isa_select(NULL), TN_OK);
+    free(ref);
+    free(got);
+}
+END_TEST
+
+/* The build's variants are what the build says, and a vector build compares more than scalar. */
+START_TEST(variants_reported)
+{
+    const char *run[8], *notrun[8];
+    int nnot, n = tn_test_variants(run, notrun, &nnot);
+    ck_assert_int_ge(n, 1);
+    ck_assert_int_eq(tn_isa_available("scalar"), 1);
+    ck_assert_int_eq(tn_isa_available("sse9"), -1);
+    ck_assert_int_eq(tn_isa_select("sse9"), TN_ERR_INVALID_ARGUMENT);
+    if (tn_isa_variant(1) || tn_isa_variant(4))
+        ck_assert_int_ge(n, 2);
+    tn_test_report_variants("stream");
+}
+END_TEST
+
 START_TEST(bad_arguments)
 {
     uint32_t w[4] = {9, 9, 9, 9};
@@ -264,6 +352,8 @@ int main(void)
     tcase_add_test(tc, bytes_are_little_endian_words);
     tcase_add_test(tc, floats_and_doubles);
     tcase_add_test(tc, bad_arguments);
+    tcase_add_loop_test(tc, variants_equal_scalar, 0, (int)(sizeof vcases / sizeof vcases[0]));
+    tcase_add_test(tc, variants_reported);
     tcase_add_test(tc, rounds_change_the_stream);
     suite_add_tcase(s, tc);
     return tn_test_run(s);

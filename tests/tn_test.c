@@ -167,3 +167,37 @@ int tn_test_kat_noise(const char *rest, tn_test_noise_kat *v)
     v->g.dims = (int)dims;
     return 1;
 }
+
+int tn_test_variants(const char *run[8], const char *notrun[8], int *nnot)
+{
+    unsigned i;
+    int n = 0;
+    *nnot = 0;
+    for (i = 0; i < 8; i++) {
+        const char *v = tn_isa_variant(i);
+        if (!v)
+            continue;
+        if (tn_isa_available(v) == 1)
+            run[n++] = v;
+        else
+            notrun[(*nnot)++] = v;
+    }
+    return n;
+}
+
+void tn_test_report_variants(const char *what)
+{
+    const char *run[8], *notrun[8];
+    int nnot, n = tn_test_variants(run, notrun, &nnot), i;
+    printf("%s: vector variants compared:", what);
+    for (i = 0; i < n; i++)
+        printf(" %s", run[i]);
+    if (nnot > 0) {
+        printf(" (not run, the CPU lacks them:");
+        for (i = 0; i < nnot; i++)
+            printf(" %s", notrun[i]);
+        printf(")");
+    }
+    printf("\n");
+    fflush(stdout);
+}

@@ -50,4 +50,13 @@ typedef struct tn_test_noise_kat {
 } tn_test_noise_kat;
 int tn_test_kat_noise(const char *rest, tn_test_noise_kat *v);
 
+/* Vector variants (tn_isa_*): the ones this build contains that this CPU runs, scalar first,
+ * into run[] (returns their count), and the ones it contains but cannot run into notrun[]
+ * (*nnot of them). Arrays of 8. */
+int tn_test_variants(const char *run[8], const char *notrun[8], int *nnot);
+
+/* Print "WHAT: vector variants compared: scalar baseline avx2 (not run: avx512)" on stdout: the
+ * line make check shows for each suite that compares variants. */
+void tn_test_report_variants(const char *what);
+
 #endif
