@@ -19,3 +19,8 @@ check: all $(TEST_PROGS)
 	MAKEFLAGS= TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
 	if [ $$fail = 0 ]; then echo "make check: all test programs passed"; \
 	else echo "make check: FAILED"; exit 1; fi
+
+# The core suites cross-built for AArch64 and run under qemu (needs bash .ci/deps-arm64.sh).
+.PHONY: check-arm64
+check-arm64:
+	bash tests/check_arm64.sh
