@@ -1,7 +1,7 @@
 # cl/cl.mk - the OpenCL backend. With WITH_OPENCL=1 the host code and the kernels (embedded at
-# build time: lib/tn_core.h first, then the .cl files) go into the library; with WITH_OPENCL=0
+# build time: include/teanoise_core.h first, then the .cl files) go into the library; with WITH_OPENCL=0
 # only cl_disabled.c does, so the API still links and says TN_ERR_UNSUPPORTED.
-CL_KERNEL_SRCS := lib/tn_core.h cl/tn_stream.cl cl/tn_noise.cl
+CL_KERNEL_SRCS := include/teanoise_core.h cl/tn_stream.cl cl/tn_noise.cl
 
 LIB_SRCS += cl/cl_error.c
 ifeq ($(WITH_OPENCL),1)

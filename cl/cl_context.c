@@ -296,7 +296,7 @@ static tn_status build_dev(tn_cl_context *ctx, tn__cl_dev *d, const char **strs,
     snprintf(opts, sizeof opts, "-DTN_BPW=%u -DTN_NT=%d", d->bpw, d->nt);
     d->program = clCreateProgramWithSource(d->context, nstr, strs, NULL, &e);
     TN_CL_TRY(ctx, "clCreateProgramWithSource", e);
-    /* No fast-math options: tn_core.h's FP_CONTRACT OFF and exact operations make the bits. */
+    /* No fast-math options: teanoise_core.h's FP_CONTRACT OFF and exact operations make the bits. */
     e = clBuildProgram(d->program, 1, &d->id, opts, NULL, NULL);
     if (e != CL_SUCCESS) {
         keep_log(ctx, d);

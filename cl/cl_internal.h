@@ -10,7 +10,7 @@
 
 #include "internal.h"
 
-/* The kernel sources, embedded by cl/embed.sh in program order: tn_core.h first. */
+/* The kernel sources, embedded by cl/embed.sh in program order: teanoise_core.h first. */
 typedef struct tn__cl_src {
     const char *name;
     const char *const *lines; /* NULL-terminated */

@@ -1,5 +1,5 @@
 /* tn_noise.cl - noise images on a grid, one work-item per sample, through the core's point
- * functions (lib/tn_core.h is in front of this file). Sample (i, j) is taken where
+ * functions (include/teanoise_core.h is in front of this file). Sample (i, j) is taken where
  * tn_noise_fill() takes it: x = x0 + (float)i * dx, y = y0 + (float)j * dy, each operation
  * rounded to float (contraction is off), so the images are equal bit for bit.
  *

@@ -1,4 +1,4 @@
-/* tn_stream.cl - counter-mode stream kernels. The build puts lib/tn_core.h in front of this file,
+/* tn_stream.cl - counter-mode stream kernels. The build puts include/teanoise_core.h in front of this file,
  * so the blocks are the core's own (tn_core_block); no #include here.
  *
  * A launch of G work-items writes blocks c0 .. c0 + G * TN_BPW - 1 as words x, y of each block

@@ -5,7 +5,7 @@
 #include <pthread.h>
 
 #include "teanoise.h"
-#include "tn_core.h"
+#include "teanoise_core.h"
 
 /* Fail fast from a function returning tn_status. */
 #define TN_TRY(expr)                                                                          \

@@ -2,14 +2,14 @@
  *
  * Every kernel source under lib/kern/ is written once in GCC vector extensions (simd.h) and
  * compiled once per variant the build targets; each compilation defines one tn__kern table.
- * The scalar variant is the reference: the plain tn_core.h functions, no table. */
+ * The scalar variant is the reference: the plain teanoise_core.h functions, no table. */
 #ifndef TN_ISA_H
 #define TN_ISA_H
 
 #include <stddef.h>
 #include <stdint.h>
 
-#include "tn_core.h"
+#include "teanoise_core.h"
 
 typedef enum tn__isa {
     TN__ISA_SCALAR = 0,

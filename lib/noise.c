@@ -1,4 +1,4 @@
-/* noise.c - noise parameters and the point functions (thin wrappers over tn_core.h). */
+/* noise.c - noise parameters and the point functions (thin wrappers over teanoise_core.h). */
 #include <math.h>
 
 #include "internal.h"

@@ -5,7 +5,7 @@
  * made once per tile, the corner hashes once per lattice row (a row moving down one lattice row
  * keeps the old lower row as its upper one), and the per-sample work is the vector row kernels
  * of lib/kern/noise_k.c. Every value is computed with the same operations, in the same order, as
- * the point functions of tn_core.h, so the batch equals them bit for bit; the scalar variant,
+ * the point functions of teanoise_core.h, so the batch equals them bit for bit; the scalar variant,
  * white noise, and tiles that do not fit the fast path (irregular grids, exotic wrap-around)
  * use the point functions themselves. */
 #include <math.h>

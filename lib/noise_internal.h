@@ -4,7 +4,7 @@
 
 #include "internal.h"
 
-/* The fBm block of tn_core.h for these parameters (norm computed here, once, on the host). */
+/* The fBm block of teanoise_core.h for these parameters (norm computed here, once, on the host). */
 tn_core_fbm tn__fbm_of(const tn_noise_params *p);
 
 /* Grid limits of tn_noise_fill (and of every backend's noise fill). */

@@ -1,8 +1,8 @@
 /* noise_k.c - the noise fill's row kernels: lattice-row hashes, gradient decoding and the
  * per-sample interpolation of 2D and 3D gradient noise, TN_VL samples at a time.
  *
- * Each lane does what tn_core.h does for one sample, operation for operation, so the rows are
- * bit-identical to the point functions; a row's last n % TN_VL samples call tn_core.h itself.
+ * Each lane does what teanoise_core.h does for one sample, operation for operation, so the rows are
+ * bit-identical to the point functions; a row's last n % TN_VL samples call teanoise_core.h itself.
  * A block's lattice data comes from the row arrays by slot: when the block's slots (and their
  * right neighbours) lie within 2 * TN_VL consecutive entries, two loads and a two-source
  * shuffle fetch them; otherwise lane by lane. */

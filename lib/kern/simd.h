@@ -3,7 +3,7 @@
  * for AVX2, 64 for AVX-512), so one source serves every variant. Loads and stores go through
  * memcpy (any alignment, no aliasing questions); the compiler turns them into vector moves.
  * Floating point is +, -, * only, contraction off (the build's -ffp-contract=off), so every
- * lane rounds exactly as the scalar code in tn_core.h does. */
+ * lane rounds exactly as the scalar code in teanoise_core.h does. */
 #ifndef TN_KERN_SIMD_H
 #define TN_KERN_SIMD_H
 

@@ -1,19 +1,35 @@
 /*
- * tn_core.h - the one source of truth for every bit teanoise produces.
+ * teanoise_core.h - the one source of truth for every bit teanoise produces, and the header for
+ * your own kernels.
  *
- * This header is valid C99 and valid OpenCL C 1.2. The C library includes it directly; the build
- * embeds it in front of the OpenCL kernels (cl/), so the host and every device run the very same
- * expressions. Bit-identical output follows by construction, provided that:
+ * This header is valid C99, C++11 (and later), OpenCL C 1.2 and CUDA. The C library includes it
+ * directly and the build embeds it in front of teanoise's OpenCL kernels, so the host and every
+ * device run the very same expressions; include it in your own OpenCL or CUDA kernels (or C/C++
+ * code) to compute the same words and noise values there:
+ *
+ *     tn_core_key k = tn_core_key_make(0xA341316Cu, 0xC8013EA4u, 0xAD90777Du, 0x7E95761Eu);
+ *     tn_core_pair p = tn_core_block(counter, k, 8u);     word 2c of the stream is p.x, 2c+1 p.y
+ *     float n = tn_core_gradient2(x, y, k, 4u, 0u);       2D gradient noise, as tn_gradient2
+ *
+ * Bit-identical results follow by construction, provided that:
  *   - floating point uses only +, -, * and exact conversions (no division, no library maths:
- *     OpenCL only guarantees correct rounding for those), and
- *   - contraction into fused multiply-add is off (-ffp-contract=off on the host, the pragma below
- *     on devices), and no fast-math option is used.
- * Nothing here allocates, prints or touches memory other than its arguments.
+ *     OpenCL only guarantees correct rounding for those), which is what this header does, and
+ *   - contraction into fused multiply-add is off where you compile it: -ffp-contract=off for
+ *     GCC and Clang (C and C++), --fmad=false for nvcc; OpenCL kernels get the pragma below. No
+ *     fast-math option (-ffast-math, -cl-fast-relaxed-math, --use_fast_math).
+ * Integer results (TEA, keys, stream words, hashes) need neither.
+ *
+ * The noise functions' bits are part of teanoise's version: they stay the same within a minor
+ * version (TN_CORE_VERSION, equal to teanoise.h's TN_VERSION_NUMBER of the release whose bits
+ * these are) and a change of them bumps it. Nothing here allocates, prints or touches memory
+ * other than its arguments.
  */
 #ifndef TN_CORE_H
 #define TN_CORE_H
 
-#ifdef __OPENCL_VERSION__
+#define TN_CORE_VERSION 100 /* 0.1.x */
+
+#if defined(__OPENCL_VERSION__)
 #pragma OPENCL FP_CONTRACT OFF
 typedef uint tn_u32;
 typedef int tn_i32;
@@ -28,7 +44,11 @@ typedef uint32_t tn_u32;
 typedef int32_t tn_i32;
 typedef uint64_t tn_u64;
 typedef int64_t tn_i64;
+#if defined(__CUDACC__)
+#define TN_CORE static inline __host__ __device__
+#else
 #define TN_CORE static inline
+#endif
 #define tn_core_floorf floorf
 #endif
 
@@ -98,7 +118,7 @@ TN_CORE tn_core_pair tn_core_block(tn_u64 c, tn_core_key k, tn_u32 rounds)
  * multiple of 2^-24 in [0, 1) and every such multiple is equally likely. */
 TN_CORE float tn_core_u32_to_f32(tn_u32 w)
 {
-    return (float)(w >> 8) * 0x1p-24f;
+    return (float)(w >> 8) * 5.9604644775390625e-08f /* 2^-24 */;
 }
 
 /* ---- noise ------------------------------------------------------------------------------- */
@@ -118,7 +138,7 @@ TN_CORE float tn_core_lerp(float a, float b, float t)
  * +-2^62 (and NaN) map to cell 0; float coordinates that large have no fractional part anyway. */
 TN_CORE tn_u32 tn_core_cell(float fl)
 {
-    if (!(fl > -0x1p62f && fl < 0x1p62f))
+    if (!(fl > -4611686018427387904.0f && fl < 4611686018427387904.0f)) /* 2^62 */
         return 0u;
     return (tn_u32)(tn_i64)fl;
 }
