@@ -24,6 +24,8 @@ LIBDIR ?= $(PREFIX)/lib
 INCLUDEDIR ?= $(PREFIX)/include
 BINDIR ?= $(PREFIX)/bin
 PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
+CMAKEDIR ?= $(LIBDIR)/cmake/teanoise
+MANDIR ?= $(PREFIX)/share/man
 
 CC ?= cc
 PKG_CONFIG ?= pkg-config
@@ -154,6 +156,19 @@ PC_SED = sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUD
 lib/teanoise.pc: lib/teanoise.pc.in include/teanoise.h $(FLAGS_STAMP)
 	$(PC_SED) > $@
 
+# The CMake package finds everything relative to its own folder, so a DESTDIR staging or a moved
+# prefix still works: the paths between CMAKEDIR, PREFIX, LIBDIR and INCLUDEDIR go in.
+rel = $(shell realpath -m --relative-to=$(1) $(2))
+CMAKE_SED = sed -e 's|@CMAKE_TO_PREFIX@|$(call rel,$(CMAKEDIR),$(PREFIX))|' \
+	    -e 's|@PREFIX_TO_LIBDIR@|$(call rel,$(PREFIX),$(LIBDIR))|' \
+	    -e 's|@PREFIX_TO_INCLUDEDIR@|$(call rel,$(PREFIX),$(INCLUDEDIR))|' \
+	    -e 's|@VERSION@|$(VERSION)|g' -e 's|@VERSION_MAJOR@|$(VERSION_MAJOR)|g' \
+	    -e 's|@VERSION_MINOR@|$(VERSION_MINOR)|g' -e 's|@SONAME@|$(SONAME)|g' \
+	    -e 's|@RENDER_SONAME@|$(RENDER_SONAME)|g' \
+	    -e 's|@LIBS_PRIVATE_CMAKE@|$(subst $(space),;,$(strip $(LIB_DEPLIBS)))|' \
+	    -e 's|@RENDER_LIBS_CMAKE@|$(subst $(space),;,$(strip $(RENDER_DEPLIBS)))|'
+space := $(subst ,, )
+
 # Programs link the static library so they run from the build tree without installing.
 $(TEAGEN): $(CLI_OBJS) $(STATIC_LIB)
 	$(CC) $(ALL_LDFLAGS) -o $@ $(CLI_OBJS) $(STATIC_LIB) $(LIB_DEPLIBS)
@@ -163,16 +178,23 @@ deps:
 
 install: all
 	install -d $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGCONFIGDIR)
-	install -m 644 include/teanoise.h $(DESTDIR)$(INCLUDEDIR)/
+	install -d $(DESTDIR)$(CMAKEDIR)
+	install -m 644 include/teanoise.h include/teanoise_core.h $(DESTDIR)$(INCLUDEDIR)/
 	install -m 644 $(STATIC_LIB) $(DESTDIR)$(LIBDIR)/
 	install -m 755 $(SHARED_LIB) $(DESTDIR)$(LIBDIR)/
 	ln -sf $(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/$(SONAME)
 	ln -sf $(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/libteanoise.so
 	$(PC_SED) > $(DESTDIR)$(PKGCONFIGDIR)/teanoise.pc
 	install -m 755 $(TEAGEN) $(DESTDIR)$(BINDIR)/
+	$(CMAKE_SED) lib/cmake/teanoiseConfig.cmake.in > $(DESTDIR)$(CMAKEDIR)/teanoiseConfig.cmake
+	$(CMAKE_SED) lib/cmake/teanoiseConfigVersion.cmake.in \
+	    > $(DESTDIR)$(CMAKEDIR)/teanoiseConfigVersion.cmake
 
 uninstall:
-	rm -f $(DESTDIR)$(INCLUDEDIR)/teanoise.h $(DESTDIR)$(LIBDIR)/libteanoise.a \
+	rm -f $(DESTDIR)$(CMAKEDIR)/teanoiseConfig.cmake $(DESTDIR)$(CMAKEDIR)/teanoiseConfigVersion.cmake
+	rmdir $(DESTDIR)$(CMAKEDIR) 2>/dev/null || true
+	rm -f $(DESTDIR)$(INCLUDEDIR)/teanoise.h $(DESTDIR)$(INCLUDEDIR)/teanoise_core.h \
+	      $(DESTDIR)$(LIBDIR)/libteanoise.a \
 	      $(DESTDIR)$(LIBDIR)/$(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/$(SONAME) \
 	      $(DESTDIR)$(LIBDIR)/libteanoise.so $(DESTDIR)$(PKGCONFIGDIR)/teanoise.pc \
 	      $(DESTDIR)$(BINDIR)/teagen

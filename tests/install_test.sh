@@ -31,6 +31,18 @@ cmp -s out_shared.txt out_static.txt || fail "static and shared outputs differ"
 want=$("$stage/opt/teanoise/bin/teagen" raw --key derived --device 1 --seed 2010 --bytes 16 | od -An -tx4 -v | tr -s ' \n' ' ' | sed 's/^ //; s/ $//')
 [ "$(cat out_shared.txt)" = "$want" ] || fail "example words '$(cat out_shared.txt)' != teagen '$want'"
 passed=$((passed + 1))
+# A CMake project finds the staged install through CMAKE_PREFIX_PATH alone, shared and static.
+for kind in shared static; do
+  cmake -S "$src/tests/cmake" -B "cmake_$kind" -DCMAKE_PREFIX_PATH="$stage/opt/teanoise" \
+        -DEXAMPLE_SRC="$src/docs/example.c" -DTEANOISE_STATIC=$([ $kind = static ] && echo ON || echo OFF) \
+        -DCMAKE_C_FLAGS="${TN_CC_FLAGS:-}" -DCMAKE_EXE_LINKER_FLAGS="${TN_CC_FLAGS:-}" \
+        >"cmake_$kind.log" 2>&1 || { cat "cmake_$kind.log" >&2; fail "cmake configure ($kind)"; }
+  cmake --build "cmake_$kind" >>"cmake_$kind.log" 2>&1 || { cat "cmake_$kind.log" >&2; fail "cmake build ($kind)"; }
+  (cd "cmake_$kind" && ./example > out.txt) || fail "cmake example run ($kind)"
+  cmp -s out_shared.txt "cmake_$kind/out.txt" || fail "cmake example ($kind) output differs"
+done
+passed=$((passed + 1))
+[ -f "$stage/opt/teanoise/include/teanoise_core.h" ] || fail "device header not installed"
 make -s -C "$src" uninstall DESTDIR="$stage" PREFIX=/opt/teanoise >/dev/null
 [ -z "$(find "$stage/opt/teanoise" -type f -o -type l)" ] || fail "uninstall left files: $(find "$stage/opt/teanoise" -type f -o -type l)"
 passed=$((passed + 1))
