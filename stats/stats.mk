@@ -13,7 +13,10 @@ STATS_OBJS := $(patsubst %.c,$(OBJDIR)/%.o,$(STATS_SRCS))
 STATS_PROGS := stats/tn_stats stats/tn_spectrum stats/tn_figures
 STATS_OUT ?= results/stats
 
-all: $(STATS_PROGS)
+# Not part of `make` or `make install` (they need FFTW): `make stats-progs`, and make check
+# builds them for its self-test.
+.PHONY: stats-progs
+stats-progs: $(STATS_PROGS)
 
 # The static library by its name: $(STATIC_LIB) is defined after the fragments are read.
 $(STATS_PROGS): stats/%: $(OBJDIR)/stats/%.o $(STATS_OBJS) lib/libteanoise.a
@@ -22,7 +25,7 @@ $(STATS_PROGS): stats/%: $(OBJDIR)/stats/%.o $(STATS_OBJS) lib/libteanoise.a
 TEST_PROGS += tests/test_stats
 # The objects come after the library on the link line, so the library is named again.
 TEST_LIBS_test_stats = $(STATS_OBJS) lib/libteanoise.a $(FFTW_LIBS)
-tests/test_stats: $(STATS_OBJS) lib/libteanoise.a
+tests/test_stats: $(STATS_OBJS) lib/libteanoise.a $(STATS_PROGS)
 
 .PHONY: stats stats-dieharder figures
 stats: $(STATS_PROGS) $(TEAGEN)
