@@ -48,7 +48,7 @@ START_TEST(embedded_sources_match_files)
         const char *const *l;
         size_t n = 0, got = 0;
         FILE *fp;
-        snprintf(rel, sizeof rel, "%s/%s", f == 0 ? "lib" : "cl", tn__cl_srcs[f].name);
+        snprintf(rel, sizeof rel, "%s/%s", f == 0 ? "include" : "cl", tn__cl_srcs[f].name);
         fp = tn_test_open_src(rel);
         ck_assert_msg(fp != NULL, "cannot open %s", rel);
         want = xmalloc(1 << 20);
