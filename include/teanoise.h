@@ -545,6 +545,98 @@ tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *
 void tn_render_encode_srgb(float *rgb, size_t nfloats);
 /* TN_SECTION_RENDER_END */
 
+/* ---- distributions ----------------------------------------------------------------------- */
+/* TN_SECTION_DIST_BEGIN (owned by lib/dist.c) */
+/* Uniform, normal, exponential and integer variates from a stream, the same bits on every
+ * backend (the C core and every vector variant, OpenCL devices, teagen sample): value i of a
+ * draw depends only on (key, rounds, counter, i), so any offset, split, thread or device count
+ * gives the same values. teanoise_core.h holds the transforms (only +, -, *, exact conversions
+ * and bit reinterpretation; its own log, sqrt, sin, cos); exactly:
+ *   float uniform [low, high):  word i: low + ((w >> 8) 2^-24) * (high - low), the difference
+ *       rounded to float; a value that rounds up to high becomes the largest float below it.
+ *   double uniform [low, high): block i, b = (y << 32) | x: low + ((b >> 11) 2^-53) * (high -
+ *       low), capped the same way.
+ *   float normal (Box-Muller):  block j gives values 2j and 2j+1: u = (x + 1/2) 2^-32 rounded to
+ *       float, r = sqrt(-2 log u), angle 2 pi (y >> 5) 2^-27; mean + sd * (r cos), mean + sd *
+ *       (r sin). |z| <= 6.7638 (u >= 2^-33).
+ *   double normal:              blocks 2j, 2j+1 give values 2j, 2j+1: u = (b + 1/2) 2^-64 from
+ *       block 2j, angle 2 pi (b >> 8) 2^-56 from block 2j+1. |z| <= 9.4926 (u >= 2^-65).
+ *   exponential (rate lambda):  -log(u) * (1 / lambda), u as for the normals from word i (float,
+ *       at most 22.87 / lambda) or block i (double, at most 45.06 / lambda); 1 / lambda is
+ *       rounded to the type on the host.
+ *   integers [low, high):       range = high - low; range < 2^32: word i, low + ((w * range) >>
+ *       32), so each value has probability within 2^-32 of 1 / range (relative bias below
+ *       range / 2^32); range >= 2^32 (int64 only): block i, low + the high 64 bits of b * range
+ *       (bias below range / 2^64). No rejection, so index -> value stays a pure function; the
+ *       values of a range are the same in int32 and int64.
+ * Block numbers count from the stream's counter, modulo 2^64. docs/QUALITY.md gives the
+ * accuracy of log, sqrt, sin and cos against libm and the statistics of the variates. */
+
+typedef enum tn_dist_kind {
+    TN_DIST_UNIFORM = 0,     /* p0 = low, p1 = high: low < high, both finite, high - low finite */
+    TN_DIST_NORMAL = 1,      /* p0 = mean (finite), p1 = sd (finite, > 0) */
+    TN_DIST_EXPONENTIAL = 2, /* p0 = rate lambda (finite, > 0, 1 / lambda finite) */
+    TN_DIST_INTEGER = 3      /* low < high (within int32 for TN_TYPE_I32) */
+} tn_dist_kind;
+
+typedef enum tn_dist_type {
+    TN_TYPE_F32 = 0, /* float: uniform, normal, exponential */
+    TN_TYPE_F64 = 1, /* double: uniform, normal, exponential */
+    TN_TYPE_I32 = 2, /* int32_t: integers */
+    TN_TYPE_I64 = 3  /* int64_t: integers */
+} tn_dist_type;
+
+/* A distribution and its output type. For TN_TYPE_F32 the parameters are first rounded to
+ * float (and must fit it); the checks apply to the rounded values. */
+typedef struct tn_dist {
+    tn_dist_kind kind;
+    tn_dist_type type;
+    double p0, p1;      /* uniform, normal, exponential parameters (above) */
+    int64_t low, high;  /* integers: low <= value < high */
+} tn_dist;
+
+/* TN_OK if d describes a distribution teanoise draws, else TN_ERR_INVALID_ARGUMENT (NULL, an
+ * unknown kind or type, a type the kind does not take, parameters out of range). */
+tn_status tn_dist_check(const tn_dist *d);
+
+/* Bytes per value of a type (4 or 8), 0 for an unknown type. */
+size_t tn_dist_type_size(tn_dist_type type);
+
+/* Values offset .. offset + n - 1 of distribution d over stream s into out (n values of d's
+ * type, aligned for it). threads = 0 uses every core; the result never depends on threads or on
+ * the vector variant. Checks in order: s (NULL: TN_ERR_INVALID_ARGUMENT, rounds:
+ * TN_ERR_ROUNDS), d (tn_dist_check), offset + n above 2^64 (TN_ERR_OVERFLOW; exactly 2^64 is
+ * fine), then out (NULL or misaligned with n > 0: TN_ERR_INVALID_ARGUMENT). */
+tn_status tn_fill_dist(const tn_stream *s, const tn_dist *d, uint64_t offset, void *out,
+                       size_t n, unsigned threads);
+
+/* The typed forms of tn_fill_dist: the same values, checks and statuses. */
+tn_status tn_fill_uniform_f32(const tn_stream *s, uint64_t offset, float *out, size_t n,
+                              float low, float high, unsigned threads);
+tn_status tn_fill_uniform_f64(const tn_stream *s, uint64_t offset, double *out, size_t n,
+                              double low, double high, unsigned threads);
+tn_status tn_fill_normal_f32(const tn_stream *s, uint64_t offset, float *out, size_t n,
+                             float mean, float sd, unsigned threads);
+tn_status tn_fill_normal_f64(const tn_stream *s, uint64_t offset, double *out, size_t n,
+                             double mean, double sd, unsigned threads);
+tn_status tn_fill_exponential_f32(const tn_stream *s, uint64_t offset, float *out, size_t n,
+                                  float lambda, unsigned threads);
+tn_status tn_fill_exponential_f64(const tn_stream *s, uint64_t offset, double *out, size_t n,
+                                  double lambda, unsigned threads);
+tn_status tn_fill_integers_i32(const tn_stream *s, uint64_t offset, int32_t *out, size_t n,
+                               int32_t low, int32_t high, unsigned threads);
+tn_status tn_fill_integers_i64(const tn_stream *s, uint64_t offset, int64_t *out, size_t n,
+                               int64_t low, int64_t high, unsigned threads);
+
+/* The same values computed on OpenCL devices (built from the same teanoise_core.h) into host
+ * memory: `device` as for tn_cl_fill_bytes (TN_CL_ALL: chunks dealt to every device of ctx).
+ * tn_fill_dist's checks and statuses first; TN_ERR_UNSUPPORTED for a double type on a device
+ * without cl_khr_fp64, or in a build without OpenCL. */
+struct tn_cl_context;
+tn_status tn_cl_fill_dist(struct tn_cl_context *ctx, unsigned device, const tn_stream *s,
+                          const tn_dist *d, uint64_t offset, void *out, size_t n);
+/* TN_SECTION_DIST_END */
+
 #ifdef __cplusplus
 }
 #endif

@@ -339,4 +339,311 @@ TN_CORE float tn_core_fbm_eval(float x, float y, float z, tn_u32 dims, tn_core_k
     return sum * f.norm;
 }
 
+/* ---- distributions ----------------------------------------------------------------------- */
+/* Uniform, normal, exponential and integer variates from stream words, exactly specified: only
+ * +, -, * (each rounded to nearest, contraction off), exact integer-to-float conversions and
+ * bit reinterpretation, so every backend computes the same bits. log, sqrt, sin and cos are
+ * written here from those operations (no library maths, no division); docs/QUALITY.md gives
+ * their measured accuracy against libm (stats/tn_dist_accuracy). Which words a value uses:
+ *   float uniform, exponential:  value i from word i (block i / 2, word i & 1);
+ *   float normal:                values 2j, 2j+1 from block j (words x, y);
+ *   double uniform, exponential: value i from block i, as the 64-bit number (y << 32) | x;
+ *   double normal:               values 2j, 2j+1 from blocks 2j and 2j + 1;
+ *   integers, range < 2^32:      value i from word i, range >= 2^32: from block i (64 bits).
+ * Block numbers count from the stream's counter, modulo 2^64. Parameters that divide (1 / rate)
+ * are computed once by the host and passed in, as fBm's norm is. The double functions exist
+ * where doubles do: everywhere but on OpenCL devices without cl_khr_fp64. */
+
+#if defined(__OPENCL_VERSION__)
+#if defined(cl_khr_fp64)
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#define TN_CORE_HAVE_F64 1
+#else
+#define TN_CORE_HAVE_F64 0
+#endif
+#define tn_core_f32_bits(x) as_uint(x)
+#define tn_core_f32_of(u) as_float(u)
+#if TN_CORE_HAVE_F64
+#define tn_core_f64_bits(x) as_ulong(x)
+#define tn_core_f64_of(u) as_double(u)
+#endif
+#else
+#include <string.h>
+#define TN_CORE_HAVE_F64 1
+TN_CORE tn_u32 tn_core_f32_bits(float x)
+{
+    tn_u32 u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+TN_CORE float tn_core_f32_of(tn_u32 u)
+{
+    float x;
+    memcpy(&x, &u, sizeof x);
+    return x;
+}
+TN_CORE tn_u64 tn_core_f64_bits(double x)
+{
+    tn_u64 u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+TN_CORE double tn_core_f64_of(tn_u64 u)
+{
+    double x;
+    memcpy(&x, &u, sizeof x);
+    return x;
+}
+#endif
+
+typedef struct tn_core_f32x2 {
+    float x, y;
+} tn_core_f32x2;
+
+/* Integers uniform in [0, range) without rejection, so index -> value stays a pure function:
+ * (w * range) >> 32 from one word (range < 2^32; each value has probability within 2^-32 of
+ * 1 / range), and the high 64 bits of b * range from a 64-bit b (any range; within 2^-64). */
+TN_CORE tn_u32 tn_core_below_u32(tn_u32 w, tn_u32 range)
+{
+    return (tn_u32)(((tn_u64)w * range) >> 32);
+}
+
+/* The high 64 bits of a * b, from 32 x 32 -> 64-bit products (no 128-bit type needed). */
+TN_CORE tn_u64 tn_core_mulhi64(tn_u64 a, tn_u64 b)
+{
+    tn_u64 al = a & 0xFFFFFFFFu, ah = a >> 32, bl = b & 0xFFFFFFFFu, bh = b >> 32;
+    tn_u64 ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+    tn_u64 mid = (ll >> 32) + (lh & 0xFFFFFFFFu) + (hl & 0xFFFFFFFFu);
+    return hh + (lh >> 32) + (hl >> 32) + (mid >> 32);
+}
+
+TN_CORE tn_u64 tn_core_below_u64(tn_u32 x, tn_u32 y, tn_u64 range)
+{
+    return tn_core_mulhi64(((tn_u64)y << 32) | x, range);
+}
+
+/* (w + 1/2) * 2^-32 rounded to float once: in (0, 1], never 0, full resolution near 0 (its
+ * parts (w >> 8) * 2^-24 and (2 (w & 255) + 1) * 2^-33 are exact, their sum rounds). */
+TN_CORE float tn_core_open01_f32(tn_u32 w)
+{
+    return (float)(tn_i32)(w >> 8) * 5.9604644775390625e-08f /* 2^-24 */ +
+           (float)(tn_i32)(((w & 0xFFu) << 1) | 1u) * 1.16415321826934814453125e-10f /* 2^-33 */;
+}
+
+/* Natural log of a positive normal float (no zero, subnormal, infinity or NaN): x = 2^k m with
+ * m in [sqrt(1/2), sqrt(2)) (musl's split), t = m - 1 (exact), log(1 + t) = t + t^2 Q(t) with Q
+ * of degree 9 (Chebyshev fit, stats/dist_coeffs.py), k ln 2 in two parts (fdlibm's). */
+TN_CORE float tn_core_log_f32(float x)
+{
+    tn_u32 ix = tn_core_f32_bits(x) + (0x3F800000u - 0x3F3504F3u);
+    float k = (float)(tn_i32)(ix >> 23) - 127.0f;
+    float t = tn_core_f32_of((ix & 0x007FFFFFu) + 0x3F3504F3u) - 1.0f;
+    float q = 0.0676902384f;
+    q = q * t + -0.115572877f;
+    q = q * t + 0.118121363f;
+    q = q * t + -0.124208145f;
+    q = q * t + 0.142323181f;
+    q = q * t + -0.166675374f;
+    q = q * t + 0.200014472f;
+    q = q * t + -0.250000119f;
+    q = q * t + 0.333333224f;
+    q = q * t + -0.5f;
+    return k * 0.693138122559f + (t + (t * t * q + k * 9.05800061445e-06f));
+}
+
+/* Square root of a finite a >= 0: 1/sqrt(a) from the bit-level seed 0x5F375A86 and three
+ * Newton steps, s = a * y, then one correction s + (y / 2)(a - s s). sqrt(0) = 0. */
+TN_CORE float tn_core_sqrt_f32(float a)
+{
+    float y = tn_core_f32_of(0x5F375A86u - (tn_core_f32_bits(a) >> 1));
+    float h = 0.5f * a, s;
+    y = y * (1.5f - h * y * y);
+    y = y * (1.5f - h * y * y);
+    y = y * (1.5f - h * y * y);
+    s = a * y;
+    return s + 0.5f * y * (a - s * s);
+}
+
+/* cos (x) and sin (y) of the angle 2 pi (w >> 5) / 2^27: octant o = w >> 29, the fraction g of
+ * the octant (24 bits) or, in odd octants, h = 1 - g (exact); sin(pi/4 h) = h S(h^2) and
+ * cos(pi/4 h) = 1 + h^2 C(h^2) with S, C of degree 3; then the octant's swap (octants 1, 2, 5,
+ * 6 exchange sin and cos) and signs (cos negative in octants 2..5, sin in 4..7). */
+TN_CORE tn_core_f32x2 tn_core_sincos_turn_f32(tn_u32 w)
+{
+    tn_u32 o = w >> 29;
+    float g = (float)(tn_i32)((w >> 5) & 0xFFFFFFu) * 5.9604644775390625e-08f;
+    /* The selects and sign flips work on the bits: nothing is computed conditionally, so
+     * compilers vectorise the loops around this (and it is exactly the ternaries it replaces). */
+    tn_u32 odd = 0u - (o & 1u), sw = 0u - (((o + 1u) >> 1) & 1u);
+    float h = tn_core_f32_of((tn_core_f32_bits(1.0f - g) & odd) | (tn_core_f32_bits(g) & ~odd));
+    float v = h * h;
+    float s = h * (((-3.59542901e-05f * v + 0.00249000685f) * v + -0.0807454363f) * v +
+                   0.785398185f);
+    float c = 1.0f + v * (((3.54195276e-06f * v + -0.000325961388f) * v + 0.0158543382f) * v +
+                          -0.308425128f);
+    tn_u32 sb = tn_core_f32_bits(s), cb = tn_core_f32_bits(c);
+    tn_core_f32x2 r;
+    r.x = tn_core_f32_of(((sb & sw) | (cb & ~sw)) ^ (((o + 2u) & 4u) << 29));
+    r.y = tn_core_f32_of(((cb & sw) | (sb & ~sw)) ^ ((o & 4u) << 29));
+    return r;
+}
+
+/* Uniform in [lo, lo + scale) from word w: lo + u * scale with u = (w >> 8) * 2^-24, and where
+ * rounding reaches the end, top (the largest float below it). The host computes scale and top. */
+TN_CORE float tn_core_uniform_f32(tn_u32 w, float lo, float scale, float top)
+{
+    float v = lo + tn_core_u32_to_f32(w) * scale;
+    return v < top ? v : top;
+}
+
+/* Box-Muller over one block (x, y): r = sqrt(-2 log u), u = open01(x), the angle from y;
+ * mean + sd * r cos (value 2j) and mean + sd * r sin (value 2j + 1). |r| <= 6.7638. */
+TN_CORE tn_core_f32x2 tn_core_normal_f32(tn_u32 x, tn_u32 y, float mean, float sd)
+{
+    float r = tn_core_sqrt_f32((0.0f - tn_core_log_f32(tn_core_open01_f32(x))) * 2.0f);
+    tn_core_f32x2 cs = tn_core_sincos_turn_f32(y), z;
+    z.x = mean + sd * (r * cs.x);
+    z.y = mean + sd * (r * cs.y);
+    return z;
+}
+
+/* Exponential with rate 1 / inv: -log(open01(w)) * inv, in [0, 22.87 inv]. */
+TN_CORE float tn_core_exponential_f32(tn_u32 w, float inv)
+{
+    return (0.0f - tn_core_log_f32(tn_core_open01_f32(w))) * inv;
+}
+
+#if TN_CORE_HAVE_F64
+typedef struct tn_core_f64x2 {
+    double x, y;
+} tn_core_f64x2;
+
+/* v < 2^52 as a double, exactly: 2^52 + v has v in its low mantissa bits. */
+TN_CORE double tn_core_u52_to_f64(tn_u64 v)
+{
+    return tn_core_f64_of(((tn_u64)0x43300000u << 32) | v) - 4503599627370496.0 /* 2^52 */;
+}
+
+/* (b >> 11) * 2^-53 of b = (y << 32) | x, as tn_fill_double: y 2^-32 + (x >> 11) 2^-53, exact. */
+TN_CORE double tn_core_u64_to_f64(tn_u32 x, tn_u32 y)
+{
+    return tn_core_u52_to_f64(y) * 2.3283064365386962890625e-10 /* 2^-32 */ +
+           tn_core_u52_to_f64(x >> 11) * 1.1102230246251565404236316680908203125e-16 /* 2^-53 */;
+}
+
+/* (b + 1/2) * 2^-64 rounded once: in (0, 1], full resolution near 0. */
+TN_CORE double tn_core_open01_f64(tn_u32 x, tn_u32 y)
+{
+    return tn_core_u52_to_f64(y) * 2.3283064365386962890625e-10 /* 2^-32 */ +
+           tn_core_u52_to_f64(((tn_u64)x << 1) | 1u) * 2.7105054312137610850186e-20 /* 2^-65 */;
+}
+
+/* Natural log of a positive normal double, as tn_core_log_f32 with Q of degree 20. */
+TN_CORE double tn_core_log_f64(double x)
+{
+    tn_u64 ix = tn_core_f64_bits(x) +
+                ((((tn_u64)0x3FF00000u << 32)) - (((tn_u64)0x3FE6A09Eu << 32) | 0x667F3BCDu));
+    double k = tn_core_u52_to_f64(ix >> 52) - 1023.0;
+    double t = tn_core_f64_of((ix & ((((tn_u64)0x000FFFFFu) << 32) | 0xFFFFFFFFu)) +
+                              ((((tn_u64)0x3FE6A09Eu) << 32) | 0x667F3BCDu)) -
+               1.0;
+    double q = -0.02432617491821441;
+    q = q * t + 0.056478140735387768;
+    q = q * t + -0.062074960387939519;
+    q = q * t + 0.054081381753003616;
+    q = q * t + -0.053492389973253424;
+    q = q * t + 0.058250702386463023;
+    q = q * t + -0.062668711410289124;
+    q = q * t + 0.066737464351654618;
+    q = q * t + -0.071421781449313659;
+    q = q * t + 0.076918462514951214;
+    q = q * t + -0.083333418596051215;
+    q = q * t + 0.090909265195292355;
+    q = q * t + -0.10000000293648051;
+    q = q * t + 0.1111111072996344;
+    q = q * t + -0.12499999988229632;
+    q = q * t + 0.14285714290226392;
+    q = q * t + -0.16666666666809152;
+    q = q * t + 0.19999999999975535;
+    q = q * t + -0.24999999999999434;
+    q = q * t + 0.3333333333333337;
+    q = q * t + -0.5;
+    return k * 6.93147180369123816490e-01 + (t + (t * t * q + k * 1.90821492927058770002e-10));
+}
+
+/* Square root of a finite a >= 0: seed 0x5FE6EB50C7B537A9, four Newton steps, a correction. */
+TN_CORE double tn_core_sqrt_f64(double a)
+{
+    double y = tn_core_f64_of((((tn_u64)0x5FE6EB50u << 32) | 0xC7B537A9u) -
+                              (tn_core_f64_bits(a) >> 1));
+    double h = 0.5 * a, s;
+    y = y * (1.5 - h * y * y);
+    y = y * (1.5 - h * y * y);
+    y = y * (1.5 - h * y * y);
+    y = y * (1.5 - h * y * y);
+    s = a * y;
+    return s + 0.5 * y * (a - s * s);
+}
+
+/* cos and sin of 2 pi (b >> 8) / 2^56 for the 64-bit b = (y << 32) | x: octant y >> 29, a
+ * 53-bit fraction, S and C of degree 6. */
+TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
+{
+    tn_u32 o = y >> 29;
+    double g = tn_core_u52_to_f64(y & 0x1FFFFFFFu) * 1.862645149230957031250e-09 /* 2^-29 */ +
+               tn_core_u52_to_f64(x >> 8) * 1.1102230246251565404236316680908203125e-16;
+    tn_u64 odd = 0u - (tn_u64)(o & 1u), sw = 0u - (tn_u64)(((o + 1u) >> 1) & 1u), sb, cb;
+    double h = tn_core_f64_of((tn_core_f64_bits(1.0 - g) & odd) | (tn_core_f64_bits(g) & ~odd));
+    double v = h * h;
+    double s = 6.877360573166326e-12;
+    double c = -3.8631569488326561e-13;
+    tn_core_f64x2 r;
+    s = s * v + -1.7571500746983935e-09;
+    s = s * v + 3.1336162254334162e-07;
+    s = s * v + -3.6576204158913872e-05;
+    s = s * v + 0.002490394570188844;
+    s = s * v + -0.080745512188280535;
+    s = s * v + 0.78539816339744828;
+    s = h * s;
+    c = c * v + 1.1500679700940496e-10;
+    c = c * v + -2.4611366238309744e-08;
+    c = c * v + 3.5908604474486119e-06;
+    c = c * v + -0.00032599188692719957;
+    c = c * v + 0.015854344243815488;
+    c = c * v + -0.30842513753404244;
+    c = 1.0 + v * c;
+    sb = tn_core_f64_bits(s);
+    cb = tn_core_f64_bits(c);
+    r.x = tn_core_f64_of(((sb & sw) | (cb & ~sw)) ^ ((tn_u64)((o + 2u) & 4u) << 61));
+    r.y = tn_core_f64_of(((cb & sw) | (sb & ~sw)) ^ ((tn_u64)(o & 4u) << 61));
+    return r;
+}
+
+/* Uniform in [lo, lo + scale) from block (x, y): lo + u * scale, u = tn_core_u64_to_f64,
+ * capped at top. */
+TN_CORE double tn_core_uniform_f64(tn_u32 x, tn_u32 y, double lo, double scale, double top)
+{
+    double v = lo + tn_core_u64_to_f64(x, y) * scale;
+    return v < top ? v : top;
+}
+
+/* Box-Muller over two blocks: the radius from block 2j (x0, y0), the angle from block 2j + 1
+ * (x1, y1). |r| <= 9.4925. */
+TN_CORE tn_core_f64x2 tn_core_normal_f64(tn_u32 x0, tn_u32 y0, tn_u32 x1, tn_u32 y1,
+                                         double mean, double sd)
+{
+    double r = tn_core_sqrt_f64((0.0 - tn_core_log_f64(tn_core_open01_f64(x0, y0))) * 2.0);
+    tn_core_f64x2 cs = tn_core_sincos_turn_f64(x1, y1), z;
+    z.x = mean + sd * (r * cs.x);
+    z.y = mean + sd * (r * cs.y);
+    return z;
+}
+
+/* Exponential with rate 1 / inv from block (x, y): -log(open01) * inv, in [0, 45.06 inv]. */
+TN_CORE double tn_core_exponential_f64(tn_u32 x, tn_u32 y, double inv)
+{
+    return (0.0 - tn_core_log_f64(tn_core_open01_f64(x, y))) * inv;
+}
+#endif /* TN_CORE_HAVE_F64 */
+
 #endif /* TN_CORE_H */

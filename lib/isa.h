@@ -35,6 +35,8 @@ typedef struct tn__row {
  * first octave starts from 0.0f exactly as tn_core_fbm_eval does. */
 enum { TN__PUT_STORE = 0, TN__PUT_FIRST = 1, TN__PUT_ADD = 2 };
 
+struct tn__dist;
+
 /* The kernels of one variant. */
 typedef struct tn__kern {
     tn__isa isa;
@@ -64,6 +66,12 @@ typedef struct tn__kern {
      * h[3] (y1, z1). */
     void (*mix3)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty, float tz,
                  float v, float w, float amp, int mode);
+
+    /* ---- distributions (lib/kern/dist_k.c) ---- */
+    /* nunits whole units of d (dist_internal.h) from block b on (modulo 2^64), their values
+     * into out: what tn__dist_unit gives unit by unit. */
+    void (*dist_units)(const struct tn__dist *d, void *out, uint64_t b, size_t nunits,
+                       tn_core_key k, unsigned rounds);
 } tn__kern;
 
 extern const tn__kern tn__kern_baseline, tn__kern_avx2, tn__kern_avx512, tn__kern_neon;

@@ -6,3 +6,7 @@ EXTRA_CFLAGS_lib_io_exr := $(EXR_CFLAGS)
 
 # Vector kernels: each source in lib/kern/ is compiled once per variant (Makefile: VARIANTS).
 KERN_SRCS := lib/kern/stream_k.c lib/kern/noise_k.c lib/kern/table_k.c
+
+# Distributions (lib/dist.c; kernel lib/kern/dist_k.c per variant).
+LIB_SRCS += lib/dist.c
+KERN_SRCS += lib/kern/dist_k.c

@@ -14,9 +14,13 @@ void TN_V(tn__mix2)(const tn__row *r, float *out, const float *const g[4], float
                     float amp, int mode);
 void TN_V(tn__mix3)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty, float tz,
                     float v, float w, float amp, int mode);
+void TN_V(tn__dist_units)(const struct tn__dist *d, void *out, uint64_t b, size_t nunits,
+                          tn_core_key k, unsigned rounds);
 
 const tn__kern TN_V(tn__kern) = {
     TN_VARIANT_ISA,        TN_V(tn__stream_step_blocks), TN_V(tn__stream_steps),
     TN_V(tn__hash_row),    TN_V(tn__decode_row2),        TN_V(tn__coeffs2),
     TN_V(tn__mix2c),       TN_V(tn__mix2),               TN_V(tn__mix3),
+    /* distributions */
+    TN_V(tn__dist_units),
 };

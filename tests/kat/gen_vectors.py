@@ -172,6 +172,233 @@ def fbm(x, y, z, dims, k, r, period, octaves, lac, gain):
     return f32(acc * norm)
 
 
+# ---- distributions ------------------------------------------------------------------------
+# From the "distributions" block of include/teanoise.h / teanoise_core.h: the words each value
+# uses, the transforms' operations in order. float32 operations in double then rounded (exact
+# for * and innocuous for + and - by Figueroa's theorem, 53 >= 2*24 + 2); float64 natively.
+# Bit reinterpretation through struct.
+def f32_of(u):
+    return struct.unpack('<f', struct.pack('<I', u & M))[0]
+
+
+def f64_of(u):
+    return struct.unpack('<d', struct.pack('<Q', u & 0xFFFFFFFFFFFFFFFF))[0]
+
+
+def f64_bits(x):
+    return struct.unpack('<Q', struct.pack('<d', x))[0]
+
+
+def block(k, rounds, counter, b):
+    c = (counter + b) % (1 << 64)
+    return tea((c & M, c >> 32), k, rounds)
+
+
+LOGQ_F32 = ['0.0676902384', '-0.115572877', '0.118121363', '-0.124208145', '0.142323181',
+            '-0.166675374', '0.200014472', '-0.250000119', '0.333333224', '-0.5']
+LOGQ_F64 = ['-0.02432617491821441', '0.056478140735387768', '-0.062074960387939519',
+            '0.054081381753003616', '-0.053492389973253424', '0.058250702386463023',
+            '-0.062668711410289124', '0.066737464351654618', '-0.071421781449313659',
+            '0.076918462514951214', '-0.083333418596051215', '0.090909265195292355',
+            '-0.10000000293648051', '0.1111111072996344', '-0.12499999988229632',
+            '0.14285714290226392', '-0.16666666666809152', '0.19999999999975535',
+            '-0.24999999999999434', '0.3333333333333337', '-0.5']
+SIN_F32 = ['-3.59542901e-05', '0.00249000685', '-0.0807454363', '0.785398185']
+COS_F32 = ['3.54195276e-06', '-0.000325961388', '0.0158543382', '-0.308425128']
+SIN_F64 = ['6.877360573166326e-12', '-1.7571500746983935e-09', '3.1336162254334162e-07',
+           '-3.6576204158913872e-05', '0.002490394570188844', '-0.080745512188280535',
+           '0.78539816339744828']
+COS_F64 = ['-3.8631569488326561e-13', '1.1500679700940496e-10', '-2.4611366238309744e-08',
+           '3.5908604474486119e-06', '-0.00032599188692719957', '0.015854344243815488',
+           '-0.30842513753404244']
+
+
+def c32(s):  # a float literal of the header (decimal, rounded once to float32)
+    return f32(float(s))
+
+
+def horner32(coef, t):
+    q = c32(coef[0])
+    for c in coef[1:]:
+        q = f32(f32(q * t) + c32(c))
+    return q
+
+
+def horner64(coef, t):
+    q = float(coef[0])
+    for c in coef[1:]:
+        q = q * t + float(c)
+    return q
+
+
+def open01_f32(w):
+    return f32(float(w >> 8) * 2.0 ** -24 + float(((w & 0xFF) << 1) | 1) * 2.0 ** -33)
+
+
+def log_f32(x):
+    ix = (bits(x) + 0x3F800000 - 0x3F3504F3) & M
+    k = f32(float(ix >> 23) - 127.0)
+    t = f32(f32_of((ix & 0x007FFFFF) + 0x3F3504F3) - 1.0)
+    q = horner32(LOGQ_F32, t)
+    lo = f32(f32(f32(t * t) * q) + f32(k * c32('9.05800061445e-06')))
+    return f32(f32(k * c32('0.693138122559')) + f32(t + lo))
+
+
+def sqrt_f32(a):
+    y = f32_of(0x5F375A86 - (bits(a) >> 1))
+    h = f32(0.5 * a)
+    for _ in range(3):
+        y = f32(y * f32(1.5 - f32(f32(h * y) * y)))
+    s = f32(a * y)
+    return f32(s + f32(f32(0.5 * y) * f32(a - f32(s * s))))
+
+
+def octant(o, s, c):  # (cos, sin) of the octant from sin and cos of h pi/4
+    swap = ((o + 1) & 2) != 0
+    cs, sn = (s, c) if swap else (c, s)
+    if (o + 2) & 4:
+        cs = -cs
+    if o & 4:
+        sn = -sn
+    return cs, sn
+
+
+def sincos_f32(w):
+    o = w >> 29
+    g = f32(float((w >> 5) & 0xFFFFFF) * 2.0 ** -24)
+    h = f32(1.0 - g) if o & 1 else g
+    v = f32(h * h)
+    s = f32(h * horner32(SIN_F32, v))
+    c = f32(1.0 + f32(v * horner32(COS_F32, v)))
+    return octant(o, s, c)
+
+
+def uniform_f32(w, lo, hi):
+    scale = f32(hi - lo)
+    top = f32_of(bits(hi) - 1) if hi > 0 else (f32_of(bits(hi) + 1) if hi < 0 else -f32_of(1))
+    v = f32(lo + f32(f32(float(w >> 8) * 2.0 ** -24) * scale))
+    return v if v < top else top
+
+
+def normal_f32(x, y, mean, sd):
+    r = sqrt_f32(f32(f32(0.0 - log_f32(open01_f32(x))) * 2.0))
+    cs, sn = sincos_f32(y)
+    return (f32(mean + f32(sd * f32(r * cs))), f32(mean + f32(sd * f32(r * sn))))
+
+
+def exponential_f32(w, lam):
+    inv = f32(1.0 / lam)
+    return f32(f32(0.0 - log_f32(open01_f32(w))) * inv)
+
+
+def open01_f64(x, y):
+    return float(y) * 2.0 ** -32 + float((x << 1) | 1) * 2.0 ** -65
+
+
+def log_f64(x):
+    ix = (f64_bits(x) + 0x3FF0000000000000 - 0x3FE6A09E667F3BCD) & 0xFFFFFFFFFFFFFFFF
+    k = float(ix >> 52) - 1023.0
+    t = f64_of((ix & 0x000FFFFFFFFFFFFF) + 0x3FE6A09E667F3BCD) - 1.0
+    q = horner64(LOGQ_F64, t)
+    return k * 6.93147180369123816490e-01 + (t + (t * t * q + k * 1.90821492927058770002e-10))
+
+
+def sqrt_f64(a):
+    y = f64_of(0x5FE6EB50C7B537A9 - (f64_bits(a) >> 1))
+    h = 0.5 * a
+    for _ in range(4):
+        y = y * (1.5 - h * y * y)
+    s = a * y
+    return s + 0.5 * y * (a - s * s)
+
+
+def sincos_f64(x, y):
+    o = y >> 29
+    g = float(y & 0x1FFFFFFF) * 2.0 ** -29 + float(x >> 8) * 2.0 ** -53
+    h = 1.0 - g if o & 1 else g
+    v = h * h
+    s = h * horner64(SIN_F64, v)
+    c = 1.0 + v * horner64(COS_F64, v)
+    return octant(o, s, c)
+
+
+def uniform_f64(x, y, lo, hi):
+    scale = hi - lo
+    b = f64_bits(hi)
+    top = f64_of(b - 1) if hi > 0 else (f64_of(b + 1) if hi < 0 else -f64_of(1))
+    v = lo + (((y << 32 | x) >> 11) * 2.0 ** -53) * scale
+    return v if v < top else top
+
+
+def normal_f64(b0, b1, mean, sd):
+    r = sqrt_f64((0.0 - log_f64(open01_f64(*b0))) * 2.0)
+    cs, sn = sincos_f64(*b1)
+    return (mean + sd * (r * cs), mean + sd * (r * sn))
+
+
+def exponential_f64(b, lam):
+    return (0.0 - log_f64(open01_f64(*b))) * (1.0 / lam)
+
+
+def integer(k, r, c, i, lo, hi):
+    rng = hi - lo
+    if rng < (1 << 32):
+        return lo + ((stream_word(k, r, c, i) * rng) >> 32)
+    x, y = block(k, r, c, i)
+    return lo + ((((y << 32) | x) * rng) >> 64)
+
+
+def distribution_lines(keys):
+    out = []
+    cases = [(r, k, c) for r in (8, 4) for k in (keys[0], keys[3])
+             for c in (0, 0xFFFFFFFF, 0x123456789ABCDEF0, 0xFFFFFFFFFFFFFFFF)]
+    indices = [0, 1, 2, 3, 1001, (1 << 33) + 7, (1 << 64) - 1]
+    f32p = [(0.0, 1.0), (3.5, 0.25), (-1000.0, 12.5)]
+    f64p = [(0.0, 1.0), (3.5, 0.25), (-1000.0, 1.0e-3)]
+    lams = [1.0, 0.5, 3.25]
+    ranges32 = [(0.0, 1.0), (-2.5, 7.75), (1.0e6, 1.0e6 + 64.0)]
+    ranges64 = [(0.0, 1.0), (-2.5, 7.75), (-1.0e300, 1.0e300)]
+    ints32 = [(0, 6), (-5, 5), (-(1 << 31), (1 << 31) - 1)]
+    ints64 = [(0, 6), (-(1 << 40), 1 << 40), (-(1 << 63), (1 << 63) - 1), (0, 1 << 32),
+              (10, 10 + (1 << 32) - 1)]
+    head = '%d %08x %08x %08x %08x %016x %016x'
+    for r, k, c in cases:
+        for i in indices:
+            h = head % ((r,) + k + (c, i))
+            x, y = block(k, r, c, i // 2)
+            for mean, sd in f32p:
+                mean, sd = f32(mean), f32(sd)
+                z = normal_f32(x, y, mean, sd)[i & 1]
+                out.append('normal_f32 %s %08x %08x %08x' % (h, bits(mean), bits(sd), bits(z)))
+            w = stream_word(k, r, c, i)
+            for lam in lams:
+                lam = f32(lam)
+                out.append('exponential_f32 %s %08x %08x' %
+                           (h, bits(lam), bits(exponential_f32(w, lam))))
+            for lo, hi in ranges32:
+                lo, hi = f32(lo), f32(hi)
+                out.append('uniform_f32 %s %08x %08x %08x' %
+                           (h, bits(lo), bits(hi), bits(uniform_f32(w, lo, hi))))
+            b0 = block(k, r, c, 2 * (i // 2))
+            b1 = block(k, r, c, 2 * (i // 2) + 1)
+            for mean, sd in f64p:
+                z = normal_f64(b0, b1, mean, sd)[i & 1]
+                out.append('normal_f64 %s %016x %016x %016x' %
+                           (h, f64_bits(mean), f64_bits(sd), f64_bits(z)))
+            bi = block(k, r, c, i)
+            for lam in lams:
+                out.append('exponential_f64 %s %016x %016x' %
+                           (h, f64_bits(lam), f64_bits(exponential_f64(bi, lam))))
+            for lo, hi in ranges64:
+                out.append('uniform_f64 %s %016x %016x %016x' %
+                           (h, f64_bits(lo), f64_bits(hi), f64_bits(uniform_f64(bi[0], bi[1], lo, hi))))
+            for lo, hi in ints32:
+                out.append('integer_i32 %s %d %d %d' % (h, lo, hi, integer(k, r, c, i, lo, hi)))
+            for lo, hi in ints64:
+                out.append('integer_i64 %s %d %d %d' % (h, lo, hi, integer(k, r, c, i, lo, hi)))
+    return out
+
+
 def main():
     # The reference's TEA must reproduce the published 32-round vectors before anything else.
     assert tea((0, 0), (0, 0, 0, 0), 32) == (0x41EA3A0A, 0x94BAA940)
@@ -223,6 +450,7 @@ def main():
                     out.append('noise %s %d %d %08x %08x %08x %08x %d %d %08x %08x %08x %08x '
                                '%08x %08x' % ((kind, dims, r) + k + (period, octaves, bits(lac),
                                               bits(gain), bits(x), bits(y), bits(z), bits(val))))
+    out.extend(distribution_lines(keys))
     print('# teanoise known-answer vectors, from tests/kat/gen_vectors.py (independent reference)')
     print('\n'.join(out))
 
