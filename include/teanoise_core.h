@@ -477,8 +477,13 @@ TN_CORE tn_core_f32x2 tn_core_sincos_turn_f32(tn_u32 w)
     tn_u32 odd = 0u - (o & 1u), sw = 0u - (((o + 1u) >> 1) & 1u);
     float h = tn_core_f32_of((tn_core_f32_bits(1.0f - g) & odd) | (tn_core_f32_bits(g) & ~odd));
     float v = h * h;
-    float s = h * (((-3.59542901e-05f * v + 0.00249000685f) * v + -0.0807454363f) * v +
-                   0.785398185f);
+    /* h pi/4 with pi/4 = A + B (A the float nearest, B the rest) and A h split so that its
+     * leading part hh Ah is exact (12 bits each): about 0.8 ulp instead of 1.7. */
+    float hh = tn_core_f32_of(tn_core_f32_bits(h) & 0xFFFFF000u), hl = h - hh;
+    float s = hh * 0.78515625f +
+              ((hh * 2.41935253143310546875e-04f + hl * 0.785398185f) +
+               h * (-2.18556941e-08f +
+                    v * ((-3.59542901e-05f * v + 0.00249000685f) * v + -0.0807454363f)));
     float c = 1.0f + v * (((3.54195276e-06f * v + -0.000325961388f) * v + 0.0158543382f) * v +
                           -0.308425128f);
     tn_u32 sb = tn_core_f32_bits(s), cb = tn_core_f32_bits(c);
@@ -595,6 +600,7 @@ TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
     tn_u64 odd = 0u - (tn_u64)(o & 1u), sw = 0u - (tn_u64)(((o + 1u) >> 1) & 1u), sb, cb;
     double h = tn_core_f64_of((tn_core_f64_bits(1.0 - g) & odd) | (tn_core_f64_bits(g) & ~odd));
     double v = h * h;
+    double hh = tn_core_f64_of(tn_core_f64_bits(h) & ~(tn_u64)0x7FFFFFFu), hl = h - hh;
     double s = 6.877360573166326e-12;
     double c = -3.8631569488326561e-13;
     tn_core_f64x2 r;
@@ -603,8 +609,10 @@ TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
     s = s * v + -3.6576204158913872e-05;
     s = s * v + 0.002490394570188844;
     s = s * v + -0.080745512188280535;
-    s = s * v + 0.78539816339744828;
-    s = h * s;
+    /* the split of tn_core_sincos_turn_f32 (26 bits each) */
+    s = hh * 0.7853981554508209 +
+        ((hh * 7.9466273561479284e-09 + hl * 0.78539816339744828) +
+         h * (3.061616997868383e-17 + v * s));
     c = c * v + 1.1500679700940496e-10;
     c = c * v + -2.4611366238309744e-08;
     c = c * v + 3.5908604474486119e-06;
