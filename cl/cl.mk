@@ -1,9 +1,11 @@
 # cl/cl.mk - the OpenCL backend. With WITH_OPENCL=1 the host code and the kernels (embedded at
 # build time: include/teanoise_core.h first, then the .cl files) go into the library; with WITH_OPENCL=0
 # only cl_disabled.c does, so the API still links and says TN_ERR_UNSUPPORTED.
-CL_KERNEL_SRCS := include/teanoise_core.h cl/tn_stream.cl cl/tn_noise.cl
+CL_KERNEL_SRCS := include/teanoise_core.h cl/tn_stream.cl cl/tn_noise.cl cl/tn_dist.cl
 
 LIB_SRCS += cl/cl_error.c
+# Distributions on the devices (cl_dist.c; a stub that says unsupported without OpenCL).
+LIB_SRCS += cl/cl_dist.c
 ifeq ($(WITH_OPENCL),1)
 LIB_SRCS += cl/cl_platform.c cl/cl_context.c cl/cl_pipeline.c cl/cl_fill.c cl/cl_noise.c \
             cl/cl_bench.c cl/cl_batch.c

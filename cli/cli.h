@@ -56,5 +56,6 @@ int cmd_noise(int argc, char **argv);
 int cmd_devices(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
+int cmd_sample(int argc, char **argv); /* cmd_sample.c: distributions */
 
 #endif

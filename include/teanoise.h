@@ -630,8 +630,9 @@ tn_status tn_fill_integers_i64(const tn_stream *s, uint64_t offset, int64_t *out
 
 /* The same values computed on OpenCL devices (built from the same teanoise_core.h) into host
  * memory: `device` as for tn_cl_fill_bytes (TN_CL_ALL: chunks dealt to every device of ctx).
- * tn_fill_dist's checks and statuses first; TN_ERR_UNSUPPORTED for a double type on a device
- * without cl_khr_fp64, or in a build without OpenCL. */
+ * NULL ctx, then tn_fill_dist's checks and statuses, then the device; TN_ERR_UNSUPPORTED for a
+ * double type on a device without cl_khr_fp64 (and, like every tn_cl_ call, in a build
+ * without OpenCL). */
 struct tn_cl_context;
 tn_status tn_cl_fill_dist(struct tn_cl_context *ctx, unsigned device, const tn_stream *s,
                           const tn_dist *d, uint64_t offset, void *out, size_t n);

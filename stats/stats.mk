@@ -39,3 +39,18 @@ figures: stats/tn_figures
 	stats/tn_figures --out docs/img
 
 EXTRA_CLEAN += $(STATS_PROGS)
+
+# Distributions (stats/dist_*.c, tn_dist_*.c): tn_dist_stats (KS, Anderson-Darling, moments,
+# tails, chi-square at 10^8 values) and tn_dist_accuracy (log, sqrt, sin, cos, normals against
+# libm), run by `make stats-dist` (part of `make stats`); test_dist links the objects.
+DIST_STATS_SRCS := stats/dist_tests.c stats/dist_accuracy.c
+DIST_STATS_OBJS := $(patsubst %.c,$(OBJDIR)/%.o,$(DIST_STATS_SRCS))
+DIST_STATS_PROGS := stats/tn_dist_stats stats/tn_dist_accuracy
+$(DIST_STATS_PROGS): stats/%: $(OBJDIR)/stats/%.o $(DIST_STATS_OBJS) $(STATS_OBJS) lib/libteanoise.a
+	$(CC) $(ALL_LDFLAGS) -o $@ $< $(DIST_STATS_OBJS) $(STATS_OBJS) lib/libteanoise.a $(FFTW_LIBS) $(LIB_DEPLIBS)
+stats-progs: $(DIST_STATS_PROGS)
+.PHONY: stats-dist
+stats-dist: $(DIST_STATS_PROGS)
+	bash stats/run_dist_stats.sh $(STATS_OUT)
+stats: stats-dist
+EXTRA_CLEAN += $(DIST_STATS_PROGS)

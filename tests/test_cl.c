@@ -41,7 +41,7 @@ static void *xmalloc(size_t n)
 START_TEST(embedded_sources_match_files)
 {
     unsigned f;
-    ck_assert_uint_eq(tn__cl_nsrcs, 3);
+    ck_assert_uint_eq(tn__cl_nsrcs, 4);
     ck_assert_str_eq(tn__cl_srcs[0].name, "teanoise_core.h");
     for (f = 0; f < tn__cl_nsrcs; f++) {
         char rel[256], *want;

@@ -2,6 +2,7 @@
 # A part adds its program with `TEST_PROGS += tests/test_NAME` (source tests/test_NAME.c) and may
 # set TEST_LIBS_test_NAME for extra libraries. Every program links the static library.
 TEST_PROGS += tests/test_tea tests/test_stream tests/test_noise tests/test_cli
+TEST_PROGS += tests/test_dist
 -include tests/io.mk
 
 $(TEST_PROGS): tests/%: $(OBJDIR)/tests/%.o $(OBJDIR)/tests/tn_test.o $(STATIC_LIB)
@@ -24,3 +25,9 @@ check: all $(TEST_PROGS)
 .PHONY: check-arm64
 check-arm64:
 	bash tests/check_arm64.sh
+
+# Distributions: test_dist links the statistics it uses (stats/dist_*.c, pvalue.c); the objects
+# come after the library on the link line, so the library is named again.
+EXTRA_CFLAGS_tests_test_dist := -Istats
+TEST_LIBS_test_dist = $(DIST_STATS_OBJS) $(OBJDIR)/stats/pvalue.o lib/libteanoise.a
+tests/test_dist: $(DIST_STATS_OBJS) $(OBJDIR)/stats/pvalue.o

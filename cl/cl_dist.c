@@ -1,0 +1,188 @@
+/* cl_dist.c - distributions on OpenCL devices (cl/tn_dist.cl) into host memory, in chunks
+ * through the double-buffered pipeline: tn_fill_dist() bit for bit. Built without OpenCL, the
+ * call says TN_ERR_UNSUPPORTED. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "dist_internal.h"
+
+#if TN_WITH_OPENCL
+#include "cl_internal.h"
+
+typedef struct dist_job {
+    tn__dist d;
+    tn_stream s;
+    uint64_t offset; /* index of the request's first value */
+    size_t n, per;   /* values in all, values per chunk */
+    size_t size;     /* bytes per value */
+    cl_kernel *k;    /* per context device (NULL outside the range) */
+    size_t *local;   /* work-group size per context device */
+} dist_job;
+
+static const char *kernel_name(const tn__dist *d)
+{
+    switch (d->op) {
+    case TN__D_UNIFORM_F32:
+    case TN__D_NORMAL_F32:
+    case TN__D_EXP_F32:
+    case TN__D_INT32_W: return "tn_dist32";
+    case TN__D_INT64_W:
+    case TN__D_INT64_B: return "tn_dist_i64";
+    default: return "tn_dist_f64";
+    }
+}
+
+static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job, size_t c,
+                        cl_mem buf, cl_uint nwait, const cl_event *wait, cl_event *done)
+{
+    const dist_job *j = job->data;
+    size_t di = (size_t)(d - ctx->dev), global, items;
+    cl_kernel k = j->k[di];
+    cl_ulong counter = j->s.counter, first = j->offset + (uint64_t)c * j->per;
+    cl_ulong n = c + 1 == job->nchunks ? j->n - c * j->per : j->per;
+    cl_uint op = (cl_uint)j->d.op, rounds = j->s.rounds, a = 0;
+    cl_uint4 key;
+    memcpy(key.s, j->s.key.k, sizeof key.s);
+    /* work-items: units touching the chunk */
+    items = tn__dist_vpu(&j->d) == 2 ? (size_t)((n + (first & 1u) + 1u) / 2u) : (size_t)n;
+    global = tn__cl_round_up(items, j->local[di]);
+    if (global == 0)
+        return TN_ERR_OVERFLOW;
+#define TN_CL_ARG(v) TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(k, a++, sizeof(v), &(v)))
+    TN_CL_ARG(op);
+    TN_CL_ARG(counter);
+    TN_CL_ARG(first);
+    TN_CL_ARG(n);
+    TN_CL_ARG(key);
+    TN_CL_ARG(rounds);
+    if (j->d.op <= TN__D_INT32_W) {
+        cl_float fa = j->d.f[0], fb = j->d.f[1], fc = j->d.f[2];
+        cl_uint lo = (cl_uint)(uint64_t)j->d.lo, range = (cl_uint)j->d.range;
+        TN_CL_ARG(fa);
+        TN_CL_ARG(fb);
+        TN_CL_ARG(fc);
+        TN_CL_ARG(lo);
+        TN_CL_ARG(range);
+    } else if (j->d.op == TN__D_INT64_W || j->d.op == TN__D_INT64_B) {
+        cl_ulong lo = (cl_ulong)(uint64_t)j->d.lo, range = j->d.range;
+        TN_CL_ARG(lo);
+        TN_CL_ARG(range);
+    } else {
+        cl_double da = j->d.d[0], db = j->d.d[1], dc = j->d.d[2];
+        TN_CL_ARG(da);
+        TN_CL_ARG(db);
+        TN_CL_ARG(dc);
+    }
+    TN_CL_ARG(buf);
+#undef TN_CL_ARG
+    TN_CL_TRY(ctx, "clEnqueueNDRangeKernel",
+              clEnqueueNDRangeKernel(d->qk, k, 1, NULL, &global, &j->local[di], nwait, wait, done));
+    d->launches++;
+    return TN_OK;
+}
+
+static void span(const tn__cl_job *job, size_t c, size_t *src, size_t *len, size_t *dst)
+{
+    const dist_job *j = job->data;
+    size_t n = c + 1 == job->nchunks ? j->n - c * j->per : j->per;
+    *src = 0;
+    *len = n * j->size;
+    *dst = c * j->per * j->size;
+}
+
+/* The kernel of d on devices first .. first + count - 1, with its work-group size. A device
+ * without doubles has no tn_dist_f64: TN_ERR_UNSUPPORTED. */
+static tn_status kernels(tn_cl_context *ctx, dist_job *j, unsigned first, unsigned count)
+{
+    const char *name = kernel_name(&j->d);
+    unsigned i;
+    for (i = first; i < first + count; i++) {
+        tn__cl_dev *d = &ctx->dev[i];
+        size_t kmax = 0, want = d->info.is_cpu ? 64 : 256;
+        cl_int e;
+        j->k[i] = clCreateKernel(d->program, name, &e);
+        if (e == CL_INVALID_KERNEL_NAME) {
+            j->k[i] = NULL;
+            return TN_ERR_UNSUPPORTED;
+        }
+        TN_CL_TRY(ctx, "clCreateKernel", e);
+        TN_CL_TRY(ctx, "clGetKernelWorkGroupInfo",
+                  clGetKernelWorkGroupInfo(j->k[i], d->id, CL_KERNEL_WORK_GROUP_SIZE, sizeof kmax,
+                                           &kmax, NULL));
+        while (want > 1 && want > kmax)
+            want /= 2;
+        j->local[i] = want;
+    }
+    return TN_OK;
+}
+
+tn_status tn_cl_fill_dist(tn_cl_context *ctx, unsigned device, const tn_stream *s,
+                          const tn_dist *d, uint64_t offset, void *out, size_t n)
+{
+    dist_job j;
+    tn__cl_job job;
+    unsigned first, count, i;
+    size_t limit, share;
+    tn_status st;
+    if (!ctx)
+        return TN_ERR_INVALID_ARGUMENT;
+    TN_TRY(tn__dist_request_check(s, d, offset, out, n, &j.d));
+    TN_TRY(tn__cl_range(ctx, device, &first, &count));
+    if (n == 0)
+        return TN_OK;
+    TN_TRY(tn__cl_ready(ctx));
+    j.s = *s;
+    j.offset = offset;
+    j.n = n;
+    j.size = tn__dist_size(&j.d);
+    /* Chunks of whole units (an even number of values), at most an equal share per device. */
+    limit = tn__cl_chunk_limit(ctx, first, count) / j.size;
+    share = (n + count - 1) / count;
+    j.per = (limit < share ? limit : share) & ~(size_t)1;
+    if (j.per == 0)
+        j.per = 2;
+    j.k = calloc(ctx->ndev, sizeof *j.k);
+    j.local = calloc(ctx->ndev, sizeof *j.local);
+    if (!j.k || !j.local) {
+        free(j.k);
+        free(j.local);
+        return TN_ERR_NOMEM;
+    }
+    st = kernels(ctx, &j, first, count);
+    if (st == TN_OK) {
+        memset(&job, 0, sizeof job);
+        job.nchunks = (n + j.per - 1) / j.per;
+        job.buf_bytes = j.per * j.size;
+        job.launch = launch;
+        job.span = span;
+        job.data = &j;
+        job.out = out;
+        job.first = first;
+        job.count = count;
+        st = tn__cl_run(ctx, &job);
+    }
+    for (i = 0; i < ctx->ndev; i++)
+        if (j.k[i])
+            clReleaseKernel(j.k[i]);
+    free(j.k);
+    free(j.local);
+    return st;
+}
+
+#else
+
+/* No context can exist in this build: every call is unsupported, as in cl_disabled.c. */
+tn_status tn_cl_fill_dist(struct tn_cl_context *ctx, unsigned device, const tn_stream *s,
+                          const tn_dist *d, uint64_t offset, void *out, size_t n)
+{
+    (void)ctx;
+    (void)device;
+    (void)s;
+    (void)d;
+    (void)offset;
+    (void)out;
+    (void)n;
+    return TN_ERR_UNSUPPORTED;
+}
+
+#endif

@@ -1,0 +1,441 @@
+/* cmd_sample.c - teagen sample: normal, exponential, uniform or integer variates as .npy, .raw
+ * or raw on standard output, the same bits on the C core and on OpenCL devices. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "backend.h"
+#include "cli.h"
+#include "io_internal.h" /* atomic output files, as raw and the image writers use them */
+
+/* Values generated and written per step: the file is written as it is made, so any count runs
+ * in a few tens of MiB. */
+#define SAMPLE_CHUNK ((size_t)1 << 21)
+
+static void help(void)
+{
+    printf("usage: teagen sample normal|exponential|uniform|integer --count N -o FILE|-\n"
+           "                  [--type f32|f64|i32|i64] [--mean M] [--sd S] [--lambda L]\n"
+           "                  [--low A] [--high B] [--offset I] [--rounds N]\n"
+           "                  [--key fixed|derived|HEX] [--seed S] [--device D] [--counter C]\n"
+           "                  [--threads T] [--backend cpu|opencl|auto] [--devices all|LIST]\n\n"
+           "Values offset .. offset + N - 1 of a distribution over the TEA counter stream;\n"
+           "value i depends only on (key, rounds, counter, i), so every backend, device count\n"
+           "and split gives the same bits (include/teanoise.h says exactly how).\n\n"
+           "  normal         --mean M (default 0), --sd S (> 0, default 1); Box-Muller\n"
+           "  exponential    --lambda L (rate, > 0, default 1)\n"
+           "  uniform        [--low, --high) (default [0, 1))\n"
+           "  integer        --low <= v < --high (default low 0; --high is needed)\n"
+           "  --type T       f32 or f64 (default f64); integers i32 or i64 (default i64)\n"
+           "  --count N      values, K/M/G/T suffixes (powers of 2)\n"
+           "  --offset I     index of the first value (default 0)\n"
+           "  --rounds N     TEA rounds 1..64 (default 8, as for streams)\n"
+           "  --key K        fixed (default), derived, or 32 hex digits; --seed, --device\n"
+           "  --counter C    the stream's first block counter (default 0)\n"
+           "  -o FILE        .npy (shape (N,), the type's dtype) or .raw (little-endian values)\n"
+           "                 written whole, then renamed; - for raw values on standard output\n"
+           "  --backend B    cpu, opencl or auto (default auto); --devices as for raw\n");
+}
+
+typedef enum out_kind { OUT_NPY, OUT_RAW, OUT_STDOUT } out_kind;
+
+/* ---- output: the one place that writes files (through the library's atomic writer) ------ */
+
+typedef struct sample_out {
+    tn__out file; /* a file, unless to stdout */
+    int to_stdout;
+    int err;     /* errno of a failed write to standard output */
+    int stopped; /* the reader went away (EPIPE): a quiet end */
+} sample_out;
+
+static tn_status out_open(sample_out *o, const char *path, out_kind k)
+{
+    memset(o, 0, sizeof *o);
+    if (k == OUT_STDOUT) {
+        /* a reader that stops (head) ends the run quietly: EPIPE, not SIGPIPE */
+        signal(SIGPIPE, SIG_IGN);
+        o->to_stdout = 1;
+        return TN_OK;
+    }
+    return tn__out_open(&o->file, path);
+}
+
+static tn_status out_write(sample_out *o, const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    if (!o->to_stdout)
+        return tn__out_write(&o->file, data, n);
+    while (n > 0) {
+        ssize_t w = write(STDOUT_FILENO, p, n);
+        if (w < 0) {
+            if (errno == EINTR)
+                continue;
+            o->err = errno;
+            o->stopped = errno == EPIPE;
+            return TN_ERR_IO;
+        }
+        p += w;
+        n -= (size_t)w;
+    }
+    return TN_OK;
+}
+
+static tn_status out_commit(sample_out *o)
+{
+    return o->to_stdout ? TN_OK : tn__out_commit(&o->file);
+}
+
+static void out_abort(sample_out *o)
+{
+    if (!o->to_stdout)
+        tn__out_abort(&o->file);
+}
+
+/* ---- the .npy header ----------------------------------------------------------------------- */
+
+/* NPY v1.0 of shape (count,): magic, version, the dict padded with spaces to a multiple of 64
+ * bytes and ended by '\n' (as the library's image writer does). */
+static size_t npy_header(unsigned char head[128], tn_dist_type type, uint64_t count)
+{
+    static const char *const descr[] = {"<f4", "<f8", "<i4", "<i8"};
+    char dict[112];
+    int len = snprintf(dict, sizeof dict,
+                       "{'descr': '%s', 'fortran_order': False, 'shape': (%llu,), }",
+                       descr[type], (unsigned long long)count);
+    size_t total = 10 + (size_t)len + 1, hlen;
+    total += (64 - total % 64) % 64;
+    hlen = total - 10;
+    memcpy(head, "\x93NUMPY\x01\x00", 8);
+    head[8] = (unsigned char)(hlen & 0xFF);
+    head[9] = (unsigned char)(hlen >> 8);
+    memcpy(head + 10, dict, (size_t)len);
+    memset(head + 10 + len, ' ', total - 11 - (size_t)len);
+    head[total - 1] = '\n';
+    return total;
+}
+
+/* Values are written little-endian: swap them on a big-endian host. */
+static void to_le(void *buf, size_t n, size_t size)
+{
+    const uint32_t one = 1;
+    unsigned char b, *p = buf;
+    size_t i, k;
+    memcpy(&b, &one, 1);
+    if (b == 1)
+        return;
+    for (i = 0; i < n; i++, p += size)
+        for (k = 0; k < size / 2; k++) {
+            unsigned char t = p[k];
+            p[k] = p[size - 1 - k];
+            p[size - 1 - k] = t;
+        }
+}
+
+/* ---- options ------------------------------------------------------------------------------ */
+
+/* A finite double, the whole text. */
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    double v;
+    if (!s || !*s || *s == ' ')
+        return -1;
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno || *end || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+/* A decimal int64, the whole text. */
+static int parse_i64(const char *s, int64_t *out)
+{
+    char *end;
+    long long v;
+    if (!s || !*s || (*s != '-' && (*s < '0' || *s > '9')))
+        return -1;
+    errno = 0;
+    v = strtoll(s, &end, 10);
+    if (errno || *end)
+        return -1;
+    *out = (int64_t)v;
+    return 0;
+}
+
+static int parse_kind(const char *s, tn_dist_kind *k)
+{
+    static const char *const names[] = {"uniform", "normal", "exponential", "integer"};
+    unsigned i;
+    for (i = 0; i < 4; i++)
+        if (strcmp(s, names[i]) == 0) {
+            *k = (tn_dist_kind)i;
+            return 0;
+        }
+    return -1;
+}
+
+static int parse_type(const char *s, tn_dist_type *t)
+{
+    static const char *const names[] = {"f32", "f64", "i32", "i64"};
+    unsigned i;
+    for (i = 0; i < 4; i++)
+        if (strcmp(s, names[i]) == 0) {
+            *t = (tn_dist_type)i;
+            return 0;
+        }
+    return -1;
+}
+
+/* The value as the type rounds it (f32 parameters are floats in the library). */
+static double as_type(double v, tn_dist_type t)
+{
+    return t == TN_TYPE_F32 && fabs(v) <= 3.4028234663852886e38 ? (double)(float)v : v;
+}
+
+/* Which options were given, to refuse those the distribution does not take. */
+enum { HAVE_MEAN = 1, HAVE_SD = 2, HAVE_LAMBDA = 4, HAVE_LOW = 8, HAVE_HIGH = 16 };
+
+static int check_params(tn_dist *d, unsigned have, const char *low_s, const char *high_s)
+{
+    static const struct {
+        unsigned bit;
+        const char *name;
+        unsigned kinds; /* bit per tn_dist_kind that takes it */
+    } opt[] = {{HAVE_MEAN, "--mean", 1u << TN_DIST_NORMAL},
+               {HAVE_SD, "--sd", 1u << TN_DIST_NORMAL},
+               {HAVE_LAMBDA, "--lambda", 1u << TN_DIST_EXPONENTIAL},
+               {HAVE_LOW, "--low", (1u << TN_DIST_UNIFORM) | (1u << TN_DIST_INTEGER)},
+               {HAVE_HIGH, "--high", (1u << TN_DIST_UNIFORM) | (1u << TN_DIST_INTEGER)}};
+    static const char *const kind_name[] = {"uniform", "normal", "exponential", "integer"};
+    size_t i;
+    for (i = 0; i < sizeof opt / sizeof opt[0]; i++)
+        if ((have & opt[i].bit) && !(opt[i].kinds & (1u << d->kind)))
+            return cli_usage("%s does not apply to %s", opt[i].name, kind_name[d->kind]);
+    switch (d->kind) {
+    case TN_DIST_NORMAL:
+        if (!(as_type(d->p1, d->type) > 0.0) || !isfinite(as_type(d->p1, d->type)))
+            return cli_usage("--sd: expected a positive number that fits the type");
+        break;
+    case TN_DIST_EXPONENTIAL:
+        if (!(as_type(d->p0, d->type) > 0.0))
+            return cli_usage("--lambda: expected a positive number that fits the type");
+        break;
+    case TN_DIST_UNIFORM:
+        if (!(as_type(d->p0, d->type) < as_type(d->p1, d->type)))
+            return cli_usage("--low must be below --high (as %s values)",
+                             d->type == TN_TYPE_F32 ? "f32" : "f64");
+        break;
+    case TN_DIST_INTEGER:
+        if (!(have & HAVE_HIGH))
+            return cli_usage("integer: give --high (values --low <= v < --high)");
+        if (parse_i64(low_s ? low_s : "0", &d->low) || parse_i64(high_s, &d->high))
+            return cli_usage("--low, --high: expected integers, got '%s' and '%s'",
+                             low_s ? low_s : "0", high_s);
+        if (!(d->low < d->high))
+            return cli_usage("--low must be below --high");
+        if (d->type == TN_TYPE_I32 && (d->low < INT32_MIN || d->high > INT32_MAX))
+            return cli_usage("--low, --high: outside the range of --type i32");
+        break;
+    }
+    if (tn_dist_check(d) != TN_OK)
+        return cli_usage("sample: parameters out of range for the type");
+    return CLI_OK;
+}
+
+/* ---- the command ------------------------------------------------------------------------- */
+
+/* Values [offset, offset + count) into o, a chunk at a time, from the C core or OpenCL. */
+static int generate(cli_gen *gen, unsigned threads, const tn_stream *s, const tn_dist *d,
+                    uint64_t offset, uint64_t count, sample_out *o, const char *path)
+{
+    const size_t size = tn_dist_type_size(d->type);
+    size_t chunk = count < SAMPLE_CHUNK ? (size_t)count : SAMPLE_CHUNK;
+    void *buf = malloc(chunk * size);
+    tn_cl_context *cl = cli_gen_context(gen);
+    int rc = CLI_OK;
+    if (!buf)
+        return cli_fail("out of memory for %lu values", (unsigned long)chunk);
+    while (count > 0 && rc == CLI_OK) {
+        size_t n = count < chunk ? (size_t)count : chunk;
+        tn_status st = cl ? tn_cl_fill_dist(cl, TN_CL_ALL, s, d, offset, buf, n)
+                          : tn_fill_dist(s, d, offset, buf, n, threads);
+        if (st != TN_OK) {
+            rc = cli_status(st, "generating the values");
+            break;
+        }
+        to_le(buf, n, size);
+        st = out_write(o, buf, n * size);
+        if (st != TN_OK) {
+            if (o->stopped)
+                break;
+            rc = o->to_stdout ? cli_fail("standard output: %s", strerror(o->err))
+                              : cli_fail("%s: %s", path, tn_strerror(st));
+        }
+        offset += n; /* wraps to 0 only after the last value of the stream */
+        count -= n;
+    }
+    free(buf);
+    return rc;
+}
+
+int cmd_sample(int argc, char **argv)
+{
+    enum { O_COUNT = 256, O_TYPE, O_MEAN, O_SD, O_LAMBDA, O_LOW, O_HIGH, O_OFFSET, O_ROUNDS,
+           O_KEY, O_SEED, O_DEVICE, O_COUNTER, O_THREADS, O_BACKEND, O_DEVICES };
+    static const struct option opts[] = {
+        {"count", required_argument, 0, O_COUNT},     {"type", required_argument, 0, O_TYPE},
+        {"mean", required_argument, 0, O_MEAN},       {"sd", required_argument, 0, O_SD},
+        {"lambda", required_argument, 0, O_LAMBDA},   {"low", required_argument, 0, O_LOW},
+        {"high", required_argument, 0, O_HIGH},       {"offset", required_argument, 0, O_OFFSET},
+        {"rounds", required_argument, 0, O_ROUNDS},   {"key", required_argument, 0, O_KEY},
+        {"seed", required_argument, 0, O_SEED},       {"device", required_argument, 0, O_DEVICE},
+        {"counter", required_argument, 0, O_COUNTER}, {"threads", required_argument, 0, O_THREADS},
+        {"backend", required_argument, 0, O_BACKEND}, {"devices", required_argument, 0, O_DEVICES},
+        {"output", required_argument, 0, 'o'},        {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0}};
+    cli_keyopt ko = {0};
+    tn_stream s;
+    tn_dist d;
+    uint64_t count = 0, offset = 0;
+    unsigned threads = 0, have = 0;
+    int have_count = 0, have_type = 0, c, rc;
+    const char *out = NULL, *backend = "auto", *devices = "all", *type_s = NULL;
+    const char *low_s = NULL, *high_s = NULL, *ext;
+    double mean = 0.0, sd = 1.0, lambda = 1.0, low = 0.0, high = 1.0;
+    out_kind ok;
+    cli_gen *gen = NULL;
+    sample_out o;
+    tn_status st;
+
+    s.rounds = TN_ROUNDS_STREAM_DEFAULT;
+    s.counter = 0;
+    memset(&d, 0, sizeof d);
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:h", opts, NULL)) != -1) {
+        switch (c) {
+        case O_COUNT:
+            if (cli_parse_size(optarg, &count) || count == 0)
+                return cli_usage("--count: expected a positive count like 1000 or 1M, got '%s'",
+                                 optarg);
+            have_count = 1;
+            break;
+        case O_TYPE: type_s = optarg; have_type = 1; break;
+        case O_MEAN:
+            if (parse_double(optarg, &mean))
+                return cli_usage("--mean: expected a finite number, got '%s'", optarg);
+            have |= HAVE_MEAN;
+            break;
+        case O_SD:
+            if (parse_double(optarg, &sd) || !(sd > 0.0))
+                return cli_usage("--sd: expected a positive number, got '%s'", optarg);
+            have |= HAVE_SD;
+            break;
+        case O_LAMBDA:
+            if (parse_double(optarg, &lambda) || !(lambda > 0.0))
+                return cli_usage("--lambda: expected a positive number, got '%s'", optarg);
+            have |= HAVE_LAMBDA;
+            break;
+        case O_LOW: low_s = optarg; have |= HAVE_LOW; break;
+        case O_HIGH: high_s = optarg; have |= HAVE_HIGH; break;
+        case O_OFFSET:
+            if (cli_parse_u64(optarg, &offset))
+                return cli_usage("--offset: expected an integer 0..2^64-1, got '%s'", optarg);
+            break;
+        case O_ROUNDS:
+            if (cli_parse_rounds(optarg, &s.rounds) != CLI_OK)
+                return CLI_USAGE;
+            break;
+        case O_KEY: ko.key = optarg; break;
+        case O_SEED:
+            if (cli_keyopt_seed(&ko, optarg) != CLI_OK)
+                return CLI_USAGE;
+            break;
+        case O_DEVICE:
+            if (cli_keyopt_device(&ko, optarg) != CLI_OK)
+                return CLI_USAGE;
+            break;
+        case O_COUNTER:
+            if (cli_parse_u64(optarg, &s.counter))
+                return cli_usage("--counter: expected an integer 0..2^64-1, got '%s'", optarg);
+            break;
+        case O_THREADS:
+            if (cli_parse_uint(optarg, 1, 256, &threads))
+                return cli_usage("--threads: expected 1..256, got '%s'", optarg);
+            break;
+        case O_BACKEND: backend = optarg; break;
+        case O_DEVICES: devices = optarg; break;
+        case 'o': out = optarg; break;
+        case 'h': help(); return CLI_OK;
+        default: return CLI_USAGE;
+        }
+    }
+    if (optind >= argc)
+        return cli_usage("sample: say which distribution: normal, exponential, uniform or integer");
+    if (parse_kind(argv[optind], &d.kind))
+        return cli_usage("sample: unknown distribution '%s' (normal, exponential, uniform or "
+                         "integer)",
+                         argv[optind]);
+    if (optind + 1 < argc)
+        return cli_usage("sample: unexpected argument '%s'", argv[optind + 1]);
+    d.type = d.kind == TN_DIST_INTEGER ? TN_TYPE_I64 : TN_TYPE_F64;
+    if (have_type && (parse_type(type_s, &d.type) ||
+                      (d.kind == TN_DIST_INTEGER) != (d.type == TN_TYPE_I32 || d.type == TN_TYPE_I64)))
+        return cli_usage("--type: expected %s, got '%s'",
+                         d.kind == TN_DIST_INTEGER ? "i32 or i64" : "f32 or f64", type_s);
+    if (d.kind != TN_DIST_INTEGER) {
+        if ((low_s && parse_double(low_s, &low)) || (high_s && parse_double(high_s, &high)))
+            return cli_usage("--low, --high: expected finite numbers");
+        d.p0 = d.kind == TN_DIST_NORMAL ? mean : d.kind == TN_DIST_EXPONENTIAL ? lambda : low;
+        d.p1 = d.kind == TN_DIST_NORMAL ? sd : high;
+    }
+    if ((rc = check_params(&d, have, low_s, high_s)) != CLI_OK)
+        return rc;
+    if (!have_count)
+        return cli_usage("sample: give the number of values with --count N");
+    if (offset > UINT64_MAX - (count - 1))
+        return cli_usage("--offset + --count: beyond the stream's end (2^64 values)");
+    if (count > (UINT64_MAX - 128) / tn_dist_type_size(d.type))
+        return cli_usage("--count: too many values for one file");
+    if (!out || !*out)
+        return cli_usage("sample: give the output with -o FILE.npy, FILE.raw or - (stdout)");
+    ext = strrchr(out, '.');
+    if (strcmp(out, "-") == 0)
+        ok = OUT_STDOUT;
+    else if (ext && strcmp(ext, ".npy") == 0)
+        ok = OUT_NPY;
+    else if (ext && strcmp(ext, ".raw") == 0)
+        ok = OUT_RAW;
+    else
+        return cli_usage("%s: unknown extension (use .npy, .raw, or - for standard output)", out);
+    if ((rc = cli_resolve_key(&ko, &s.key)) != CLI_OK)
+        return rc;
+    if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK)
+        return rc;
+    if ((st = out_open(&o, out, ok)) != TN_OK) {
+        cli_gen_close(gen);
+        return cli_fail("%s: %s", out, tn_strerror(st));
+    }
+    cli_announce();
+    if (ok == OUT_NPY) {
+        unsigned char head[128];
+        size_t hl = npy_header(head, d.type, count);
+        if ((st = out_write(&o, head, hl)) != TN_OK)
+            rc = cli_fail("%s: %s", out, tn_strerror(st));
+    }
+    if (rc == CLI_OK)
+        rc = generate(gen, threads, &s, &d, offset, count, &o, out);
+    if (rc == CLI_OK) {
+        if ((st = out_commit(&o)) != TN_OK)
+            rc = cli_fail("%s: %s", out, tn_strerror(st));
+    } else {
+        out_abort(&o);
+    }
+    cli_gen_close(gen);
+    return rc;
+}
