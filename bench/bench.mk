@@ -12,3 +12,4 @@ bench-core: $(TEAGEN)
 
 bench: bench-core
 	@$(MAKE) --no-print-directory bench-render QUICK=$(QUICK)
+-include bench/dist.mk

@@ -27,4 +27,7 @@ TEST_PROGS += tests/test_cl
 EXTRA_CFLAGS_tests_test_cl := -Icl -Icli
 TEST_LIBS_test_cl := $(OBJDIR)/cli/backend.o $(OBJDIR)/cli/cli_util.o
 tests/test_cl: $(OBJDIR)/cli/backend.o $(OBJDIR)/cli/cli_util.o
+# Distributions on the devices against the C core (skips itself without OpenCL).
+TEST_PROGS += tests/test_dist_cl
+EXTRA_CFLAGS_tests_test_dist_cl := -Icl
 -include bench/cl.mk

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# make check-arm64: cross-build the core library (streams, keys, noise and their NEON kernels)
-# and its TEA, stream and noise suites for AArch64, and run them under qemu's user mode. The
+# make check-arm64: cross-build the core library (streams, keys, noise, distributions and their
+# NEON kernels) and its TEA, stream, noise and distribution suites for AArch64, and run them
+# under qemu's user mode. The
 # suites check the frozen known-answer vectors, which were made on x86-64, and compare every
 # variant with the scalar reference, so passing means the same bits on both architectures.
 set -euo pipefail
@@ -14,19 +15,26 @@ mkdir -p "$out"
 flags=(-std=c99 -Wall -Wextra -Wpedantic -Werror -O2 -ffp-contract=off -fno-fast-math -pthread
        -Iinclude -Ilib -DTN_WITH_OPENCL=0 -DTN_WITH_EMBREE=0 -DTN_WITH_VECTORS=1)
 core=(lib/status.c lib/isa.c lib/threads.c lib/progress.c lib/tea.c lib/key_text.c lib/stream.c
-      lib/noise.c lib/noise_fill.c)
+      lib/noise.c lib/noise_fill.c lib/dist.c cl/cl_dist.c)
 objs=()
 for src in "${core[@]}"; do
   o=$out/$(basename "${src%.c}").o
   "$cc" "${flags[@]}" -c "$src" -o "$o"
   objs+=("$o")
 done
-for src in lib/kern/stream_k.c lib/kern/noise_k.c lib/kern/table_k.c; do
+for src in lib/kern/stream_k.c lib/kern/noise_k.c lib/kern/table_k.c lib/kern/dist_k.c; do
   o=$out/$(basename "${src%.c}").neon.o
   "$cc" "${flags[@]}" -DTN_VARIANT=neon -DTN_VARIANT_ISA=TN__ISA_NEON -c "$src" -o "$o"
   objs+=("$o")
 done
 "$cc" "${flags[@]}" -c tests/tn_test.c -o "$out/tn_test.o"
+# test_dist's statistics (its teagen cases need a teagen for the host: only "core" runs here).
+dist_objs=()
+for src in stats/dist_tests.c stats/dist_accuracy.c stats/pvalue.c; do
+  o=$out/$(basename "${src%.c}").o
+  "$cc" "${flags[@]}" -Istats -c "$src" -o "$o"
+  dist_objs+=("$o")
+done
 fail=0
 for t in test_tea test_stream test_noise; do
   # Static, so qemu needs no arm64 root; Check's own libraries come from the multiarch packages.
@@ -35,5 +43,9 @@ for t in test_tea test_stream test_noise; do
   echo "== arm64 $t"
   TN_SRCDIR=$PWD "$qemu" "$out/$t" || fail=1
 done
+"$cc" "${flags[@]}" -Istats -static -o "$out/test_dist" tests/test_dist.c "$out/tn_test.o" \
+    "${dist_objs[@]}" "${objs[@]}" -lcheck -lsubunit -lm -lrt -pthread
+echo "== arm64 test_dist (core)"
+CK_RUN_CASE=core TN_SRCDIR=$PWD "$qemu" "$out/test_dist" || fail=1
 [ $fail = 0 ] && echo "check-arm64: all suites passed under $("$qemu" --version | head -n 1)" ||
   { echo "check-arm64: FAILED"; exit 1; }

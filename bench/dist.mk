@@ -1,0 +1,14 @@
+# bench/dist.mk - the distributions per core against numpy in the same run: `make bench-dist`
+# (part of `make bench`; QUICK=1 fewer repetitions). Writes results/dist_bench.md.
+DIST_BENCH := $(BUILD)/bench/dist_bench
+
+$(DIST_BENCH): $(OBJDIR)/bench/dist_bench.o $(STATIC_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_LDFLAGS) -o $@ $< $(STATIC_LIB) $(LIB_DEPLIBS)
+
+.PHONY: bench-dist
+bench-dist: $(DIST_BENCH)
+	@mkdir -p results
+	@set -o pipefail; $(DIST_BENCH) $(if $(filter 1,$(QUICK)),2,5) | tee results/dist_bench.md
+
+bench: bench-dist
