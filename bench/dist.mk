@@ -12,3 +12,13 @@ bench-dist: $(DIST_BENCH)
 	@set -o pipefail; $(DIST_BENCH) $(if $(filter 1,$(QUICK)),2,5) | tee results/dist_bench.md
 
 bench: bench-dist
+
+# The distribution kernels on one OpenCL device (a GPU when there is one) against the store and
+# stream kernels, profiling events, every byte checked against the C core (docs/BENCHMARKS.md).
+ifeq ($(WITH_OPENCL),1)
+CL_DIST_BENCH := $(BUILD)/bench/cl_dist_bench
+EXTRA_CFLAGS_bench_cl_dist_bench := -Icl
+$(CL_DIST_BENCH): $(OBJDIR)/bench/cl_dist_bench.o $(STATIC_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_LDFLAGS) -o $@ $< $(STATIC_LIB) $(LIB_DEPLIBS)
+endif

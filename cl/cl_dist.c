@@ -7,7 +7,7 @@
 #include "dist_internal.h"
 
 #if TN_WITH_OPENCL
-#include "cl_internal.h"
+#include "cl_dist_internal.h"
 
 typedef struct dist_job {
     tn__dist d;
@@ -32,20 +32,19 @@ static const char *kernel_name(const tn__dist *d)
     }
 }
 
-static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job, size_t c,
-                        cl_mem buf, cl_uint nwait, const cl_event *wait, cl_event *done)
+tn_status tn__cl_dist_enqueue(tn_cl_context *ctx, tn__cl_dev *d, cl_kernel k, size_t local,
+                              const tn__dist *dd, const tn_stream *s, uint64_t first64,
+                              uint64_t n64, cl_mem buf, cl_uint nwait, const cl_event *wait,
+                              cl_event *done)
 {
-    const dist_job *j = job->data;
-    size_t di = (size_t)(d - ctx->dev), global, items;
-    cl_kernel k = j->k[di];
-    cl_ulong counter = j->s.counter, first = j->offset + (uint64_t)c * j->per;
-    cl_ulong n = c + 1 == job->nchunks ? j->n - c * j->per : j->per;
-    cl_uint op = (cl_uint)j->d.op, rounds = j->s.rounds, a = 0;
+    size_t global, items;
+    cl_ulong counter = s->counter, first = first64, n = n64;
+    cl_uint op = (cl_uint)dd->op, rounds = s->rounds, a = 0;
     cl_uint4 key;
-    memcpy(key.s, j->s.key.k, sizeof key.s);
-    /* work-items: units touching the chunk */
-    items = tn__dist_vpu(&j->d) == 2 ? (size_t)((n + (first & 1u) + 1u) / 2u) : (size_t)n;
-    global = tn__cl_round_up(items, j->local[di]);
+    memcpy(key.s, s->key.k, sizeof key.s);
+    /* work-items: the units touching the range */
+    items = tn__dist_vpu(dd) == 2 ? (size_t)((n + (first & 1u) + 1u) / 2u) : (size_t)n;
+    global = tn__cl_round_up(items, local);
     if (global == 0)
         return TN_ERR_OVERFLOW;
 #define TN_CL_ARG(v) TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(k, a++, sizeof(v), &(v)))
@@ -55,20 +54,20 @@ static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job
     TN_CL_ARG(n);
     TN_CL_ARG(key);
     TN_CL_ARG(rounds);
-    if (j->d.op <= TN__D_INT32_W) {
-        cl_float fa = j->d.f[0], fb = j->d.f[1], fc = j->d.f[2];
-        cl_uint lo = (cl_uint)(uint64_t)j->d.lo, range = (cl_uint)j->d.range;
+    if (dd->op <= TN__D_INT32_W) {
+        cl_float fa = dd->f[0], fb = dd->f[1], fc = dd->f[2];
+        cl_uint lo = (cl_uint)(uint64_t)dd->lo, range = (cl_uint)dd->range;
         TN_CL_ARG(fa);
         TN_CL_ARG(fb);
         TN_CL_ARG(fc);
         TN_CL_ARG(lo);
         TN_CL_ARG(range);
-    } else if (j->d.op == TN__D_INT64_W || j->d.op == TN__D_INT64_B) {
-        cl_ulong lo = (cl_ulong)(uint64_t)j->d.lo, range = j->d.range;
+    } else if (dd->op == TN__D_INT64_W || dd->op == TN__D_INT64_B) {
+        cl_ulong lo = (cl_ulong)(uint64_t)dd->lo, range = dd->range;
         TN_CL_ARG(lo);
         TN_CL_ARG(range);
     } else {
-        cl_double da = j->d.d[0], db = j->d.d[1], dc = j->d.d[2];
+        cl_double da = dd->d[0], db = dd->d[1], dc = dd->d[2];
         TN_CL_ARG(da);
         TN_CL_ARG(db);
         TN_CL_ARG(dc);
@@ -76,9 +75,19 @@ static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job
     TN_CL_ARG(buf);
 #undef TN_CL_ARG
     TN_CL_TRY(ctx, "clEnqueueNDRangeKernel",
-              clEnqueueNDRangeKernel(d->qk, k, 1, NULL, &global, &j->local[di], nwait, wait, done));
+              clEnqueueNDRangeKernel(d->qk, k, 1, NULL, &global, &local, nwait, wait, done));
     d->launches++;
     return TN_OK;
+}
+
+static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job, size_t c,
+                        cl_mem buf, cl_uint nwait, const cl_event *wait, cl_event *done)
+{
+    const dist_job *j = job->data;
+    size_t di = (size_t)(d - ctx->dev);
+    size_t n = c + 1 == job->nchunks ? j->n - c * j->per : j->per;
+    return tn__cl_dist_enqueue(ctx, d, j->k[di], j->local[di], &j->d, &j->s,
+                               j->offset + (uint64_t)c * j->per, n, buf, nwait, wait, done);
 }
 
 static void span(const tn__cl_job *job, size_t c, size_t *src, size_t *len, size_t *dst)
@@ -90,29 +99,23 @@ static void span(const tn__cl_job *job, size_t c, size_t *src, size_t *len, size
     *dst = c * j->per * j->size;
 }
 
-/* The kernel of d on devices first .. first + count - 1, with its work-group size. A device
- * without doubles has no tn_dist_f64: TN_ERR_UNSUPPORTED. */
-static tn_status kernels(tn_cl_context *ctx, dist_job *j, unsigned first, unsigned count)
+tn_status tn__cl_dist_kernel(tn_cl_context *ctx, tn__cl_dev *d, const tn__dist *dd,
+                             cl_kernel *k, size_t *local)
 {
-    const char *name = kernel_name(&j->d);
-    unsigned i;
-    for (i = first; i < first + count; i++) {
-        tn__cl_dev *d = &ctx->dev[i];
-        size_t kmax = 0, want = d->info.is_cpu ? 64 : 256;
-        cl_int e;
-        j->k[i] = clCreateKernel(d->program, name, &e);
-        if (e == CL_INVALID_KERNEL_NAME) {
-            j->k[i] = NULL;
-            return TN_ERR_UNSUPPORTED;
-        }
-        TN_CL_TRY(ctx, "clCreateKernel", e);
-        TN_CL_TRY(ctx, "clGetKernelWorkGroupInfo",
-                  clGetKernelWorkGroupInfo(j->k[i], d->id, CL_KERNEL_WORK_GROUP_SIZE, sizeof kmax,
-                                           &kmax, NULL));
-        while (want > 1 && want > kmax)
-            want /= 2;
-        j->local[i] = want;
+    size_t kmax = 0, want = d->info.is_cpu ? 64 : 256;
+    cl_int e;
+    *k = clCreateKernel(d->program, kernel_name(dd), &e);
+    if (e == CL_INVALID_KERNEL_NAME) {
+        *k = NULL;
+        return TN_ERR_UNSUPPORTED;
     }
+    TN_CL_TRY(ctx, "clCreateKernel", e);
+    TN_CL_TRY(ctx, "clGetKernelWorkGroupInfo",
+              clGetKernelWorkGroupInfo(*k, d->id, CL_KERNEL_WORK_GROUP_SIZE, sizeof kmax, &kmax,
+                                       NULL));
+    while (want > 1 && want > kmax)
+        want /= 2;
+    *local = want;
     return TN_OK;
 }
 
@@ -148,7 +151,8 @@ tn_status tn_cl_fill_dist(tn_cl_context *ctx, unsigned device, const tn_stream *
         free(j.local);
         return TN_ERR_NOMEM;
     }
-    st = kernels(ctx, &j, first, count);
+    for (i = first, st = TN_OK; i < first + count && st == TN_OK; i++)
+        st = tn__cl_dist_kernel(ctx, &ctx->dev[i], &j.d, &j.k[i], &j.local[i]);
     if (st == TN_OK) {
         memset(&job, 0, sizeof job);
         job.nchunks = (n + j.per - 1) / j.per;

@@ -131,6 +131,10 @@ double st_ad_sf(size_t n, double z)
     double x, c, t, dn = (double)n, e;
     if (!(z > 0.0))
         return 1.0;
+    /* Beyond 12 the fit's tail is below 2e-8 and then breaks down (errfix leaves a constant
+     * of order 1e-11 / n): the p-value is 0 for every purpose here. */
+    if (z > 12.0)
+        return 0.0;
     if (z < 2.0)
         x = exp(-1.2337141 / z) / sqrt(z) *
             (2.00012 + (.247105 - (.0649821 - (.0347962 - (.0116720 - .00168691 * z) * z) * z) * z) * z);

@@ -96,7 +96,7 @@ static int figure(const float *x, size_t n, st_law law, const char *path)
     p.xmin = lo;
     p.xmax = hi;
     p.ymin = law == ST_LAW_NORMAL ? -9.0 : -10.5;
-    p.ymax = 0.5;
+    p.ymax = 1.3; /* room for the legend above the curve */
     p.series = s;
     p.nseries = 2;
     p.hline = NAN;
