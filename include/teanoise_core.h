@@ -432,32 +432,28 @@ TN_CORE float tn_core_open01_f32(tn_u32 w)
 
 /* Natural log of a positive normal float (no zero, subnormal, infinity or NaN): x = 2^k m with
  * m in [sqrt(1/2), sqrt(2)) (musl's split), t = m - 1 (exact), log(1 + t) = t + t^2 Q(t) with Q
- * of degree 9 (Chebyshev fit, stats/dist_coeffs.py), k ln 2 in two parts (fdlibm's). */
+ * of degree 9 (Chebyshev fit, stats/dist_coeffs.py): Q = -1/2 + t P(t), P by Estrin's scheme
+ * (pairs, then powers t^2, t^4, t^8: a short dependency chain, which batch code runs into; the
+ * large terms still come last, as in Horner's), k ln 2 in two parts (fdlibm's). */
 TN_CORE float tn_core_log_f32(float x)
 {
     tn_u32 ix = tn_core_f32_bits(x) + (0x3F800000u - 0x3F3504F3u);
     float k = (float)(tn_i32)(ix >> 23) - 127.0f;
     float t = tn_core_f32_of((ix & 0x007FFFFFu) + 0x3F3504F3u) - 1.0f;
-    float q = 0.0676902384f;
-    q = q * t + -0.115572877f;
-    q = q * t + 0.118121363f;
-    q = q * t + -0.124208145f;
-    q = q * t + 0.142323181f;
-    q = q * t + -0.166675374f;
-    q = q * t + 0.200014472f;
-    q = q * t + -0.250000119f;
-    q = q * t + 0.333333224f;
-    q = q * t + -0.5f;
-    return k * 0.693138122559f + (t + (t * t * q + k * 9.05800061445e-06f));
+    float t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
+    float p0 = 0.333333224f + -0.250000119f * t, p1 = 0.200014472f + -0.166675374f * t;
+    float p2 = 0.142323181f + -0.124208145f * t, p3 = 0.118121363f + -0.115572877f * t;
+    float q = -0.5f + t * (((p0 + p1 * t2) + (p2 + p3 * t2) * t4) + 0.0676902384f * t8);
+    return k * 0.693138122559f + (t + (t2 * q + k * 9.05800061445e-06f));
 }
 
-/* Square root of a finite a >= 0: 1/sqrt(a) from the bit-level seed 0x5F375A86 and three
- * Newton steps, s = a * y, then one correction s + (y / 2)(a - s s). sqrt(0) = 0. */
+/* Square root of a finite a >= 0 (zero or normal): 1/sqrt(a) from the bit-level seed
+ * 0x5F375A86 and two Newton steps (relative error below 5e-6), s = a * y, then one correction
+ * s + (y / 2)(a - s s), which squares the error. sqrt(0) = 0. */
 TN_CORE float tn_core_sqrt_f32(float a)
 {
     float y = tn_core_f32_of(0x5F375A86u - (tn_core_f32_bits(a) >> 1));
     float h = 0.5f * a, s;
-    y = y * (1.5f - h * y * y);
     y = y * (1.5f - h * y * y);
     y = y * (1.5f - h * y * y);
     s = a * y;
@@ -466,7 +462,8 @@ TN_CORE float tn_core_sqrt_f32(float a)
 
 /* cos (x) and sin (y) of the angle 2 pi (w >> 5) / 2^27: octant o = w >> 29, the fraction g of
  * the octant (24 bits) or, in odd octants, h = 1 - g (exact); sin(pi/4 h) = h S(h^2) and
- * cos(pi/4 h) = 1 + h^2 C(h^2) with S, C of degree 3; then the octant's swap (octants 1, 2, 5,
+ * cos(pi/4 h) = 1 + h^2 C(h^2) with S, C of degree 3 (pairs, then h^4: Estrin's scheme, for a
+ * short dependency chain); then the octant's swap (octants 1, 2, 5,
  * 6 exchange sin and cos) and signs (cos negative in octants 2..5, sin in 4..7). */
 TN_CORE tn_core_f32x2 tn_core_sincos_turn_f32(tn_u32 w)
 {
@@ -480,12 +477,13 @@ TN_CORE tn_core_f32x2 tn_core_sincos_turn_f32(tn_u32 w)
     /* h pi/4 with pi/4 = A + B (A the float nearest, B the rest) and A h split so that its
      * leading part hh Ah is exact (12 bits each): about 0.8 ulp instead of 1.7. */
     float hh = tn_core_f32_of(tn_core_f32_bits(h) & 0xFFFFF000u), hl = h - hh;
+    float v2 = v * v;
     float s = hh * 0.78515625f +
               ((hh * 2.41935253143310546875e-04f + hl * 0.785398185f) +
                h * (-2.18556941e-08f +
-                    v * ((-3.59542901e-05f * v + 0.00249000685f) * v + -0.0807454363f)));
-    float c = 1.0f + v * (((3.54195276e-06f * v + -0.000325961388f) * v + 0.0158543382f) * v +
-                          -0.308425128f);
+                    v * ((-0.0807454363f + 0.00249000685f * v) + -3.59542901e-05f * v2)));
+    float c = 1.0f + v * (-0.308425128f +
+                          v * ((0.0158543382f + -0.000325961388f * v) + 3.54195276e-06f * v2));
     tn_u32 sb = tn_core_f32_bits(s), cb = tn_core_f32_bits(c);
     tn_core_f32x2 r;
     r.x = tn_core_f32_of(((sb & sw) | (cb & ~sw)) ^ (((o + 2u) & 4u) << 29));
@@ -501,21 +499,35 @@ TN_CORE float tn_core_uniform_f32(tn_u32 w, float lo, float scale, float top)
     return v < top ? v : top;
 }
 
-/* Box-Muller over one block (x, y): r = sqrt(-2 log u), u = open01(x), the angle from y;
- * mean + sd * r cos (value 2j) and mean + sd * r sin (value 2j + 1). |r| <= 6.7638. */
-TN_CORE tn_core_f32x2 tn_core_normal_f32(tn_u32 x, tn_u32 y, float mean, float sd)
+/* -log(open01(w)), in [0, 22.87]: the exponential of rate 1 before its scale (as +0 at u = 1),
+ * and the square of the normals' radius over 2. */
+TN_CORE float tn_core_neglog01_f32(tn_u32 w)
 {
-    float r = tn_core_sqrt_f32((0.0f - tn_core_log_f32(tn_core_open01_f32(x))) * 2.0f);
-    tn_core_f32x2 cs = tn_core_sincos_turn_f32(y), z;
+    return 0.0f - tn_core_log_f32(tn_core_open01_f32(w));
+}
+
+/* Box-Muller's last step: mean + sd * (r cos) and mean + sd * (r sin). */
+TN_CORE tn_core_f32x2 tn_core_polar_f32(float r, tn_core_f32x2 cs, float mean, float sd)
+{
+    tn_core_f32x2 z;
     z.x = mean + sd * (r * cs.x);
     z.y = mean + sd * (r * cs.y);
     return z;
 }
 
-/* Exponential with rate 1 / inv: -log(open01(w)) * inv, in [0, 22.87 inv]. */
+/* Box-Muller over one block (x, y): r = sqrt(2 neglog01(x)), the angle from y; value 2j is
+ * mean + sd * (r cos), value 2j + 1 mean + sd * (r sin). |r| <= 6.7638. Batch code may run the
+ * three steps in separate passes (their values are the same). */
+TN_CORE tn_core_f32x2 tn_core_normal_f32(tn_u32 x, tn_u32 y, float mean, float sd)
+{
+    return tn_core_polar_f32(tn_core_sqrt_f32(tn_core_neglog01_f32(x) * 2.0f),
+                             tn_core_sincos_turn_f32(y), mean, sd);
+}
+
+/* Exponential with rate 1 / inv: neglog01(w) * inv, in [0, 22.87 inv]. */
 TN_CORE float tn_core_exponential_f32(tn_u32 w, float inv)
 {
-    return (0.0f - tn_core_log_f32(tn_core_open01_f32(w))) * inv;
+    return tn_core_neglog01_f32(w) * inv;
 }
 
 #if TN_CORE_HAVE_F64
@@ -543,7 +555,8 @@ TN_CORE double tn_core_open01_f64(tn_u32 x, tn_u32 y)
            tn_core_u52_to_f64(((tn_u64)x << 1) | 1u) * 2.7105054312137610850186e-20 /* 2^-65 */;
 }
 
-/* Natural log of a positive normal double, as tn_core_log_f32 with Q of degree 20. */
+/* Natural log of a positive normal double, as tn_core_log_f32 with Q of degree 20 (Estrin's
+ * scheme up to t^16). */
 TN_CORE double tn_core_log_f64(double x)
 {
     tn_u64 ix = tn_core_f64_bits(x) +
@@ -552,31 +565,26 @@ TN_CORE double tn_core_log_f64(double x)
     double t = tn_core_f64_of((ix & ((((tn_u64)0x000FFFFFu) << 32) | 0xFFFFFFFFu)) +
                               ((((tn_u64)0x3FE6A09Eu) << 32) | 0x667F3BCDu)) -
                1.0;
-    double q = -0.02432617491821441;
-    q = q * t + 0.056478140735387768;
-    q = q * t + -0.062074960387939519;
-    q = q * t + 0.054081381753003616;
-    q = q * t + -0.053492389973253424;
-    q = q * t + 0.058250702386463023;
-    q = q * t + -0.062668711410289124;
-    q = q * t + 0.066737464351654618;
-    q = q * t + -0.071421781449313659;
-    q = q * t + 0.076918462514951214;
-    q = q * t + -0.083333418596051215;
-    q = q * t + 0.090909265195292355;
-    q = q * t + -0.10000000293648051;
-    q = q * t + 0.1111111072996344;
-    q = q * t + -0.12499999988229632;
-    q = q * t + 0.14285714290226392;
-    q = q * t + -0.16666666666809152;
-    q = q * t + 0.19999999999975535;
-    q = q * t + -0.24999999999999434;
-    q = q * t + 0.3333333333333337;
-    q = q * t + -0.5;
-    return k * 6.93147180369123816490e-01 + (t + (t * t * q + k * 1.90821492927058770002e-10));
+    double t2 = t * t, t4 = t2 * t2, t8 = t4 * t4, t16 = t8 * t8;
+    double p0 = 0.3333333333333337 + -0.24999999999999434 * t;
+    double p1 = 0.19999999999975535 + -0.16666666666809152 * t;
+    double p2 = 0.14285714290226392 + -0.12499999988229632 * t;
+    double p3 = 0.1111111072996344 + -0.10000000293648051 * t;
+    double p4 = 0.090909265195292355 + -0.083333418596051215 * t;
+    double p5 = 0.076918462514951214 + -0.071421781449313659 * t;
+    double p6 = 0.066737464351654618 + -0.062668711410289124 * t;
+    double p7 = 0.058250702386463023 + -0.053492389973253424 * t;
+    double p8 = 0.054081381753003616 + -0.062074960387939519 * t;
+    double p9 = 0.056478140735387768 + -0.02432617491821441 * t;
+    double r0 = (p0 + p1 * t2) + (p2 + p3 * t2) * t4;
+    double r1 = (p4 + p5 * t2) + (p6 + p7 * t2) * t4;
+    double r2 = p8 + p9 * t2;
+    double q = -0.5 + t * ((r0 + r1 * t8) + r2 * t16);
+    return k * 6.93147180369123816490e-01 + (t + (t2 * q + k * 1.90821492927058770002e-10));
 }
 
-/* Square root of a finite a >= 0: seed 0x5FE6EB50C7B537A9, four Newton steps, a correction. */
+/* Square root of a finite a >= 0: seed 0x5FE6EB50C7B537A9, three Newton steps (below 3e-11),
+ * a correction. */
 TN_CORE double tn_core_sqrt_f64(double a)
 {
     double y = tn_core_f64_of((((tn_u64)0x5FE6EB50u << 32) | 0xC7B537A9u) -
@@ -585,13 +593,12 @@ TN_CORE double tn_core_sqrt_f64(double a)
     y = y * (1.5 - h * y * y);
     y = y * (1.5 - h * y * y);
     y = y * (1.5 - h * y * y);
-    y = y * (1.5 - h * y * y);
     s = a * y;
     return s + 0.5 * y * (a - s * s);
 }
 
 /* cos and sin of 2 pi (b >> 8) / 2^56 for the 64-bit b = (y << 32) | x: octant y >> 29, a
- * 53-bit fraction, S and C of degree 6. */
+ * 53-bit fraction, S and C of degree 6 (Estrin's scheme, as in the float version). */
 TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
 {
     tn_u32 o = y >> 29;
@@ -601,24 +608,19 @@ TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
     double h = tn_core_f64_of((tn_core_f64_bits(1.0 - g) & odd) | (tn_core_f64_bits(g) & ~odd));
     double v = h * h;
     double hh = tn_core_f64_of(tn_core_f64_bits(h) & ~(tn_u64)0x7FFFFFFu), hl = h - hh;
-    double s = 6.877360573166326e-12;
-    double c = -3.8631569488326561e-13;
+    double v2 = v * v, v4 = v2 * v2;
+    double s = ((-0.080745512188280535 + 0.002490394570188844 * v) +
+                (-3.6576204158913872e-05 + 3.1336162254334162e-07 * v) * v2) +
+               (-1.7571500746983935e-09 + 6.877360573166326e-12 * v) * v4;
+    double c = -0.30842513753404244 +
+               v * (((0.015854344243815488 + -0.00032599188692719957 * v) +
+                     (3.5908604474486119e-06 + -2.4611366238309744e-08 * v) * v2) +
+                    (1.1500679700940496e-10 + -3.8631569488326561e-13 * v) * v4);
     tn_core_f64x2 r;
-    s = s * v + -1.7571500746983935e-09;
-    s = s * v + 3.1336162254334162e-07;
-    s = s * v + -3.6576204158913872e-05;
-    s = s * v + 0.002490394570188844;
-    s = s * v + -0.080745512188280535;
     /* the split of tn_core_sincos_turn_f32 (26 bits each) */
     s = hh * 0.7853981554508209 +
         ((hh * 7.9466273561479284e-09 + hl * 0.78539816339744828) +
          h * (3.061616997868383e-17 + v * s));
-    c = c * v + 1.1500679700940496e-10;
-    c = c * v + -2.4611366238309744e-08;
-    c = c * v + 3.5908604474486119e-06;
-    c = c * v + -0.00032599188692719957;
-    c = c * v + 0.015854344243815488;
-    c = c * v + -0.30842513753404244;
     c = 1.0 + v * c;
     sb = tn_core_f64_bits(s);
     cb = tn_core_f64_bits(c);
@@ -635,22 +637,33 @@ TN_CORE double tn_core_uniform_f64(tn_u32 x, tn_u32 y, double lo, double scale, 
     return v < top ? v : top;
 }
 
-/* Box-Muller over two blocks: the radius from block 2j (x0, y0), the angle from block 2j + 1
- * (x1, y1). |r| <= 9.4925. */
-TN_CORE tn_core_f64x2 tn_core_normal_f64(tn_u32 x0, tn_u32 y0, tn_u32 x1, tn_u32 y1,
-                                         double mean, double sd)
+/* -log(open01(x, y)), in [0, 45.06]. */
+TN_CORE double tn_core_neglog01_f64(tn_u32 x, tn_u32 y)
 {
-    double r = tn_core_sqrt_f64((0.0 - tn_core_log_f64(tn_core_open01_f64(x0, y0))) * 2.0);
-    tn_core_f64x2 cs = tn_core_sincos_turn_f64(x1, y1), z;
+    return 0.0 - tn_core_log_f64(tn_core_open01_f64(x, y));
+}
+
+TN_CORE tn_core_f64x2 tn_core_polar_f64(double r, tn_core_f64x2 cs, double mean, double sd)
+{
+    tn_core_f64x2 z;
     z.x = mean + sd * (r * cs.x);
     z.y = mean + sd * (r * cs.y);
     return z;
 }
 
-/* Exponential with rate 1 / inv from block (x, y): -log(open01) * inv, in [0, 45.06 inv]. */
+/* Box-Muller over two blocks: the radius sqrt(2 neglog01) from block 2j (x0, y0), the angle
+ * from block 2j + 1 (x1, y1). |r| <= 9.4925. */
+TN_CORE tn_core_f64x2 tn_core_normal_f64(tn_u32 x0, tn_u32 y0, tn_u32 x1, tn_u32 y1,
+                                         double mean, double sd)
+{
+    return tn_core_polar_f64(tn_core_sqrt_f64(tn_core_neglog01_f64(x0, y0) * 2.0),
+                             tn_core_sincos_turn_f64(x1, y1), mean, sd);
+}
+
+/* Exponential with rate 1 / inv from block (x, y): neglog01 * inv, in [0, 45.06 inv]. */
 TN_CORE double tn_core_exponential_f64(tn_u32 x, tn_u32 y, double inv)
 {
-    return (0.0 - tn_core_log_f64(tn_core_open01_f64(x, y))) * inv;
+    return tn_core_neglog01_f64(x, y) * inv;
 }
 #endif /* TN_CORE_HAVE_F64 */
 

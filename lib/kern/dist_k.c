@@ -58,12 +58,21 @@ static void uniform_f32(float *restrict o, const uint32_t *restrict w, size_t n,
         o[i] = tn_core_uniform_f32(w[i], lo, scale, top);
 }
 
+/* The normals in three passes over the tile (the radii, the angles, the products): a short
+ * loop body lets the processor overlap the long dependency chains of log and sqrt of several
+ * iterations, which one pass over the whole transform would serialise. The values are the
+ * header's tn_core_normal_f32, step for step. */
 static void normal_f32(float *restrict o, const uint32_t *restrict w, size_t np, float mean,
                        float sd)
 {
+    float r[TILE];
     size_t i;
+    for (i = 0; i < np; i++)
+        r[i] = tn_core_neglog01_f32(w[2 * i]) * 2.0f;
+    for (i = 0; i < np; i++)
+        r[i] = tn_core_sqrt_f32(r[i]);
     for (i = 0; i < np; i++) {
-        tn_core_f32x2 z = tn_core_normal_f32(w[2 * i], w[2 * i + 1], mean, sd);
+        tn_core_f32x2 z = tn_core_polar_f32(r[i], tn_core_sincos_turn_f32(w[2 * i + 1]), mean, sd);
         o[2 * i] = z.x;
         o[2 * i + 1] = z.y;
     }
@@ -120,10 +129,15 @@ static void exp_f64(double *restrict o, const uint32_t *restrict w, size_t n, do
 static void normal_f64(double *restrict o, const uint32_t *restrict w, size_t np, double mean,
                        double sd)
 {
+    double r[TILE / 2];
     size_t i;
+    for (i = 0; i < np; i++)
+        r[i] = tn_core_neglog01_f64(w[4 * i], w[4 * i + 1]) * 2.0;
+    for (i = 0; i < np; i++)
+        r[i] = tn_core_sqrt_f64(r[i]);
     for (i = 0; i < np; i++) {
         tn_core_f64x2 z =
-            tn_core_normal_f64(w[4 * i], w[4 * i + 1], w[4 * i + 2], w[4 * i + 3], mean, sd);
+            tn_core_polar_f64(r[i], tn_core_sincos_turn_f64(w[4 * i + 2], w[4 * i + 3]), mean, sd);
         o[2 * i] = z.x;
         o[2 * i + 1] = z.y;
     }
