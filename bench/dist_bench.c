@@ -19,9 +19,9 @@ static const char *const names[NDIST] = {
 
 /* numpy's call for each row (a preallocated out= where numpy takes one). */
 static const char *const numpy_calls[NDIST] = {
-    "g.standard_normal(out=f4)",      "g.standard_normal(out=f8)",
-    "g.standard_exponential(out=f4)", "g.standard_exponential(out=f8)",
-    "g.random(out=f4)",               "g.random(out=f8)",
+    "g.standard_normal(dtype=np.float32, out=f4)",      "g.standard_normal(out=f8)",
+    "g.standard_exponential(dtype=np.float32, out=f4)", "g.standard_exponential(out=f8)",
+    "g.random(dtype=np.float32, out=f4)",               "g.random(out=f8)",
     "g.integers(0, 6, n)",            "g.integers(0, 6, n, dtype=np.int32)"};
 
 /* The goals, as ratios to numpy (0: none). */

@@ -14,6 +14,9 @@
  *   - Noise: white (one hash per integer cell), 2D/3D gradient (Perlin-style improved noise with
  *     TEA-hashed gradients) and fBm. All values lie in [-1, 1]. Batch functions fill whole
  *     images and are the fast path.
+ *   - Distributions: uniform, normal (Box-Muller), exponential and integer variates over a
+ *     stream (tn_fill_dist and the typed tn_fill_normal_f32, ...), float or double, the same
+ *     bits on every backend; value i depends only on (key, rounds, counter, i).
  *   - Every function that can fail returns a tn_status; tn_strerror() names it. The library never
  *     prints, exits or aborts.
  *
