@@ -61,7 +61,19 @@ typedef enum tn_status {
     TN_ERR_EMBREE = 12,          /* an Embree call failed */
     TN_ERR_LIBPNG = 13,          /* libpng reported an error */
     TN_ERR_OPENEXR = 14,         /* OpenEXR reported an error */
-    TN_ERR_DISK_FULL = 15        /* the device holding an output file is full */
+    TN_ERR_DISK_FULL = 15,       /* the device holding an output file is full */
+    /* Why a file could not be opened or written (errno, named): */
+    TN_ERR_NOT_FOUND = 16,       /* a folder on the path does not exist (ENOENT) */
+    TN_ERR_PERMISSION = 17,      /* permission denied (EACCES, EPERM) */
+    TN_ERR_IS_DIRECTORY = 18,    /* the target is a folder (EISDIR, or a name ending in '/') */
+    TN_ERR_NOT_DIRECTORY = 19,   /* a part of the path that must be a folder is not (ENOTDIR) */
+    TN_ERR_READ_ONLY = 20,       /* the file system is mounted read-only (EROFS) */
+    TN_ERR_NAME_TOO_LONG = 21,   /* a file name or the path is too long (ENAMETOOLONG) */
+    TN_ERR_NO_READER = 22,       /* a FIFO or pipe without a reader, or whose reader went away
+                                    (ENXIO when opening a FIFO, EPIPE when writing) */
+    TN_ERR_BAD_DESCRIPTOR = 23,  /* a file descriptor that is not open for writing (EBADF) */
+    TN_ERR_SYMLINK_LOOP = 24,    /* too many levels of symbolic links (ELOOP) */
+    TN_ERR_FILE_TOO_LARGE = 25   /* beyond the file size limit (EFBIG) */
 } tn_status;
 
 /* A short, constant, human-readable description of a status; never NULL. */
@@ -74,6 +86,7 @@ const char *tn_strerror(tn_status status);
 #define TN_ROUNDS_FULL 32
 #define TN_ROUNDS_STREAM_DEFAULT 8
 #define TN_ROUNDS_NOISE_DEFAULT 4
+#define TN_ROUNDS_WHITE_DEFAULT 6 /* white noise used as values (docs/QUALITY.md) */
 
 /* A 128-bit TEA key as four 32-bit words. */
 typedef struct tn_key {
@@ -102,8 +115,10 @@ tn_key tn_generate_key(tn_key ik, uint32_t d0, uint32_t d1);
 /* tn_generate_key(TN_KEY_FIXED, device, seed). */
 tn_key tn_device_key(uint32_t device, uint32_t seed);
 
-/* Parse 32 hex digits (optionally "0x"-prefixed, optionally separated into four words by ',' or
- * ':') into a key; word 0 comes first. Returns TN_ERR_INVALID_ARGUMENT on malformed text. */
+/* Parse 32 hex digits (optionally "0x"-prefixed, optionally separated into four words of 8
+ * digits by one ',' or ':' between each pair of words, the same character each time) into a
+ * key; word 0 comes first. Returns TN_ERR_INVALID_ARGUMENT on anything else (white space,
+ * repeated or missing separators, too few or too many digits). */
 tn_status tn_key_parse(const char *text, tn_key *key);
 
 /* Format a key as 32 lower-case hex digits, word 0 first, into buf (at least 33 bytes). */
@@ -191,7 +206,7 @@ typedef enum tn_noise_kind {
 /* Noise parameters. Start from tn_noise_params_default() and change what you need. */
 typedef struct tn_noise_params {
     tn_key key;       /* gradient/hash key; default TN_KEY_FIXED */
-    unsigned rounds;  /* TEA rounds per lattice hash, 1..64; default 4 */
+    unsigned rounds;  /* TEA rounds per lattice hash, 1..64; default 4 (white noise wants 6) */
     unsigned octaves; /* fBm octaves, 1..32; default 6 */
     float lacunarity; /* fBm frequency ratio per octave, > 0; default 2 */
     float gain;       /* fBm amplitude ratio per octave, > 0; default 0.5 */
@@ -200,6 +215,10 @@ typedef struct tn_noise_params {
                          must fit in 31 bits */
 } tn_noise_params;
 
+/* The defaults: TN_KEY_FIXED, 4 rounds, 6 octaves, lacunarity 2, gain 0.5, no tiling. 4 rounds
+ * suit gradient noise and fBm (indistinguishable from 16 there); white noise, whose hashes are
+ * the values themselves, needs 5 for a flat spectrum and wants TN_ROUNDS_WHITE_DEFAULT (6),
+ * which is what teagen noise white uses. */
 void tn_noise_params_default(tn_noise_params *p);
 
 /* Check parameters; TN_OK or the reason they are unusable. */
@@ -262,16 +281,75 @@ typedef struct tn_image {
     const float *data;
 } tn_image;
 
-/* Write an image. format TN_FORMAT_NONE takes the format from the path's extension. bits is 8 or
- * 16 for PNG/PGM grey (PNG RGB is 8-bit only, PGM is grey only), ignored otherwise. Arguments are
- * checked before the target is touched: TN_ERR_INVALID_ARGUMENT (NULL, a zero size, channels not
- * 1 or 3, bad bits), TN_ERR_FORMAT (no known format), TN_ERR_OVERFLOW (too large for the format).
- * The file is written under a temporary name in the target folder (".NAME.tmp.XXXXXX"), synced
- * and renamed into place only when complete, with mode 0666 & ~umask, so a failure leaves no
- * partial file and an existing target intact. A target that exists and is not a regular file
- * (/dev/null, a FIFO, which must have a reader) is written in place. Write errors give
- * TN_ERR_DISK_FULL (no space, quota) or TN_ERR_IO; TN_ERR_LIBPNG, TN_ERR_OPENEXR, TN_ERR_NOMEM. */
+/* Write an image to path through a tn_output (below: a temporary file renamed into place, links
+ * followed, descriptors and devices written in place). format TN_FORMAT_NONE takes the format
+ * from the path's extension. bits is 8 or 16 for PNG/PGM grey (PNG RGB is 8-bit only, PGM is
+ * grey only), ignored otherwise. Arguments are checked before the target is touched:
+ * TN_ERR_INVALID_ARGUMENT (NULL, a zero size, channels not 1 or 3, bad bits), TN_ERR_FORMAT (no
+ * known format), TN_ERR_OVERFLOW (too large for the format). Then the statuses of
+ * tn_output_open() and tn_output_write(), and TN_ERR_LIBPNG, TN_ERR_OPENEXR, TN_ERR_NOMEM. A
+ * failure leaves no partial file and an existing target intact. */
 tn_status tn_write_image(const char *path, tn_format format, const tn_image *img, unsigned bits);
+
+/* tn_write_image reporting its progress in rows (done of img->height) as they are encoded. */
+tn_status tn_write_image_progress(const char *path, tn_format format, const tn_image *img,
+                                  unsigned bits, const tn_progress *progress);
+
+/* ---- output files ------------------------------------------------------------------------ */
+/* The library's one way of writing a file, open to programs for their own data: a failed or
+ * abandoned output never leaves a partial file, and an existing target stays intact until the
+ * new one is complete. Where the target is:
+ *   - a new or regular file: the data goes to ".NAME.tmp.XXXXXX" in the same folder, which
+ *     tn_output_commit() syncs and renames over NAME. A replaced file keeps its permission bits
+ *     (and, where the process may, its owner and group); a new one gets 0666 & ~umask.
+ *   - a symbolic link: it is followed (40 links at most); the file it resolves to is written as
+ *     above, the temporary file beside it, and the link stays a link. A dangling link creates
+ *     the file it names.
+ *   - /dev/stdin, /dev/stdout, /dev/stderr, /dev/fd/N or /proc/self/fd/N (named, or reached
+ *     through links): that descriptor of this process, written in place whatever it is open on,
+ *     as tn_output_open_fd() does (so "/dev/stdout" with standard output on a file writes that
+ *     file at its current offset, appending if it was opened to append).
+ *   - anything else that exists and is not a folder (a terminal, a FIFO, /dev/null, a device):
+ *     opened and written in place. A FIFO without a reader fails at once (TN_ERR_NO_READER)
+ *     instead of blocking.
+ * An output is used by one thread at a time. */
+typedef struct tn_output tn_output;
+
+/* Open an output for path. Fails with TN_ERR_INVALID_ARGUMENT (NULL, ""), TN_ERR_NOT_FOUND,
+ * TN_ERR_NOT_DIRECTORY, TN_ERR_IS_DIRECTORY, TN_ERR_PERMISSION, TN_ERR_READ_ONLY,
+ * TN_ERR_NAME_TOO_LONG, TN_ERR_SYMLINK_LOOP, TN_ERR_NO_READER, TN_ERR_BAD_DESCRIPTOR,
+ * TN_ERR_DISK_FULL, TN_ERR_NOMEM or TN_ERR_IO; then *out is NULL and nothing was created. */
+tn_status tn_output_open(tn_output **out, const char *path);
+
+/* An output writing in place to the open descriptor fd, which stays open afterwards (the output
+ * writes through a duplicate). TN_ERR_BAD_DESCRIPTOR if fd is not open for writing. */
+tn_status tn_output_open_fd(tn_output **out, int fd);
+
+/* Append n bytes (buffered). The first failure is kept: later writes and the commit return it.
+ * Statuses: TN_ERR_DISK_FULL (ENOSPC, EDQUOT), TN_ERR_NO_READER (the pipe's reader went away;
+ * SIGPIPE must be ignored or handled to see it), TN_ERR_FILE_TOO_LARGE, TN_ERR_BAD_DESCRIPTOR,
+ * TN_ERR_IO. */
+tn_status tn_output_write(tn_output *o, const void *data, size_t n);
+
+/* Encode an image into o (which must not have been written yet, for the formats to be valid
+ * files), as tn_write_image does; progress in rows as for tn_write_image_progress (may be NULL).
+ * TN_FORMAT_NONE takes the format from the path o was opened with (TN_ERR_FORMAT for a
+ * descriptor). A failure makes o fail: its commit returns the status. */
+tn_status tn_output_write_image(tn_output *o, tn_format format, const tn_image *img,
+                                unsigned bits, const tn_progress *progress);
+
+/* Flush, sync and rename the temporary file into place (in place: flush), then free o. On any
+ * failure, also an earlier write's, the temporary file is removed and the status returned. NULL
+ * gives TN_ERR_INVALID_ARGUMENT. */
+tn_status tn_output_commit(tn_output *o);
+
+/* Throw the data away: close, remove the temporary file, free o. Accepts NULL. */
+void tn_output_abort(tn_output *o);
+
+/* The temporary file's path while o has one (NULL when written in place); valid until o is
+ * committed or aborted. A program that dies on a signal may unlink() it from its handler, so
+ * that even an interrupted run leaves nothing behind. */
+const char *tn_output_temp_path(const tn_output *o);
 
 /* ---- OpenCL backend ---------------------------------------------------------------------- */
 /* TN_SECTION_OPENCL_BEGIN (owned by cl/) */
@@ -470,6 +548,7 @@ tn_status tn_cl_bench(tn_cl_context *ctx, unsigned device, const tn_cl_bench_par
 #define TN_RENDER_MAX_SPP 256u
 #define TN_RENDER_STEP_MIN 1e-4f        /* fog step limits, world units */
 #define TN_RENDER_STEP_MAX 100.0f
+#define TN_RENDER_COORD_MAX 1e6f        /* |eye|, |at| per coordinate, world units */
 
 typedef struct tn_render_params tn_render_params; /* what to render (opaque) */
 typedef struct tn_render_scene tn_render_scene;   /* the built scene (opaque) */
@@ -486,7 +565,8 @@ void tn_render_params_default(tn_render_params *p);
  * beyond). */
 tn_status tn_render_set_size(tn_render_params *p, uint32_t width, uint32_t height);
 void tn_render_get_size(const tn_render_params *p, uint32_t *width, uint32_t *height);
-/* Finite eye and target, not equal and not straight above one another; vfov in [1, 170]. */
+/* Finite eye and target, each coordinate within +-TN_RENDER_COORD_MAX, not equal and not
+ * straight above one another; vfov in [1, 170]. */
 tn_status tn_render_set_camera(tn_render_params *p, const float eye[3], const float at[3],
                                float vfov_degrees);
 /* Fog on or off; step in [TN_RENDER_STEP_MIN, TN_RENDER_STEP_MAX] world units (checked either
@@ -509,6 +589,9 @@ tn_status tn_render_set_spp(tn_render_params *p, unsigned spp);
 tn_status tn_render_set_path(tn_render_params *p, uint32_t frame, uint32_t frames);
 /* Threads, 0 (every core) .. 256. */
 tn_status tn_render_set_threads(tn_render_params *p, unsigned threads);
+/* Report the progress of each tn_render_frame() in pixels (done of width * height) as its
+ * tiles finish; the callback and its context are copied. NULL (the default) reports nothing. */
+tn_status tn_render_set_progress(tn_render_params *p, const tn_progress *progress);
 
 /* Build the scene (Embree device, geometry, textures from the parameters' key and rounds). */
 tn_status tn_render_scene_create(tn_render_scene **out, const tn_render_params *p);

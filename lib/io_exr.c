@@ -74,7 +74,7 @@ static size_t channel_offset(const char *name, unsigned channels)
     return name[0] == 'R' ? 0 : name[0] == 'G' ? 1 : 2;
 }
 
-static exr_result_t exr_encode(exr_context_t ctx, const tn_image *img)
+static exr_result_t exr_encode(exr_context_t ctx, const tn_image *img, tn__rows *rows)
 {
     static const char *const grey[1] = {"Y"};
     static const char *const rgb[3] = {"R", "G", "B"};
@@ -126,6 +126,9 @@ static exr_result_t exr_encode(exr_context_t ctx, const tn_image *img)
         }
         if (r == EXR_ERR_SUCCESS)
             r = exr_encoding_run(ctx, part, &enc);
+        /* Rows are compressed here; the file is written in one piece at the end. */
+        if (r == EXR_ERR_SUCCESS)
+            tn__rows_at(rows, (uint64_t)(y + lines));
     }
     if (started) {
         exr_result_t d = exr_encoding_destroy(ctx, &enc);
@@ -135,7 +138,7 @@ static exr_result_t exr_encode(exr_context_t ctx, const tn_image *img)
     return r;
 }
 
-tn_status tn__write_exr(tn__out *o, const tn_image *img)
+tn_status tn__write_exr(tn__out *o, const tn_image *img, tn__rows *rows)
 {
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     exr_context_t ctx = NULL;
@@ -149,9 +152,10 @@ tn_status tn__write_exr(tn__out *o, const tn_image *img)
     init.error_handler_fn = exr_quiet;
     init.user_data = &m;
     init.write_fn = exr_mem_write;
-    r = exr_start_write(&ctx, o->path, EXR_WRITE_FILE_DIRECTLY, &init);
+    /* The name is only for the library's messages: the bytes go to exr_mem_write. */
+    r = exr_start_write(&ctx, *o->path ? o->path : "-", EXR_WRITE_FILE_DIRECTLY, &init);
     if (r == EXR_ERR_SUCCESS)
-        r = exr_encode(ctx, img);
+        r = exr_encode(ctx, img, rows);
     /* exr_finish writes the chunk offset table, so its result counts too. */
     f = ctx ? exr_finish(&ctx) : EXR_ERR_SUCCESS;
     if (r == EXR_ERR_SUCCESS)

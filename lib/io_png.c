@@ -9,6 +9,7 @@
 
 typedef struct png_ctx {
     tn__out *out;
+    tn__rows *rows;
     tn_status err; /* first failure; written by the callbacks, so it lives outside png_run */
 } png_ctx;
 
@@ -35,6 +36,14 @@ static void png_write_cb(png_structp png, png_bytep data, size_t n)
         c->err = s; /* kept: png_fail only fills an empty status */
         png_error(png, "write failed");
     }
+}
+
+/* libpng calls this after each row it has written (row: rows done). */
+static void png_row_cb(png_structp png, png_uint_32 row, int pass)
+{
+    png_ctx *c = (png_ctx *)png_get_io_ptr(png);
+    (void)pass;
+    tn__rows_at(c->rows, row);
 }
 
 /* tn__out_commit flushes and syncs once at the end. */
@@ -68,6 +77,7 @@ static void png_run(png_ctx *c, png_structp png, png_infop info, const tn_image 
     if (setjmp(png_jmpbuf(png)) != 0)
         return;
     png_set_write_fn(png, c, png_write_cb, png_flush_cb);
+    png_set_write_status_fn(png, png_row_cb);
     /* The default limit is 10^6 pixels a side; PNG itself allows 2^31 - 1. */
     png_set_user_limits(png, 0x7FFFFFFFu, 0x7FFFFFFFu);
     png_set_IHDR(png, info, img->width, img->height, (int)bits,
@@ -81,7 +91,7 @@ static void png_run(png_ctx *c, png_structp png, png_infop info, const tn_image 
     png_write_end(png, info);
 }
 
-tn_status tn__write_png(tn__out *o, const tn_image *img, unsigned bits)
+tn_status tn__write_png(tn__out *o, const tn_image *img, unsigned bits, tn__rows *r)
 {
     png_ctx c;
     png_structp png;
@@ -96,6 +106,7 @@ tn_status tn__write_png(tn__out *o, const tn_image *img, unsigned bits)
     if (!row)
         return TN_ERR_NOMEM;
     c.out = o;
+    c.rows = r;
     c.err = TN_OK;
     png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &c, png_fail, png_warn);
     if (!png) {

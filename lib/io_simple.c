@@ -7,10 +7,24 @@
 
 #define TN_IO_BLOCK 4096 /* samples converted per write */
 
-/* n floats as little-endian IEEE binary32. */
-static tn_status write_f32le(tn__out *o, const float *v, size_t n)
+static size_t sample_count(const tn_image *img)
+{
+    return (size_t)img->width * img->height * img->channels;
+}
+
+/* Rows complete once `left` of the image's samples remain to be written. */
+static void rows_done(tn__rows *r, const tn_image *img, size_t left)
+{
+    size_t per_row = (size_t)img->width * img->channels;
+    tn__rows_at(r, (sample_count(img) - left) / per_row);
+}
+
+/* The image's samples as little-endian IEEE binary32. */
+static tn_status write_f32le(tn__out *o, const tn_image *img, tn__rows *r)
 {
     unsigned char buf[TN_IO_BLOCK * 4];
+    const float *v = img->data;
+    size_t n = sample_count(img);
     while (n > 0) {
         size_t k = n < TN_IO_BLOCK ? n : TN_IO_BLOCK, i;
         for (i = 0; i < k; ++i) {
@@ -24,23 +38,19 @@ static tn_status write_f32le(tn__out *o, const float *v, size_t n)
         TN_TRY(tn__out_write(o, buf, 4 * k));
         v += k;
         n -= k;
+        rows_done(r, img, n);
     }
     return TN_OK;
 }
 
-static size_t sample_count(const tn_image *img)
+tn_status tn__write_raw(tn__out *o, const tn_image *img, tn__rows *r)
 {
-    return (size_t)img->width * img->height * img->channels;
-}
-
-tn_status tn__write_raw(tn__out *o, const tn_image *img)
-{
-    return write_f32le(o, img->data, sample_count(img));
+    return write_f32le(o, img, r);
 }
 
 /* NPY v1.0: magic, version, little-endian uint16 header length, then a Python dict literal
  * padded with spaces and ended by '\n' so the data starts at a multiple of 64 bytes. */
-tn_status tn__write_npy(tn__out *o, const tn_image *img)
+tn_status tn__write_npy(tn__out *o, const tn_image *img, tn__rows *r)
 {
     unsigned char head[128];
     char dict[96];
@@ -61,11 +71,11 @@ tn_status tn__write_npy(tn__out *o, const tn_image *img)
     memset(head + 10 + len, ' ', total - 11 - (size_t)len);
     head[total - 1] = '\n';
     TN_TRY(tn__out_write(o, head, total));
-    return write_f32le(o, img->data, sample_count(img));
+    return write_f32le(o, img, r);
 }
 
 /* Binary PGM: "P5 width height maxval", then samples, 16-bit ones most significant byte first. */
-tn_status tn__write_pgm(tn__out *o, const tn_image *img, unsigned bits)
+tn_status tn__write_pgm(tn__out *o, const tn_image *img, unsigned bits, tn__rows *r)
 {
     unsigned char buf[TN_IO_BLOCK * 2];
     char head[64];
@@ -93,6 +103,7 @@ tn_status tn__write_pgm(tn__out *o, const tn_image *img, unsigned bits)
         }
         v += k;
         n -= k;
+        rows_done(r, img, n);
     }
     return TN_OK;
 }

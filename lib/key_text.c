@@ -17,7 +17,9 @@ static int hexval(char c)
 tn_status tn_key_parse(const char *text, tn_key *key)
 {
     uint32_t w[4] = {0, 0, 0, 0};
-    unsigned digits = 0;
+    unsigned digits = 0, seps = 0;
+    char sep = 0; /* the separator in use, once one was seen */
+    int after_sep = 0;
     const char *p = text;
     if (!text || !key)
         return TN_ERR_INVALID_ARGUMENT;
@@ -26,17 +28,24 @@ tn_status tn_key_parse(const char *text, tn_key *key)
     for (; *p; p++) {
         int v = hexval(*p);
         if (v < 0) {
-            /* A separator is allowed only between whole words. */
-            if ((*p == ',' || *p == ':') && digits % 8 == 0 && digits > 0 && digits < 32)
+            /* One separator between whole words, the same one each time. */
+            if ((*p == ',' || *p == ':') && !after_sep && digits % 8 == 0 && digits > 0 &&
+                digits < 32 && (sep == 0 || sep == *p)) {
+                sep = *p;
+                seps++;
+                after_sep = 1;
                 continue;
+            }
             return TN_ERR_INVALID_ARGUMENT;
         }
         if (digits == 32)
             return TN_ERR_INVALID_ARGUMENT;
+        after_sep = 0;
         w[digits / 8] = (w[digits / 8] << 4) | (uint32_t)v;
         digits++;
     }
-    if (digits != 32)
+    /* Separated words are separated throughout: "w0,w1w2w3" is a typo, not a key. */
+    if (digits != 32 || (seps != 0 && seps != 3))
         return TN_ERR_INVALID_ARGUMENT;
     key->k[0] = w[0];
     key->k[1] = w[1];

@@ -33,6 +33,16 @@ const char *tn_strerror(tn_status status)
     case TN_ERR_LIBPNG: return "libpng error";
     case TN_ERR_OPENEXR: return "OpenEXR error";
     case TN_ERR_DISK_FULL: return "no space left on device";
+    case TN_ERR_NOT_FOUND: return "no such file or directory";
+    case TN_ERR_PERMISSION: return "permission denied";
+    case TN_ERR_IS_DIRECTORY: return "is a directory";
+    case TN_ERR_NOT_DIRECTORY: return "not a directory";
+    case TN_ERR_READ_ONLY: return "read-only file system";
+    case TN_ERR_NAME_TOO_LONG: return "file name too long";
+    case TN_ERR_NO_READER: return "no reader on the pipe or FIFO";
+    case TN_ERR_BAD_DESCRIPTOR: return "bad file descriptor (not open for writing)";
+    case TN_ERR_SYMLINK_LOOP: return "too many levels of symbolic links";
+    case TN_ERR_FILE_TOO_LARGE: return "file too large";
     }
     return "unknown status";
 }

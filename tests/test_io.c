@@ -4,7 +4,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include "tn_test.h"
 
-#include "io_internal.h"
 #include "teanoise.h"
 
 #include <dirent.h>
@@ -690,14 +689,21 @@ START_TEST(test_missing_folder)
         char sub[64];
         snprintf(sub, sizeof sub, "missing/%s", every[i].name);
         p = join(dir, sub);
-        ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits), TN_ERR_IO);
+        ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits),
+                         TN_ERR_NOT_FOUND);
         free(p);
         snprintf(sub, sizeof sub, "plain/%s", every[i].name); /* a file as the folder */
         p = join(dir, sub);
-        ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits), TN_ERR_IO);
+        ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits),
+                         TN_ERR_NOT_DIRECTORY);
         free(p);
         p = join(dir, "."); /* the target is a folder */
-        ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits), TN_ERR_IO);
+        ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits),
+                         TN_ERR_IS_DIRECTORY);
+        free(p);
+        p = join(dir, "sub/"); /* a name ending in '/' names no file */
+        ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits),
+                         TN_ERR_IS_DIRECTORY);
         free(p);
     }
     ck_assert_int_eq(tn_test_count_entries(dir), 1); /* only "plain" */
@@ -739,9 +745,10 @@ START_TEST(test_unwritable_folder)
                 free(p);
                 break;
             }
-            ck_assert_int_eq(WEXITSTATUS(status), TN_ERR_IO);
+            ck_assert_int_eq(WEXITSTATUS(status), TN_ERR_PERMISSION);
         } else {
-            ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits), TN_ERR_IO);
+            ck_assert_int_eq(tn_write_image(p, every[i].format, &img, every[i].bits),
+                             TN_ERR_PERMISSION);
         }
         ck_assert_int_eq(tn_test_count_entries(ro), 0);
         free(p);
@@ -788,7 +795,7 @@ START_TEST(test_failure_keeps_old_file)
         ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &lim), 0);
         s = tn_write_image(p, every[i].format, &img, every[i].bits);
         ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &old), 0);
-        ck_assert_msg(s == TN_ERR_IO, "%s: status %d", every[i].name, (int)s);
+        ck_assert_msg(s == TN_ERR_FILE_TOO_LARGE, "%s: status %d", every[i].name, (int)s);
         ck_assert_int_eq(tn_test_count_entries(dir), (int)i + 1); /* no temporary file */
         buf = slurp(p, &len);
         ck_assert_uint_eq(len, 3);
@@ -802,7 +809,8 @@ START_TEST(test_failure_keeps_old_file)
 END_TEST
 
 /* Overwriting replaces the file by rename: a reader holding the old file keeps its bytes, the
- * new file is a new inode with the new content and a plain file's mode (0666 & ~umask). */
+ * new file is a new inode with the new content. A new file gets a plain file's mode (0666 &
+ * ~umask); a replaced one keeps its own permission bits, whatever the umask now. */
 START_TEST(test_overwrite)
 {
     char *dir = tn_test_tmpdir(), *p;
@@ -827,7 +835,7 @@ START_TEST(test_overwrite)
     ck_assert_int_eq(tn_write_image(p, TN_FORMAT_RAW, &ib, 0), TN_OK);
     ck_assert_int_eq(stat(p, &st2), 0);
     ck_assert(st1.st_ino != st2.st_ino);
-    ck_assert_uint_eq(st2.st_mode & 0777, 0644);
+    ck_assert_uint_eq(st2.st_mode & 0777, 0640);
     ck_assert(S_ISREG(st2.st_mode));
     now = slurp(p, &nowlen);
     ck_assert_uint_eq(nowlen, (size_t)W * H * 4);
@@ -836,6 +844,10 @@ START_TEST(test_overwrite)
     ck_assert_int_eq((int)read(fd, first, sizeof first), (int)sizeof first);
     ck_assert(memcmp(first, old, sizeof first) == 0); /* the old inode is intact */
     close(fd);
+    ck_assert_int_eq(chmod(p, 0604), 0); /* unusual bits survive too */
+    ck_assert_int_eq(tn_write_image(p, TN_FORMAT_RAW, &ia, 0), TN_OK);
+    ck_assert_int_eq(stat(p, &st2), 0);
+    ck_assert_uint_eq(st2.st_mode & 0777, 0604);
     ck_assert_int_eq(tn_test_count_entries(dir), 1);
     free(old);
     free(now);
@@ -879,7 +891,7 @@ START_TEST(test_fifo)
     ck_assert_ptr_nonnull(dir);
     p = join(dir, "pipe.raw");
     ck_assert_int_eq(mkfifo(p, 0600), 0);
-    ck_assert_int_eq(tn_write_image(p, TN_FORMAT_RAW, &img, 0), TN_ERR_IO);
+    ck_assert_int_eq(tn_write_image(p, TN_FORMAT_RAW, &img, 0), TN_ERR_NO_READER);
     fd = open(p, O_RDONLY | O_NONBLOCK); /* the whole file fits the pipe buffer */
     ck_assert_int_ge(fd, 0);
     ck_assert_int_eq(tn_write_image(p, TN_FORMAT_RAW, &img, 0), TN_OK);
@@ -897,38 +909,331 @@ START_TEST(test_fifo)
 }
 END_TEST
 
-/* The internal output API the CLI and renderer use: sticky errors, abort removes the file. */
-START_TEST(test_out_api)
+/* The public output API: sticky errors, abort removes the file, NULL handling. */
+START_TEST(test_output_api)
 {
     char *dir = tn_test_tmpdir(), *p;
-    tn__out o;
+    tn_output *o = NULL;
+    const char *tmp;
     ck_assert_ptr_nonnull(dir);
     p = join(dir, "x.bin");
-    ck_assert_int_eq(tn__out_open(&o, p), TN_OK);
-    ck_assert_int_eq(tn__out_write(&o, "hello", 5), TN_OK);
+    ck_assert_int_eq(tn_output_open(&o, p), TN_OK);
+    ck_assert_int_eq(tn_output_write(o, "hello", 5), TN_OK);
+    tmp = tn_output_temp_path(o);
+    ck_assert_ptr_nonnull(tmp);
+    ck_assert_int_eq(strncmp(tmp, dir, strlen(dir)), 0); /* beside the target */
+    ck_assert_ptr_nonnull(strstr(tmp, "/.x.bin.tmp."));
+    ck_assert_int_eq(access(tmp, F_OK), 0);
     ck_assert_int_eq(tn_test_count_entries(dir), 1); /* the temporary file */
     ck_assert_int_eq(access(p, F_OK), -1);           /* nothing at the target yet */
-    tn__out_abort(&o);
-    tn__out_abort(&o); /* twice is harmless */
+    tn_output_abort(o);
+    tn_output_abort(NULL); /* accepted */
     ck_assert_int_eq(tn_test_count_entries(dir), 0);
-    ck_assert_int_eq(tn__out_open(&o, p), TN_OK);
-    ck_assert_int_eq(tn__out_write(&o, "hello", 5), TN_OK);
-    ck_assert_int_eq(tn__out_commit(&o), TN_OK);
+    ck_assert_int_eq(tn_output_open(&o, p), TN_OK);
+    ck_assert_int_eq(tn_output_write(o, "hello", 5), TN_OK);
+    ck_assert_int_eq(tn_output_commit(o), TN_OK);
     ck_assert_int_eq(tn_test_count_entries(dir), 1);
     ck_assert_int_eq(access(p, F_OK), 0);
-    ck_assert_int_eq(tn__out_open(&o, NULL), TN_ERR_INVALID_ARGUMENT);
+    o = (tn_output *)1;
+    ck_assert_int_eq(tn_output_open(&o, NULL), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_ptr_null(o);
+    ck_assert_int_eq(tn_output_open(&o, ""), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_output_open(NULL, p), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_output_commit(NULL), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_output_write(NULL, "x", 1), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_ptr_null(tn_output_temp_path(NULL));
     if (is_char_device("/dev/full")) {
         static char big[1 << 16];
-        ck_assert_int_eq(tn__out_open(&o, "/dev/full"), TN_OK);
-        ck_assert_int_eq(tn__out_write(&o, big, sizeof big), TN_ERR_DISK_FULL);
-        ck_assert_int_eq(tn__out_write(&o, "x", 1), TN_ERR_DISK_FULL); /* sticky */
-        ck_assert_int_eq(tn__out_commit(&o), TN_ERR_DISK_FULL);
-        ck_assert_int_eq(tn__out_open(&o, "/dev/full"), TN_OK);
-        ck_assert_int_eq(tn__out_write(&o, "x", 1), TN_OK); /* buffered */
-        ck_assert_int_eq(tn__out_commit(&o), TN_ERR_DISK_FULL);
+        ck_assert_int_eq(tn_output_open(&o, "/dev/full"), TN_OK);
+        ck_assert_ptr_null(tn_output_temp_path(o)); /* in place */
+        ck_assert_int_eq(tn_output_write(o, big, sizeof big), TN_ERR_DISK_FULL);
+        ck_assert_int_eq(tn_output_write(o, "x", 1), TN_ERR_DISK_FULL); /* sticky */
+        ck_assert_int_eq(tn_output_commit(o), TN_ERR_DISK_FULL);
+        ck_assert_int_eq(tn_output_open(&o, "/dev/full"), TN_OK);
+        ck_assert_int_eq(tn_output_write(o, "x", 1), TN_OK); /* buffered */
+        ck_assert_int_eq(tn_output_commit(o), TN_ERR_DISK_FULL);
         ck_assert(is_char_device("/dev/full"));
     }
     free(p);
+    tn_test_rmdir(dir);
+}
+END_TEST
+
+/* Images into an open output; the format from the path it was opened with; a failed encode
+ * makes the commit fail and leaves nothing. */
+START_TEST(test_output_image)
+{
+    char *dir = tn_test_tmpdir(), *p;
+    float *data = make_data(1);
+    tn_image img = image_of(data, 1), bad = img;
+    tn_output *o;
+    unsigned char *buf;
+    size_t len;
+    ck_assert_ptr_nonnull(dir);
+    p = join(dir, "a.pgm");
+    ck_assert_int_eq(tn_output_open(&o, p), TN_OK);
+    ck_assert_int_eq(tn_output_write_image(o, TN_FORMAT_NONE, &img, 8, NULL), TN_OK);
+    ck_assert_int_eq(tn_output_commit(o), TN_OK);
+    buf = slurp(p, &len);
+    ck_assert_uint_eq(len, strlen("P5\n37 23\n255\n") + (size_t)W * H);
+    ck_assert(memcmp(buf, "P5\n", 3) == 0);
+    free(buf);
+    /* bad arguments fail the output: the old file stays */
+    ck_assert_int_eq(tn_output_open(&o, p), TN_OK);
+    bad.channels = 2;
+    ck_assert_int_eq(tn_output_write_image(o, TN_FORMAT_PGM, &bad, 8, NULL),
+                     TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_output_commit(o), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_test_count_entries(dir), 1);
+    buf = slurp(p, &len);
+    ck_assert_uint_eq(len, strlen("P5\n37 23\n255\n") + (size_t)W * H);
+    free(buf);
+    /* a descriptor has no extension to take the format from */
+    ck_assert_int_eq(tn_output_open_fd(&o, STDERR_FILENO), TN_OK);
+    ck_assert_int_eq(tn_output_write_image(o, TN_FORMAT_NONE, &img, 8, NULL), TN_ERR_FORMAT);
+    tn_output_abort(o);
+    ck_assert_int_eq(tn_output_write_image(NULL, TN_FORMAT_PGM, &img, 8, NULL),
+                     TN_ERR_INVALID_ARGUMENT);
+    free(p);
+    free(data);
+    tn_test_rmdir(dir);
+}
+END_TEST
+
+static char *read_text(const char *path)
+{
+    size_t len;
+    unsigned char *b = slurp(path, &len);
+    char *s = malloc(len + 1);
+    ck_assert_ptr_nonnull(s);
+    memcpy(s, b, len);
+    s[len] = '\0';
+    free(b);
+    return s;
+}
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    ck_assert_ptr_nonnull(f);
+    ck_assert(fputs(text, f) >= 0);
+    ck_assert_int_eq(fclose(f), 0);
+}
+
+static void put(const char *path, const char *text, tn_status want)
+{
+    tn_output *o;
+    tn_status s = tn_output_open(&o, path);
+    if (s == TN_OK) {
+        s = tn_output_write(o, text, strlen(text));
+        if (s == TN_OK)
+            s = tn_output_commit(o);
+        else
+            tn_output_abort(o);
+    }
+    ck_assert_msg(s == want, "%s: status %d (%s), want %d", path, (int)s, tn_strerror(s),
+                  (int)want);
+}
+
+static void assert_link(const char *path, const char *target)
+{
+    char buf[4096];
+    struct stat st;
+    ssize_t n;
+    ck_assert_int_eq(lstat(path, &st), 0);
+    ck_assert_msg(S_ISLNK(st.st_mode), "%s is no longer a link", path);
+    n = readlink(path, buf, sizeof buf - 1);
+    ck_assert_int_ge(n, 0);
+    buf[n] = '\0';
+    ck_assert_str_eq(buf, target);
+}
+
+/* A link is written through: the file it leads to is replaced (keeping its mode), the link
+ * stays; the temporary file goes beside the resolved file, not beside the link. */
+START_TEST(test_symlink)
+{
+    char *dir = tn_test_tmpdir(), *real, *link, *link2, *sub, *sublink, *real2, *loop_a,
+        *loop_b, *dirlink, *txt;
+    struct stat st;
+    tn_output *o;
+    ck_assert_ptr_nonnull(dir);
+    real = join(dir, "real.bin");
+    link = join(dir, "link.bin");
+    link2 = join(dir, "link2.bin");
+    sub = join(dir, "sub");
+    sublink = join(dir, "sub/rel.bin");
+    real2 = join(dir, "real2.bin");
+    loop_a = join(dir, "a");
+    loop_b = join(dir, "b");
+    dirlink = join(dir, "dirlink");
+    write_text(real, "old");
+    ck_assert_int_eq(chmod(real, 0640), 0);
+    ck_assert_int_eq(symlink("real.bin", link), 0);
+    ck_assert_int_eq(symlink(link, link2), 0); /* absolute, to a link */
+    ck_assert_int_eq(mkdir(sub, 0755), 0);
+    ck_assert_int_eq(symlink("../real2.bin", sublink), 0); /* dangling, relative */
+
+    put(link, "new", TN_OK);
+    assert_link(link, "real.bin");
+    txt = read_text(real);
+    ck_assert_str_eq(txt, "new");
+    free(txt);
+    ck_assert_int_eq(stat(real, &st), 0);
+    ck_assert_uint_eq(st.st_mode & 0777, 0640);
+
+    put(link2, "newer", TN_OK); /* two links deep */
+    assert_link(link2, link);
+    assert_link(link, "real.bin");
+    txt = read_text(real);
+    ck_assert_str_eq(txt, "newer");
+    free(txt);
+
+    ck_assert_int_eq(tn_output_open(&o, sublink), TN_OK); /* the temp is beside real2.bin */
+    ck_assert_ptr_nonnull(tn_output_temp_path(o));
+    ck_assert_int_eq(strncmp(tn_output_temp_path(o), dir, strlen(dir)), 0);
+    ck_assert_ptr_nonnull(strstr(tn_output_temp_path(o), "sub/../.real2.bin.tmp."));
+    ck_assert_int_eq(tn_output_write(o, "made", 4), TN_OK);
+    ck_assert_int_eq(tn_output_commit(o), TN_OK);
+    assert_link(sublink, "../real2.bin");
+    txt = read_text(real2);
+    ck_assert_str_eq(txt, "made");
+    free(txt);
+    ck_assert_int_eq(tn_test_count_entries(sub), 1); /* only the link */
+
+    ck_assert_int_eq(symlink("b", loop_a), 0);
+    ck_assert_int_eq(symlink("a", loop_b), 0);
+    put(loop_a, "x", TN_ERR_SYMLINK_LOOP);
+    ck_assert_int_eq(symlink("sub", dirlink), 0);
+    put(dirlink, "x", TN_ERR_IS_DIRECTORY);
+    assert_link(dirlink, "sub");
+    /* real, link, link2, sub, real2, a, b, dirlink: no temporary file anywhere */
+    ck_assert_int_eq(tn_test_count_entries(dir), 8);
+    free(real);
+    free(link);
+    free(link2);
+    free(sub);
+    free(sublink);
+    free(real2);
+    free(loop_a);
+    free(loop_b);
+    free(dirlink);
+    tn_test_rmdir(dir);
+}
+END_TEST
+
+/* Descriptor names write to this process's descriptor in place, at its offset (appending when
+ * it was opened to append), and leave it open; a read-only or closed one is refused. */
+START_TEST(test_descriptor_names)
+{
+    char *dir = tn_test_tmpdir(), *p, name[64], *txt;
+    tn_output *o;
+    int fd, ro;
+    ck_assert_ptr_nonnull(dir);
+    p = join(dir, "f.txt");
+    write_text(p, "old;");
+    fd = open(p, O_WRONLY | O_APPEND);
+    ck_assert_int_ge(fd, 0);
+    snprintf(name, sizeof name, "/dev/fd/%d", fd);
+    put(name, "fd;", TN_OK);
+    snprintf(name, sizeof name, "/proc/self/fd/%d", fd);
+    put(name, "proc;", TN_OK);
+    ck_assert_int_eq(tn_output_open_fd(&o, fd), TN_OK);
+    ck_assert_ptr_null(tn_output_temp_path(o));
+    ck_assert_int_eq(tn_output_write(o, "open_fd", 7), TN_OK);
+    ck_assert_int_eq(tn_output_commit(o), TN_OK);
+    ck_assert_int_ge(fcntl(fd, F_GETFD), 0); /* still open */
+    ck_assert_int_eq(close(fd), 0);
+    txt = read_text(p);
+    ck_assert_str_eq(txt, "old;fd;proc;open_fd");
+    free(txt);
+    ck_assert_int_eq(tn_test_count_entries(dir), 1);
+    ro = open(p, O_RDONLY);
+    ck_assert_int_ge(ro, 0);
+    snprintf(name, sizeof name, "/dev/fd/%d", ro);
+    put(name, "x", TN_ERR_BAD_DESCRIPTOR);
+    ck_assert_int_eq(tn_output_open_fd(&o, ro), TN_ERR_BAD_DESCRIPTOR);
+    ck_assert_int_eq(close(ro), 0);
+    put(name, "x", TN_ERR_BAD_DESCRIPTOR); /* now closed */
+    ck_assert_int_eq(tn_output_open_fd(&o, -1), TN_ERR_BAD_DESCRIPTOR);
+    ck_assert_int_eq(tn_test_count_entries(dir), 1);
+    free(p);
+    tn_test_rmdir(dir);
+}
+END_TEST
+
+/* A FIFO's reader that goes away mid-write: TN_ERR_NO_READER, not a signal. */
+START_TEST(test_fifo_reader_leaves)
+{
+    char *dir = tn_test_tmpdir(), *p;
+    static char big[1 << 20];
+    tn_output *o;
+    void (*old)(int);
+    int fd;
+    ck_assert_ptr_nonnull(dir);
+    p = join(dir, "pipe");
+    ck_assert_int_eq(mkfifo(p, 0600), 0);
+    fd = open(p, O_RDONLY | O_NONBLOCK);
+    ck_assert_int_ge(fd, 0);
+    ck_assert_int_eq(tn_output_open(&o, p), TN_OK);
+    ck_assert_int_eq(close(fd), 0);
+    old = signal(SIGPIPE, SIG_IGN);
+    ck_assert_int_eq(tn_output_write(o, big, sizeof big), TN_ERR_NO_READER);
+    ck_assert_int_eq(tn_output_commit(o), TN_ERR_NO_READER);
+    signal(SIGPIPE, old);
+    free(p);
+    tn_test_rmdir(dir);
+}
+END_TEST
+
+typedef struct rows_seen {
+    uint64_t calls, last, total;
+    int backwards;
+} rows_seen;
+
+static void on_rows(void *ctx, uint64_t done, uint64_t total)
+{
+    rows_seen *r = ctx;
+    if (done < r->last || done > total)
+        r->backwards = 1;
+    r->calls++;
+    r->last = done;
+    r->total = total;
+}
+
+/* Every format reports rows, in order, ending at the image's height. */
+START_TEST(test_write_progress)
+{
+    char *dir = tn_test_tmpdir();
+    float *data = make_data(3);
+    size_t i;
+    ck_assert_ptr_nonnull(dir);
+    for (i = 0; i < NEVERY; ++i) {
+        tn_image img = image_of(data, every[i].channels);
+        rows_seen r = {0, 0, 0, 0};
+        tn_progress pr;
+        char *p = join(dir, every[i].name);
+        pr.fn = on_rows;
+        pr.ctx = &r;
+        ck_assert_int_eq(tn_write_image_progress(p, every[i].format, &img, every[i].bits, &pr),
+                         TN_OK);
+        ck_assert_msg(r.calls >= 1 && !r.backwards, "%s: %llu calls", every[i].name,
+                      (unsigned long long)r.calls);
+        ck_assert_uint_eq(r.last, H);
+        ck_assert_uint_eq(r.total, H);
+        if (every[i].format == TN_FORMAT_PNG) /* one report per row */
+            ck_assert_uint_eq(r.calls, H);
+        free(p);
+    }
+    /* NULL progress and a NULL callback report nothing and still write */
+    {
+        tn_image img = image_of(data, 1);
+        tn_progress none = {NULL, NULL};
+        char *p = join(dir, "q.png");
+        ck_assert_int_eq(tn_write_image_progress(p, TN_FORMAT_PNG, &img, 8, NULL), TN_OK);
+        ck_assert_int_eq(tn_write_image_progress(p, TN_FORMAT_PNG, &img, 8, &none), TN_OK);
+        free(p);
+    }
+    free(data);
     tn_test_rmdir(dir);
 }
 END_TEST
@@ -957,7 +1262,12 @@ static Suite *io_suite(void)
     tcase_add_test(tc, test_overwrite);
     tcase_add_test(tc, test_long_name);
     tcase_add_test(tc, test_fifo);
-    tcase_add_test(tc, test_out_api);
+    tcase_add_test(tc, test_output_api);
+    tcase_add_test(tc, test_output_image);
+    tcase_add_test(tc, test_symlink);
+    tcase_add_test(tc, test_descriptor_names);
+    tcase_add_test(tc, test_fifo_reader_leaves);
+    tcase_add_test(tc, test_write_progress);
     suite_add_tcase(s, tc);
     return s;
 }

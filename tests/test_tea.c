@@ -146,17 +146,46 @@ START_TEST(key_text)
                      TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_key_parse("", &k), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_key_parse(NULL, &k), TN_ERR_INVALID_ARGUMENT);
+    /* Separators: one between each pair of words, the same each time, or none at all. */
+    {
+        static const char *const bad[] = {
+            "a341316c,,c8013ea4,ad90777d,7e95761e", "a341316c:::c8013ea4:ad90777d:7e95761e",
+            "a341316c,c8013ea4,ad90777d,7e95761e,", ",a341316c,c8013ea4,ad90777d,7e95761e",
+            "a341316c,c8013ea4ad90777d7e95761e",    "a341316c,c8013ea4:ad90777d,7e95761e",
+            "0x,a341316cc8013ea4ad90777d7e95761e",  " a341316cc8013ea4ad90777d7e95761e",
+            "a341316cc8013ea4ad90777d7e95761e ",    "0x0xa341316cc8013ea4ad90777d7e9576",
+            "a341316c, c8013ea4, ad90777d, 7e95761e"};
+        size_t i;
+        for (i = 0; i < sizeof bad / sizeof bad[0]; i++)
+            ck_assert_msg(tn_key_parse(bad[i], &k) == TN_ERR_INVALID_ARGUMENT, "'%s' accepted",
+                          bad[i]);
+    }
 }
 END_TEST
 
 START_TEST(status_and_version)
 {
-    int s;
-    for (s = 0; s <= 15; s++) {
+    int s, t;
+    /* Values are pinned: the file-error statuses follow TN_ERR_DISK_FULL in this order. */
+    ck_assert_int_eq(TN_ERR_DISK_FULL, 15);
+    ck_assert_int_eq(TN_ERR_NOT_FOUND, 16);
+    ck_assert_int_eq(TN_ERR_PERMISSION, 17);
+    ck_assert_int_eq(TN_ERR_IS_DIRECTORY, 18);
+    ck_assert_int_eq(TN_ERR_NOT_DIRECTORY, 19);
+    ck_assert_int_eq(TN_ERR_READ_ONLY, 20);
+    ck_assert_int_eq(TN_ERR_NAME_TOO_LONG, 21);
+    ck_assert_int_eq(TN_ERR_NO_READER, 22);
+    ck_assert_int_eq(TN_ERR_BAD_DESCRIPTOR, 23);
+    ck_assert_int_eq(TN_ERR_SYMLINK_LOOP, 24);
+    ck_assert_int_eq(TN_ERR_FILE_TOO_LARGE, 25);
+    for (s = 0; s <= 25; s++) {
         const char *m = tn_strerror((tn_status)s);
         ck_assert_ptr_nonnull(m);
         ck_assert_str_ne(m, "unknown status");
+        for (t = 0; t < s; t++) /* every status says something of its own */
+            ck_assert_str_ne(m, tn_strerror((tn_status)t));
     }
+    ck_assert_str_eq(tn_strerror((tn_status)26), "unknown status");
     ck_assert_str_eq(tn_strerror((tn_status)999), "unknown status");
     ck_assert_uint_eq(tn_version_number(), TN_VERSION_NUMBER);
     ck_assert_ptr_nonnull(strchr(tn_version_string(), '.'));

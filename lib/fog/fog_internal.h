@@ -28,6 +28,7 @@ struct tn_render_params {
     unsigned spp;
     uint32_t frame, frames; /* camera path position (frames 0: no path) */
     unsigned threads;
+    tn_progress progress; /* fn NULL: none */
 };
 
 /* Octaves whose lattice gradients over the whole fog box are tabulated (at most 1028^2 cells). */

@@ -49,6 +49,8 @@ void tn_render_params_default(tn_render_params *p)
     p->frame = 0;
     p->frames = 0;
     p->threads = 0;
+    p->progress.fn = NULL;
+    p->progress.ctx = NULL;
 }
 
 tn_status tn_render_set_size(tn_render_params *p, uint32_t width, uint32_t height)
@@ -79,8 +81,8 @@ tn_status tn_render_set_camera(tn_render_params *p, const float eye[3], const fl
     if (!p || !eye || !at || !(vfov_degrees >= 1.0f && vfov_degrees <= 170.0f))
         return TN_ERR_INVALID_ARGUMENT;
     for (i = 0; i < 3; i++)
-        if (!isfinite(eye[i]) || !isfinite(at[i]) || fabsf(eye[i]) > 1e6f ||
-            fabsf(at[i]) > 1e6f)
+        if (!isfinite(eye[i]) || !isfinite(at[i]) || fabsf(eye[i]) > TN_RENDER_COORD_MAX ||
+            fabsf(at[i]) > TN_RENDER_COORD_MAX)
             return TN_ERR_INVALID_ARGUMENT;
     /* The view must have a horizontal component: "up" is +y. */
     hx = at[0] - eye[0];
@@ -173,6 +175,15 @@ tn_status tn_render_set_threads(tn_render_params *p, unsigned threads)
     if (!p || threads > 256)
         return TN_ERR_INVALID_ARGUMENT;
     p->threads = threads;
+    return TN_OK;
+}
+
+tn_status tn_render_set_progress(tn_render_params *p, const tn_progress *progress)
+{
+    if (!p)
+        return TN_ERR_INVALID_ARGUMENT;
+    p->progress.fn = progress ? progress->fn : NULL;
+    p->progress.ctx = progress ? progress->ctx : NULL;
     return TN_OK;
 }
 

@@ -84,6 +84,7 @@ typedef struct frame_job {
     uint64_t *rays, *steps; /* per tile */
     pthread_mutex_t next_lock;
     size_t next; /* the next tile to take */
+    tn__prog *prog; /* pixels done */
 } frame_job;
 
 /* The camera rays of sample k of the 4 x 4 pixels from (bx, by): fog jitter, directions and
@@ -225,6 +226,7 @@ static void render_tile(void *ctx, size_t task)
     }
     j->rays[task] = t.rays;
     j->steps[task] = t.steps;
+    tn__prog_add(j->prog, (uint64_t)(x1 - x0) * (y1 - y0));
 }
 
 /* A thread's share of a frame: tiles taken one at a time, so that a thread that the machine
@@ -249,6 +251,7 @@ tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *
                           size_t nfloats, tn_render_stats *stats)
 {
     frame_job j;
+    tn__prog prog;
     size_t ntiles, i;
     unsigned workers;
     uint64_t rays = 0, steps = 0;
@@ -297,7 +300,10 @@ tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *
         return TN_ERR_THREAD;
     }
     workers = p->threads ? p->threads : tn_default_threads();
+    tn__prog_init(&prog, &p->progress, (uint64_t)p->width * p->height);
+    j.prog = &prog;
     tn__parallel(workers, (size_t)workers < ntiles ? (size_t)workers : ntiles, render_worker, &j);
+    tn__prog_end(&prog);
     pthread_mutex_destroy(&j.next_lock);
     for (i = 0; i < ntiles; i++) {
         rays += j.rays[i];
