@@ -26,6 +26,8 @@ static int parse_devices(const char *text, unsigned *idx, unsigned *n)
     *n = 0;
     if (!text || strcmp(text, "all") == 0)
         return CLI_OK;
+    if (!*text) /* not "all": an empty list is a mistake, e.g. an unset shell variable */
+        return cli_usage("--devices: expected all or indices like 0,1, got ''");
     while (*p) {
         char item[16];
         size_t len = strcspn(p, ",");
@@ -217,11 +219,11 @@ tn_status cli_gen_stream(cli_gen *g, const tn_stream *s, uint64_t offset, uint64
 }
 
 tn_status cli_gen_noise(cli_gen *g, const tn_noise_params *p, tn_noise_kind kind,
-                        const tn_grid *grid, float *out)
+                        const tn_grid *grid, float *out, const tn_progress *progress)
 {
     if (g->cl)
         return tn_cl_noise_fill(g->cl, TN_CL_ALL, p, kind, grid, out);
-    return tn_noise_fill(p, kind, grid, out, g->threads);
+    return tn_noise_fill_progress(p, kind, grid, out, g->threads, progress);
 }
 
 unsigned cli_gen_devices(const cli_gen *g)

@@ -32,9 +32,10 @@ const char *cli_gen_name(const cli_gen *g);
 tn_status cli_gen_stream(cli_gen *g, const tn_stream *s, uint64_t offset, uint64_t nbytes,
                          tn_cl_sink sink, void *user);
 
-/* A noise image, identical to tn_noise_fill(). */
+/* A noise image, identical to tn_noise_fill(); the C core reports its progress (in samples) to
+ * progress, which may be NULL. */
 tn_status cli_gen_noise(cli_gen *g, const tn_noise_params *p, tn_noise_kind kind,
-                        const tn_grid *grid, float *out);
+                        const tn_grid *grid, float *out, const tn_progress *progress);
 
 /* Mode (a), OpenCL only (TN_ERR_UNSUPPORTED on the C core): the opened devices, device i's
  * description, and a stream from device i alone, as cli_gen_stream. */

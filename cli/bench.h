@@ -4,10 +4,13 @@
 
 #include <stdio.h>
 
+#include "teanoise.h"
+
 typedef struct bench_ctx {
     int quick;        /* smaller sizes, fewer repetitions */
     unsigned threads; /* C core threads (resolved, never 0) */
-    FILE *csv;        /* machine-readable rows, or NULL */
+    tn_output *csv;   /* machine-readable rows (replaced only when the run completes), or NULL */
+    tn_status csv_st; /* the first failed row write */
 } bench_ctx;
 
 double bench_now(void);                /* monotonic seconds */

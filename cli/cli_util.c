@@ -1,26 +1,41 @@
-/* cli_util.c - messages with fixed exit codes, strict number parsing, key options. */
+/* cli_util.c - messages with fixed exit codes, teagen's option errors, strict number parsing,
+ * key options. */
+#define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
+#include <unistd.h>
+#if defined(__linux__)
+#include <sys/random.h>
+#endif
 
 #include "cli.h"
 
-static void vmsg(const char *fmt, va_list ap)
+const char *cli_command;
+
+/* The whole line is formatted first and written at once: stderr is unbuffered, and a line in
+ * pieces could interleave with another process's. */
+static void vmsg(int hint, const char *fmt, va_list ap)
 {
-    fputs("teagen: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    char line[2048];
+    size_t n;
+    int k = vsnprintf(line, sizeof line, fmt, ap);
+    n = k < 0 ? 0 : (size_t)k < sizeof line ? (size_t)k : sizeof line - 1;
+    if (hint)
+        snprintf(line + n, sizeof line - n, "; see 'teagen%s%s --help'", cli_command ? " " : "",
+                 cli_command ? cli_command : "");
+    fprintf(stderr, "teagen: %s\n", line);
 }
 
 int cli_usage(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vmsg(fmt, ap);
+    vmsg(1, fmt, ap);
     va_end(ap);
     return CLI_USAGE;
 }
@@ -29,7 +44,7 @@ int cli_fail(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vmsg(fmt, ap);
+    vmsg(0, fmt, ap);
     va_end(ap);
     return CLI_FAIL;
 }
@@ -38,7 +53,7 @@ void cli_note(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vmsg(fmt, ap);
+    vmsg(0, fmt, ap);
     va_end(ap);
 }
 
@@ -46,28 +61,86 @@ int cli_status(tn_status st, const char *what)
 {
     int usage = st == TN_ERR_INVALID_ARGUMENT || st == TN_ERR_ROUNDS || st == TN_ERR_OVERFLOW ||
                 st == TN_ERR_FORMAT;
-    fprintf(stderr, "teagen: %s: %s\n", what, tn_strerror(st));
-    return usage ? CLI_USAGE : CLI_FAIL;
+    if (usage)
+        return cli_usage("%s: %s", what, tn_strerror(st));
+    return cli_fail("%s: %s", what, tn_strerror(st));
+}
+
+/* The long option named by arg ("--name" or "--name=value"), or NULL. */
+static const struct option *long_named(const char *arg, const struct option *longopts)
+{
+    size_t n;
+    if (strncmp(arg, "--", 2) != 0)
+        return NULL;
+    arg += 2;
+    n = strcspn(arg, "=");
+    for (; longopts->name; longopts++)
+        if (strlen(longopts->name) == n && strncmp(longopts->name, arg, n) == 0)
+            return longopts;
+    return NULL;
+}
+
+int cli_getopt(int argc, char **argv, const char *shortopts, const struct option *longopts)
+{
+    char spec[64], name[3] = {'-', 0, 0};
+    const char *arg, *who = cli_command ? cli_command : "teagen";
+    const struct option *lo;
+    int c;
+    /* A leading ':' makes getopt tell a missing value (':') from an unknown option ('?'). */
+    snprintf(spec, sizeof spec, ":%s", shortopts);
+    opterr = 0;
+    c = getopt_long(argc, argv, spec, longopts, NULL);
+    if (c != '?' && c != ':')
+        return c;
+    arg = optind >= 1 && optind <= argc ? argv[optind - 1] : "";
+    /* A short option's letter is in optopt (its argv element may be a bundle like -xo). */
+    if (strncmp(arg, "--", 2) != 0 && optopt > 0 && optopt < 128 && isalnum(optopt)) {
+        name[1] = (char)optopt;
+        arg = name;
+    }
+    lo = long_named(arg, longopts);
+    if (c == ':')
+        cli_usage("%s: option '%.*s' needs a value", who, (int)strcspn(arg, "="), arg);
+    else if (lo && lo->has_arg == no_argument && strchr(arg, '='))
+        cli_usage("%s: option '--%s' takes no value", who, lo->name);
+    else
+        cli_usage("%s: unknown option '%s'", who, arg);
+    return '?';
+}
+
+/* Digits of base 10 or 16 only: strtoull would also take white space, a sign and, in base 16,
+ * a second "0x". */
+static int parse_digits(const char *s, unsigned base, uint64_t *out)
+{
+    uint64_t v = 0;
+    if (!*s)
+        return -1;
+    for (; *s; s++) {
+        unsigned d;
+        if (*s >= '0' && *s <= '9')
+            d = (unsigned)(*s - '0');
+        else if (base == 16 && *s >= 'a' && *s <= 'f')
+            d = (unsigned)(*s - 'a' + 10);
+        else if (base == 16 && *s >= 'A' && *s <= 'F')
+            d = (unsigned)(*s - 'A' + 10);
+        else
+            return -1;
+        if (v > (UINT64_MAX - d) / base)
+            return -1;
+        v = v * base + d;
+    }
+    *out = v;
+    return 0;
 }
 
 int cli_parse_u64(const char *s, uint64_t *out)
 {
-    char *end;
-    unsigned long long v;
-    int base = 10;
-    /* Decimal, or hex after 0x; never octal (010 is ten), no sign, no white space. */
-    if (s && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
-        s += 2;
-        base = 16;
-    }
-    if (!s || !isxdigit((unsigned char)*s) || (base == 10 && !isdigit((unsigned char)*s)))
+    /* Decimal, or hex after 0x; never octal (010 is ten). */
+    if (!s)
         return -1;
-    errno = 0;
-    v = strtoull(s, &end, base);
-    if (errno || *end)
-        return -1;
-    *out = (uint64_t)v;
-    return 0;
+    if (s[0] == '0' && (s[1] == 'x' || s[1] == 'X'))
+        return parse_digits(s + 2, 16, out);
+    return parse_digits(s, 10, out);
 }
 
 int cli_parse_u32(const char *s, uint32_t *out)
@@ -90,15 +163,21 @@ int cli_parse_uint(const char *s, unsigned lo, unsigned hi, unsigned *out)
 
 int cli_parse_size(const char *s, uint64_t *out)
 {
-    char *end;
-    unsigned long long v;
+    char digits[32];
+    size_t n;
+    uint64_t v;
     unsigned shift = 0;
-    if (!s || !*s || *s < '0' || *s > '9')
+    const char *end;
+    if (!s)
         return -1;
-    errno = 0;
-    v = strtoull(s, &end, 10);
-    if (errno)
+    n = strspn(s, "0123456789");
+    if (n == 0 || n >= sizeof digits)
         return -1;
+    memcpy(digits, s, n);
+    digits[n] = '\0';
+    if (parse_digits(digits, 10, &v))
+        return -1;
+    end = s + n;
     if (*end) {
         switch (*end) {
         case 'k': case 'K': shift = 10; break;
@@ -114,7 +193,7 @@ int cli_parse_size(const char *s, uint64_t *out)
     }
     if (shift && v > (UINT64_MAX >> shift))
         return -1;
-    *out = (uint64_t)v << shift;
+    *out = v << shift;
     return 0;
 }
 
@@ -122,7 +201,8 @@ int cli_parse_float(const char *s, float *out)
 {
     char *end;
     double v;
-    if (!s || !*s || *s == ' ')
+    /* strtod skips any leading white space (tab, newline, vertical tab, ...): refuse it all. */
+    if (!s || !*s || isspace((unsigned char)*s))
         return -1;
     errno = 0;
     v = strtod(s, &end);
@@ -172,17 +252,54 @@ int cli_parse_vec3(const char *s, float v[3])
     return 0;
 }
 
-/* A seed taken from the clock, to be announced once the command is sure to run (so that an
- * error later in the set-up stays a single line). */
+/* A seed taken from the OS, to be announced once the command is sure to run (so that an error
+ * later in the set-up stays a single line). */
 static int pending_note;
 static uint32_t pending_seed;
 
 void cli_announce(void)
 {
     if (pending_note)
-        cli_note("derived key: seed %lu (current time; repeat with --seed %lu)",
+        cli_note("derived key: seed %lu (from the OS; repeat with --seed %lu)",
                  (unsigned long)pending_seed, (unsigned long)pending_seed);
     pending_note = 0;
+}
+
+int cli_os_seed(uint32_t *seed)
+{
+    unsigned char b[4];
+    size_t got = 0;
+    int fd;
+#if defined(__linux__)
+    while (got < sizeof b) {
+        ssize_t n = getrandom(b + got, sizeof b - got, 0);
+        if (n < 0) {
+            if (errno == EINTR)
+                continue;
+            break; /* ENOSYS on old kernels: try the device */
+        }
+        got += (size_t)n;
+    }
+#endif
+    if (got < sizeof b) {
+        got = 0;
+        fd = open("/dev/urandom", O_RDONLY | O_CLOEXEC);
+        while (fd >= 0 && got < sizeof b) {
+            ssize_t n = read(fd, b + got, sizeof b - got);
+            if (n < 0 && errno == EINTR)
+                continue;
+            if (n <= 0)
+                break;
+            got += (size_t)n;
+        }
+        if (fd >= 0)
+            close(fd); /* read-only: nothing to lose */
+    }
+    if (got < sizeof b)
+        return cli_fail("cannot get a random seed from the OS (getrandom, /dev/urandom); give "
+                        "--seed");
+    *seed = (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
+    return CLI_OK;
 }
 
 int cli_parse_rounds(const char *arg, unsigned *out)
@@ -219,8 +336,10 @@ int cli_resolve_key(const cli_keyopt *o, tn_key *out)
     }
     if (strcmp(k, "derived") == 0) {
         uint32_t seed = o->seed;
+        int rc;
         if (!o->have_seed) {
-            seed = (uint32_t)time(NULL);
+            if ((rc = cli_os_seed(&seed)) != CLI_OK)
+                return rc;
             pending_note = 1;
             pending_seed = seed;
         }

@@ -120,9 +120,16 @@ static double baseline(int what, unsigned char *buf, size_t bytes, unsigned thre
 void bench_row(bench_ctx *b, const char *table, const char *name, const char *backend,
                double value, const char *unit, double ratio, const char *ratio_to)
 {
-    if (b->csv)
-        fprintf(b->csv, "%s,%s,%s,%.6g,%s,%.4f,%s\n", table, name, backend, value, unit, ratio,
-                ratio_to);
+    char line[512];
+    int n;
+    if (!b->csv || b->csv_st != TN_OK)
+        return;
+    n = snprintf(line, sizeof line, "%s,%s,%s,%.6g,%s,%.4f,%s\n", table, name, backend, value,
+                 unit, ratio, ratio_to);
+    if (n < 0 || (size_t)n >= sizeof line)
+        b->csv_st = TN_ERR_OVERFLOW;
+    else
+        b->csv_st = tn_output_write(b->csv, line, (size_t)n);
 }
 
 /* Stream fill for each round count against memset and the plain loop, same threads. */
@@ -405,14 +412,22 @@ int cmd_bench(int argc, char **argv)
                                          {"only", required_argument, 0, O_ONLY},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
+    static const struct {
+        const char *name;
+        int (*run)(bench_ctx *b);
+    } tables[] = {{"sweep", table_sweep}, {"paper", table_paper}, {"noise", table_noise},
+                  {"raw", table_raw}};
+    enum { NTABLES = sizeof tables / sizeof tables[0] };
     bench_ctx b;
     const char *csv = NULL, *only = NULL;
-    int c, rc = CLI_OK;
+    int c, rc = CLI_OK, k, ntables = 0, done = 0;
+    cli_progress prog;
+    char label[64];
     double t0 = bench_now();
     struct rusage ru;
     memset(&b, 0, sizeof b);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "h", opts)) != -1) {
         switch (c) {
         case O_QUICK: b.quick = 1; break;
         case O_THREADS:
@@ -431,8 +446,11 @@ int cmd_bench(int argc, char **argv)
         static const char *const known[] = {"sweep", "paper", "noise", "raw", "opencl"};
         char buf[256], *tok, *save = NULL;
         size_t k;
-        if (strlen(only) >= sizeof buf)
+        size_t len = strlen(only);
+        if (len >= sizeof buf)
             return cli_usage("--only: list too long");
+        if (len == 0 || only[0] == ',' || only[len - 1] == ',' || strstr(only, ",,"))
+            return cli_usage("--only: expected tables like sweep,noise, got '%s'", only);
         strcpy(buf, only);
         for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
             for (k = 0; k < sizeof known / sizeof known[0]; k++)
@@ -446,27 +464,45 @@ int cmd_bench(int argc, char **argv)
     if (b.threads == 0)
         b.threads = tn_default_threads();
     if (csv) {
-        b.csv = fopen(csv, "w");
-        if (!b.csv)
-            return cli_fail("%s: %s", csv, strerror(errno));
-        fprintf(b.csv, "table,name,backend,value,unit,ratio,ratio_to\n");
+        static const char head[] = "table,name,backend,value,unit,ratio,ratio_to\n";
+        tn_status st = cli_output_open(&b.csv, csv);
+        if (st != TN_OK)
+            return cli_output_fail(csv, st);
+        b.csv_st = tn_output_write(b.csv, head, sizeof head - 1);
     }
+    /* Progress by tables, when the tables themselves do not show it (stdout not a terminal). */
+    cli_progress_begin(&prog, "bench");
+    if (isatty(STDOUT_FILENO))
+        prog.on = 0;
     printf("teagen bench %s: %u threads, %s run\n", tn_version_string(), b.threads,
            b.quick ? "quick" : "full");
-    if (rc == CLI_OK && wanted(only, "sweep"))
-        rc = table_sweep(&b);
-    if (rc == CLI_OK && wanted(only, "paper"))
-        rc = table_paper(&b);
-    if (rc == CLI_OK && wanted(only, "noise"))
-        rc = table_noise(&b);
-    if (rc == CLI_OK && wanted(only, "raw"))
-        rc = table_raw(&b);
-    if (rc == CLI_OK)
+    for (k = 0; k < NTABLES; k++)
+        ntables += wanted(only, tables[k].name);
+    for (k = 0; k < NTABLES && rc == CLI_OK; k++) {
+        if (!wanted(only, tables[k].name))
+            continue;
+        snprintf(label, sizeof label, "bench: %s table", tables[k].name);
+        cli_progress_label(&prog, label);
+        cli_progress_report(&prog, done, ntables);
+        rc = tables[k].run(&b);
+        cli_progress_report(&prog, ++done, ntables);
+    }
+    if (rc == CLI_OK) {
+        cli_progress_label(&prog, "bench: opencl tables");
         rc = bench_extra(&b, only);
+    }
+    cli_progress_end(&prog);
     if (getrusage(RUSAGE_SELF, &ru) == 0)
         printf("\npeak memory (RSS): %ld MiB; whole run: %.1f s\n", ru.ru_maxrss / 1024,
                bench_now() - t0);
-    if (b.csv && fclose(b.csv) != 0 && rc == CLI_OK)
-        rc = cli_fail("%s: write failed", csv);
+    if (b.csv) {
+        tn_status st = b.csv_st;
+        if (rc == CLI_OK && st == TN_OK)
+            st = cli_output_commit(b.csv);
+        else
+            cli_output_abort(b.csv);
+        if (rc == CLI_OK && st != TN_OK)
+            rc = cli_output_fail(csv, st);
+    }
     return rc;
 }

@@ -1,5 +1,4 @@
 /* cmd_devices.c - teagen devices: every OpenCL device, its identity and its derived key. */
-#include <getopt.h>
 #include <stdlib.h>
 
 #include "cli.h"
@@ -73,7 +72,7 @@ int cmd_devices(int argc, char **argv)
     tn_status st;
     int c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "h", opts)) != -1) {
         switch (c) {
         case O_SEED:
             if (cli_parse_u32(optarg, &seed))

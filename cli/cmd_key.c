@@ -1,7 +1,5 @@
 /* cmd_key.c - teagen key: print a derived key. */
-#include <getopt.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli.h"
 
@@ -9,7 +7,7 @@ static void help(void)
 {
     printf("usage: teagen key [--seed S] [--device D] [--ik HEX]\n\n"
            "Print tn_generate_key(IK, D, S): the paper's device-unique key (16-round TEA).\n"
-           "  --seed S    seed (d1); default: the current UNIX time, printed to stderr\n"
+           "  --seed S    32-bit seed (d1); default: one from the OS, printed to stderr\n"
            "  --device D  device identifier (d0); default 0\n"
            "  --ik HEX    input key, 32 hex digits; default the fixed key a341316c...\n");
 }
@@ -23,10 +21,10 @@ int cmd_key(int argc, char **argv)
                                          {0, 0, 0, 0}};
     tn_key ik = TN_KEY_FIXED, key;
     uint32_t seed = 0, device = 0;
-    int have_seed = 0, c;
+    int have_seed = 0, c, rc;
     char hex[33];
     optind = 1;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "h", opts)) != -1) {
         switch (c) {
         case 's':
             if (cli_parse_u32(optarg, &seed))
@@ -48,11 +46,13 @@ int cmd_key(int argc, char **argv)
     if (optind < argc)
         return cli_usage("key: unexpected argument '%s'", argv[optind]);
     if (!have_seed) {
-        seed = (uint32_t)time(NULL);
-        cli_note("seed %lu (current time)", (unsigned long)seed);
+        if ((rc = cli_os_seed(&seed)) != CLI_OK)
+            return rc;
+        cli_note("seed %lu (from the OS; repeat with --seed %lu)", (unsigned long)seed,
+                 (unsigned long)seed);
     }
     key = tn_generate_key(ik, device, seed);
     tn_key_format(&key, hex);
-    printf("%s\n", hex);
-    return fflush(stdout) == 0 ? CLI_OK : cli_fail("could not write to standard output");
+    printf("%s\n", hex); /* a lost write is reported by main */
+    return CLI_OK;
 }

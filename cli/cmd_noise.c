@@ -1,5 +1,4 @@
 /* cmd_noise.c - teagen noise: white, gradient or fBm noise images. */
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,20 +11,26 @@ static void help(void)
     printf("usage: teagen noise white|gradient|fbm [--size WxH] [--scale F] [--octaves N]\n"
            "                  [--lacunarity L] [--gain G] [--rounds N] [--key fixed|derived|HEX]\n"
            "                  [--seed S] [--device D] [--period P] [--z Z] [--x0 X] [--y0 Y]\n"
-           "                  [--bits 8|16] [--threads T] [--backend B] [--devices L] -o FILE\n\n"
+           "                  [--bits 8|16] [--threads T] [--backend B] [--devices L]\n"
+           "                  [--format F] [--force] -o FILE|-\n\n"
            "Pixel (i, j) samples the noise at (x0 + i*scale, y0 + j*scale) lattice units (and z,\n"
-           "if given, for 3D noise). The format follows the extension: .png and .pgm map [-1, 1]\n"
-           "to black..white; .exr, .npy (float32) and .raw (float32 LE) keep the values.\n\n"
+           "if given, for 3D noise). The format follows the extension, or --format: png and pgm\n"
+           "map [-1, 1] to black..white; exr, npy (float32) and raw (float32 LE) keep the values.\n\n"
            "  --size WxH      image size (default 512x512, at most 16777216 a side)\n"
            "  --scale F       lattice units per pixel (default 1 for white, 1/32 otherwise)\n"
            "  --octaves N     fBm octaves 1..32 (default 6); --lacunarity (2), --gain (0.5)\n"
            "  --rounds N      TEA rounds per lattice hash, 1..64 (default 4, the paper's visual\n"
-           "                  quality; streams default to 8 because statistics need more)\n"
+           "                  quality; 6 for white noise, whose values need 5 to be flat;\n"
+           "                  streams default to 8 because statistics need more)\n"
            "  --key K         fixed (default), derived, or 32 hex digits; --seed, --device\n"
            "  --period P      tile every P lattice cells (seamless when W*scale = P)\n"
            "  --z Z           3D noise: the slice z\n"
            "  --bits B        PNG/PGM grey depth, 8 (default) or 16\n"
-           "  --backend B     cpu, opencl or auto (default auto); --devices as for raw\n");
+           "  --backend B     cpu, opencl or auto (default auto); --devices as for raw\n"
+           "  --format F      png, exr, pgm, npy or raw, whatever the extension; needed for -o -\n"
+           "  -o FILE|-       the image (written whole, then renamed; links are followed; devices,\n"
+           "                  FIFOs and /dev/stdout are written in place); - is stdout\n"
+           "  --force         write to stdout even when it is a terminal\n");
 }
 
 static int parse_kind(const char *s, tn_noise_kind *k)
@@ -41,10 +46,27 @@ static int parse_kind(const char *s, tn_noise_kind *k)
     return 0;
 }
 
+int cli_parse_format(const char *s, tn_format *f)
+{
+    static const struct {
+        const char *name;
+        tn_format f;
+    } names[] = {{"png", TN_FORMAT_PNG}, {"exr", TN_FORMAT_EXR}, {"pgm", TN_FORMAT_PGM},
+                 {"npy", TN_FORMAT_NPY}, {"raw", TN_FORMAT_RAW}};
+    size_t i;
+    for (i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (strcmp(s, names[i].name) == 0) {
+            *f = names[i].f;
+            return 0;
+        }
+    return -1;
+}
+
 int cmd_noise(int argc, char **argv)
 {
     enum { O_SIZE = 256, O_SCALE, O_OCT, O_LAC, O_GAIN, O_ROUNDS, O_KEY, O_SEED, O_DEVICE,
-           O_PERIOD, O_Z, O_X0, O_Y0, O_BITS, O_THREADS, O_BACKEND, O_DEVICES };
+           O_PERIOD, O_Z, O_X0, O_Y0, O_BITS, O_THREADS, O_BACKEND, O_DEVICES, O_FORMAT,
+           O_FORCE };
     static const struct option opts[] = {
         {"size", required_argument, 0, O_SIZE},       {"scale", required_argument, 0, O_SCALE},
         {"octaves", required_argument, 0, O_OCT},     {"lacunarity", required_argument, 0, O_LAC},
@@ -55,6 +77,7 @@ int cmd_noise(int argc, char **argv)
         {"y0", required_argument, 0, O_Y0},           {"bits", required_argument, 0, O_BITS},
         {"threads", required_argument, 0, O_THREADS}, {"backend", required_argument, 0, O_BACKEND},
         {"devices", required_argument, 0, O_DEVICES}, {"output", required_argument, 0, 'o'},
+        {"format", required_argument, 0, O_FORMAT},   {"force", no_argument, 0, O_FORCE},
         {"help", no_argument, 0, 'h'},                {0, 0, 0, 0}};
     tn_noise_params p;
     tn_noise_kind kind;
@@ -62,11 +85,14 @@ int cmd_noise(int argc, char **argv)
     cli_keyopt ko = {0};
     uint32_t w = 512, h = 512;
     float scale = 0.0f, z = 0.0f, x0 = 0.0f, y0 = 0.0f;
-    int have_scale = 0, have_z = 0, c, rc;
+    int have_scale = 0, have_z = 0, have_rounds = 0, force = 0, c, rc;
     unsigned bits = 8, threads = 0;
     const char *out = NULL, *backend = "auto", *devices = "all";
-    tn_format fmt;
+    tn_format fmt = TN_FORMAT_NONE;
     cli_gen *gen = NULL;
+    tn_output *o = NULL;
+    cli_progress prog;
+    tn_progress pr;
     float *data;
     size_t n, i;
     tn_status st;
@@ -74,7 +100,7 @@ int cmd_noise(int argc, char **argv)
 
     tn_noise_params_default(&p);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:h", opts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:h", opts)) != -1) {
         switch (c) {
         case O_SIZE:
             if (cli_parse_dims(optarg, &w, &h))
@@ -100,6 +126,7 @@ int cmd_noise(int argc, char **argv)
         case O_ROUNDS:
             if (cli_parse_rounds(optarg, &p.rounds) != CLI_OK)
                 return CLI_USAGE;
+            have_rounds = 1;
             break;
         case O_KEY: ko.key = optarg; break;
         case O_SEED:
@@ -137,6 +164,11 @@ int cmd_noise(int argc, char **argv)
             break;
         case O_BACKEND: backend = optarg; break;
         case O_DEVICES: devices = optarg; break;
+        case O_FORMAT:
+            if (cli_parse_format(optarg, &fmt))
+                return cli_usage("--format: expected png, exr, pgm, npy or raw, got '%s'", optarg);
+            break;
+        case O_FORCE: force = 1; break;
         case 'o': out = optarg; break;
         case 'h': help(); return CLI_OK;
         default: return CLI_USAGE;
@@ -150,13 +182,22 @@ int cmd_noise(int argc, char **argv)
         return cli_usage("noise: unexpected argument '%s'", argv[optind + 1]);
     if (!out || !*out)
         return cli_usage("noise: give the output file with -o FILE.{png,exr,pgm,npy,raw}");
-    fmt = tn_format_from_path(out);
+    if (strcmp(out, "-") == 0 && fmt == TN_FORMAT_NONE)
+        return cli_usage("noise: -o - (stdout) needs --format png|exr|pgm|npy|raw");
     if (fmt == TN_FORMAT_NONE)
-        return cli_usage("%s: unknown extension (use .png, .exr, .pgm, .npy or .raw)", out);
+        fmt = tn_format_from_path(out);
+    if (fmt == TN_FORMAT_NONE)
+        return cli_usage("%s: unknown extension (use .png, .exr, .pgm, .npy or .raw, or --format)",
+                         out);
     if (bits == 16 && fmt != TN_FORMAT_PNG && fmt != TN_FORMAT_PGM)
-        return cli_usage("--bits applies to .png and .pgm only");
+        return cli_usage("--bits applies to png and pgm only");
     if (p.period && (floorf(p.lacunarity) != p.lacunarity || p.lacunarity > 65536.0f))
         return cli_usage("--period needs an integer --lacunarity (at most 65536)");
+    /* Hashes used directly as values need more rounds than gradients (docs/QUALITY.md). */
+    if (kind == TN_NOISE_WHITE && !have_rounds)
+        p.rounds = TN_ROUNDS_WHITE_DEFAULT;
+    if (strcmp(out, "-") == 0 && (rc = cli_refuse_terminal(force)) != CLI_OK)
+        return rc;
     if ((rc = cli_resolve_key(&ko, &p.key)) != CLI_OK)
         return rc;
     if ((st = tn_noise_params_check(&p)) != TN_OK)
@@ -178,10 +219,20 @@ int cmd_noise(int argc, char **argv)
         free(data);
         return rc;
     }
+    /* The target first, so that a wrong path fails before the work. */
+    if ((st = cli_output_open(&o, out)) != TN_OK) {
+        cli_gen_close(gen);
+        free(data);
+        return cli_output_fail(out, st);
+    }
     cli_announce();
-    st = cli_gen_noise(gen, &p, kind, &g, data);
+    cli_progress_begin(&prog, "noise: computing");
+    pr = cli_progress_fn(&prog);
+    st = cli_gen_noise(gen, &p, kind, &g, data, &pr);
     cli_gen_close(gen);
     if (st != TN_OK) {
+        cli_progress_end(&prog);
+        cli_output_abort(o);
         free(data);
         return cli_status(st, "generating noise");
     }
@@ -192,9 +243,17 @@ int cmd_noise(int argc, char **argv)
     img.height = h;
     img.channels = 1;
     img.data = data;
-    st = tn_write_image(out, fmt, &img, bits);
+    cli_progress_label(&prog, "noise: writing");
+    st = tn_output_write_image(o, fmt, &img, bits, &pr);
+    cli_progress_end(&prog);
     free(data);
+    if (st == TN_OK)
+        st = cli_output_commit(o);
+    else
+        cli_output_abort(o);
+    if (st == TN_ERR_NO_READER) /* the pipe's or FIFO's reader stopped: a quiet end, as raw */
+        return CLI_OK;
     if (st != TN_OK)
-        return cli_fail("%s: %s", out, tn_strerror(st));
+        return cli_output_fail(out, st);
     return CLI_OK;
 }

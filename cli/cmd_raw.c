@@ -2,7 +2,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <getopt.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -10,84 +9,42 @@
 
 #include "backend.h"
 #include "cli.h"
-#include "io_internal.h" /* atomic output files, shared with the image writers */
 
 static void help(void)
 {
     printf("usage: teagen raw [--rounds N] [--key fixed|derived|HEX] [--seed S] [--device D]\n"
            "                  [--counter C] [--bytes N] [--threads T] [-o FILE|-]\n"
-           "                  [--backend cpu|opencl|auto] [--devices all|LIST]\n\n"
+           "                  [--backend cpu|opencl|auto] [--devices all|LIST] [--force]\n\n"
            "Write the TEA counter-mode stream: block c = TEA((c mod 2^32, c div 2^32), key) gives\n"
            "two little-endian 32-bit words. Without --bytes it streams until the reader stops,\n"
-           "e.g. teagen raw | dieharder -g 200 -a\n\n"
+           "e.g. teagen raw | dieharder -g 200 -a. A reader that stops ends it quietly (status 0).\n\n"
            "  --rounds N     TEA rounds 1..64 (default 8: counter-mode TEA passes TestU01 Crush\n"
            "                 from 6 rounds and fails it at 5, so 8 keeps a margin; noise uses 4,\n"
            "                 where only the look matters)\n"
            "  --key K        fixed (Zafar et al.'s key, default), derived, or 32 hex digits\n"
-           "  --seed S       seed of the derived key (default: current time, printed)\n"
+           "  --seed S       32-bit seed of the derived key (default: one from the OS, printed)\n"
            "  --device D     device identifier of the derived key (default 0)\n"
            "  --counter C    first block counter (default 0)\n"
            "  --bytes N      stop after N bytes; K, M, G, T suffixes (powers of 2)\n"
            "  --threads T    C core threads (default: all cores)\n"
-           "  -o FILE        output file (written whole, then renamed; default stdout)\n"
+           "  -o FILE        output file (written whole, then renamed; links are followed;\n"
+           "                 devices, FIFOs and /dev/stdout are written in place); default -:\n"
+           "                 stdout, which must not be a terminal unless --force\n"
            "  --backend B    cpu, opencl or auto (default auto)\n"
            "  --devices L    OpenCL devices: all or indices like 0,1 (see teagen devices)\n"
            "  --per-device P one stream per OpenCL device into P<index>.bin, each under the key\n"
-           "                 derived from that device's identifier and --seed (needs --bytes)\n");
-}
-
-/* An interrupted run (Ctrl-C, kill, hang-up) removes its temporary file before it dies, so no
- * partial output is left behind; the path is set only while such a file exists. */
-static const char *volatile interrupted_tmp;
-
-static void on_signal(int sig)
-{
-    const char *t = interrupted_tmp;
-    if (t)
-        unlink(t);
-    signal(sig, SIG_DFL);
-    raise(sig);
-}
-
-static void guard_signals(const char *tmp)
-{
-    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
-    struct sigaction sa;
-    size_t i;
-    interrupted_tmp = tmp;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    for (i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
-        sigaction(sigs[i], &sa, NULL);
-}
-
-/* Commit or abort the output with those signals held, so that a signal cannot land between
- * the rename and forgetting the temporary name. */
-static tn_status finish_file(tn__out *f, int ok)
-{
-    sigset_t all, old;
-    tn_status st = TN_OK;
-    sigemptyset(&all);
-    sigaddset(&all, SIGINT);
-    sigaddset(&all, SIGTERM);
-    sigaddset(&all, SIGHUP);
-    sigprocmask(SIG_BLOCK, &all, &old);
-    if (ok)
-        st = tn__out_commit(f);
-    else
-        tn__out_abort(f);
-    interrupted_tmp = NULL;
-    sigprocmask(SIG_SETMASK, &old, NULL);
-    return st;
+           "                 derived from that device's identifier and --seed (needs --bytes)\n"
+           "  --force        write to stdout even when it is a terminal\n");
 }
 
 /* Where the stream goes: the output file, or standard output; what went wrong writing. */
 typedef struct raw_sink {
-    tn__out *file; /* NULL: standard output */
+    tn_output *file; /* NULL: standard output */
     tn_status file_st;
     int err;     /* errno of a failed write to standard output */
     int stopped; /* the reader went away (EPIPE): a quiet end */
+    cli_progress *prog; /* bytes written, of total (NULL: none) */
+    uint64_t done, total;
 } raw_sink;
 
 static int write_all(int fd, const unsigned char *buf, size_t n);
@@ -96,7 +53,13 @@ static tn_status raw_write(void *user, const void *data, size_t n)
 {
     raw_sink *o = user;
     if (o->file) {
-        o->file_st = tn__out_write(o->file, data, n);
+        o->file_st = tn_output_write(o->file, data, n);
+        if (o->file_st == TN_ERR_NO_READER) /* a FIFO's reader stopped, as head does */
+            o->stopped = 1;
+        if (o->file_st == TN_OK && o->prog) {
+            o->done += n;
+            cli_progress_report(o->prog, o->done, o->total);
+        }
         return o->file_st;
     }
     o->err = write_all(STDOUT_FILENO, data, n);
@@ -124,31 +87,32 @@ static int write_all(int fd, const unsigned char *buf, size_t n)
 int cmd_raw(int argc, char **argv)
 {
     enum { O_ROUNDS = 256, O_KEY, O_SEED, O_DEVICE, O_COUNTER, O_BYTES, O_THREADS, O_BACKEND,
-           O_DEVICES, O_PER_DEVICE };
+           O_DEVICES, O_PER_DEVICE, O_FORCE };
     static const struct option opts[] = {
         {"rounds", required_argument, 0, O_ROUNDS},   {"key", required_argument, 0, O_KEY},
         {"seed", required_argument, 0, O_SEED},       {"device", required_argument, 0, O_DEVICE},
         {"counter", required_argument, 0, O_COUNTER}, {"bytes", required_argument, 0, O_BYTES},
         {"threads", required_argument, 0, O_THREADS}, {"backend", required_argument, 0, O_BACKEND},
         {"devices", required_argument, 0, O_DEVICES}, {"output", required_argument, 0, 'o'},
-        {"per-device", required_argument, 0, O_PER_DEVICE},
+        {"per-device", required_argument, 0, O_PER_DEVICE}, {"force", no_argument, 0, O_FORCE},
         {"help", no_argument, 0, 'h'},                {0, 0, 0, 0}};
     cli_keyopt ko = {0};
     tn_stream s;
     uint64_t bytes = 0;
-    int have_bytes = 0, c, rc = CLI_OK;
+    int have_bytes = 0, force = 0, c, rc = CLI_OK;
     unsigned threads = 0;
     const char *out = NULL, *backend = "auto", *devices = "all", *per_device = NULL;
     cli_gen *gen = NULL;
-    tn__out file;
-    raw_sink sink = {NULL, TN_OK, 0, 0};
+    tn_output *file = NULL;
+    raw_sink sink = {NULL, TN_OK, 0, 0, NULL, 0, 0};
+    cli_progress prog;
     tn_status st;
     int to_file;
 
     s.rounds = TN_ROUNDS_STREAM_DEFAULT;
     s.counter = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:h", opts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:h", opts)) != -1) {
         switch (c) {
         case O_ROUNDS:
             if (cli_parse_rounds(optarg, &s.rounds) != CLI_OK)
@@ -180,6 +144,7 @@ int cmd_raw(int argc, char **argv)
         case O_BACKEND: backend = optarg; break;
         case O_DEVICES: devices = optarg; break;
         case O_PER_DEVICE: per_device = optarg; break;
+        case O_FORCE: force = 1; break;
         case 'o': out = optarg; break;
         case 'h': help(); return CLI_OK;
         default: return CLI_USAGE;
@@ -203,39 +168,48 @@ int cmd_raw(int argc, char **argv)
             return cli_usage("--per-device names its own files; drop -o");
         return cli_raw_per_device(per_device, backend, devices, &ko, &s, bytes);
     }
+    if (!to_file && (rc = cli_refuse_terminal(force)) != CLI_OK)
+        return rc;
     if ((rc = cli_resolve_key(&ko, &s.key)) != CLI_OK)
         return rc;
     if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK)
         return rc;
     if (to_file) {
-        st = tn__out_open(&file, out);
+        st = cli_output_open(&file, out);
         if (st != TN_OK) {
             cli_gen_close(gen);
-            return cli_fail("%s: %s", out, tn_strerror(st));
+            return cli_output_fail(out, st);
         }
-        if (file.tmp)
-            guard_signals(file.tmp);
-        sink.file = &file;
-    } else {
-        /* A reader that stops (head, dieharder) ends the run quietly: EPIPE, not SIGPIPE. */
-        signal(SIGPIPE, SIG_IGN);
+        sink.file = file;
+        if (have_bytes) {
+            cli_progress_begin(&prog, "raw");
+            sink.prog = &prog;
+            sink.total = bytes;
+        }
     }
     cli_announce();
     /* Without --bytes (0): endless, until the reader stops. The OpenCL devices compute the next
-     * chunks while one is written. */
+     * chunks while one is written. A reader that stops (head, dieharder) ends the run quietly:
+     * SIGPIPE is ignored, so that shows as EPIPE. */
     st = cli_gen_stream(gen, &s, 0, have_bytes ? bytes : 0, raw_write, &sink);
+    if (sink.prog)
+        cli_progress_end(sink.prog);
     if (st != TN_OK && !sink.stopped) {
         if (sink.file_st != TN_OK)
-            rc = cli_fail("%s: %s", out, tn_strerror(sink.file_st));
+            rc = cli_output_fail(out, sink.file_st);
         else if (sink.err)
             rc = cli_fail("standard output: %s", strerror(sink.err));
         else
             rc = cli_status(st, "generating the stream");
     }
     if (to_file) {
-        st = finish_file(&file, rc == CLI_OK);
-        if (rc == CLI_OK && st != TN_OK)
-            rc = cli_fail("%s: %s", out, tn_strerror(st));
+        if (rc == CLI_OK && !sink.stopped) {
+            st = cli_output_commit(file);
+            if (st != TN_OK && st != TN_ERR_NO_READER)
+                rc = cli_output_fail(out, st);
+        } else {
+            cli_output_abort(file);
+        }
     }
     cli_gen_close(gen);
     return rc;

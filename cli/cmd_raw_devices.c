@@ -3,11 +3,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "backend.h"
 #include "cli.h"
-#include "io_internal.h"
 
 /* The input key of the derivation, and the seed. Returns 0 or an exit code. */
 static int resolve(const cli_keyopt *ko, tn_key *ik, uint32_t *seed)
@@ -21,20 +19,23 @@ static int resolve(const cli_keyopt *ko, tn_key *ik, uint32_t *seed)
                          " or --key HEX for the input key");
     else if (tn_key_parse(ko->key, ik) != TN_OK)
         return cli_usage("--key: expected fixed, derived or 32 hex digits, got '%s'", ko->key);
-    *seed = ko->have_seed ? ko->seed : (uint32_t)time(NULL);
-    return CLI_OK;
+    if (ko->have_seed) {
+        *seed = ko->seed;
+        return CLI_OK;
+    }
+    return cli_os_seed(seed);
 }
 
 /* The sink of a device's stream: its output file; a write error is kept to be reported. */
 typedef struct file_sink {
-    tn__out *out;
+    tn_output *out;
     tn_status write_st;
 } file_sink;
 
 static tn_status to_file(void *user, const void *data, size_t n)
 {
     file_sink *f = user;
-    f->write_st = tn__out_write(f->out, data, n);
+    f->write_st = tn_output_write(f->out, data, n);
     return f->write_st;
 }
 
@@ -45,7 +46,7 @@ static int one_device(cli_gen *g, unsigned i, const char *prefix, const tn_key *
 {
     tn_cl_device_info info;
     tn_stream s = *base;
-    tn__out out;
+    tn_output *out = NULL;
     file_sink f;
     char path[4096], hex[33];
     tn_status st = cli_gen_device_info(g, i, &info);
@@ -55,19 +56,19 @@ static int one_device(cli_gen *g, unsigned i, const char *prefix, const tn_key *
         return cli_usage("--per-device: prefix too long");
     s.key = tn_generate_key(*ik, info.d0, seed);
     tn_key_format(&s.key, hex);
-    if ((st = tn__out_open(&out, path)) != TN_OK)
-        return cli_fail("%s: %s", path, tn_strerror(st));
-    f.out = &out;
+    if ((st = cli_output_open(&out, path)) != TN_OK)
+        return cli_output_fail(path, st);
+    f.out = out;
     f.write_st = TN_OK;
     st = cli_gen_device_stream(g, i, &s, 0, bytes, to_file, &f);
     if (st != TN_OK) {
-        tn__out_abort(&out);
+        cli_output_abort(out);
         if (f.write_st != TN_OK)
-            return cli_fail("%s: %s", path, tn_strerror(f.write_st));
+            return cli_output_fail(path, f.write_st);
         return cli_status(st, "generating the stream");
     }
-    if ((st = tn__out_commit(&out)) != TN_OK)
-        return cli_fail("%s: %s", path, tn_strerror(st));
+    if ((st = cli_output_commit(out)) != TN_OK)
+        return cli_output_fail(path, st);
     cli_note("%s: device %u (%s), d0 0x%08lx, key %s", path, info.index, info.identity,
              (unsigned long)info.d0, hex);
     return CLI_OK;
@@ -94,7 +95,7 @@ int cli_raw_per_device(const char *prefix, const char *backend, const char *devi
         return rc;
     /* Said only once the devices are open, so a failed set-up stays one line. */
     if (!ko->have_seed)
-        cli_note("per-device keys: seed %lu (current time; repeat with --seed %lu)",
+        cli_note("per-device keys: seed %lu (from the OS; repeat with --seed %lu)",
                  (unsigned long)seed, (unsigned long)seed);
     n = cli_gen_devices(g);
     for (i = 0; i < n && rc == CLI_OK; i++)

@@ -1,10 +1,9 @@
 /* cmd_render.c - teagen render: the paper's fog scene to PNG or EXR, one frame or a camera path. */
 #define _POSIX_C_SOURCE 200809L
-#include <getopt.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "cli.h"
 
@@ -14,9 +13,10 @@ static void help(void)
            "                   [--seed S] [--eye X,Y,Z --at X,Y,Z] [--fov DEG] [--frames N]\n"
            "                   [--spp N] [--noise gradient|fbm] [--octaves N] [--density D]\n"
            "                   [--no-jitter] [--fog-shadows] [--threads T] [--stats]\n"
-           "                   -o FILE.{png,exr}\n\n"
+           "                   [--format F] [--force] -o FILE.{png,exr,npy,raw}|-\n\n"
            "Ray traces Sebald's scene (floor, rusty mirror box, glass crystal, point light, sky)\n"
-           "with Embree 3 and ray-marches TEA-noise fog over the floor. PNG is sRGB, EXR linear.\n\n"
+           "with Embree 3 and ray-marches TEA-noise fog over the floor. PNG is sRGB; EXR, NPY and\n"
+           "RAW (float32 LE, RGB interleaved) are linear.\n\n"
            "  --width W, --height H  image size (default 1080x720; at most 16384 a side and\n"
            "                  2^26 pixels)\n"
            "  --step S        fog march step in world units, 0.0001..100 (default 0.05; the\n"
@@ -30,13 +30,18 @@ static void help(void)
            "  --rounds N      TEA rounds of every hash, 1..64 (default 4)\n"
            "  --key K         fixed (default), derived, or 32 hex digits; --seed S and\n"
            "                  --device D derive a key (as for teagen noise)\n"
-           "  --eye X,Y,Z     camera position (default 7,9.2,-6); --at X,Y,Z target (0,4,0)\n"
+           "  --eye X,Y,Z     camera position (default 7,9.2,-6); --at X,Y,Z target (0,4,0);\n"
+           "                  each coordinate within +-1000000\n"
            "  --fov DEG       vertical field of view, 1..170 (default 60)\n"
            "  --frames N      N frames of a camera orbit about the target, written as\n"
-           "                  FILE_0000.png, FILE_0001.png, ...\n"
+           "                  FILE_0000.png, FILE_0001.png, ... (with -o -, one after another)\n"
            "  --spp N         samples per pixel, 1..256 (default 1)\n"
            "  --threads T     threads, 1..256 (default: every core)\n"
-           "  --stats         print rays and fog steps per frame on stderr\n");
+           "  --stats         print rays and fog steps per frame on stderr\n"
+           "  --format F      png, exr, npy or raw, whatever the extension; needed for -o -\n"
+           "  -o FILE|-       the image (written whole, then renamed; links are followed; devices,\n"
+           "                  FIFOs and /dev/stdout are written in place); - is stdout\n"
+           "  --force         write to stdout even when it is a terminal\n");
 }
 
 /* The file name of frame i: FILE_%04u with the extension kept. */
@@ -50,28 +55,6 @@ static char *frame_path(const char *path, unsigned i)
     return s;
 }
 
-/* The output's folder must exist and be writable, checked before minutes of rendering. */
-static int check_folder(const char *path)
-{
-    const char *slash = strrchr(path, '/');
-    char *dir;
-    int ok;
-    if (!slash)
-        return access(".", W_OK) == 0 ? 0 : -1;
-    dir = malloc((size_t)(slash - path) + 2);
-    if (!dir)
-        return -1;
-    if (slash == path)
-        strcpy(dir, "/");
-    else {
-        memcpy(dir, path, (size_t)(slash - path));
-        dir[slash - path] = '\0';
-    }
-    ok = access(dir, W_OK) == 0;
-    free(dir);
-    return ok ? 0 : -1;
-}
-
 static double now(void)
 {
     struct timespec ts;
@@ -82,7 +65,8 @@ static double now(void)
 
 typedef struct opts {
     uint32_t w, h;
-    int have_step, no_fog, jitter, fog_shadows, have_eye, have_at, stats;
+    int have_step, no_fog, jitter, fog_shadows, have_eye, have_at, stats, force;
+    tn_format format;
     float step, fov, density, eye[3], at[3];
     unsigned rounds, frames, spp, threads, octaves;
     tn_noise_kind noise;
@@ -93,7 +77,8 @@ typedef struct opts {
 static int parse(int argc, char **argv, opts *o)
 {
     enum { O_W = 256, O_H, O_STEP, O_NOFOG, O_ROUNDS, O_KEY, O_SEED, O_DEVICE, O_EYE, O_AT,
-           O_FOV, O_FRAMES, O_SPP, O_NOISE, O_OCT, O_DENS, O_NOJIT, O_FSH, O_THREADS, O_STATS };
+           O_FOV, O_FRAMES, O_SPP, O_NOISE, O_OCT, O_DENS, O_NOJIT, O_FSH, O_THREADS, O_STATS,
+           O_FORMAT, O_FORCE };
     static const struct option lopts[] = {
         {"width", required_argument, 0, O_W},       {"height", required_argument, 0, O_H},
         {"step", required_argument, 0, O_STEP},     {"no-fog", no_argument, 0, O_NOFOG},
@@ -106,11 +91,11 @@ static int parse(int argc, char **argv, opts *o)
         {"no-jitter", no_argument, 0, O_NOJIT},     {"fog-shadows", no_argument, 0, O_FSH},
         {"threads", required_argument, 0, O_THREADS}, {"stats", no_argument, 0, O_STATS},
         {"output", required_argument, 0, 'o'},      {"help", no_argument, 0, 'h'},
+        {"format", required_argument, 0, O_FORMAT}, {"force", no_argument, 0, O_FORCE},
         {0, 0, 0, 0}};
-    int c;
+    int c, i;
     optind = 1;
-    opterr = 0; /* our own one-line messages */
-    while ((c = getopt_long(argc, argv, ":o:h", lopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:h", lopts)) != -1) {
         switch (c) {
         case O_W:
         case O_H: {
@@ -146,6 +131,11 @@ static int parse(int argc, char **argv, opts *o)
             if (cli_parse_vec3(optarg, c == O_EYE ? o->eye : o->at))
                 return cli_usage("--%s: expected X,Y,Z, got '%s'", c == O_EYE ? "eye" : "at",
                                  optarg);
+            for (i = 0; i < 3; i++)
+                if (fabsf((c == O_EYE ? o->eye : o->at)[i]) > TN_RENDER_COORD_MAX)
+                    return cli_usage("--%s: each coordinate must lie within +-%.0f, got '%s'",
+                                     c == O_EYE ? "eye" : "at", (double)TN_RENDER_COORD_MAX,
+                                     optarg);
             *(c == O_EYE ? &o->have_eye : &o->have_at) = 1;
             break;
         case O_FOV:
@@ -184,11 +174,14 @@ static int parse(int argc, char **argv, opts *o)
                 return cli_usage("--threads: expected 1..256, got '%s'", optarg);
             break;
         case O_STATS: o->stats = 1; break;
+        case O_FORMAT:
+            if (cli_parse_format(optarg, &o->format))
+                return cli_usage("--format: expected png, exr, npy or raw, got '%s'", optarg);
+            break;
+        case O_FORCE: o->force = 1; break;
         case 'o': o->out = optarg; break;
         case 'h': help(); return -1;
-        case ':': return cli_usage("render: %s needs a value", argv[optind - 1]);
-        default: return cli_usage("render: unknown option '%s' (see teagen render --help)",
-                                  argv[optind - 1]);
+        default: return CLI_USAGE;
         }
     }
     if (optind < argc)
@@ -197,6 +190,13 @@ static int parse(int argc, char **argv, opts *o)
         return cli_usage("render: --step and --no-fog exclude each other");
     if (!o->out || !*o->out)
         return cli_usage("render: give the output file with -o FILE.png or -o FILE.exr");
+    if (strcmp(o->out, "-") == 0 && o->format == TN_FORMAT_NONE)
+        return cli_usage("render: -o - (stdout) needs --format png|exr|npy|raw");
+    if (o->format == TN_FORMAT_NONE)
+        o->format = tn_format_from_path(o->out);
+    if (o->format == TN_FORMAT_PGM || o->format == TN_FORMAT_NONE)
+        return cli_usage("%s: render writes RGB as .png, .exr, .npy or .raw (or --format)",
+                         o->out);
     return CLI_OK;
 }
 
@@ -218,7 +218,7 @@ static int to_params(const opts *o, tn_render_params *p)
         if (o->have_at)
             at[i] = o->at[i];
     }
-    if (tn_render_set_camera(p, eye, at, o->fov) != TN_OK)
+    if (tn_render_set_camera(p, eye, at, o->fov) != TN_OK) /* coordinates were checked */
         return cli_usage("render: --eye and --at must differ horizontally (the camera's up is +y)");
     if ((st = tn_render_set_fog(p, !o->no_fog, o->step)) != TN_OK ||
         (st = tn_render_set_fog_noise(p, o->noise, o->octaves)) != TN_OK ||
@@ -232,8 +232,8 @@ static int to_params(const opts *o, tn_render_params *p)
     return CLI_OK;
 }
 
-static tn_status write_frame(const char *path, tn_format fmt, float *rgb, float *tmp, uint32_t w,
-                             uint32_t h)
+static tn_status write_frame(tn_output *out, tn_format fmt, float *rgb, float *tmp,
+                             uint32_t w, uint32_t h, const tn_progress *pr)
 {
     tn_image img;
     size_t n = (size_t)w * h * 3u;
@@ -246,7 +246,7 @@ static tn_status write_frame(const char *path, tn_format fmt, float *rgb, float 
         tn_render_encode_srgb(tmp, n);
         img.data = tmp;
     }
-    return tn_write_image(path, fmt, &img, 8);
+    return tn_output_write_image(out, fmt, &img, 8, pr);
 }
 
 int cmd_render(int argc, char **argv)
@@ -254,13 +254,15 @@ int cmd_render(int argc, char **argv)
     opts o;
     tn_render_params *p = NULL;
     tn_render_scene *sc = NULL;
-    tn_format fmt;
+    tn_output *out = NULL;
     tn_status st;
     float *rgb = NULL, *tmp = NULL;
     size_t n;
     unsigned f, frames;
-    int rc, tty = isatty(STDERR_FILENO);
-    double t0 = now();
+    int rc, to_stdout;
+    char *path = NULL, label[96];
+    cli_progress prog;
+    tn_progress pr;
 
     memset(&o, 0, sizeof o);
     o.w = 1080;
@@ -276,69 +278,80 @@ int cmd_render(int argc, char **argv)
     rc = parse(argc, argv, &o);
     if (rc != CLI_OK)
         return rc < 0 ? CLI_OK : rc;
-    fmt = tn_format_from_path(o.out);
-    if (fmt != TN_FORMAT_PNG && fmt != TN_FORMAT_EXR)
-        return cli_usage("%s: render writes .png or .exr", o.out);
+    to_stdout = strcmp(o.out, "-") == 0;
+    if (to_stdout && (rc = cli_refuse_terminal(o.force)) != CLI_OK)
+        return rc;
     if ((st = tn_render_params_create(&p)) != TN_OK)
         return cli_status(st, "render");
     if ((rc = to_params(&o, p)) != CLI_OK)
         goto done;
-    if (check_folder(o.out) != 0) {
-        rc = cli_fail("%s: the folder does not exist or is not writable", o.out);
-        goto done;
-    }
     n = (size_t)o.w * o.h * 3u;
     rgb = malloc(n * sizeof *rgb);
-    tmp = fmt == TN_FORMAT_PNG ? malloc(n * sizeof *tmp) : NULL;
-    if (!rgb || (fmt == TN_FORMAT_PNG && !tmp)) {
+    tmp = o.format == TN_FORMAT_PNG ? malloc(n * sizeof *tmp) : NULL;
+    if (!rgb || (o.format == TN_FORMAT_PNG && !tmp)) {
         rc = cli_fail("out of memory for a %ux%u image", (unsigned)o.w, (unsigned)o.h);
         goto done;
     }
-    if ((st = tn_render_scene_create(&sc, p)) != TN_OK) {
-        rc = st == TN_ERR_UNSUPPORTED
-                 ? cli_fail("render: this teagen was built without Embree (WITH_EMBREE=0)")
-                 : cli_status(st, "render: building the scene");
-        goto done;
-    }
-    cli_announce();
+    cli_progress_begin(&prog, "render");
+    pr = cli_progress_fn(&prog);
     frames = o.frames ? o.frames : 1;
     for (f = 0; f < frames; f++) {
         tn_render_stats stats;
-        char *path = o.frames ? frame_path(o.out, f) : NULL;
-        const char *target = o.frames ? path : o.out;
+        const char *target = o.out;
         double t1 = now();
-        if (o.frames && !path) {
-            rc = cli_fail("out of memory");
+        if (o.frames && !to_stdout) {
+            free(path);
+            if (!(path = frame_path(o.out, f))) {
+                rc = cli_fail("out of memory");
+                goto done;
+            }
+            target = path;
+        }
+        /* The target before the work, so that a wrong path fails at once; its temporary file
+         * is removed if a signal stops the frame. */
+        if ((st = cli_output_open(&out, target)) != TN_OK) {
+            rc = cli_output_fail(target, st);
             goto done;
         }
-        if (tty && !o.stats)
-            fprintf(stderr, "\rteagen: render: frame %u/%u rendering (%.1f s)  ", f + 1, frames,
-                    now() - t0);
-        if ((st = tn_render_set_path(p, f, o.frames)) == TN_OK)
+        if (!sc && (st = tn_render_scene_create(&sc, p)) != TN_OK) {
+            rc = st == TN_ERR_UNSUPPORTED
+                     ? cli_fail("render: this teagen was built without Embree (WITH_EMBREE=0)")
+                     : cli_status(st, "render: building the scene");
+            goto done;
+        }
+        if (f == 0)
+            cli_announce();
+        snprintf(label, sizeof label, o.frames ? "render: frame %u/%u" : "render", f + 1, frames);
+        cli_progress_label(&prog, label);
+        if ((st = tn_render_set_path(p, f, o.frames)) == TN_OK &&
+            (st = tn_render_set_progress(p, o.stats ? NULL : &pr)) == TN_OK)
             st = tn_render_frame(sc, p, rgb, n, &stats);
         if (st == TN_OK)
-            st = write_frame(target, fmt, rgb, tmp, o.w, o.h);
+            st = write_frame(out, o.format, rgb, tmp, o.w, o.h, o.stats ? NULL : &pr);
+        if (st == TN_OK) {
+            st = cli_output_commit(out);
+            out = NULL;
+        }
+        cli_progress_end(&prog);
+        if (st == TN_ERR_NO_READER) { /* the pipe's or FIFO's reader stopped: a quiet end */
+            rc = CLI_OK;
+            goto done;
+        }
         if (st != TN_OK) {
-            if (tty)
-                fputc('\n', stderr);
-            rc = cli_fail("%s: %s", target, tn_strerror(st));
-            free(path);
+            rc = cli_output_fail(target, st);
             goto done;
         }
         if (o.stats)
-            cli_note("%s: %.3f s, %llu rays, %llu fog steps", target, now() - t1,
-                     (unsigned long long)stats.rays, (unsigned long long)stats.fog_steps);
-        else if (tty)
-            fprintf(stderr, "\rteagen: render: frame %u/%u written   (%.1f s)  ", f + 1, frames,
-                    now() - t0);
-        free(path);
+            cli_note("%s: %.3f s, %llu rays, %llu fog steps", to_stdout ? "frame" : target,
+                     now() - t1, (unsigned long long)stats.rays,
+                     (unsigned long long)stats.fog_steps);
     }
-    if (tty && !o.stats)
-        fputc('\n', stderr);
     rc = CLI_OK;
 done:
+    cli_output_abort(out);
     tn_render_scene_free(sc);
     tn_render_params_free(p);
+    free(path);
     free(rgb);
     free(tmp);
     return rc;

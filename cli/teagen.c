@@ -31,11 +31,11 @@ static void usage(FILE *f)
                "\nexit status: 0 success, 1 runtime failure, 2 usage error\n");
 }
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     size_t i;
     if (argc < 2)
-        return cli_usage("missing command (try teagen --help)");
+        return cli_usage("missing command");
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
         strcmp(argv[1], "help") == 0) {
         usage(stdout);
@@ -46,7 +46,17 @@ int main(int argc, char **argv)
         return CLI_OK;
     }
     for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (strcmp(argv[1], commands[i].name) == 0)
+        if (strcmp(argv[1], commands[i].name) == 0) {
+            cli_command = commands[i].name;
             return commands[i].run(argc - 1, argv + 1);
-    return cli_usage("unknown command '%s' (try teagen --help)", argv[1]);
+        }
+    if (argv[1][0] == '-')
+        return cli_usage("unknown option '%s'", argv[1]);
+    return cli_usage("unknown command '%s'", argv[1]);
+}
+
+int main(int argc, char **argv)
+{
+    cli_process_init();
+    return cli_exit(run(argc, argv));
 }

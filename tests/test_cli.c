@@ -198,24 +198,6 @@ START_TEST(numbers_are_decimal_or_hex)
 }
 END_TEST
 
-START_TEST(interrupted_run_leaves_nothing)
-{
-    char cmd[8192];
-    int rc;
-    /* A long write killed half way: the temporary file goes with it. */
-    snprintf(cmd, sizeof cmd, "%s raw --bytes 1T --threads 1 -o %s/big.bin & pid=$!; "
-             "sleep 0.5; kill -INT $pid; wait $pid", tn_test_teagen(), dir);
-    rc = tn_test_sh(cmd, err, sizeof err);
-    ck_assert_int_eq(rc, 128 + 2);
-    ck_assert_int_eq(tn_test_count_entries(dir), 0);
-    snprintf(cmd, sizeof cmd, "%s raw --bytes 1T --threads 1 -o %s/big.bin & pid=$!; "
-             "sleep 0.5; kill -TERM $pid; wait $pid", tn_test_teagen(), dir);
-    rc = tn_test_sh(cmd, err, sizeof err);
-    ck_assert_int_eq(rc, 128 + 15);
-    ck_assert_int_eq(tn_test_count_entries(dir), 0);
-}
-END_TEST
-
 START_TEST(output_is_a_folder)
 {
     char a[8192];
@@ -357,7 +339,6 @@ int main(void)
     tcase_add_test(tc, key_command);
     tcase_add_test(tc, one_line_even_with_a_derived_key);
     tcase_add_test(tc, numbers_are_decimal_or_hex);
-    tcase_add_test(tc, interrupted_run_leaves_nothing);
     tcase_add_test(tc, output_is_a_folder);
     tcase_add_test(tc, noise_bad_input);
     tcase_add_test(tc, noise_to_full_disk);

@@ -528,6 +528,56 @@ START_TEST(render_same_bits_for_any_thread_count)
 }
 END_TEST
 
+typedef struct pixels_seen {
+    uint64_t calls, last, total;
+    int backwards;
+} pixels_seen;
+
+static void on_pixels(void *ctx, uint64_t done, uint64_t total)
+{
+    pixels_seen *r = ctx;
+    if (done < r->last || done > total)
+        r->backwards = 1;
+    r->calls++;
+    r->last = done;
+    r->total = total;
+}
+
+/* Progress in pixels as tiles finish, ending at width * height, on any thread count; reporting
+ * changes no bit of the image. */
+START_TEST(render_reports_progress)
+{
+    static float a[N], b[N];
+    tn_render_params *p = small_params();
+    tn_render_scene *s;
+    pixels_seen seen;
+    tn_progress pr;
+    unsigned t;
+    pr.fn = on_pixels;
+    pr.ctx = &seen;
+    ck_assert_int_eq(tn_render_set_progress(NULL, &pr), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+    render(s, p, a, NULL);
+    for (t = 1; t <= 3; t += 2) {
+        memset(&seen, 0, sizeof seen);
+        ck_assert_int_eq(tn_render_set_threads(p, t), TN_OK);
+        ck_assert_int_eq(tn_render_set_progress(p, &pr), TN_OK);
+        render(s, p, b, NULL);
+        ck_assert(memcmp(a, b, sizeof a) == 0);
+        ck_assert(!seen.backwards);
+        ck_assert_uint_ge(seen.calls, 2); /* more than one tile */
+        ck_assert_uint_eq(seen.last, (uint64_t)W * H);
+        ck_assert_uint_eq(seen.total, (uint64_t)W * H);
+    }
+    memset(&seen, 0, sizeof seen);
+    ck_assert_int_eq(tn_render_set_progress(p, NULL), TN_OK); /* off again */
+    render(s, p, b, NULL);
+    ck_assert_uint_eq(seen.calls, 0);
+    tn_render_scene_free(s);
+    tn_render_params_free(p);
+}
+END_TEST
+
 static double row_diff(const float *a, const float *b, int row)
 {
     double d = 0.0;
@@ -701,8 +751,12 @@ START_TEST(cli_rejects_bad_parameters)
     expect_usage("--height 100000 -o a.png", "--height");
     expect_usage("--width 16384 --height 16384 -o a.png", "too large");
     expect_usage("-o a.xyz", "a.xyz");
-    expect_usage("-o a.npy", ".png or .exr");
-    expect_usage("-o noext", ".png or .exr");
+    expect_usage("-o a.pgm", "RGB as .png, .exr, .npy or .raw");
+    expect_usage("-o noext", "RGB as .png, .exr, .npy or .raw");
+    expect_usage("-o -", "-o - (stdout) needs --format");
+    expect_usage("--format pgm -o a.png", "--format");
+    expect_usage("--eye 2000000,1,1 -o a.png", "--eye: each coordinate must lie within +-1000000");
+    expect_usage("--at 0,-1e7,3 -o a.png", "--at: each coordinate");
     expect_usage("--width 8 --height 8", "-o");
     expect_usage("--no-fog --step 0.1 -o a.png", "exclude");
     expect_usage("--frames 0 -o a.png", "--frames");
@@ -751,10 +805,21 @@ START_TEST(cli_writes_images)
     snprintf(path, sizeof path, "%s/f_0001.exr", dir);
     ck_assert(file_starts_with(path, "\x76\x2f\x31\x01", 4));
     ck_assert_int_eq(tn_test_count_entries(dir), 3);
-    /* A folder that does not exist: a runtime error, nothing written. */
+    /* A folder that does not exist: a runtime error naming the cause, nothing written. */
     rc = teagen("--width 8 --height 8 -o nowhere/a.png");
     ck_assert_msg(rc == 1, "missing folder exited %d: %s", rc, err);
+    ck_assert_str_eq(err, "teagen: nowhere/a.png: no such file or directory\n");
     ck_assert_int_eq(tn_test_count_entries(dir), 3);
+    /* To stdout with --format; an extension-less file with --format. */
+    rc = teagen("--width 24 --height 16 --no-fog --format png -o - > s.png");
+    ck_assert_msg(rc == 0 && err[0] == '\0', "-o - failed: %s", err);
+    snprintf(path, sizeof path, "%s/s.png", dir);
+    ck_assert(file_starts_with(path, "\x89PNG", 4));
+    rc = teagen("--width 24 --height 16 --no-fog --format exr -o image");
+    ck_assert_msg(rc == 0, "--format exr failed: %s", err);
+    snprintf(path, sizeof path, "%s/image", dir);
+    ck_assert(file_starts_with(path, "\x76\x2f\x31\x01", 4));
+    ck_assert_int_eq(tn_test_count_entries(dir), 5);
 #else
     (void)path;
     fprintf(stderr, "test_render: built without Embree: skipped teagen render's image output; "
@@ -788,6 +853,7 @@ static Suite *suite(void)
     tcase_add_test(r, fog_changes_only_what_is_behind_it);
     tcase_add_test(r, camera_inside_the_fog);
     tcase_add_test(r, step_scales_the_work_and_key_changes_the_fog);
+    tcase_add_test(r, render_reports_progress);
 #else
     tcase_add_test(r, render_unsupported_without_embree);
 #endif

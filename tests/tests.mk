@@ -1,7 +1,7 @@
 # tests/tests.mk - the Check test programs and `make check`.
 # A part adds its program with `TEST_PROGS += tests/test_NAME` (source tests/test_NAME.c) and may
 # set TEST_LIBS_test_NAME for extra libraries. Every program links the static library.
-TEST_PROGS += tests/test_tea tests/test_stream tests/test_noise tests/test_cli
+TEST_PROGS += tests/test_tea tests/test_stream tests/test_noise tests/test_cli tests/test_cli_io
 -include tests/io.mk
 
 $(TEST_PROGS): tests/%: $(OBJDIR)/tests/%.o $(OBJDIR)/tests/tn_test.o $(STATIC_LIB)
