@@ -114,9 +114,11 @@ static int open_cl(cli_gen *g, const unsigned *idx, unsigned n, int quiet)
             rc = cli_fail("--devices: an OpenCL device named is not available");
         else if (st == TN_ERR_NO_DEVICE)
             rc = cli_fail("--backend opencl: no OpenCL platform or device found");
-        else if (st == TN_ERR_CL_BUILD)
-            rc = cli_fail("OpenCL kernel build failed:\n%s", tn_cl_build_log(g->cl));
-        else if (code)
+        else if (st == TN_ERR_CL_BUILD) {
+            /* The log is what the user needs, after the one-line error. */
+            rc = cli_fail("OpenCL kernel build failed; the compiler's log follows");
+            fprintf(stderr, "%s\n", tn_cl_build_log(g->cl));
+        } else if (code)
             rc = cli_fail("OpenCL: %s failed: %s", call, tn_cl_error_name(code));
         else
             rc = cli_status(st, "OpenCL");

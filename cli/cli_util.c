@@ -18,17 +18,33 @@
 const char *cli_command;
 
 /* The whole line is formatted first and written at once: stderr is unbuffered, and a line in
- * pieces could interleave with another process's. */
+ * pieces could interleave with another process's. Control characters (from arguments and file
+ * names quoted in it) are escaped, so that a message stays one line and cannot drive the
+ * terminal. */
 static void vmsg(int hint, const char *fmt, va_list ap)
 {
-    char line[2048];
-    size_t n;
+    char line[2048], out[4 * sizeof line + 16];
+    size_t n, i, o = 0;
     int k = vsnprintf(line, sizeof line, fmt, ap);
     n = k < 0 ? 0 : (size_t)k < sizeof line ? (size_t)k : sizeof line - 1;
     if (hint)
         snprintf(line + n, sizeof line - n, "; see 'teagen%s%s --help'", cli_command ? " " : "",
                  cli_command ? cli_command : "");
-    fprintf(stderr, "teagen: %s\n", line);
+    for (i = 0; line[i]; i++) {
+        unsigned char c = (unsigned char)line[i];
+        char e = c == '\t' ? 't' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '\v' ? 'v'
+               : c == '\f' ? 'f' : 0;
+        if (c >= 0x20 && c != 0x7f) {
+            out[o++] = (char)c;
+        } else if (e) {
+            out[o++] = '\\';
+            out[o++] = e;
+        } else {
+            o += (size_t)sprintf(out + o, "\\x%02x", c);
+        }
+    }
+    out[o] = '\0';
+    fprintf(stderr, "teagen: %s\n", out);
 }
 
 int cli_usage(const char *fmt, ...)

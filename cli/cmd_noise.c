@@ -215,15 +215,15 @@ int cmd_noise(int argc, char **argv)
     data = malloc(n * sizeof *data);
     if (!data)
         return cli_fail("out of memory for a %lux%lu image", (unsigned long)w, (unsigned long)h);
-    if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK) {
-        free(data);
-        return rc;
-    }
-    /* The target first, so that a wrong path fails before the work. */
+    /* The target first, so that a wrong path fails before the devices and the work. */
     if ((st = cli_output_open(&o, out)) != TN_OK) {
-        cli_gen_close(gen);
         free(data);
         return cli_output_fail(out, st);
+    }
+    if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK) {
+        cli_output_abort(o);
+        free(data);
+        return rc;
     }
     cli_announce();
     cli_progress_begin(&prog, "noise: computing");

@@ -172,14 +172,14 @@ int cmd_raw(int argc, char **argv)
         return rc;
     if ((rc = cli_resolve_key(&ko, &s.key)) != CLI_OK)
         return rc;
-    if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK)
+    /* The target before the devices, so that a wrong path fails at once. */
+    if (to_file && (st = cli_output_open(&file, out)) != TN_OK)
+        return cli_output_fail(out, st);
+    if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK) {
+        cli_output_abort(file);
         return rc;
+    }
     if (to_file) {
-        st = cli_output_open(&file, out);
-        if (st != TN_OK) {
-            cli_gen_close(gen);
-            return cli_output_fail(out, st);
-        }
         sink.file = file;
         if (have_bytes) {
             cli_progress_begin(&prog, "raw");

@@ -148,11 +148,134 @@ START_TEST(raw_into_head_is_quiet)
 }
 END_TEST
 
+static unsigned char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char *buf = NULL;
+    size_t cap = 0, n = 0, k;
+    ck_assert_msg(f != NULL, "cannot open %s", path);
+    do {
+        if (n == cap) {
+            cap = cap ? 2 * cap : 4096;
+            buf = realloc(buf, cap);
+            ck_assert_ptr_nonnull(buf);
+        }
+        k = fread(buf + n, 1, cap - n, f);
+        n += k;
+    } while (k > 0);
+    fclose(f);
+    *len = n;
+    return buf;
+}
+
+/* The seed a run announced ("... seed N (from the OS; repeat with --seed N)"). */
+static unsigned long announced_seed(void)
+{
+    const char *p = strstr(err, "seed ");
+    char *end;
+    unsigned long v;
+    ck_assert_msg(p != NULL, "no seed announced: %s", err);
+    v = strtoul(p + 5, &end, 10);
+    ck_assert_msg(end != p + 5 && strstr(err, "(from the OS; repeat with --seed ") != NULL,
+                  "stderr: %s", err);
+    return v;
+}
+
+/* Without --seed a derived key takes its seed from the OS (not the clock: two runs in the same
+ * second differ) and says which, so that --seed repeats the run. */
 START_TEST(derived_key_without_seed_says_it)
 {
-    ck_assert_int_eq(teagen("raw --key derived --bytes 16 > /dev/null"), 0);
-    ck_assert_ptr_nonnull(strstr(err, "--seed"));
+    char a[8192], pa[2048], pb[2048];
+    unsigned long s1, s2;
+    unsigned char *x, *y;
+    size_t nx, ny;
+    snprintf(pa, sizeof pa, "%s/a.bin", dir);
+    snprintf(pb, sizeof pb, "%s/b.bin", dir);
+    snprintf(a, sizeof a, "raw --key derived --bytes 64 -o %s", pa);
+    ck_assert_int_eq(teagen(a), 0);
     ck_assert_int_eq(lines(err), 1);
+    ck_assert_ptr_nonnull(strstr(err, "teagen: derived key: seed "));
+    s1 = announced_seed();
+    ck_assert_int_eq(teagen("raw --key derived --bytes 16 > /dev/null"), 0);
+    s2 = announced_seed();
+    ck_assert_msg(s1 != s2, "two runs took the same seed %lu", s1); /* odds 2^-32 */
+    snprintf(a, sizeof a, "raw --key derived --seed %lu --bytes 64 -o %s", s1, pb);
+    ck_assert_int_eq(teagen(a), 0);
+    ck_assert_str_eq(err, "");
+    x = slurp(pa, &nx);
+    y = slurp(pb, &ny);
+    ck_assert_uint_eq(nx, 64);
+    ck_assert_uint_eq(ny, 64);
+    ck_assert_mem_eq(x, y, 64);
+    free(x);
+    free(y);
+    ck_assert_int_eq(teagen("key > /dev/null"), 0); /* teagen key too */
+    ck_assert_int_eq(lines(err), 1);
+    announced_seed();
+}
+END_TEST
+
+/* teagen noise white takes 6 rounds unless told; gradient and fBm stay at 4. */
+START_TEST(white_noise_defaults_to_6_rounds)
+{
+    static float want6[16 * 8], want4[16 * 8];
+    char a[8192], path[2048];
+    unsigned char *got;
+    size_t n;
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(16, 8, 1.0f);
+    tn_noise_params_default(&p);
+    ck_assert_uint_eq(p.rounds, 4); /* the library's default stays */
+    p.rounds = 6;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_WHITE, &g, want6, 1), TN_OK);
+    p.rounds = 4;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_WHITE, &g, want4, 1), TN_OK);
+    ck_assert(memcmp(want4, want6, sizeof want6) != 0);
+    snprintf(path, sizeof path, "%s/w.raw", dir);
+    snprintf(a, sizeof a, "noise white --size 16x8 --backend cpu -o %s", path);
+    ck_assert_int_eq(teagen(a), 0);
+    got = slurp(path, &n);
+    ck_assert_uint_eq(n, sizeof want6);
+    ck_assert_mem_eq(got, want6, sizeof want6); /* float32 LE on this (little-endian) host */
+    free(got);
+    snprintf(a, sizeof a, "noise white --size 16x8 --rounds 4 --backend cpu -o %s", path);
+    ck_assert_int_eq(teagen(a), 0);
+    got = slurp(path, &n);
+    ck_assert_mem_eq(got, want4, sizeof want4);
+    free(got);
+}
+END_TEST
+
+/* -o - with --format: the same bytes as the file. */
+START_TEST(images_to_stdout)
+{
+    static const char *const fmts[] = {"png", "exr", "pgm", "npy", "raw"};
+    char a[8192], p1[2048], p2[2048];
+    size_t i, n1, n2;
+    for (i = 0; i < 5; i++) {
+        unsigned char *x, *y;
+        snprintf(p1, sizeof p1, "%s/a.%s", dir, fmts[i]);
+        snprintf(p2, sizeof p2, "%s/piped", dir);
+        snprintf(a, sizeof a, "noise fbm --size 40x24 -o %s && %s noise fbm --size 40x24 "
+                 "--format %s -o - | cat > %s", p1, tn_test_teagen(), fmts[i], p2);
+        ck_assert_int_eq(teagen(a), 0);
+        ck_assert_str_eq(err, "");
+        x = slurp(p1, &n1);
+        y = slurp(p2, &n2);
+        ck_assert_uint_gt(n1, 0);
+        ck_assert_uint_eq(n1, n2);
+        ck_assert_mem_eq(x, y, n1);
+        free(x);
+        free(y);
+        remove(p1);
+        remove(p2);
+    }
+    /* A reader that stops early (head): a quiet end with status 0. */
+    snprintf(a, sizeof a, "noise white --size 2048x2048 --format raw -o - | head -c 10 "
+             "> /dev/null; exit ${PIPESTATUS[0]}");
+    ck_assert_int_eq(teagen(a), 0);
+    ck_assert_str_eq(err, "");
+    ck_assert_int_eq(tn_test_count_entries(dir), 0);
 }
 END_TEST
 
@@ -325,6 +448,64 @@ START_TEST(noise_npy_matches_library)
 }
 END_TEST
 
+/* Whether a usage error's line ends with the hint to a --help. */
+static int ends_with_hint(const char *line)
+{
+    const char *h = strstr(line, "; see 'teagen");
+    size_t n = strlen(line);
+    return h && n > 9 && strcmp(line + n - 9, " --help'\n") == 0 && strchr(h, '\n') == line + n - 1;
+}
+
+static void empty_folder(void)
+{
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'/* '%s'/.[!.]*", dir, dir);
+    ck_assert_int_eq(tn_test_sh(cmd, NULL, 0), 0);
+}
+
+/* The golden table of rejected inputs (tests/cli_reject.txt): every line's exit status, its one
+ * line on stderr and an empty folder afterwards. All lines run; the failures are listed. */
+START_TEST(reject_table)
+{
+    FILE *f = tn_test_open_src("tests/cli_reject.txt");
+    char line[4096], cmd[8192];
+    int lineno = 0, cases = 0, failed = 0;
+    ck_assert_msg(f != NULL, "tests/cli_reject.txt not found (TN_SRCDIR?)");
+    while (fgets(line, sizeof line, f)) {
+        char *sep, *msg, *end;
+        long status;
+        int rc, ok;
+        lineno++;
+        line[strcspn(line, "\n")] = '\0';
+        if (line[0] == '#' || line[0] == '\0')
+            continue;
+        sep = strstr(line, " => ");
+        ck_assert_msg(sep != NULL, "cli_reject.txt:%d: no ' => '", lineno);
+        *sep = '\0';
+        status = strtol(sep + 4, &end, 10);
+        ck_assert_msg(end != sep + 4 && *end == ' ' && (status == 1 || status == 2),
+                      "cli_reject.txt:%d: expected '=> STATUS MESSAGE'", lineno);
+        msg = end + 1;
+        snprintf(cmd, sizeof cmd, "cd '%s' && %s %s", dir, tn_test_teagen(), line);
+        rc = tn_test_sh(cmd, err, sizeof err);
+        ok = rc == status && lines(err) == 1 && strncmp(err, msg, strlen(msg)) == 0 &&
+             (status != 2 || ends_with_hint(err)) && tn_test_count_entries(dir) == 0;
+        if (!ok) {
+            fprintf(stderr, "cli_reject.txt:%d: teagen %s\n  want %ld '%s...'\n  got  %d '%s'%s\n",
+                    lineno, line, status, msg, rc, err,
+                    tn_test_count_entries(dir) ? " and left a file" : "");
+            failed++;
+            empty_folder();
+        }
+        cases++;
+    }
+    fclose(f);
+    ck_assert_msg(cases >= 150, "only %d cases in tests/cli_reject.txt", cases);
+    ck_assert_msg(failed == 0, "%d of %d rejected inputs behaved otherwise (listed above)", failed,
+                  cases);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("cli");
@@ -343,6 +524,9 @@ int main(void)
     tcase_add_test(tc, noise_bad_input);
     tcase_add_test(tc, noise_to_full_disk);
     tcase_add_test(tc, noise_npy_matches_library);
+    tcase_add_test(tc, reject_table);
+    tcase_add_test(tc, white_noise_defaults_to_6_rounds);
+    tcase_add_test(tc, images_to_stdout);
     suite_add_tcase(s, tc);
     return tn_test_run(s);
 }
