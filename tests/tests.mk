@@ -19,3 +19,4 @@ check: all $(TEST_PROGS)
 	MAKEFLAGS= TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
 	if [ $$fail = 0 ]; then echo "make check: all test programs passed"; \
 	else echo "make check: FAILED"; exit 1; fi
+-include tests/fuzz/fuzz.mk
