@@ -6,6 +6,7 @@
 #   make check              build and run the test suite (SANITIZE=1: under ASan + UBSan)
 #   make bench [QUICK=1]    benchmarks (results/ is not committed)
 #   make stats | figures    statistics and the paper's figures
+#   make fuzz [FUZZ_TIME=s] libFuzzer runs of the parsers (clang; not part of check)
 #   make deps               install the Debian packages the build needs (needs root)
 #   make install/uninstall  honour DESTDIR, PREFIX (and LIBDIR, INCLUDEDIR, PKGCONFIGDIR)
 #   WITH_OPENCL=0 / WITH_EMBREE=0 build without those parts (default: on when found)

@@ -14,8 +14,14 @@
  *   - Noise: white (one hash per integer cell), 2D/3D gradient (Perlin-style improved noise with
  *     TEA-hashed gradients) and fBm. All values lie in [-1, 1]. Batch functions fill whole
  *     images and are the fast path.
+ *   - Keys: TEA has equivalent keys. Flipping bit 31 of k[0] and k[1] together, or of k[2] and
+ *     k[3] together, gives the same cipher, so the same stream and noise (each key has three
+ *     twins; 126 effective bits). Packing a 64-bit seed into k[0], k[1] therefore maps seeds
+ *     that differ in exactly bits 31 and 63 to one stream: derive keys (tn_generate_key) or
+ *     keep those bits fixed.
  *   - Every function that can fail returns a tn_status; tn_strerror() names it. The library never
- *     prints, exits or aborts.
+ *     prints, exits or aborts. Files are written through tn_output (temporary file and rename,
+ *     links followed, descriptors and devices in place).
  *
  * Thread safety: all functions are reentrant; handles (OpenCL contexts) are not shared between
  * threads without locking.
@@ -112,7 +118,10 @@ tn_status tn_tea_decrypt(const uint32_t in[2], uint32_t out[2], const tn_key *ke
  * result = (u.x, t.x, u.y, t.y). */
 tn_key tn_generate_key(tn_key ik, uint32_t d0, uint32_t d1);
 
-/* tn_generate_key(TN_KEY_FIXED, device, seed). */
+/* tn_generate_key(TN_KEY_FIXED, device, seed). The seed is 32 bits, as in the paper: n jobs
+ * that each pick a random seed share one with probability about n^2 / 2^33 (1% at ~9,300
+ * jobs, more likely than not beyond ~77,000), so large farms should make whole keys from their
+ * own entropy instead (tn_key_parse, teagen --key HEX). */
 tn_key tn_device_key(uint32_t device, uint32_t seed);
 
 /* Parse 32 hex digits (optionally "0x"-prefixed, optionally separated into four words of 8
@@ -358,7 +367,11 @@ const char *tn_output_temp_path(const tn_output *o);
  * A context opens some of them; each device's stream key is tn_generate_key(ik, d0, seed) with
  * its device identifier d0 (tn_cl_device_info), so every device of a system gets its own stream
  * (mode a), or one stream is split over the devices by counter range (mode b, TN_CL_ALL), equal
- * to tn_fill_bytes() whatever the number of devices. Kernels are the core's (tn_core.h) built
+ * to tn_fill_bytes() whatever the number of devices. In the default TN_CL_IDS_AUTO mode d0
+ * follows the hardware's identity (UUID, else PCI address, else vendor, name and index): another
+ * card, or the same job on another machine, gets another stream with the same seed. Runs that
+ * must repeat on other hardware use TN_CL_IDS_INDEX (d0 = list index, as in the paper), or pass
+ * the keys themselves. Kernels are the core's (tn_core.h) built
  * from sources embedded in the library; $TEANOISE_CL_DIR may name a folder whose tn_core.h,
  * tn_stream.cl or tn_noise.cl replace the embedded ones (debugging). Built without OpenCL, every
  * tn_cl_ function returns TN_ERR_UNSUPPORTED (tn_cl_available() says 0). */

@@ -163,6 +163,35 @@ START_TEST(key_text)
 }
 END_TEST
 
+/* TEA's equivalent keys, as the header documents them: bit 31 of k0 and k1 flipped together,
+ * or of k2 and k3, gives the same stream and noise; one of them alone does not. */
+START_TEST(equivalent_keys)
+{
+    static uint32_t a[256], b[256];
+    tn_stream s = {TN_KEY_FIXED_INIT, 8, 12345};
+    tn_stream t = s;
+    tn_noise_params p, q;
+    int pair;
+    ck_assert_int_eq(tn_fill_u32(&s, 0, a, 256, 1), TN_OK);
+    for (pair = 0; pair < 2; pair++) {
+        t = s;
+        t.key.k[2 * pair] ^= 0x80000000u;
+        t.key.k[2 * pair + 1] ^= 0x80000000u;
+        ck_assert_int_eq(tn_fill_u32(&t, 0, b, 256, 1), TN_OK);
+        ck_assert_mem_eq(a, b, sizeof a);
+        tn_noise_params_default(&p);
+        q = p;
+        q.key = t.key;
+        ck_assert_float_eq(tn_fbm3(&p, 1.3f, 2.7f, -0.4f), tn_fbm3(&q, 1.3f, 2.7f, -0.4f));
+        ck_assert_float_eq(tn_white2(&p, 17.0f, 3.0f), tn_white2(&q, 17.0f, 3.0f));
+    }
+    t = s;
+    t.key.k[0] ^= 0x80000000u;
+    ck_assert_int_eq(tn_fill_u32(&t, 0, b, 256, 1), TN_OK);
+    ck_assert(memcmp(a, b, sizeof a) != 0);
+}
+END_TEST
+
 START_TEST(status_and_version)
 {
     int s, t;
@@ -203,6 +232,7 @@ int main(void)
     tcase_add_test(tc, key_derivation_frozen);
     tcase_add_test(tc, derived_keys_differ);
     tcase_add_test(tc, key_text);
+    tcase_add_test(tc, equivalent_keys);
     tcase_add_test(tc, status_and_version);
     suite_add_tcase(s, tc);
     return tn_test_run(s);
