@@ -155,6 +155,11 @@ int cmd_raw(int argc, char **argv)
     if (out && !*out)
         return cli_usage("-o: empty file name");
     to_file = out && strcmp(out, "-") != 0;
+    if (per_device) { /* its own files, not stdout */
+        if (out)
+            return cli_usage("--per-device names its own files; drop -o");
+        return cli_raw_per_device(per_device, backend, devices, &ko, &s, bytes);
+    }
     if (!have_bytes) {
         /* An endless stream into a regular file would only stop when the disk is full. */
         struct stat st;
@@ -162,11 +167,6 @@ int cmd_raw(int argc, char **argv)
                               : (fstat(STDOUT_FILENO, &st) == 0 && S_ISREG(st.st_mode));
         if (regular)
             return cli_usage("raw: an endless stream cannot go to a regular file; give --bytes");
-    }
-    if (per_device) {
-        if (out)
-            return cli_usage("--per-device names its own files; drop -o");
-        return cli_raw_per_device(per_device, backend, devices, &ko, &s, bytes);
     }
     if (!to_file && (rc = cli_refuse_terminal(force)) != CLI_OK)
         return rc;

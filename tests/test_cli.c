@@ -283,7 +283,7 @@ START_TEST(one_line_even_with_a_derived_key)
 {
     /* The clock-seed note must not pile onto an error: still exactly one line. */
     char a[8192];
-    expect_error("raw --key derived --bytes 16 --backend bogus", 2, "--backend");
+    expect_error("raw --key derived --bytes 16 --backend bogus > /dev/null", 2, "--backend");
     snprintf(a, sizeof a, "raw --key derived --bytes 16 -o %s/missing/x.bin", dir);
     expect_error(a, 1, NULL);
     snprintf(a, sizeof a, "noise fbm --key derived --gain 1e20 -o %s/x.png", dir);
@@ -486,7 +486,9 @@ START_TEST(reject_table)
         ck_assert_msg(end != sep + 4 && *end == ' ' && (status == 1 || status == 2),
                       "cli_reject.txt:%d: expected '=> STATUS MESSAGE'", lineno);
         msg = end + 1;
-        snprintf(cmd, sizeof cmd, "cd '%s' && %s %s", dir, tn_test_teagen(), line);
+        /* stdin and stdout /dev/null unless the line says otherwise: not the terminal */
+        snprintf(cmd, sizeof cmd, "cd '%s' && exec </dev/null >/dev/null && %s %s", dir,
+                 tn_test_teagen(), line);
         rc = tn_test_sh(cmd, err, sizeof err);
         ok = rc == status && lines(err) == 1 && strncmp(err, msg, strlen(msg)) == 0 &&
              (status != 2 || ends_with_hint(err)) && tn_test_count_entries(dir) == 0;
