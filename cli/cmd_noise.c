@@ -15,7 +15,7 @@ static void help(void)
            "                  [--format F] [--force] -o FILE|-\n\n"
            "Pixel (i, j) samples the noise at (x0 + i*scale, y0 + j*scale) lattice units (and z,\n"
            "if given, for 3D noise). The format follows the extension, or --format: png and pgm\n"
-           "map [-1, 1] to black..white; exr, npy (float32) and raw (float32 LE) keep the values.\n\n"
+           "map [-1, 1] to black..white; exr, npy (float32) and raw (float32 LE) keep values.\n\n"
            "  --size WxH      image size (default 512x512, at most 16777216 a side)\n"
            "  --scale F       lattice units per pixel (default 1 for white, 1/32 otherwise)\n"
            "  --octaves N     fBm octaves 1..32 (default 6); --lacunarity (2), --gain (0.5)\n"
@@ -28,8 +28,8 @@ static void help(void)
            "  --bits B        PNG/PGM grey depth, 8 (default) or 16\n"
            "  --backend B     cpu, opencl or auto (default auto); --devices as for raw\n"
            "  --format F      png, exr, pgm, npy or raw, whatever the extension; needed for -o -\n"
-           "  -o FILE|-       the image (written whole, then renamed; links are followed; devices,\n"
-           "                  FIFOs and /dev/stdout are written in place); - is stdout\n"
+           "  -o FILE|-       the image: written whole, then renamed (links followed); devices,\n"
+           "                  FIFOs and /dev/stdout written in place; - is stdout\n"
            "  --force         write to stdout even when it is a terminal\n");
 }
 

@@ -17,7 +17,7 @@ static void help(void)
            "                  [--backend cpu|opencl|auto] [--devices all|LIST] [--force]\n\n"
            "Write the TEA counter-mode stream: block c = TEA((c mod 2^32, c div 2^32), key) gives\n"
            "two little-endian 32-bit words. Without --bytes it streams until the reader stops,\n"
-           "e.g. teagen raw | dieharder -g 200 -a. A reader that stops ends it quietly (status 0).\n\n"
+           "e.g. teagen raw | dieharder -g 200 -a; a reader that stops ends it with status 0.\n\n"
            "  --rounds N     TEA rounds 1..64 (default 8: counter-mode TEA passes TestU01 Crush\n"
            "                 from 6 rounds and fails it at 5, so 8 keeps a margin; noise uses 4,\n"
            "                 where only the look matters)\n"

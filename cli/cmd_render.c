@@ -39,8 +39,8 @@ static void help(void)
            "  --threads T     threads, 1..256 (default: every core)\n"
            "  --stats         print rays and fog steps per frame on stderr\n"
            "  --format F      png, exr, npy or raw, whatever the extension; needed for -o -\n"
-           "  -o FILE|-       the image (written whole, then renamed; links are followed; devices,\n"
-           "                  FIFOs and /dev/stdout are written in place); - is stdout\n"
+           "  -o FILE|-       the image: written whole, then renamed (links followed); devices,\n"
+           "                  FIFOs and /dev/stdout written in place; - is stdout\n"
            "  --force         write to stdout even when it is a terminal\n");
 }
 

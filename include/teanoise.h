@@ -310,7 +310,8 @@ tn_status tn_write_image_progress(const char *path, tn_format format, const tn_i
  * new one is complete. Where the target is:
  *   - a new or regular file: the data goes to ".NAME.tmp.XXXXXX" in the same folder, which
  *     tn_output_commit() syncs and renames over NAME. A replaced file keeps its permission bits
- *     (and, where the process may, its owner and group); a new one gets 0666 & ~umask.
+ *     (and, where the process may, its owner and group); a new one gets 0666 & ~umask. Being a
+ *     new file, it is no longer one with the old file's other hard links.
  *   - a symbolic link: it is followed (40 links at most); the file it resolves to is written as
  *     above, the temporary file beside it, and the link stays a link. A dangling link creates
  *     the file it names.

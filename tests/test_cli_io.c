@@ -565,7 +565,8 @@ static int descriptor_cases(int f, int g, const char *fakedev)
 
 START_TEST(descriptor_names_write_in_place)
 {
-    char *fpath = path_in(dir, "f.bin"), *gpath = path_in(dir, "g.bin"), *fake = path_in(dir, "dev");
+    char *fpath = path_in(dir, "f.bin"), *gpath = path_in(dir, "g.bin");
+    char *fake = path_in(dir, "dev");
     int f, g, status;
     pid_t pid;
     f = open(fpath, O_RDWR | O_CREAT | O_TRUNC, 0666);
