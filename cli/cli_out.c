@@ -23,6 +23,10 @@
 #define GUARD_MAX 4096
 static volatile char guard_path[GUARD_MAX];
 static volatile sig_atomic_t guard_on;
+/* While an output is being opened its temporary file may exist before its name is here. The
+ * opening thread holds the signals, but another thread (an OpenCL runtime's) may take one:
+ * the handler then leaves it to the opener, which raises it again once the name is set. */
+static volatile sig_atomic_t opening, deferred;
 
 static const int fatal_signals[] = {SIGINT, SIGTERM, SIGHUP};
 #define NFATAL (sizeof fatal_signals / sizeof fatal_signals[0])
@@ -32,6 +36,10 @@ static void on_fatal(int sig)
     char path[GUARD_MAX];
     sigset_t set;
     size_t i;
+    if (opening) {
+        deferred = sig;
+        return;
+    }
     if (guard_on) {
         for (i = 0; i < GUARD_MAX - 1 && guard_path[i]; i++)
             path[i] = guard_path[i];
@@ -87,6 +95,7 @@ void cli_process_init(void)
     sa.sa_handler = SIG_IGN;
     sigaction(SIGPIPE, &sa, NULL);
     sa.sa_handler = on_fatal;
+    sa.sa_flags = SA_RESTART; /* a deferred signal returns: interrupt no call for it */
     for (i = 0; i < NFATAL; i++)
         sigaddset(&sa.sa_mask, fatal_signals[i]);
     for (i = 0; i < NFATAL; i++)
@@ -102,13 +111,17 @@ tn_status cli_output_open(tn_output **o, const char *path)
     tn_status st;
     /* Held from mkstemp until the name is registered, so no signal falls in between. */
     block_fatal(&old);
+    opening = 1;
     if (strcmp(path, "-") == 0)
         st = tn_output_open_fd(o, STDOUT_FILENO);
     else
         st = tn_output_open(o, path);
     if (st == TN_OK)
         guard_set(tn_output_temp_path(*o));
+    opening = 0;
     sigprocmask(SIG_SETMASK, &old, NULL);
+    if (deferred) /* now the handler knows what to remove */
+        raise(deferred);
     return st;
 }
 

@@ -625,13 +625,17 @@ END_TEST
 /* ---- devices, terminals, FIFOs ----------------------------------------------------------- */
 
 /* A pseudo-terminal: the master, and the slave's path; output processing off, so bytes
- * arrive as written. */
+ * arrive as written. -1 where the system has none to give (no devpts in a container). */
 static int open_pty(char *slave, size_t cap)
 {
     int m = posix_openpt(O_RDWR | O_NOCTTY), s;
     struct termios t;
     const char *name;
-    ck_assert_int_ge(m, 0);
+    if (m < 0) {
+        fprintf(stderr, "test_cli_io: no pseudo-terminal (%s): terminal cases skipped\n",
+                strerror(errno));
+        return -1;
+    }
     ck_assert_int_eq(grantpt(m), 0);
     ck_assert_int_eq(unlockpt(m), 0);
     name = ptsname(m);
@@ -674,8 +678,11 @@ START_TEST(terminal_and_device_targets)
     static const char *const to_null[] = {"raw", "--bytes", "64K", "-o", "/dev/null", NULL};
     unsigned char want[16];
     struct stat st;
-    int m = open_pty(slave, sizeof slave), s, errfd = capture();
+    int m = open_pty(slave, sizeof slave), s, errfd;
     child_opts o;
+    if (m < 0)
+        return;
+    errfd = capture();
     stream_bytes(want, sizeof want);
     /* raw refuses a terminal on stdout, unless --force */
     s = open(slave, O_RDWR | O_NOCTTY);
@@ -831,9 +838,14 @@ START_TEST(errors_name_their_cause)
     if (geteuid() == 0)
         o.uid = 65534;
     rewind_fd(errfd);
-    ck_assert_int_eq(run_status(&o, perm), 1);
+    status = run_status(&o, perm);
     captured(errfd, buf, sizeof buf);
-    ck_assert_msg(strstr(buf, "ro/x.bin: permission denied\n") != NULL, "%s", buf);
+    if (status == 125) { /* child_exec could not drop root */
+        fprintf(stderr, "test_cli_io: cannot drop root: the permission case skipped\n");
+    } else {
+        ck_assert_int_eq(status, 1);
+        ck_assert_msg(strstr(buf, "ro/x.bin: permission denied\n") != NULL, "%s", buf);
+    }
     o.uid = 0;
     /* a read-only file system: a read-only tmpfs in a private mount namespace */
     ck_assert_int_eq(mkdir(mnt, 0755), 0);
@@ -874,8 +886,15 @@ START_TEST(progress_only_on_a_terminal)
     const char *noise[] = {"noise", "white", "--backend", "cpu", "--size", "512x512", "-o", pgm,
                            NULL};
     const char *raw[] = {"raw", "--backend", "cpu", "--bytes", "8M", "-o", bin, NULL};
-    int m = open_pty(slave, sizeof slave), s = open(slave, O_RDWR | O_NOCTTY), errfd = capture();
+    int m = open_pty(slave, sizeof slave), s, errfd;
     child_opts o;
+    if (m < 0) {
+        free(pgm);
+        free(bin);
+        return;
+    }
+    s = open(slave, O_RDWR | O_NOCTTY);
+    errfd = capture();
     ck_assert_int_ge(s, 0);
     o = std_to(CLOSED, CLOSED, s);
     o.env = "TEAGEN_PROGRESS_AFTER=0";
