@@ -803,10 +803,31 @@ START_TEST(closed_descriptors)
     rewind_fd(errfd);
     ck_assert_int_eq(run_status(&o, version), 1);
     if (has_opencl_device()) {
+        int full = open("/dev/full", O_WRONLY);
         rewind_fd(errfd);
         ck_assert_int_eq(run_status(&o, devices), 1);
         captured(errfd, buf, sizeof buf);
         ck_assert_str_eq(buf, "teagen: standard output: Bad file descriptor\n");
+        if (full >= 0) {
+            o = std_to(CLOSED, full, errfd);
+            rewind_fd(errfd);
+            ck_assert_int_eq(run_status(&o, devices), 1);
+            captured(errfd, buf, sizeof buf);
+            ck_assert_str_eq(buf, "teagen: standard output: No space left on device\n");
+            close(full);
+        }
+    }
+    /* A pipe whose reader has gone: not an error, said or not (as `teagen devices | head`). */
+    {
+        int p[2];
+        ck_assert_int_eq(pipe(p), 0);
+        ck_assert_int_eq(close(p[0]), 0);
+        o = std_to(CLOSED, p[1], errfd);
+        rewind_fd(errfd);
+        ck_assert_int_eq(run_status(&o, help), 0);
+        ck_assert_int_eq(run_status(&o, to_stdout), 0);
+        ck_assert_uint_eq(captured(errfd, buf, sizeof buf), 0);
+        close(p[1]);
     }
     close(errfd);
     free(out);
