@@ -146,17 +146,75 @@ START_TEST(key_text)
                      TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_key_parse("", &k), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_key_parse(NULL, &k), TN_ERR_INVALID_ARGUMENT);
+    /* Separators: one between each pair of words, the same each time, or none at all. */
+    {
+        static const char *const bad[] = {
+            "a341316c,,c8013ea4,ad90777d,7e95761e", "a341316c:::c8013ea4:ad90777d:7e95761e",
+            "a341316c,c8013ea4,ad90777d,7e95761e,", ",a341316c,c8013ea4,ad90777d,7e95761e",
+            "a341316c,c8013ea4ad90777d7e95761e",    "a341316c,c8013ea4:ad90777d,7e95761e",
+            "0x,a341316cc8013ea4ad90777d7e95761e",  " a341316cc8013ea4ad90777d7e95761e",
+            "a341316cc8013ea4ad90777d7e95761e ",    "0x0xa341316cc8013ea4ad90777d7e9576",
+            "a341316c, c8013ea4, ad90777d, 7e95761e"};
+        size_t i;
+        for (i = 0; i < sizeof bad / sizeof bad[0]; i++)
+            ck_assert_msg(tn_key_parse(bad[i], &k) == TN_ERR_INVALID_ARGUMENT, "'%s' accepted",
+                          bad[i]);
+    }
+}
+END_TEST
+
+/* TEA's equivalent keys, as the header documents them: bit 31 of k0 and k1 flipped together,
+ * or of k2 and k3, gives the same stream and noise; one of them alone does not. */
+START_TEST(equivalent_keys)
+{
+    static uint32_t a[256], b[256];
+    tn_stream s = {TN_KEY_FIXED_INIT, 8, 12345};
+    tn_stream t = s;
+    tn_noise_params p, q;
+    int pair;
+    ck_assert_int_eq(tn_fill_u32(&s, 0, a, 256, 1), TN_OK);
+    for (pair = 0; pair < 2; pair++) {
+        t = s;
+        t.key.k[2 * pair] ^= 0x80000000u;
+        t.key.k[2 * pair + 1] ^= 0x80000000u;
+        ck_assert_int_eq(tn_fill_u32(&t, 0, b, 256, 1), TN_OK);
+        ck_assert_mem_eq(a, b, sizeof a);
+        tn_noise_params_default(&p);
+        q = p;
+        q.key = t.key;
+        ck_assert_float_eq(tn_fbm3(&p, 1.3f, 2.7f, -0.4f), tn_fbm3(&q, 1.3f, 2.7f, -0.4f));
+        ck_assert_float_eq(tn_white2(&p, 17.0f, 3.0f), tn_white2(&q, 17.0f, 3.0f));
+    }
+    t = s;
+    t.key.k[0] ^= 0x80000000u;
+    ck_assert_int_eq(tn_fill_u32(&t, 0, b, 256, 1), TN_OK);
+    ck_assert(memcmp(a, b, sizeof a) != 0);
 }
 END_TEST
 
 START_TEST(status_and_version)
 {
-    int s;
-    for (s = 0; s <= 15; s++) {
+    int s, t;
+    /* Values are pinned: the file-error statuses follow TN_ERR_DISK_FULL in this order. */
+    ck_assert_int_eq(TN_ERR_DISK_FULL, 15);
+    ck_assert_int_eq(TN_ERR_NOT_FOUND, 16);
+    ck_assert_int_eq(TN_ERR_PERMISSION, 17);
+    ck_assert_int_eq(TN_ERR_IS_DIRECTORY, 18);
+    ck_assert_int_eq(TN_ERR_NOT_DIRECTORY, 19);
+    ck_assert_int_eq(TN_ERR_READ_ONLY, 20);
+    ck_assert_int_eq(TN_ERR_NAME_TOO_LONG, 21);
+    ck_assert_int_eq(TN_ERR_NO_READER, 22);
+    ck_assert_int_eq(TN_ERR_BAD_DESCRIPTOR, 23);
+    ck_assert_int_eq(TN_ERR_SYMLINK_LOOP, 24);
+    ck_assert_int_eq(TN_ERR_FILE_TOO_LARGE, 25);
+    for (s = 0; s <= 25; s++) {
         const char *m = tn_strerror((tn_status)s);
         ck_assert_ptr_nonnull(m);
         ck_assert_str_ne(m, "unknown status");
+        for (t = 0; t < s; t++) /* every status says something of its own */
+            ck_assert_str_ne(m, tn_strerror((tn_status)t));
     }
+    ck_assert_str_eq(tn_strerror((tn_status)26), "unknown status");
     ck_assert_str_eq(tn_strerror((tn_status)999), "unknown status");
     ck_assert_uint_eq(tn_version_number(), TN_VERSION_NUMBER);
     ck_assert_ptr_nonnull(strchr(tn_version_string(), '.'));
@@ -174,6 +232,7 @@ int main(void)
     tcase_add_test(tc, key_derivation_frozen);
     tcase_add_test(tc, derived_keys_differ);
     tcase_add_test(tc, key_text);
+    tcase_add_test(tc, equivalent_keys);
     tcase_add_test(tc, status_and_version);
     suite_add_tcase(s, tc);
     return tn_test_run(s);
