@@ -1,0 +1,1126 @@
+/* _core.c - teanoise._core: the C core seen from Python. The public Python API (src/teanoise)
+ * checks and converts arguments; this module keeps the checks that guard memory and turns every
+ * tn_status into an exception with tn_strerror's text. The bulk work runs with the GIL
+ * released. */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+#include <numpy/random/bitgen.h>
+
+#include <errno.h>
+#include <string.h>
+
+#include "teanoise.h"
+
+/* ---- errors ------------------------------------------------------------------------------ */
+
+/* Bad arguments are ValueError, file trouble OSError, a part not built NotImplementedError; the
+ * status number rides along as the exception's `status` attribute. */
+static PyObject *status_type(tn_status st)
+{
+    switch (st) {
+    case TN_ERR_INVALID_ARGUMENT:
+    case TN_ERR_ROUNDS:
+    case TN_ERR_OVERFLOW:
+    case TN_ERR_FORMAT: return PyExc_ValueError;
+    case TN_ERR_NOMEM: return PyExc_MemoryError;
+    case TN_ERR_IO:
+    case TN_ERR_DISK_FULL:
+    case TN_ERR_LIBPNG:
+    case TN_ERR_OPENEXR: return PyExc_OSError;
+    case TN_ERR_UNSUPPORTED: return PyExc_NotImplementedError;
+    default: return PyExc_RuntimeError;
+    }
+}
+
+static PyObject *raise_text(tn_status st, const char *text)
+{
+    PyObject *type = status_type(st), *exc, *code;
+    if (st == TN_ERR_DISK_FULL)
+        exc = PyObject_CallFunction(type, "is", ENOSPC, text);
+    else
+        exc = PyObject_CallFunction(type, "s", text);
+    if (!exc)
+        return NULL;
+    code = PyLong_FromLong((long)st);
+    if (!code || PyObject_SetAttrString(exc, "status", code) < 0) {
+        Py_XDECREF(code);
+        Py_DECREF(exc);
+        return NULL;
+    }
+    Py_DECREF(code);
+    PyErr_SetObject(type, exc);
+    Py_DECREF(exc);
+    return NULL;
+}
+
+static PyObject *raise_status(tn_status st, const char *what)
+{
+    char text[256];
+    PyOS_snprintf(text, sizeof text, "%s: %s", what, tn_strerror(st));
+    return raise_text(st, text);
+}
+
+/* ---- argument converters (PyArg "O&") ---------------------------------------------------- */
+
+static int conv_u64(PyObject *o, void *out)
+{
+    unsigned long long v;
+    if (!PyLong_Check(o)) {
+        PyErr_SetString(PyExc_TypeError, "expected an integer");
+        return 0;
+    }
+    v = PyLong_AsUnsignedLongLong(o);
+    if (v == (unsigned long long)-1 && PyErr_Occurred()) {
+        PyErr_SetString(PyExc_ValueError, "expected an integer 0..2**64-1");
+        return 0;
+    }
+    *(uint64_t *)out = (uint64_t)v;
+    return 1;
+}
+
+static int conv_u32(PyObject *o, void *out)
+{
+    uint64_t v;
+    if (!conv_u64(o, &v))
+        return 0;
+    if (v > UINT32_MAX) {
+        PyErr_SetString(PyExc_ValueError, "expected an integer 0..2**32-1");
+        return 0;
+    }
+    *(uint32_t *)out = (uint32_t)v;
+    return 1;
+}
+
+static int conv_uint(PyObject *o, void *out)
+{
+    uint32_t v;
+    if (!conv_u32(o, &v))
+        return 0;
+    *(unsigned *)out = (unsigned)v;
+    return 1;
+}
+
+/* A key: a sequence of four 32-bit words, word 0 first. */
+static int conv_key(PyObject *o, void *out)
+{
+    tn_key *k = out;
+    PyObject *seq = PySequence_Fast(o, "a key is four 32-bit words");
+    Py_ssize_t i;
+    if (!seq)
+        return 0;
+    if (PySequence_Fast_GET_SIZE(seq) != 4) {
+        Py_DECREF(seq);
+        PyErr_SetString(PyExc_ValueError, "a key is four 32-bit words");
+        return 0;
+    }
+    for (i = 0; i < 4; i++)
+        if (!conv_u32(PySequence_Fast_GET_ITEM(seq, i), &k->k[i])) {
+            Py_DECREF(seq);
+            return 0;
+        }
+    Py_DECREF(seq);
+    return 1;
+}
+
+static PyObject *key_tuple(const tn_key *k)
+{
+    return Py_BuildValue("(kkkk)", (unsigned long)k->k[0], (unsigned long)k->k[1],
+                         (unsigned long)k->k[2], (unsigned long)k->k[3]);
+}
+
+/* Noise parameters: (key, rounds, octaves, lacunarity, gain, period), checked by the library. */
+static int conv_params(PyObject *o, void *out)
+{
+    tn_noise_params *p = out;
+    tn_status st;
+    tn_noise_params_default(p);
+    if (!PyArg_ParseTuple(o, "O&O&O&ffO&;noise parameters", conv_key, &p->key, conv_uint,
+                          &p->rounds, conv_uint, &p->octaves, &p->lacunarity, &p->gain, conv_u32,
+                          &p->period))
+        return 0;
+    st = tn_noise_params_check(p);
+    if (st != TN_OK) {
+        raise_status(st, "noise parameters");
+        return 0;
+    }
+    return 1;
+}
+
+static int conv_kind(PyObject *o, void *out)
+{
+    long v = PyLong_AsLong(o);
+    if (v == -1 && PyErr_Occurred())
+        return 0;
+    if (v != TN_NOISE_WHITE && v != TN_NOISE_GRADIENT && v != TN_NOISE_FBM) {
+        PyErr_SetString(PyExc_ValueError, "unknown noise kind");
+        return 0;
+    }
+    *(tn_noise_kind *)out = (tn_noise_kind)v;
+    return 1;
+}
+
+static int rounds_ok(unsigned r)
+{
+    return r >= TN_ROUNDS_MIN && r <= TN_ROUNDS_MAX;
+}
+
+static int little_endian(void)
+{
+    const uint32_t one = 1;
+    unsigned char b;
+    memcpy(&b, &one, 1);
+    return b == 1;
+}
+
+/* Blocks of two words x, y into 64-bit values x | y << 32 (in place: already so on
+ * little-endian hosts). */
+static void words_to_blocks(uint64_t *b, size_t n)
+{
+    size_t i;
+    if (little_endian())
+        return;
+    for (i = 0; i < n; i++) {
+        uint32_t w[2];
+        memcpy(w, &b[i], 8);
+        b[i] = (uint64_t)w[1] << 32 | w[0];
+    }
+}
+
+/* ---- the BitGenerator's core ------------------------------------------------------------- */
+
+/* Blocks per refill: 8 KiB, in L1, many vector steps per call of the fill. */
+#define TEA_BUF 1024
+
+/* buf holds blocks s.counter .. s.counter + len - 1; pos of them are used, so the next 64-bit
+ * value is block s.counter + pos (mod 2^64). has_uint32 / uinteger follow numpy's own bit
+ * generators: a 32-bit draw takes word x of a fresh block and keeps y for the next one. */
+typedef struct TeaCore {
+    PyObject_HEAD
+    tn_stream s;
+    size_t pos, len;
+    int has_uint32;
+    uint32_t uinteger;
+    bitgen_t bitgen;
+    PyObject *capsule;
+    uint64_t buf[TEA_BUF];
+} TeaCore;
+
+static uint64_t tea_counter(const TeaCore *t)
+{
+    return t->s.counter + (uint64_t)t->pos;
+}
+
+/* Rounds are checked whenever they are set and buf is never NULL, so the fill cannot fail. */
+static void tea_refill(TeaCore *t)
+{
+    t->s.counter += (uint64_t)t->len;
+    (void)tn_fill_u32(&t->s, 0, (uint32_t *)(void *)t->buf, 2 * TEA_BUF, 1);
+    words_to_blocks(t->buf, TEA_BUF);
+    t->pos = 0;
+    t->len = TEA_BUF;
+}
+
+static uint64_t tea_next64(void *st)
+{
+    TeaCore *t = st;
+    if (t->pos == t->len)
+        tea_refill(t);
+    return t->buf[t->pos++];
+}
+
+static uint32_t tea_next32(void *st)
+{
+    TeaCore *t = st;
+    uint64_t v;
+    if (t->has_uint32) {
+        t->has_uint32 = 0;
+        return t->uinteger;
+    }
+    v = tea_next64(t);
+    t->has_uint32 = 1;
+    t->uinteger = (uint32_t)(v >> 32);
+    return (uint32_t)v;
+}
+
+/* The same 53 bits as tn_fill_double. */
+static double tea_next_double(void *st)
+{
+    return tn_u64_to_double(tea_next64(st));
+}
+
+static void tea_set(TeaCore *t, const tn_key *key, unsigned rounds, uint64_t counter)
+{
+    t->s.key = *key;
+    t->s.rounds = rounds;
+    t->s.counter = counter;
+    t->pos = t->len = 0;
+}
+
+static int TeaCore_init(TeaCore *t, PyObject *args, PyObject *kw)
+{
+    static char *kwlist[] = {"key", "rounds", "counter", NULL};
+    tn_key key;
+    unsigned rounds;
+    uint64_t counter;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O&O&O&", kwlist, conv_key, &key, conv_uint,
+                                     &rounds, conv_u64, &counter))
+        return -1;
+    if (!rounds_ok(rounds)) {
+        raise_status(TN_ERR_ROUNDS, "TEA");
+        return -1;
+    }
+    tea_set(t, &key, rounds, counter);
+    t->has_uint32 = 0;
+    t->uinteger = 0;
+    return 0;
+}
+
+static PyObject *TeaCore_new(PyTypeObject *type, PyObject *args, PyObject *kw)
+{
+    TeaCore *t = (TeaCore *)type->tp_alloc(type, 0);
+    (void)args;
+    (void)kw;
+    if (!t)
+        return NULL;
+    t->s.key = TN_KEY_FIXED;
+    t->s.rounds = TN_ROUNDS_STREAM_DEFAULT;
+    t->bitgen.state = t;
+    t->bitgen.next_uint64 = tea_next64;
+    t->bitgen.next_uint32 = tea_next32;
+    t->bitgen.next_double = tea_next_double;
+    t->bitgen.next_raw = tea_next64;
+    /* The capsule points into this object; Generator keeps the Python TEA (and so this) alive
+     * for as long as it uses the pointer. */
+    t->capsule = PyCapsule_New(&t->bitgen, "BitGenerator", NULL);
+    if (!t->capsule) {
+        Py_DECREF(t);
+        return NULL;
+    }
+    return (PyObject *)t;
+}
+
+static void TeaCore_dealloc(TeaCore *t)
+{
+    Py_XDECREF(t->capsule);
+    Py_TYPE(t)->tp_free((PyObject *)t);
+}
+
+static PyObject *TeaCore_get_state(TeaCore *t, PyObject *unused)
+{
+    PyObject *key = key_tuple(&t->s.key), *r;
+    (void)unused;
+    if (!key)
+        return NULL;
+    r = Py_BuildValue("(NIKik)", key, t->s.rounds, (unsigned long long)tea_counter(t),
+                      t->has_uint32, (unsigned long)t->uinteger);
+    return r;
+}
+
+static PyObject *TeaCore_set_state(TeaCore *t, PyObject *args)
+{
+    tn_key key;
+    unsigned rounds;
+    uint64_t counter;
+    int has;
+    uint32_t uinteger;
+    if (!PyArg_ParseTuple(args, "O&O&O&pO&", conv_key, &key, conv_uint, &rounds, conv_u64, &counter, &has,
+                          conv_u32, &uinteger))
+        return NULL;
+    if (!rounds_ok(rounds))
+        return raise_status(TN_ERR_ROUNDS, "state");
+    tea_set(t, &key, rounds, counter);
+    t->has_uint32 = has;
+    t->uinteger = uinteger;
+    Py_RETURN_NONE;
+}
+
+/* Move the next block by delta (mod 2^64) from where it is now; the kept 32-bit half goes, as
+ * in numpy's Philox. */
+static PyObject *TeaCore_advance(TeaCore *t, PyObject *args)
+{
+    uint64_t delta;
+    if (!PyArg_ParseTuple(args, "O&", conv_u64, &delta))
+        return NULL;
+    tea_set(t, &t->s.key, t->s.rounds, tea_counter(t) + delta);
+    t->has_uint32 = 0;
+    t->uinteger = 0;
+    Py_RETURN_NONE;
+}
+
+/* The next n 64-bit values into out (a writable, aligned, contiguous uint64 array): what is left
+ * of the buffer, then the rest straight from the vector fill, on `threads` threads. */
+static PyObject *TeaCore_fill_raw(TeaCore *t, PyObject *args)
+{
+    PyArrayObject *out;
+    unsigned threads;
+    uint64_t *o;
+    size_t n, take;
+    tn_status st = TN_OK;
+    if (!PyArg_ParseTuple(args, "O!O&", &PyArray_Type, &out, conv_uint, &threads))
+        return NULL;
+    if (PyArray_TYPE(out) != NPY_UINT64 || !PyArray_ISCARRAY(out)) {
+        PyErr_SetString(PyExc_ValueError, "out must be a writable C-contiguous uint64 array");
+        return NULL;
+    }
+    o = PyArray_DATA(out);
+    n = (size_t)PyArray_SIZE(out);
+    Py_BEGIN_ALLOW_THREADS
+    take = t->len - t->pos < n ? t->len - t->pos : n;
+    memcpy(o, t->buf + t->pos, take * sizeof *o);
+    t->pos += take;
+    if (n > take) {
+        tn_stream s = t->s;
+        s.counter = tea_counter(t);
+        /* 2 * (n - take) words: n is an array size, far below 2^62. */
+        st = tn_fill_u32(&s, 0, (uint32_t *)(void *)(o + take), 2 * (n - take), threads);
+        if (st == TN_OK) {
+            words_to_blocks(o + take, n - take);
+            tea_set(t, &t->s.key, t->s.rounds, s.counter + (uint64_t)(n - take));
+        }
+    }
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK)
+        return raise_status(st, "random_raw");
+    Py_RETURN_NONE;
+}
+
+static PyObject *TeaCore_get_capsule(TeaCore *t, void *closure)
+{
+    (void)closure;
+    Py_INCREF(t->capsule);
+    return t->capsule;
+}
+
+static PyMethodDef TeaCore_methods[] = {
+    {"get_state", (PyCFunction)TeaCore_get_state, METH_NOARGS,
+     "(key words, rounds, next block, has_uint32, uinteger)"},
+    {"set_state", (PyCFunction)TeaCore_set_state, METH_VARARGS,
+     "set_state(key, rounds, counter, has_uint32, uinteger)"},
+    {"advance", (PyCFunction)TeaCore_advance, METH_VARARGS, "advance(delta): blocks mod 2**64"},
+    {"fill_raw", (PyCFunction)TeaCore_fill_raw, METH_VARARGS,
+     "fill_raw(out, threads): the next out.size 64-bit values"},
+    {NULL, NULL, 0, NULL}};
+
+static PyGetSetDef TeaCore_getset[] = {
+    {"capsule", (getter)TeaCore_get_capsule, NULL, "the bitgen_t capsule", NULL},
+    {NULL, NULL, NULL, NULL, NULL}};
+
+static PyTypeObject TeaCoreType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "teanoise._core.TeaCore",
+    .tp_basicsize = sizeof(TeaCore),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "TeaCore(key, rounds, counter): the buffered stream behind teanoise.TEA",
+    .tp_new = TeaCore_new,
+    .tp_init = (initproc)TeaCore_init,
+    .tp_dealloc = (destructor)TeaCore_dealloc,
+    .tp_methods = TeaCore_methods,
+    .tp_getset = TeaCore_getset,
+};
+
+/* ---- streams and keys -------------------------------------------------------------------- */
+
+static PyObject *py_fill_bytes(PyObject *self, PyObject *args)
+{
+    tn_stream s;
+    uint64_t offset, n;
+    unsigned threads;
+    PyObject *out;
+    tn_status st;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "O&O&O&O&O&O&", conv_key, &s.key, conv_uint, &s.rounds, conv_u64,
+                          &s.counter, conv_u64, &offset, conv_u64, &n, conv_uint, &threads))
+        return NULL;
+    if (n > (uint64_t)PY_SSIZE_T_MAX)
+        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
+    /* Checked before the allocation, with the library's own statuses. */
+    if (!rounds_ok(s.rounds))
+        return raise_status(TN_ERR_ROUNDS, "stream_bytes");
+    if (n > 0 && offset > UINT64_MAX - (n - 1))
+        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
+    out = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)n);
+    if (!out)
+        return NULL;
+    /* Not yet visible to any other thread: safe to fill without the GIL. */
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_fill_bytes(&s, offset, PyBytes_AS_STRING(out), (size_t)n, threads);
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK) {
+        Py_DECREF(out);
+        return raise_status(st, "stream_bytes");
+    }
+    return out;
+}
+
+static PyObject *py_generate_key(PyObject *self, PyObject *args)
+{
+    tn_key ik, k;
+    uint32_t d0, d1;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "O&O&O&", conv_key, &ik, conv_u32, &d0, conv_u32, &d1))
+        return NULL;
+    k = tn_generate_key(ik, d0, d1);
+    return key_tuple(&k);
+}
+
+static PyObject *py_key_parse(PyObject *self, PyObject *args)
+{
+    const char *text;
+    tn_key k;
+    tn_status st;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "s", &text))
+        return NULL;
+    st = tn_key_parse(text, &k);
+    if (st != TN_OK)
+        return raise_status(st, "key: expected \"fixed\", 32 hex digits or an integer");
+    return key_tuple(&k);
+}
+
+static PyObject *py_key_format(PyObject *self, PyObject *args)
+{
+    tn_key k;
+    char hex[33];
+    (void)self;
+    if (!PyArg_ParseTuple(args, "O&", conv_key, &k))
+        return NULL;
+    tn_key_format(&k, hex);
+    return PyUnicode_FromString(hex);
+}
+
+static PyObject *py_fixed_key(PyObject *self, PyObject *unused)
+{
+    (void)self;
+    (void)unused;
+    return key_tuple(&TN_KEY_FIXED);
+}
+
+/* ---- noise ------------------------------------------------------------------------------- */
+
+/* The library's documented limits (tn_noise_fill), checked before allocating the image. */
+#define GRID_SIDE_MAX ((uint32_t)1 << 24)
+#define GRID_SAMPLES_MAX ((uint64_t)1 << 34)
+
+static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn_grid *g,
+                     unsigned *threads, PyObject **out)
+{
+    if (!PyArg_ParseTuple(args, "O&O&O&O&ffffifO&O", conv_kind, kind, conv_params, p, conv_u32,
+                          &g->width, conv_u32, &g->height, &g->x0, &g->y0, &g->dx, &g->dy,
+                          &g->dims, &g->z, conv_uint, threads, out))
+        return 0;
+    if (g->dims != 2 && g->dims != 3) {
+        PyErr_SetString(PyExc_ValueError, "dims must be 2 or 3");
+        return 0;
+    }
+    if (g->width == 0 || g->height == 0) {
+        raise_status(TN_ERR_INVALID_ARGUMENT, "noise_grid: width and height must be positive");
+        return 0;
+    }
+    if (g->width > GRID_SIDE_MAX || g->height > GRID_SIDE_MAX ||
+        (uint64_t)g->width * g->height > GRID_SAMPLES_MAX) {
+        raise_status(TN_ERR_OVERFLOW, "noise_grid: at most 2**24 a side, 2**34 samples");
+        return 0;
+    }
+    return 1;
+}
+
+/* out: None (a new array) or a C-contiguous writable float32 array of height x width. */
+static PyArrayObject *grid_out(PyObject *out, const tn_grid *g)
+{
+    npy_intp dims[2];
+    dims[0] = (npy_intp)g->height;
+    dims[1] = (npy_intp)g->width;
+    if (out == Py_None)
+        return (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_FLOAT32);
+    if (!PyArray_Check(out) || PyArray_TYPE((PyArrayObject *)out) != NPY_FLOAT32 ||
+        !PyArray_ISCARRAY((PyArrayObject *)out) || PyArray_NDIM((PyArrayObject *)out) != 2 ||
+        PyArray_DIM((PyArrayObject *)out, 0) != dims[0] ||
+        PyArray_DIM((PyArrayObject *)out, 1) != dims[1]) {
+        PyErr_SetString(PyExc_ValueError,
+                        "out must be a writable C-contiguous float32 array of (height, width)");
+        return NULL;
+    }
+    Py_INCREF(out);
+    return (PyArrayObject *)out;
+}
+
+static PyObject *py_noise_fill(PyObject *self, PyObject *args)
+{
+    tn_noise_params p;
+    tn_noise_kind kind;
+    tn_grid g;
+    unsigned threads;
+    PyObject *outarg;
+    PyArrayObject *out;
+    tn_status st;
+    (void)self;
+    if (!grid_args(args, &p, &kind, &g, &threads, &outarg))
+        return NULL;
+    out = grid_out(outarg, &g);
+    if (!out)
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_noise_fill(&p, kind, &g, PyArray_DATA(out), threads);
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK) {
+        Py_DECREF(out);
+        return raise_status(st, "noise_grid");
+    }
+    return (PyObject *)out;
+}
+
+typedef float (*point2_fn)(const tn_noise_params *, float, float);
+typedef float (*point3_fn)(const tn_noise_params *, float, float, float);
+
+/* The point functions over broadcast coordinate arrays (any real dtype, cast to float32 as C
+ * would), into a new float32 array of the broadcast shape. */
+static PyObject *py_noise_points(PyObject *self, PyObject *args)
+{
+    tn_noise_params p;
+    tn_noise_kind kind;
+    PyObject *xo, *yo, *zo;
+    PyArrayObject *ops[4] = {NULL, NULL, NULL, NULL}, *result;
+    PyArray_Descr *dt[4];
+    npy_uint32 op_flags[4];
+    NpyIter *it;
+    NpyIter_IterNextFunc *next;
+    char **data;
+    npy_intp *strides, *inner;
+    int nops, dims, i;
+    point2_fn f2 = NULL;
+    point3_fn f3 = NULL;
+    NPY_BEGIN_THREADS_DEF;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "O&O&OOO", conv_kind, &kind, conv_params, &p, &xo, &yo, &zo))
+        return NULL;
+    dims = zo == Py_None ? 2 : 3;
+    if (dims == 2)
+        f2 = kind == TN_NOISE_WHITE ? tn_white2 : kind == TN_NOISE_GRADIENT ? tn_gradient2 : tn_fbm2;
+    else
+        f3 = kind == TN_NOISE_WHITE ? tn_white3 : kind == TN_NOISE_GRADIENT ? tn_gradient3 : tn_fbm3;
+    nops = dims + 1;
+    for (i = 0; i < dims; i++) {
+        PyObject *o = i == 0 ? xo : i == 1 ? yo : zo;
+        ops[i] = (PyArrayObject *)PyArray_FROM_O(o);
+        if (!ops[i])
+            goto fail;
+        op_flags[i] = NPY_ITER_READONLY | NPY_ITER_NBO | NPY_ITER_ALIGNED;
+    }
+    op_flags[dims] = NPY_ITER_WRITEONLY | NPY_ITER_ALLOCATE | NPY_ITER_NBO | NPY_ITER_ALIGNED;
+    for (i = 0; i < nops; i++)
+        dt[i] = PyArray_DescrFromType(NPY_FLOAT32);
+    it = NpyIter_MultiNew(nops, ops, NPY_ITER_EXTERNAL_LOOP | NPY_ITER_BUFFERED |
+                          NPY_ITER_GROWINNER | NPY_ITER_ZEROSIZE_OK, NPY_KEEPORDER,
+                          NPY_SAME_KIND_CASTING, op_flags, dt);
+    for (i = 0; i < nops; i++)
+        Py_DECREF(dt[i]);
+    if (!it)
+        goto fail;
+    if (NpyIter_GetIterSize(it) > 0) {
+        next = NpyIter_GetIterNext(it, NULL);
+        if (!next) {
+            NpyIter_Deallocate(it);
+            goto fail;
+        }
+        data = NpyIter_GetDataPtrArray(it);
+        strides = NpyIter_GetInnerStrideArray(it);
+        inner = NpyIter_GetInnerLoopSizePtr(it);
+        if (!NpyIter_IterationNeedsAPI(it))
+            NPY_BEGIN_THREADS;
+        do {
+            char *px = data[0], *py = data[1], *pz = dims == 3 ? data[2] : NULL;
+            char *po = data[dims];
+            npy_intp k, n = *inner;
+            for (k = 0; k < n; k++) {
+                float v;
+                if (f2) {
+                    v = f2(&p, *(const float *)px, *(const float *)py);
+                } else {
+                    v = f3(&p, *(const float *)px, *(const float *)py, *(const float *)pz);
+                    pz += strides[2];
+                }
+                *(float *)po = v;
+                px += strides[0];
+                py += strides[1];
+                po += strides[dims];
+            }
+        } while (next(it));
+        NPY_END_THREADS;
+    }
+    result = NpyIter_GetOperandArray(it)[dims];
+    Py_INCREF(result);
+    if (NpyIter_Deallocate(it) != NPY_SUCCEED) {
+        Py_DECREF(result);
+        goto fail;
+    }
+    for (i = 0; i < dims; i++)
+        Py_DECREF(ops[i]);
+    return (PyObject *)result;
+fail:
+    for (i = 0; i < 3; i++)
+        Py_XDECREF(ops[i]);
+    return NULL;
+}
+
+/* ---- files ------------------------------------------------------------------------------- */
+
+static PyObject *py_write_image(PyObject *self, PyObject *args)
+{
+    PyObject *pathobj, *bytes;
+    PyArrayObject *arr;
+    int format;
+    unsigned bits;
+    tn_image img;
+    tn_status st;
+    char what[512];
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OO!iI", &pathobj, &PyArray_Type, &arr, &format, &bits))
+        return NULL;
+    if (PyArray_TYPE(arr) != NPY_FLOAT32 || !PyArray_ISCARRAY_RO(arr) ||
+        (PyArray_NDIM(arr) != 2 && PyArray_NDIM(arr) != 3) ||
+        (PyArray_NDIM(arr) == 3 && PyArray_DIM(arr, 2) != 3) ||
+        (uint64_t)PyArray_DIM(arr, 0) > UINT32_MAX || (uint64_t)PyArray_DIM(arr, 1) > UINT32_MAX) {
+        PyErr_SetString(PyExc_ValueError,
+                        "image must be a C-contiguous float32 array (height, width[, 3])");
+        return NULL;
+    }
+    if (!PyUnicode_FSConverter(pathobj, &bytes))
+        return NULL;
+    img.height = (uint32_t)PyArray_DIM(arr, 0);
+    img.width = (uint32_t)PyArray_DIM(arr, 1);
+    img.channels = PyArray_NDIM(arr) == 3 ? 3 : 1;
+    img.data = PyArray_DATA(arr);
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_write_image(PyBytes_AS_STRING(bytes), (tn_format)format, &img, bits);
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK) {
+        PyOS_snprintf(what, sizeof what, "%s", PyBytes_AS_STRING(bytes));
+        Py_DECREF(bytes);
+        return raise_status(st, what);
+    }
+    Py_DECREF(bytes);
+    Py_RETURN_NONE;
+}
+
+/* ---- vector variants --------------------------------------------------------------------- */
+
+static PyObject *py_isa(PyObject *self, PyObject *unused)
+{
+    (void)self;
+    (void)unused;
+    return PyUnicode_FromString(tn_isa_name());
+}
+
+static PyObject *py_isa_variants(PyObject *self, PyObject *unused)
+{
+    PyObject *list = PyList_New(0);
+    unsigned i;
+    (void)self;
+    (void)unused;
+    if (!list)
+        return NULL;
+    for (i = 0; i <= 8; i++) {
+        const char *name = tn_isa_variant(i);
+        PyObject *s;
+        if (!name)
+            continue;
+        s = Py_BuildValue("(si)", name, tn_isa_available(name));
+        if (!s || PyList_Append(list, s) < 0) {
+            Py_XDECREF(s);
+            Py_DECREF(list);
+            return NULL;
+        }
+        Py_DECREF(s);
+    }
+    return list;
+}
+
+static PyObject *py_isa_select(PyObject *self, PyObject *args)
+{
+    PyObject *o;
+    tn_status st;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "O", &o))
+        return NULL;
+    if (o != Py_None && !PyUnicode_Check(o)) {
+        PyErr_SetString(PyExc_TypeError, "expected a variant name or None");
+        return NULL;
+    }
+    st = tn_isa_select(o == Py_None ? NULL : PyUnicode_AsUTF8(o));
+    if (st != TN_OK) {
+        if (PyErr_Occurred())
+            return NULL;
+        return raise_status(st, "select_isa");
+    }
+    Py_RETURN_NONE;
+}
+
+/* ---- OpenCL ------------------------------------------------------------------------------ */
+
+/* d[name] = v, stealing v (NULL: a failure already raised). */
+static int put(PyObject *d, const char *name, PyObject *v)
+{
+    int r;
+    if (!v)
+        return -1;
+    r = PyDict_SetItemString(d, name, v);
+    Py_DECREF(v);
+    return r;
+}
+
+static PyObject *opt_text(int has, const char *text)
+{
+    if (!has)
+        Py_RETURN_NONE;
+    return PyUnicode_FromString(text);
+}
+
+static PyObject *device_dict(const tn_cl_device_info *d)
+{
+    static const char *const sources[] = {"uuid", "pci", "name", "index"};
+    char uuid[40] = "", pci[32] = "";
+    const uint8_t *u = d->uuid;
+    PyObject *r = PyDict_New();
+    if (!r)
+        return NULL;
+    if (d->has_uuid)
+        PyOS_snprintf(uuid, sizeof uuid,
+                      "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", u[0],
+                      u[1], u[2], u[3], u[4], u[5], u[6], u[7], u[8], u[9], u[10], u[11], u[12],
+                      u[13], u[14], u[15]);
+    if (d->has_pci)
+        PyOS_snprintf(pci, sizeof pci, "%04x:%02x:%02x.%x", (unsigned)d->pci_domain,
+                      (unsigned)d->pci_bus, (unsigned)d->pci_device, (unsigned)d->pci_function);
+    if (put(r, "index", PyLong_FromUnsignedLong(d->index)) < 0 ||
+        put(r, "platform_index", PyLong_FromUnsignedLong(d->platform_index)) < 0 ||
+        put(r, "platform", PyUnicode_FromString(d->platform)) < 0 ||
+        put(r, "name", PyUnicode_FromString(d->name)) < 0 ||
+        put(r, "vendor", PyUnicode_FromString(d->vendor)) < 0 ||
+        put(r, "version", PyUnicode_FromString(d->version)) < 0 ||
+        put(r, "driver", PyUnicode_FromString(d->driver)) < 0 ||
+        put(r, "vendor_id", PyLong_FromUnsignedLong(d->vendor_id)) < 0 ||
+        put(r, "type", PyUnicode_FromString(d->is_gpu ? "GPU" : d->is_cpu ? "CPU" : "other")) < 0 ||
+        put(r, "compute_units", PyLong_FromUnsignedLong(d->compute_units)) < 0 ||
+        put(r, "global_mem", PyLong_FromUnsignedLongLong(d->global_mem)) < 0 ||
+        put(r, "max_alloc", PyLong_FromUnsignedLongLong(d->max_alloc)) < 0 ||
+        put(r, "host_unified", PyBool_FromLong(d->host_unified)) < 0 ||
+        put(r, "uuid", opt_text(d->has_uuid, uuid)) < 0 ||
+        put(r, "pci", opt_text(d->has_pci, pci)) < 0 ||
+        put(r, "identity", PyUnicode_FromString(d->identity)) < 0 ||
+        put(r, "id_source", PyUnicode_FromString((unsigned)d->id_source < 4
+                                                     ? sources[d->id_source] : "?")) < 0 ||
+        put(r, "d0", PyLong_FromUnsignedLong(d->d0)) < 0) {
+        Py_DECREF(r);
+        return NULL;
+    }
+    return r;
+}
+
+static PyObject *py_cl_available(PyObject *self, PyObject *unused)
+{
+    (void)self;
+    (void)unused;
+    return PyBool_FromLong(tn_cl_available());
+}
+
+static PyObject *py_cl_devices(PyObject *self, PyObject *args)
+{
+    int index_ids;
+    unsigned n = 0, got, i;
+    tn_cl_device_info *list = NULL;
+    PyObject *result;
+    tn_status st;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "p", &index_ids))
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_cl_list_devices(index_ids ? TN_CL_IDS_INDEX : TN_CL_IDS_AUTO, NULL, 0, &n);
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK)
+        return raise_status(st, "devices");
+    if (n > 0) {
+        list = PyMem_Calloc(n, sizeof *list);
+        if (!list)
+            return PyErr_NoMemory();
+        got = n;
+        Py_BEGIN_ALLOW_THREADS
+        st = tn_cl_list_devices(index_ids ? TN_CL_IDS_INDEX : TN_CL_IDS_AUTO, list, got, &n);
+        Py_END_ALLOW_THREADS
+        if (st != TN_OK) {
+            PyMem_Free(list);
+            return raise_status(st, "devices");
+        }
+        if (n > got)
+            n = got;
+    }
+    result = PyList_New(n);
+    for (i = 0; result && i < n; i++) {
+        PyObject *d = device_dict(&list[i]);
+        if (!d) {
+            Py_CLEAR(result);
+            break;
+        }
+        PyList_SET_ITEM(result, i, d);
+    }
+    PyMem_Free(list);
+    return result;
+}
+
+/* An open tn_cl_context. One call at a time: the Python layer holds a lock around each. */
+typedef struct ClContext {
+    PyObject_HEAD
+    tn_cl_context *ctx;
+} ClContext;
+
+static PyObject *cl_raise(const ClContext *c, tn_status st, const char *what)
+{
+    char text[16384];
+    const char *call = "";
+    int code;
+    if (st == TN_ERR_OPENCL && c->ctx) {
+        code = tn_cl_last_error(c->ctx, &call);
+        PyOS_snprintf(text, sizeof text, "%s: %s (%s: %s)", what, tn_strerror(st), call,
+                      tn_cl_error_name(code));
+        return raise_text(st, text);
+    }
+    if (st == TN_ERR_CL_BUILD && c->ctx) {
+        /* The compiler's log is what one needs to fix a build: it goes with the message. */
+        PyOS_snprintf(text, sizeof text, "%s: %s\n%s", what, tn_strerror(st),
+                      tn_cl_build_log(c->ctx));
+        return raise_text(st, text);
+    }
+    return raise_status(st, what);
+}
+
+static int ClContext_init(ClContext *c, PyObject *args, PyObject *kw)
+{
+    static char *kwlist[] = {"devices", NULL};
+    PyObject *devs = Py_None, *seq;
+    unsigned *idx = NULL;
+    Py_ssize_t n = 0, i;
+    tn_cl_params p;
+    tn_status st;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|O", kwlist, &devs))
+        return -1;
+    if (c->ctx) {
+        PyErr_SetString(PyExc_RuntimeError, "context already open");
+        return -1;
+    }
+    tn_cl_params_default(&p);
+    if (devs != Py_None) {
+        seq = PySequence_Fast(devs, "devices: a sequence of device indices");
+        if (!seq)
+            return -1;
+        n = PySequence_Fast_GET_SIZE(seq);
+        idx = PyMem_Calloc(n > 0 ? (size_t)n : 1, sizeof *idx);
+        if (!idx) {
+            Py_DECREF(seq);
+            PyErr_NoMemory();
+            return -1;
+        }
+        for (i = 0; i < n; i++)
+            if (!conv_u32(PySequence_Fast_GET_ITEM(seq, i), &idx[i])) {
+                PyMem_Free(idx);
+                Py_DECREF(seq);
+                return -1;
+            }
+        Py_DECREF(seq);
+        p.devices = idx;
+        p.ndevices = (unsigned)n;
+    }
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_cl_context_create(&c->ctx, &p);
+    Py_END_ALLOW_THREADS
+    PyMem_Free(idx);
+    if (st != TN_OK) {
+        c->ctx = NULL;
+        raise_status(st, "OpenCL context");
+        return -1;
+    }
+    return 0;
+}
+
+static void ClContext_dealloc(ClContext *c)
+{
+    tn_cl_context_free(c->ctx);
+    Py_TYPE(c)->tp_free((PyObject *)c);
+}
+
+static int cl_open(const ClContext *c)
+{
+    if (!c->ctx) {
+        PyErr_SetString(PyExc_RuntimeError, "OpenCL context not open");
+        return 0;
+    }
+    return 1;
+}
+
+static PyObject *ClContext_device_count(ClContext *c, PyObject *unused)
+{
+    (void)unused;
+    if (!cl_open(c))
+        return NULL;
+    return PyLong_FromUnsignedLong(tn_cl_device_count(c->ctx));
+}
+
+/* device: an index into the context, or -1 for every device (TN_CL_ALL). */
+static unsigned cl_device(long d)
+{
+    return d < 0 ? TN_CL_ALL : (unsigned)d;
+}
+
+static PyObject *ClContext_fill_bytes(ClContext *c, PyObject *args)
+{
+    long device;
+    tn_stream s;
+    uint64_t offset, n;
+    PyObject *out;
+    tn_status st;
+    if (!PyArg_ParseTuple(args, "lO&O&O&O&O&", &device, conv_key, &s.key, conv_uint, &s.rounds,
+                          conv_u64, &s.counter, conv_u64, &offset, conv_u64, &n))
+        return NULL;
+    if (!cl_open(c))
+        return NULL;
+    if (n > (uint64_t)PY_SSIZE_T_MAX)
+        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
+    if (!rounds_ok(s.rounds))
+        return raise_status(TN_ERR_ROUNDS, "stream_bytes");
+    if (n > 0 && offset > UINT64_MAX - (n - 1))
+        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
+    out = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)n);
+    if (!out)
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_cl_fill_bytes(c->ctx, cl_device(device), &s, offset, PyBytes_AS_STRING(out),
+                          (size_t)n);
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK) {
+        Py_DECREF(out);
+        return cl_raise(c, st, "stream_bytes (OpenCL)");
+    }
+    return out;
+}
+
+static PyObject *ClContext_noise_fill(ClContext *c, PyObject *args)
+{
+    tn_noise_params p;
+    tn_noise_kind kind;
+    tn_grid g;
+    unsigned threads;
+    long device;
+    PyObject *outarg, *rest;
+    PyArrayObject *out;
+    tn_status st;
+    Py_ssize_t n = PyTuple_GET_SIZE(args);
+    if (n < 1)
+        return PyErr_Format(PyExc_TypeError, "noise_fill(device, ...)");
+    device = PyLong_AsLong(PyTuple_GET_ITEM(args, 0));
+    if (device == -1 && PyErr_Occurred())
+        return NULL;
+    rest = PyTuple_GetSlice(args, 1, n);
+    if (!rest)
+        return NULL;
+    if (!grid_args(rest, &p, &kind, &g, &threads, &outarg)) {
+        Py_DECREF(rest);
+        return NULL;
+    }
+    if (!cl_open(c) || !(out = grid_out(outarg, &g))) {
+        Py_DECREF(rest);
+        return NULL;
+    }
+    Py_DECREF(rest);
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_cl_noise_fill(c->ctx, cl_device(device), &p, kind, &g, PyArray_DATA(out));
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK) {
+        Py_DECREF(out);
+        return cl_raise(c, st, "noise_grid (OpenCL)");
+    }
+    return (PyObject *)out;
+}
+
+static PyMethodDef ClContext_methods[] = {
+    {"device_count", (PyCFunction)ClContext_device_count, METH_NOARGS, "devices opened"},
+    {"fill_bytes", (PyCFunction)ClContext_fill_bytes, METH_VARARGS,
+     "fill_bytes(device, key, rounds, counter, offset, n) -> bytes"},
+    {"noise_fill", (PyCFunction)ClContext_noise_fill, METH_VARARGS,
+     "noise_fill(device, kind, params, w, h, x0, y0, dx, dy, dims, z, threads, out)"},
+    {NULL, NULL, 0, NULL}};
+
+static PyTypeObject ClContextType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "teanoise._core.ClContext",
+    .tp_basicsize = sizeof(ClContext),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "ClContext(devices=None): an open set of OpenCL devices",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)ClContext_init,
+    .tp_dealloc = (destructor)ClContext_dealloc,
+    .tp_methods = ClContext_methods,
+};
+
+/* ---- the module -------------------------------------------------------------------------- */
+
+static PyObject *py_strerror(PyObject *self, PyObject *args)
+{
+    int st;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "i", &st))
+        return NULL;
+    return PyUnicode_FromString(tn_strerror((tn_status)st));
+}
+
+static PyMethodDef module_methods[] = {
+    {"fill_bytes", py_fill_bytes, METH_VARARGS,
+     "fill_bytes(key, rounds, counter, offset, n, threads) -> bytes"},
+    {"generate_key", py_generate_key, METH_VARARGS, "generate_key(ik, d0, d1) -> key words"},
+    {"key_parse", py_key_parse, METH_VARARGS, "key_parse(text) -> key words"},
+    {"key_format", py_key_format, METH_VARARGS, "key_format(words) -> 32 hex digits"},
+    {"fixed_key", py_fixed_key, METH_NOARGS, "TN_KEY_FIXED as words"},
+    {"noise_fill", py_noise_fill, METH_VARARGS,
+     "noise_fill(kind, params, w, h, x0, y0, dx, dy, dims, z, threads, out) -> float32 (h, w)"},
+    {"noise_points", py_noise_points, METH_VARARGS,
+     "noise_points(kind, params, x, y, z or None) -> float32 array"},
+    {"write_image", py_write_image, METH_VARARGS, "write_image(path, array, format, bits)"},
+    {"isa", py_isa, METH_NOARGS, "the vector variant in use"},
+    {"isa_variants", py_isa_variants, METH_NOARGS, "[(name, available)] built in"},
+    {"isa_select", py_isa_select, METH_VARARGS, "isa_select(name or None)"},
+    {"cl_available", py_cl_available, METH_NOARGS, "built with OpenCL"},
+    {"cl_devices", py_cl_devices, METH_VARARGS, "cl_devices(index_ids) -> [dict]"},
+    {"strerror", py_strerror, METH_VARARGS, "tn_strerror(status)"},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module_def = {PyModuleDef_HEAD_INIT, "teanoise._core",
+                                        "The teanoise C core.", -1, module_methods,
+                                        NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__core(void)
+{
+    PyObject *m;
+    import_array();
+    if (PyType_Ready(&TeaCoreType) < 0 || PyType_Ready(&ClContextType) < 0)
+        return NULL;
+    m = PyModule_Create(&module_def);
+    if (!m)
+        return NULL;
+    Py_INCREF(&TeaCoreType);
+    if (PyModule_AddObject(m, "TeaCore", (PyObject *)&TeaCoreType) < 0) {
+        Py_DECREF(&TeaCoreType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    Py_INCREF(&ClContextType);
+    if (PyModule_AddObject(m, "ClContext", (PyObject *)&ClContextType) < 0) {
+        Py_DECREF(&ClContextType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    if (PyModule_AddStringConstant(m, "version", tn_version_string()) < 0 ||
+        PyModule_AddIntConstant(m, "ROUNDS_MIN", TN_ROUNDS_MIN) < 0 ||
+        PyModule_AddIntConstant(m, "ROUNDS_MAX", TN_ROUNDS_MAX) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}

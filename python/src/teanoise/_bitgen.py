@@ -1,0 +1,233 @@
+"""teanoise.TEA: the counter-mode TEA stream as a numpy.random.BitGenerator."""
+
+import ctypes
+import operator
+from collections import namedtuple
+
+import numpy as np
+
+from . import _core
+from ._keys import hex_of, int_of, rounds_of, threads_of, uint, words_of
+
+_M64 = (1 << 64) - 1
+JUMP_BLOCKS = 1 << 48
+
+interface = namedtuple("interface", ["state_address", "state", "next_uint64", "next_uint32",
+                                     "next_double", "bit_generator"])
+
+
+class _bitgen_t(ctypes.Structure):
+    _fields_ = [("state", ctypes.c_void_p),
+                ("next_uint64", ctypes.CFUNCTYPE(ctypes.c_uint64, ctypes.c_void_p)),
+                ("next_uint32", ctypes.CFUNCTYPE(ctypes.c_uint32, ctypes.c_void_p)),
+                ("next_double", ctypes.CFUNCTYPE(ctypes.c_double, ctypes.c_void_p)),
+                ("next_raw", ctypes.CFUNCTYPE(ctypes.c_uint64, ctypes.c_void_p))]
+
+
+def _capsule_address(capsule):
+    get = ctypes.pythonapi.PyCapsule_GetPointer
+    get.restype = ctypes.c_void_p
+    get.argtypes = [ctypes.py_object, ctypes.c_char_p]
+    return get(capsule, b"BitGenerator")
+
+
+class TEA(np.random.BitGenerator):
+    """Counter-mode TEA as a NumPy bit generator.
+
+    ``TEA(seed=None, *, key=None, rounds=8, counter=0)``
+
+    Block ``c`` of the stream is ``TEA((c mod 2**32, c >> 32), key, rounds)``, words ``x``, ``y``.
+    Each 64-bit output (``next_uint64``, ``random_raw``) is one block, ``x | y << 32``, so
+    ``np.frombuffer(teagen_raw_bytes, '<u8')`` equals ``TEA(...).random_raw(n)``; a 32-bit
+    output is the next word (``x``, then ``y`` of the same block); a double is the block's top
+    53 bits times 2**-53, as ``tn_fill_double``.
+
+    Parameters
+    ----------
+    seed : None, int, array of ints or numpy.random.SeedSequence
+        Passed to ``numpy.random.SeedSequence`` (fresh OS entropy when None); the key is then
+        ``seed_seq.generate_state(4, np.uint32)``, those four words being key words 0..3.
+    key : "fixed", str, int or four ints, optional
+        An explicit key instead of a seed: ``"fixed"`` (Zafar et al.'s, teagen's default), 32
+        hex digits as ``teagen key`` prints them, an int below 2**128 (word 0 in its top 32
+        bits: ``int(hex, 16)``) or four 32-bit words. ``seed_seq`` (for ``spawn``) is then
+        ``SeedSequence(int(key))``.
+    rounds : int
+        TEA rounds, 1..64 (8 by default: counter-mode TEA passes TestU01 Crush from 6).
+    counter : int
+        The block the first output comes from, 0..2**64-1.
+
+    Outputs are served from a buffer of 1024 blocks filled by the library's vector code;
+    ``state``, pickling, ``advance`` and ``jumped`` see the exact position inside it.
+    """
+
+    def __init__(self, seed=None, *, key=None, rounds=8, counter=0):
+        rounds = rounds_of(rounds)
+        counter = uint("counter", counter, 64)
+        if key is not None:
+            if seed is not None:
+                raise ValueError("give a seed or a key, not both")
+            words = words_of(key)
+            super().__init__(np.random.SeedSequence(int_of(words)))
+        else:
+            super().__init__(seed)
+            words = tuple(int(w) for w in self._seed_seq.generate_state(4, np.uint32))
+        self._core = _core.TeaCore(words, rounds, counter)
+        self._iface = None
+        self._cffi_iface = None
+
+    # -- the C-level protocol ------------------------------------------------------------
+
+    @property
+    def capsule(self):
+        """PyCapsule named "BitGenerator" holding this generator's ``bitgen_t``."""
+        return self._core.capsule
+
+    @property
+    def ctypes(self):
+        """ctypes interface: (state_address, state, next_uint64, next_uint32, next_double,
+        bit_generator), as numpy's bit generators give it."""
+        if self._iface is None:
+            addr = _capsule_address(self.capsule)
+            bg = _bitgen_t.from_address(addr)
+            self._iface = interface(bg.state, ctypes.c_void_p(bg.state), bg.next_uint64,
+                                    bg.next_uint32, bg.next_double, ctypes.c_void_p(addr))
+        return self._iface
+
+    @property
+    def cffi(self):
+        """cffi interface, as numpy's bit generators give it (needs cffi)."""
+        if self._cffi_iface is None:
+            try:
+                import cffi
+            except ImportError:
+                raise ImportError("cffi cannot be imported.") from None
+            ffi = cffi.FFI()
+            addr = _capsule_address(self.capsule)
+            bg = _bitgen_t.from_address(addr)
+
+            def fn(ptr, sig):
+                return ffi.cast(sig, ctypes.cast(ptr, ctypes.c_void_p).value)
+            self._cffi_iface = interface(bg.state, ffi.cast("void *", bg.state),
+                                         fn(bg.next_uint64, "uint64_t (*)(void *)"),
+                                         fn(bg.next_uint32, "uint32_t (*)(void *)"),
+                                         fn(bg.next_double, "double (*)(void *)"),
+                                         ffi.cast("void *", addr))
+        return self._cffi_iface
+
+    # -- state -----------------------------------------------------------------------------
+
+    @property
+    def state(self):
+        """The state as a dict: ``{"bit_generator": "TEA", "state": {"key": hex, "rounds": r,
+        "counter": next block}, "has_uint32": 0 or 1, "uinteger": kept word}``. ``counter`` is
+        the block the next 64-bit output comes from, counting what the buffer has handed out;
+        ``uinteger`` is the ``y`` word a 32-bit draw keeps for the next one."""
+        with self.lock:
+            k, r, c, has, u = self._core.get_state()
+        return {"bit_generator": "TEA", "state": {"key": hex_of(k), "rounds": r, "counter": c},
+                "has_uint32": has, "uinteger": u}
+
+    @state.setter
+    def state(self, value):
+        if not isinstance(value, dict):
+            raise TypeError("state must be a dict")
+        if value.get("bit_generator") != "TEA":
+            raise ValueError("state must be for a TEA bit generator")
+        try:
+            inner = value["state"]
+            words = words_of(inner["key"])
+            rounds = rounds_of(inner["rounds"])
+            counter = uint("counter", inner["counter"], 64)
+            has = uint("has_uint32", value.get("has_uint32", 0), 1)
+            u = uint("uinteger", value.get("uinteger", 0), 32)
+        except (KeyError, TypeError) as e:
+            raise ValueError("state: not a TEA state (%s)" % e) from None
+        with self.lock:
+            self._core.set_state(words, rounds, counter, has, u)
+
+    @property
+    def key(self):
+        """The key as 32 hex digits (word 0 first)."""
+        return self.state["state"]["key"]
+
+    @property
+    def rounds(self):
+        return self.state["state"]["rounds"]
+
+    @property
+    def counter(self):
+        """The block the next 64-bit output comes from."""
+        return self.state["state"]["counter"]
+
+    def __reduce__(self):
+        return _restore, (self.state, self._seed_seq)
+
+    # -- moving ----------------------------------------------------------------------------
+
+    def advance(self, delta):
+        """Move ``delta`` blocks (mod 2**64; negative moves back) from the current position and
+        drop the kept 32-bit half, as numpy's Philox does. Returns self."""
+        if isinstance(delta, bool):
+            raise TypeError("delta: expected an integer, got a bool")
+        try:
+            d = operator.index(delta)
+        except TypeError:
+            raise TypeError("delta: expected an integer, got %r" % (delta,)) from None
+        with self.lock:
+            self._core.advance(d & _M64)
+        return self
+
+    def jumped(self, jumps=1):
+        """A new TEA at this one's position plus ``jumps * 2**48`` blocks (mod 2**64), same key
+        and rounds, sharing this one's SeedSequence; this one does not move."""
+        j = uint("jumps", jumps, 64)
+        bg = _restore(self.state, self._seed_seq)
+        bg.advance((j * JUMP_BLOCKS) & _M64)
+        return bg
+
+    def spawn(self, n_children):
+        """``n_children`` new TEA generators, keys from ``seed_seq.spawn(n_children)``, same
+        rounds, counters from 0."""
+        n = uint("n_children", n_children, 63)
+        seq = self._seed_seq
+        if not hasattr(seq, "spawn"):
+            raise TypeError("The underlying SeedSequence does not implement spawning.")
+        r = self.rounds
+        return [type(self)(seed=s, rounds=r) for s in seq.spawn(n)]
+
+    # -- bulk ------------------------------------------------------------------------------
+
+    def random_raw(self, size=None, output=True, *, threads=1):
+        """The next 64-bit outputs (blocks ``x | y << 32``), in bulk from the vector fill.
+
+        ``size``: None for one Python int, else an int or shape; ``output=False`` advances
+        without returning. ``threads`` (0 = every core) only changes the speed."""
+        t = threads_of(threads)
+        if not output:
+            n = 1 if size is None else int(np.prod(size, dtype=np.int64))
+            if n < 0:
+                raise ValueError("negative dimensions are not allowed")
+            scratch = np.empty(min(n, 1 << 16), dtype=np.uint64)
+            with self.lock:
+                while n > 0:
+                    part = scratch[:min(n, scratch.size)]
+                    self._core.fill_raw(part, t)
+                    n -= part.size
+            return None
+        out = np.empty(1 if size is None else size, dtype=np.uint64)
+        with self.lock:
+            self._core.fill_raw(out, t)
+        return int(out[0]) if size is None else out
+
+    def __repr__(self):
+        s = self.state
+        return "TEA(key=%r, rounds=%d, counter=%d)" % (s["state"]["key"], s["state"]["rounds"],
+                                                       s["state"]["counter"])
+
+
+def _restore(state, seed_seq):
+    """Rebuild a TEA from its state and SeedSequence (pickling, jumped)."""
+    bg = TEA(seed=seed_seq if seed_seq is not None else 0, rounds=state["state"]["rounds"])
+    bg.state = state
+    return bg
