@@ -1,0 +1,57 @@
+"""Bit-exactness against the frozen known-answer vectors of tests/kat/vectors.txt."""
+
+import numpy as np
+
+import teanoise
+from conftest import kat
+
+
+def h(s):
+    return int(s, 16)
+
+
+def f32(bits):
+    return np.array([h(bits)], dtype=np.uint32).view(np.float32)[0]
+
+
+def test_tea_blocks():
+    # Block c of a stream is TEA((c mod 2^32, c >> 32)): every round count, three keys.
+    for r, k0, k1, k2, k3, v0, v1, e0, e1 in kat("tea"):
+        key = (h(k0), h(k1), h(k2), h(k3))
+        bg = teanoise.TEA(key=key, rounds=int(r), counter=h(v1) << 32 | h(v0))
+        assert bg.random_raw() == h(e1) << 32 | h(e0)
+        assert teanoise.stream_bytes(8, key=key, rounds=int(r), counter=h(v1) << 32 | h(v0)) == \
+            np.array([h(e0), h(e1)], dtype="<u4").tobytes()
+
+
+def test_derived_keys():
+    for k0, k1, k2, k3, d0, d1, *want in kat("key"):
+        ik = "".join((k0, k1, k2, k3))
+        assert teanoise.generate_key(h(d0), h(d1), key=ik) == "".join(want)
+
+
+def test_stream_words():
+    for r, k0, k1, k2, k3, c, i, want in kat("stream"):
+        key = (h(k0), h(k1), h(k2), h(k3))
+        c, i, want = h(c), h(i), h(want)
+        got = teanoise.stream_bytes(4, key=key, rounds=int(r), counter=c, offset=4 * i,
+                                    threads=1)
+        assert int.from_bytes(got, "little") == want
+        # The same word as the BitGenerator's 32-bit draws: x then y of block c + i / 2.
+        bg = teanoise.TEA(key=key, rounds=int(r), counter=c).advance(i // 2)
+        cf = bg.ctypes
+        words = [cf.next_uint32(cf.state) for _ in range(2)]
+        assert words[i & 1] == want
+
+
+def test_noise_points():
+    for kind, dims, r, k0, k1, k2, k3, period, octaves, lac, gain, x, y, z, want in kat("noise"):
+        kw = dict(key="".join((k0, k1, k2, k3)), rounds=int(r), period=int(period),
+                  octaves=int(octaves), lacunarity=f32(lac), gain=f32(gain))
+        zz = f32(z) if dims == "3" else None
+        got = teanoise.noise(kind, f32(x), f32(y), zz, **kw)
+        assert isinstance(got, np.float32)
+        assert got.view(np.uint32) == h(want), (kind, dims, x, y, z)
+        # A 1x1 grid at the point samples exactly there.
+        img = teanoise.noise_grid(kind, 1, 1, x0=f32(x), y0=f32(y), z=zz, threads=1, **kw)
+        assert img.view(np.uint32)[0, 0] == h(want)

@@ -1,0 +1,116 @@
+"""stream_bytes, keys, image files, vector variants and argument errors."""
+
+import numpy as np
+import pytest
+
+import teanoise
+
+KEY = "0123456789abcdef0123456789abcdef"
+
+
+def test_stream_bytes_offsets_and_threads():
+    whole = teanoise.stream_bytes(100003, key=KEY, counter=5)
+    for off, n in ((0, 1), (1, 7), (3, 4096), (4097, 50001), (99999, 4)):
+        assert teanoise.stream_bytes(n, key=KEY, counter=5, offset=off, threads=1) == \
+            whole[off:off + n]
+    assert teanoise.stream_bytes(100003, key=KEY, counter=5, threads=2) == whole
+    assert teanoise.stream_bytes(0) == b""
+    # Bytes 8c.. of the stream from counter 0 are the stream from counter c.
+    assert teanoise.stream_bytes(64, key=KEY, offset=8 * 5) == whole[:64]
+    # The last byte of the 2^64-byte stream is addressable; one past it is not.
+    assert len(teanoise.stream_bytes(1, offset=(1 << 64) - 1)) == 1
+    with pytest.raises(ValueError, match="size too large"):
+        teanoise.stream_bytes(2, offset=(1 << 64) - 1)
+
+
+def test_keys():
+    assert teanoise.generate_key(1, 2010) == teanoise.generate_key(1, 2010, key="fixed")
+    assert teanoise.generate_key(0, 0) != teanoise.generate_key(0, 1)
+    ident = "pci:0000:17:00.0"
+    h = 2166136261
+    for b in ident.encode():
+        h = ((h ^ b) * 16777619) % 2**32
+    assert teanoise.identity_d0(ident) == h
+    assert teanoise.device_key(ident, 7) == teanoise.generate_key(h, 7)
+    with pytest.raises(TypeError):
+        teanoise.device_key(5, 7)
+    with pytest.raises(ValueError):
+        teanoise.generate_key(2**32, 0)
+
+
+def test_write_image(tmp_path):
+    img = teanoise.noise_grid("fbm", 40, 30)
+    teanoise.write_image(tmp_path / "a.npy", img)
+    assert np.array_equal(np.load(tmp_path / "a.npy"), img)
+    teanoise.write_image(tmp_path / "a.png", img * 0.5 + 0.5, bits=16)
+    assert (tmp_path / "a.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    teanoise.write_image(tmp_path / "b", img, format="raw")
+    assert np.array_equal(np.fromfile(tmp_path / "b", "<f4").reshape(30, 40), img)
+    with pytest.raises(ValueError):
+        teanoise.write_image(tmp_path / "a.txt", img)
+    with pytest.raises(ValueError):
+        teanoise.write_image(tmp_path / "a.png", img, bits=12)
+    with pytest.raises(OSError) as e:
+        teanoise.write_image(tmp_path / "missing" / "a.npy", img)
+    assert e.value.status == 5 and "input/output error" in str(e.value)
+
+
+def test_isa():
+    v = teanoise.isa_variants()
+    assert v["scalar"] and teanoise.isa() in v
+    ref = teanoise.stream_bytes(4096 * 3)
+    img = teanoise.noise_grid("fbm", 70, 20)
+    try:
+        for name, runs in v.items():
+            if runs:
+                teanoise.select_isa(name)
+                assert teanoise.isa() == name
+                assert teanoise.stream_bytes(4096 * 3) == ref
+                assert np.array_equal(teanoise.noise_grid("fbm", 70, 20), img)
+        with pytest.raises(ValueError):
+            teanoise.select_isa("sse9")
+    finally:
+        teanoise.select_isa(None)
+
+
+def test_bad_arguments():
+    T = teanoise.TEA
+    with pytest.raises(ValueError, match="rounds must be between 1 and 64"):
+        T(rounds=0)
+    with pytest.raises(ValueError):
+        T(rounds=65)
+    with pytest.raises(ValueError):
+        T(counter=-1)
+    with pytest.raises(ValueError):
+        T(counter=1 << 64)
+    with pytest.raises(TypeError):
+        T(counter=1.0)
+    with pytest.raises(ValueError, match="invalid argument"):
+        T(key="abc")
+    with pytest.raises(ValueError):
+        T(key=1 << 128)
+    with pytest.raises(ValueError):
+        T(key=(1, 2, 3))
+    with pytest.raises(TypeError):
+        T(key=True)
+    with pytest.raises(TypeError):
+        T(key=1.5)
+    with pytest.raises(ValueError, match="not both"):
+        T(1, key="fixed")
+    bg = T(1)
+    for bad in ({"bit_generator": "PCG64", "state": {}},
+                {"bit_generator": "TEA", "state": {"key": KEY, "rounds": 8}},
+                {"bit_generator": "TEA", "state": {"key": KEY, "rounds": 0, "counter": 0}},
+                {"bit_generator": "TEA", "state": {"key": "zz", "rounds": 8, "counter": 0}}):
+        with pytest.raises(ValueError):
+            bg.state = bad
+    with pytest.raises(TypeError):
+        bg.state = [1]
+    with pytest.raises(ValueError):
+        bg.random_raw(3, threads=1000)
+    with pytest.raises(ValueError):
+        bg.spawn(-1)
+    with pytest.raises(ValueError):
+        teanoise.stream_bytes(-1)
+    with pytest.raises(ValueError, match="backend"):
+        teanoise.stream_bytes(4, backend="cuda")
