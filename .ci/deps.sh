@@ -5,7 +5,7 @@ set -euo pipefail
 # clang and its runtime libraries (libFuzzer) are for `make fuzz` only.
 packages=(build-essential pkg-config libpng-dev libopenexr-dev check libfftw3-dev
           ocl-icd-opencl-dev opencl-headers pocl-opencl-icd libembree-dev dieharder python3
-          clang libclang-rt-14-dev)
+          clang libclang-rt-14-dev python3-venv python3-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

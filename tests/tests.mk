@@ -3,6 +3,7 @@
 # set TEST_LIBS_test_NAME for extra libraries. Every program links the static library.
 TEST_PROGS += tests/test_tea tests/test_stream tests/test_noise tests/test_cli tests/test_cli_io
 -include tests/io.mk
+-include tests/python.mk
 
 $(TEST_PROGS): tests/%: $(OBJDIR)/tests/%.o $(OBJDIR)/tests/tn_test.o $(STATIC_LIB)
 	$(CC) $(ALL_LDFLAGS) -o $@ $< $(OBJDIR)/tests/tn_test.o $(STATIC_LIB) $(TEST_LIBS_$*) \
@@ -17,6 +18,8 @@ check: all $(TEST_PROGS)
 	done; \
 	echo "== tests/install_test.sh"; \
 	MAKEFLAGS= TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
+	echo "== python (tests/python.mk)"; \
+	$(MAKE) --no-print-directory check-python-if-available || fail=1; \
 	if [ $$fail = 0 ]; then echo "make check: all test programs passed"; \
 	else echo "make check: FAILED"; exit 1; fi
 

@@ -194,13 +194,14 @@ static void words_to_blocks(uint64_t *b, size_t n)
 /* Blocks per refill: 8 KiB, in L1, many vector steps per call of the fill. */
 #define TEA_BUF 1024
 
-/* buf holds blocks s.counter .. s.counter + len - 1; pos of them are used, so the next 64-bit
- * value is block s.counter + pos (mod 2^64). has_uint32 / uinteger follow numpy's own bit
+/* buf holds blocks s.counter .. s.counter + len - 1 (len is 0 or TEA_BUF); the last `left` of
+ * them are unused, so the next 64-bit value is block s.counter + len - left (mod 2^64); counting
+ * down keeps the per-value path to one load and one store of state. has_uint32 / uinteger follow numpy's own bit
  * generators: a 32-bit draw takes word x of a fresh block and keeps y for the next one. */
 typedef struct TeaCore {
     PyObject_HEAD
     tn_stream s;
-    size_t pos, len;
+    size_t left, len;
     int has_uint32;
     uint32_t uinteger;
     bitgen_t bitgen;
@@ -210,7 +211,7 @@ typedef struct TeaCore {
 
 static uint64_t tea_counter(const TeaCore *t)
 {
-    return t->s.counter + (uint64_t)t->pos;
+    return t->s.counter + (uint64_t)(t->len - t->left);
 }
 
 /* Rounds are checked whenever they are set and buf is never NULL, so the fill cannot fail. */
@@ -219,16 +220,34 @@ static void tea_refill(TeaCore *t)
     t->s.counter += (uint64_t)t->len;
     (void)tn_fill_u32(&t->s, 0, (uint32_t *)(void *)t->buf, 2 * TEA_BUF, 1);
     words_to_blocks(t->buf, TEA_BUF);
-    t->pos = 0;
-    t->len = TEA_BUF;
+    t->len = t->left = TEA_BUF;
+}
+
+#if defined(__GNUC__)
+#define TN_COLD __attribute__((noinline, cold))
+#define TN_LIKELY(x) __builtin_expect(!!(x), 1)
+#else
+#define TN_COLD
+#define TN_LIKELY(x) (x)
+#endif
+
+/* Out of line, so that the per-value path below is a leaf with no frame to set up. */
+static TN_COLD uint64_t tea_next64_refill(TeaCore *t)
+{
+    tea_refill(t);
+    t->left = TEA_BUF - 1;
+    return t->buf[0];
 }
 
 static uint64_t tea_next64(void *st)
 {
     TeaCore *t = st;
-    if (t->pos == t->len)
-        tea_refill(t);
-    return t->buf[t->pos++];
+    size_t i = t->left;
+    if (TN_LIKELY(i != 0)) {
+        t->left = i - 1;
+        return t->buf[TEA_BUF - i];
+    }
+    return tea_next64_refill(t);
 }
 
 static uint32_t tea_next32(void *st)
@@ -245,10 +264,11 @@ static uint32_t tea_next32(void *st)
     return (uint32_t)v;
 }
 
-/* The same 53 bits as tn_fill_double. */
+/* The same 53 bits as tn_fill_double (tn_u64_to_double, written out here so that this
+ * per-value call inlines). */
 static double tea_next_double(void *st)
 {
-    return tn_u64_to_double(tea_next64(st));
+    return (double)(tea_next64(st) >> 11) * 0x1p-53;
 }
 
 static void tea_set(TeaCore *t, const tn_key *key, unsigned rounds, uint64_t counter)
@@ -256,7 +276,7 @@ static void tea_set(TeaCore *t, const tn_key *key, unsigned rounds, uint64_t cou
     t->s.key = *key;
     t->s.rounds = rounds;
     t->s.counter = counter;
-    t->pos = t->len = 0;
+    t->left = t->len = 0;
 }
 
 static int TeaCore_init(TeaCore *t, PyObject *args, PyObject *kw)
@@ -368,9 +388,9 @@ static PyObject *TeaCore_fill_raw(TeaCore *t, PyObject *args)
     o = PyArray_DATA(out);
     n = (size_t)PyArray_SIZE(out);
     Py_BEGIN_ALLOW_THREADS
-    take = t->len - t->pos < n ? t->len - t->pos : n;
-    memcpy(o, t->buf + t->pos, take * sizeof *o);
-    t->pos += take;
+    take = t->left < n ? t->left : n;
+    memcpy(o, t->buf + (TEA_BUF - t->left), take * sizeof *o);
+    t->left -= take;
     if (n > take) {
         tn_stream s = t->s;
         s.counter = tea_counter(t);

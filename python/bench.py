@@ -1,0 +1,153 @@
+"""Speed of the Python package against numpy's bit generators and the C core, one thread.
+
+    python bench.py [--reps N] [--quick] [--lib PATH]
+
+Every row times its contenders interleaved, round after round, in one process; it prints the
+best time of each and the ratio of the best times, with the range of the per-round ratios (the
+machine is shared: ratios taken in the same round are the figures to read).
+  raw     TEA(rounds=8).random_raw(2**23) against PCG64 and Philox random_raw (GB/s)
+  random  Generator(TEA()).random(n) against Generator(PCG64()).random(n) (M doubles/s)
+  noise   noise_grid(threads=1) against the C core's tn_noise_fill on the same image, called
+          through ctypes in the make-built lib/libteanoise.so (M samples/s)
+Goals (issue 16): raw >= PCG64 and >= 2x Philox; random >= 0.8x PCG64; noise within 10%.
+"""
+
+import argparse
+import ctypes
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import teanoise
+
+
+def interleaved(fns, reps):
+    """Per contender the list of its times, the contenders run in turn within each round."""
+    times = {name: [] for name in fns}
+    for _ in range(reps):
+        for name, fn in fns.items():
+            t = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t)
+    return times
+
+
+def report(title, times, work, unit, base, goal=None):
+    """Best rate per contender, its ratio to base (the ratio of best times) and the spread of the
+    per-round ratios."""
+    print(title)
+    best_base = min(times[base])
+    for name, ts in times.items():
+        rate = work / min(ts)
+        if name == base:
+            print("  %-34s %9.2f %s" % (name, rate, unit))
+            continue
+        per_round = sorted(b / t for b, t in zip(times[base], ts))
+        # ratio > 1: this contender is faster than base.
+        print("  %-34s %9.2f %s   %.2fx %s (rounds %.2f..%.2f)" %
+              (name, rate, unit, best_base / min(ts), base, per_round[0], per_round[-1]))
+    if goal:
+        print("  goal: " + goal)
+
+
+class NoiseParams(ctypes.Structure):
+    _fields_ = [("key", ctypes.c_uint32 * 4), ("rounds", ctypes.c_uint), ("octaves", ctypes.c_uint),
+                ("lacunarity", ctypes.c_float), ("gain", ctypes.c_float),
+                ("period", ctypes.c_uint32)]
+
+
+class Grid(ctypes.Structure):
+    _fields_ = [("width", ctypes.c_uint32), ("height", ctypes.c_uint32), ("x0", ctypes.c_float),
+                ("y0", ctypes.c_float), ("dx", ctypes.c_float), ("dy", ctypes.c_float),
+                ("dims", ctypes.c_int), ("z", ctypes.c_float)]
+
+
+def c_core(path):
+    lib = ctypes.CDLL(str(path))
+    lib.tn_noise_params_default.argtypes = [ctypes.POINTER(NoiseParams)]
+    lib.tn_noise_fill.argtypes = [ctypes.POINTER(NoiseParams), ctypes.c_int,
+                                  ctypes.POINTER(Grid), ctypes.c_void_p, ctypes.c_uint]
+    lib.tn_noise_fill.restype = ctypes.c_int
+    lib.tn_isa_name.restype = ctypes.c_char_p
+    return lib
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--reps", type=int, default=9)
+    ap.add_argument("--quick", action="store_true", help="3 rounds, smaller images")
+    ap.add_argument("--lib", default=str(Path(__file__).resolve().parents[1] / "lib" /
+                                         "libteanoise.so"),
+                    help="the C library for the noise row (default: lib/libteanoise.so)")
+    a = ap.parse_args()
+    reps = 3 if a.quick else a.reps
+    print("teanoise %s, vector variant %s, numpy %s, Python %s; one thread, %d rounds" %
+          (teanoise.__version__, teanoise.isa(), np.__version__, sys.version.split()[0], reps))
+
+    n = 1 << 23
+    tea, pcg, philox = teanoise.TEA(1, rounds=8), np.random.PCG64(1), np.random.Philox(1)
+    out = {}
+    t = interleaved({"TEA(rounds=8).random_raw": lambda: out.__setitem__(0, tea.random_raw(n)),
+                     "PCG64.random_raw": lambda: out.__setitem__(1, pcg.random_raw(n)),
+                     "Philox.random_raw": lambda: out.__setitem__(2, philox.random_raw(n))},
+                    reps)
+    print()
+    report("random_raw(2**23), GB/s", t, 8 * n / 1e9, "GB/s", "PCG64.random_raw",
+           ">= 1x PCG64 and >= 2x Philox")
+    b = min(t["Philox.random_raw"])
+    print("  TEA vs Philox: %.2fx (rounds %.2f..%.2f)" % (
+        b / min(t["TEA(rounds=8).random_raw"]),
+        min(p / q for p, q in zip(t["Philox.random_raw"], t["TEA(rounds=8).random_raw"])),
+        max(p / q for p, q in zip(t["Philox.random_raw"], t["TEA(rounds=8).random_raw"]))))
+
+    gt, gp, gx = (np.random.Generator(teanoise.TEA(1)), np.random.Generator(np.random.PCG64(1)),
+                  np.random.Generator(np.random.Philox(1)))
+    buf = np.empty(n)
+    t = interleaved({"Generator(TEA()).random": lambda: gt.random(n, out=buf),
+                     "Generator(PCG64()).random": lambda: gp.random(n, out=buf),
+                     "Generator(Philox()).random": lambda: gx.random(n, out=buf)}, reps)
+    print()
+    report("Generator.random(2**23), M doubles/s", t, n / 1e6, "M/s",
+           "Generator(PCG64()).random", ">= 0.8x PCG64")
+
+    lib_path = Path(a.lib)
+    print()
+    if not lib_path.is_file():
+        print("noise: %s not built (make), skipped" % lib_path)
+        return
+    lib = c_core(lib_path)
+    side = 512 if a.quick else 1024
+    img = np.empty((side, side), dtype=np.float32)
+    for title, kind, octaves, z in (("2D gradient, 1 octave", "gradient", 1, None),
+                                    ("2D fBm, 6 octaves", "fbm", 6, None),
+                                    ("3D gradient, 1 octave", "gradient", 1, 2.5)):
+        p = NoiseParams()
+        lib.tn_noise_params_default(ctypes.byref(p))
+        p.octaves = octaves
+        g = Grid(side, side, 0.0, 0.0, 1 / 37, 1 / 37, 2 if z is None else 3, z or 0.0)
+        k = teanoise._api.KINDS[kind]
+        ref = np.empty_like(img)
+
+        def c_fill():
+            st = lib.tn_noise_fill(ctypes.byref(p), k, ctypes.byref(g), ref.ctypes.data, 1)
+            assert st == 0
+
+        def py_fill():
+            teanoise.noise_grid(kind, side, side, scale=1 / 37, z=z, octaves=octaves, threads=1,
+                                out=img)
+
+        def py_new():
+            teanoise.noise_grid(kind, side, side, scale=1 / 37, z=z, octaves=octaves, threads=1)
+
+        t = interleaved({"C core tn_noise_fill": c_fill, "noise_grid(out=img)": py_fill,
+                         "noise_grid (new array)": py_new}, reps)
+        assert np.array_equal(img, ref)
+        report("noise %dx%d %s, M samples/s (C core: %s, %s)" % (
+            side, side, title, lib_path.name, lib.tn_isa_name().decode()), t, side * side / 1e6,
+            "M/s", "C core tn_noise_fill", "within 10% of the C core (ratio >= 0.90)")
+
+
+if __name__ == "__main__":
+    main()
