@@ -196,7 +196,7 @@ def devices(seed=0, *, index_ids=False):
 
 
 _cl_lock = threading.Lock()
-_cl_contexts = {}
+_cl_contexts: dict = {}
 
 
 def _cl_context(devices):

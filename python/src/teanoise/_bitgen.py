@@ -99,7 +99,7 @@ class TEA(np.random.BitGenerator):
         """cffi interface, as numpy's bit generators give it (needs cffi)."""
         if self._cffi_iface is None:
             try:
-                import cffi
+                import cffi  # type: ignore[import-untyped]
             except ImportError:
                 raise ImportError("cffi cannot be imported.") from None
             ffi = cffi.FFI()

@@ -1,0 +1,116 @@
+from collections.abc import Mapping, Sequence
+from typing import SupportsIndex
+from dataclasses import dataclass
+from os import PathLike
+from typing import Any, Literal, TypedDict, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["TEA", "Device", "FIXED_KEY", "device_key", "devices", "generate_key",
+           "identity_d0", "isa", "isa_variants", "noise", "noise_grid", "opencl_available",
+           "select_isa", "stream_bytes", "write_image"]
+
+__version__: str
+FIXED_KEY: str
+
+_KeyLike = str | int | Sequence[int] | npt.NDArray[np.uint32]
+_Kind = Literal["white", "gradient", "fbm"]
+_Backend = Literal["cpu", "opencl"]
+_Devices = Literal["all"] | int | Sequence[int]
+_SeedLike = None | int | Sequence[int] | np.random.SeedSequence | npt.ArrayLike
+
+class _Inner(TypedDict):
+    key: str
+    rounds: int
+    counter: int
+
+class _TEAState(TypedDict):
+    bit_generator: Literal["TEA"]
+    state: _Inner
+    has_uint32: int
+    uinteger: int
+
+class TEA(np.random.BitGenerator):
+    def __init__(self, seed: _SeedLike = ..., *, key: _KeyLike | None = ..., rounds: int = ...,
+                 counter: int = ...) -> None: ...
+    # capsule, ctypes and cffi as numpy.random.BitGenerator declares them.
+    @property
+    def state(self) -> Mapping[str, Any]: ...  # a dict shaped as _TEAState
+    @state.setter
+    def state(self, value: Mapping[str, Any]) -> None: ...
+    @property
+    def key(self) -> str: ...
+    @property
+    def rounds(self) -> int: ...
+    @property
+    def counter(self) -> int: ...
+    def advance(self, delta: int) -> TEA: ...
+    def jumped(self, jumps: int = ...) -> TEA: ...
+    def spawn(self, n_children: int) -> list[TEA]: ...
+    @overload
+    def random_raw(self, size: None = ..., output: Literal[True] = ..., *,
+                   threads: int = ...) -> int: ...
+    @overload
+    def random_raw(self, size: SupportsIndex | Sequence[SupportsIndex],
+                   output: Literal[True] = ..., *,
+                   threads: int = ...) -> npt.NDArray[np.uint64]: ...
+    @overload
+    def random_raw(self, size: SupportsIndex | Sequence[SupportsIndex] | None,
+                   output: Literal[False], *, threads: int = ...) -> None: ...
+    @overload
+    def random_raw(self, size: SupportsIndex | Sequence[SupportsIndex] | None = ..., *,
+                   output: Literal[False], threads: int = ...) -> None: ...
+
+def stream_bytes(n: int, *, key: _KeyLike = ..., rounds: int = ..., counter: int = ...,
+                 offset: int = ..., threads: int = ..., backend: _Backend = ...,
+                 devices: _Devices = ...) -> bytes: ...
+def generate_key(device: int, seed: int, key: _KeyLike = ...) -> str: ...
+def identity_d0(identity: str) -> int: ...
+def device_key(identity: str, seed: int) -> str: ...
+def noise_grid(kind: _Kind, width: int, height: int, *, scale: float | None = ...,
+               x0: float = ..., y0: float = ..., z: float | None = ..., octaves: int = ...,
+               lacunarity: float = ..., gain: float = ..., period: int | None = ...,
+               key: _KeyLike = ..., rounds: int = ..., threads: int = ..., backend: _Backend = ...,
+               devices: _Devices = ...,
+               out: npt.NDArray[np.float32] | None = ...) -> npt.NDArray[np.float32]: ...
+@overload
+def noise(kind: _Kind, x: float, y: float, z: float | None = ..., *, octaves: int = ...,
+          lacunarity: float = ..., gain: float = ..., period: int | None = ...,
+          key: _KeyLike = ..., rounds: int = ...) -> np.float32: ...
+@overload
+def noise(kind: _Kind, x: npt.ArrayLike, y: npt.ArrayLike, z: npt.ArrayLike | None = ..., *,
+          octaves: int = ..., lacunarity: float = ..., gain: float = ...,
+          period: int | None = ..., key: _KeyLike = ...,
+          rounds: int = ...) -> npt.NDArray[np.float32] | np.float32: ...
+def write_image(path: str | PathLike[str], image: npt.ArrayLike, *,
+                format: Literal["png", "exr", "pgm", "npy", "raw"] | None = ...,
+                bits: int = ...) -> None: ...
+def isa() -> str: ...
+def isa_variants() -> dict[str, bool]: ...
+def select_isa(name: str | None = ...) -> None: ...
+def opencl_available() -> bool: ...
+
+@dataclass(frozen=True)
+class Device:
+    index: int
+    platform_index: int
+    platform: str
+    name: str
+    vendor: str
+    version: str
+    driver: str
+    vendor_id: int
+    type: str
+    compute_units: int
+    global_mem: int
+    max_alloc: int
+    host_unified: bool
+    uuid: str | None
+    pci: str | None
+    identity: str
+    id_source: str
+    d0: int
+    key: str
+
+def devices(seed: int = ..., *, index_ids: bool = ...) -> list[Device]: ...
