@@ -194,7 +194,8 @@ class BuildCore(build_ext):
         common = CFLAGS + feature + ["-fPIC", "-I" + str(ROOT / "include"), "-I" + str(ROOT / "lib")]
         if with_png:
             common += png_cflags
-        tag = hashlib.sha1(" ".join(common + variants + srcs).encode()).hexdigest()[:10]
+        tag = hashlib.sha1(" ".join(list(cc.compiler_so) + common + variants + srcs).encode())\
+            .hexdigest()[:10]
         tmp = Path(self.build_temp).resolve() / ("core-" + tag)
         jobs = []  # (source, object, flags)
 

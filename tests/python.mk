@@ -34,3 +34,10 @@ check-python-if-available:
 	else \
 	    echo "python: skipped, no python3-venv ($(PYTHON) cannot make a venv; bash .ci/deps.sh installs it)"; \
 	fi
+
+# A source distribution that carries the C sources it builds from (python/_csrc/ inside it), so
+# `pip install build/python-dist/teanoise-VERSION.tar.gz` works away from this tree.
+.PHONY: python-sdist
+python-sdist: $(PY_VENV)/.ready
+	$(PY_PIP) install setuptools
+	cd python && ../$(PY_VENV)/bin/python setup.py -q sdist -d ../$(BUILD)/python-dist
