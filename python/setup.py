@@ -68,8 +68,8 @@ def read_make(path, defs):
         line = re.split(r"(?<!\\)#", line, maxsplit=1)[0].strip()
         if not line:
             continue
-        m = re.match(r"(ifeq|ifneq)\s*\(([^,()]*|\$\([A-Za-z0-9_]+\)),([^,()]*|\$\([A-Za-z0-9_]+\))\)$",
-                     line)
+        arg = r"([^,()]*|\$\([A-Za-z0-9_]+\))"
+        m = re.match(r"(ifeq|ifneq)\s*\(%s,%s\)$" % (arg, arg), line)
         if line.startswith(("ifeq", "ifneq")) and not m:
             raise RuntimeError("%s: conditional not understood: %s" % (path, line))
         if m:
@@ -160,7 +160,8 @@ class BuildCore(build_ext):
         png_libs = pkg_config("--libs", "libpng") or ["-lpng"]
         exr_cflags = pkg_config("--cflags", "OpenEXR") or ["-I/usr/include/OpenEXR"]
         exr_libs = ["-lOpenEXRCore"]
-        with_png = compiles(cc, "#include <png.h>\nint main(void) { return png_access_version_number() == 0; }",
+        with_png = compiles(cc, "#include <png.h>\n"
+                            "int main(void) { return png_access_version_number() == 0; }",
                             png_cflags, png_libs)
         with_exr = compiles(cc, "#include <openexr.h>\nint main(void) { int a, b, c; "
                             "exr_get_library_version(&a, &b, &c, 0); return 0; }",
@@ -191,7 +192,8 @@ class BuildCore(build_ext):
 
         feature = ["-DTN_WITH_OPENCL=%d" % with_cl, "-DTN_WITH_EMBREE=0",
                    "-DTN_WITH_VECTORS=%d" % bool(variants)]
-        common = CFLAGS + feature + ["-fPIC", "-I" + str(ROOT / "include"), "-I" + str(ROOT / "lib")]
+        common = CFLAGS + feature + ["-fPIC", "-I" + str(ROOT / "include"),
+                                     "-I" + str(ROOT / "lib")]
         if with_png:
             common += png_cflags
         tag = hashlib.sha1(" ".join(list(cc.compiler_so) + common + variants + srcs).encode())\
@@ -218,8 +220,8 @@ class BuildCore(build_ext):
             kernels = [ROOT / k for k in cl["CL_KERNEL_SRCS"].split()]
             gen.parent.mkdir(parents=True, exist_ok=True)
             if not gen.exists() or any(k.stat().st_mtime > gen.stat().st_mtime for k in kernels):
-                subprocess.run(["sh", str(ROOT / "cl" / "embed.sh"), str(gen)] + [str(k) for k in kernels],
-                               check=True, cwd=str(ROOT))
+                subprocess.run(["sh", str(ROOT / "cl" / "embed.sh"), str(gen)] +
+                               [str(k) for k in kernels], check=True, cwd=str(ROOT))
             jobs.append((gen, obj_of("gen_cl_kernels.c"), common + ["-I" + str(ROOT / "cl")]))
 
         headers = [p for d in ("include", "lib", "lib/kern", "cl") for p in (ROOT / d).glob("*.h")]

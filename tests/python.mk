@@ -32,7 +32,8 @@ check-python-if-available:
 	@if $(PYTHON) -c 'import venv, ensurepip' >/dev/null 2>&1; then \
 	    $(MAKE) --no-print-directory check-python; \
 	else \
-	    echo "python: skipped, no python3-venv ($(PYTHON) cannot make a venv; bash .ci/deps.sh installs it)"; \
+	    echo "python: skipped, no python3-venv ($(PYTHON) cannot make a venv;" \
+	         "bash .ci/deps.sh installs it)"; \
 	fi
 
 # A source distribution that carries the C sources it builds from (python/_csrc/ inside it), so

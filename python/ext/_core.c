@@ -196,8 +196,9 @@ static void words_to_blocks(uint64_t *b, size_t n)
 
 /* buf holds blocks s.counter .. s.counter + len - 1 (len is 0 or TEA_BUF); the last `left` of
  * them are unused, so the next 64-bit value is block s.counter + len - left (mod 2^64); counting
- * down keeps the per-value path to one load and one store of state. has_uint32 / uinteger follow numpy's own bit
- * generators: a 32-bit draw takes word x of a fresh block and keeps y for the next one. */
+ * down keeps the per-value path to one load and one store of state. has_uint32 / uinteger
+ * follow numpy's own bit generators: a 32-bit draw takes word x of a fresh block and keeps y
+ * for the next one. */
 typedef struct TeaCore {
     PyObject_HEAD
     tn_stream s;
@@ -346,7 +347,8 @@ static PyObject *TeaCore_set_state(TeaCore *t, PyObject *args)
     uint64_t counter;
     int has;
     uint32_t uinteger;
-    if (!PyArg_ParseTuple(args, "O&O&O&pO&", conv_key, &key, conv_uint, &rounds, conv_u64, &counter, &has,
+    if (!PyArg_ParseTuple(args, "O&O&O&pO&", conv_key, &key, conv_uint, &rounds, conv_u64,
+                          &counter, &has,
                           conv_u32, &uinteger))
         return NULL;
     if (!rounds_ok(rounds))
@@ -617,9 +619,13 @@ static PyObject *py_noise_points(PyObject *self, PyObject *args)
         return NULL;
     dims = zo == Py_None ? 2 : 3;
     if (dims == 2)
-        f2 = kind == TN_NOISE_WHITE ? tn_white2 : kind == TN_NOISE_GRADIENT ? tn_gradient2 : tn_fbm2;
+        f2 = kind == TN_NOISE_WHITE      ? tn_white2
+             : kind == TN_NOISE_GRADIENT ? tn_gradient2
+                                         : tn_fbm2;
     else
-        f3 = kind == TN_NOISE_WHITE ? tn_white3 : kind == TN_NOISE_GRADIENT ? tn_gradient3 : tn_fbm3;
+        f3 = kind == TN_NOISE_WHITE      ? tn_white3
+             : kind == TN_NOISE_GRADIENT ? tn_gradient3
+                                         : tn_fbm3;
     nops = dims + 1;
     for (i = 0; i < dims; i++) {
         PyObject *o = i == 0 ? xo : i == 1 ? yo : zo;
