@@ -2,9 +2,10 @@
 
     python bench.py [--reps N] [--quick] [--lib PATH]
 
-Every row times its contenders interleaved, round after round, in one process; it prints the
-best time of each and the ratio of the best times, with the range of the per-round ratios (the
-machine is shared: ratios taken in the same round are the figures to read).
+Every row times its contenders interleaved, round after round, in one process and on one thread,
+by that thread's CPU time (time.thread_time: on a shared machine, time the scheduler gives to
+others is not counted); it prints the best time of each, the ratio of the best times, and the
+median and range of the ratios taken within one round.
   raw     TEA(rounds=8).random_raw(2**23) against PCG64 and Philox random_raw (GB/s)
   random  Generator(TEA()).random(n) against Generator(PCG64()).random(n) (M doubles/s)
   noise   noise_grid(threads=1) against the C core's tn_noise_fill on the same image, called
@@ -28,9 +29,9 @@ def interleaved(fns, reps):
     times = {name: [] for name in fns}
     for _ in range(reps):
         for name, fn in fns.items():
-            t = time.perf_counter()
+            t = time.thread_time()
             fn()
-            times[name].append(time.perf_counter() - t)
+            times[name].append(time.thread_time() - t)
     return times
 
 
@@ -44,10 +45,10 @@ def report(title, times, work, unit, base, goal=None):
         if name == base:
             print("  %-34s %9.2f %s" % (name, rate, unit))
             continue
-        per_round = sorted(b / t for b, t in zip(times[base], ts))
         # ratio > 1: this contender is faster than base.
-        print("  %-34s %9.2f %s   %.2fx %s (rounds %.2f..%.2f)" %
-              (name, rate, unit, best_base / min(ts), base, per_round[0], per_round[-1]))
+        r = sorted(b / t for b, t in zip(times[base], ts))
+        print("  %-34s %9.2f %s   %.2fx %s (per round: median %.2f, %.2f..%.2f)" %
+              (name, rate, unit, best_base / min(ts), base, r[len(r) // 2], r[0], r[-1]))
     if goal:
         print("  goal: " + goal)
 
@@ -96,11 +97,10 @@ def main():
     print()
     report("random_raw(2**23), GB/s", t, 8 * n / 1e9, "GB/s", "PCG64.random_raw",
            ">= 1x PCG64 and >= 2x Philox")
-    b = min(t["Philox.random_raw"])
-    print("  TEA vs Philox: %.2fx (rounds %.2f..%.2f)" % (
-        b / min(t["TEA(rounds=8).random_raw"]),
-        min(p / q for p, q in zip(t["Philox.random_raw"], t["TEA(rounds=8).random_raw"])),
-        max(p / q for p, q in zip(t["Philox.random_raw"], t["TEA(rounds=8).random_raw"]))))
+    r = sorted(p / q for p, q in zip(t["Philox.random_raw"], t["TEA(rounds=8).random_raw"]))
+    print("  TEA vs Philox: %.2fx (per round: median %.2f, %.2f..%.2f)" % (
+        min(t["Philox.random_raw"]) / min(t["TEA(rounds=8).random_raw"]), r[len(r) // 2], r[0],
+        r[-1]))
 
     gt, gp, gx = (np.random.Generator(teanoise.TEA(1)), np.random.Generator(np.random.PCG64(1)),
                   np.random.Generator(np.random.Philox(1)))

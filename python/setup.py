@@ -20,7 +20,6 @@ import shlex
 import shutil
 import subprocess
 import sys
-import sysconfig
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -146,7 +145,14 @@ class BuildCore(build_ext):
         cc = self.compiler
         arch = platform.machine().lower()
         arch = {"amd64": "x86_64", "arm64": "aarch64"}.get(arch, arch)
-        gcc = "clang" not in (sysconfig.get_config_var("CC") or "")
+        # The kernels use GCC's vector extensions: as in the Makefile, any compiler that does
+        # not call itself clang counts as GCC.
+        try:
+            banner = subprocess.run([cc.compiler_so[0], "--version"], capture_output=True,
+                                    text=True, check=False).stdout
+        except OSError:
+            banner = ""
+        gcc = "clang" not in banner.lower()
 
         # OpenCL, libpng and OpenEXR: in where they compile and link.
         with_cl = env_flag("TEANOISE_WITH_OPENCL")
@@ -171,7 +177,7 @@ class BuildCore(build_ext):
         vectors = gcc if vectors is None else vectors
         defs = {"WITH_OPENCL": "1" if with_cl else "0", "ARCH": arch,
                 "VECTORS": "1" if vectors else "0", "CC_IS_GCC": "1" if gcc else "0",
-                "BUILD": "@BUILD@", "EXR_CFLAGS": " ".join(exr_cflags)}
+                "EXR_CFLAGS": " ".join(exr_cflags)}
         mk = read_make(ROOT / "Makefile", defs)
         lib = read_make(ROOT / "lib" / "lib.mk", defs)
         cl = read_make(ROOT / "cl" / "cl.mk", defs)
