@@ -31,9 +31,11 @@ from setuptools.command.sdist import sdist
 HERE = Path(__file__).resolve().parent
 # An sdist carries the C sources under _csrc/; a checkout has them one level up.
 ROOT = HERE / "_csrc" if (HERE / "_csrc" / "include" / "teanoise.h").is_file() else HERE.parent
-# What an sdist needs of the repository (a subset of it: no renderer, CLI or tests).
-SDIST_PARTS = ["Makefile", "include", "lib/lib.mk", "lib/kern", "cl", "tests/kat"]
-SDIST_GLOBS = ["lib/*.c", "lib/*.h"]
+# What an sdist needs of the repository: the core (lib/ without the renderer and the CMake
+# package), the OpenCL backend, the headers, the make files the lists come from, and the frozen
+# vectors the tests read.
+SDIST_PARTS = ["Makefile", "include", "lib", "cl", "tests/kat"]
+SDIST_SKIP = ["fog", "cmake", "*.o", "*.d", "*.a", "*.so", "*.so.*", "*.pc", "__pycache__"]
 
 # Warning flags and C standard of the project (the Makefile's WARNFLAGS); the optimisation and
 # the floating-point rules its BASEFLAGS insists on.
@@ -279,15 +281,10 @@ class SdistWithCore(sdist):
             src = ROOT / part
             if src.is_dir():
                 shutil.copytree(src, dest / part, dirs_exist_ok=True,
-                                ignore=shutil.ignore_patterns("*.o", "*.d"))
+                                ignore=shutil.ignore_patterns(*SDIST_SKIP))
             else:
                 (dest / part).parent.mkdir(parents=True, exist_ok=True)
                 shutil.copy2(src, dest / part)
-        for pattern in SDIST_GLOBS:
-            for src in ROOT.glob(pattern):
-                rel = src.relative_to(ROOT)
-                (dest / rel).parent.mkdir(parents=True, exist_ok=True)
-                shutil.copy2(src, dest / rel)
 
 
 def numpy_include():
