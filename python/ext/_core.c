@@ -331,13 +331,12 @@ static void TeaCore_dealloc(TeaCore *t)
 
 static PyObject *TeaCore_get_state(TeaCore *t, PyObject *unused)
 {
-    PyObject *key = key_tuple(&t->s.key), *r;
+    PyObject *key = key_tuple(&t->s.key);
     (void)unused;
     if (!key)
         return NULL;
-    r = Py_BuildValue("(NIKik)", key, t->s.rounds, (unsigned long long)tea_counter(t),
-                      t->has_uint32, (unsigned long)t->uinteger);
-    return r;
+    return Py_BuildValue("(NIKik)", key, t->s.rounds, (unsigned long long)tea_counter(t),
+                         t->has_uint32, (unsigned long)t->uinteger);
 }
 
 static PyObject *TeaCore_set_state(TeaCore *t, PyObject *args)
@@ -348,8 +347,7 @@ static PyObject *TeaCore_set_state(TeaCore *t, PyObject *args)
     int has;
     uint32_t uinteger;
     if (!PyArg_ParseTuple(args, "O&O&O&pO&", conv_key, &key, conv_uint, &rounds, conv_u64,
-                          &counter, &has,
-                          conv_u32, &uinteger))
+                          &counter, &has, conv_u32, &uinteger))
         return NULL;
     if (!rounds_ok(rounds))
         return raise_status(TN_ERR_ROUNDS, "state");
