@@ -219,3 +219,15 @@ def test_ctypes_and_cffi():
     pytest.importorskip("cffi")
     ff = bg.cffi
     assert ff.next_uint64(ff.state) == blocks(2)[1]
+
+
+def test_pickle_keeps_the_kept_half_and_skips_in_bulk():
+    bg = TEA(key=KEY)
+    bg.ctypes.next_uint32(bg.ctypes.state)
+    clone = pickle.loads(pickle.dumps(bg))
+    assert clone.state == bg.state and clone.state["has_uint32"] == 1
+    assert clone.ctypes.next_uint32(clone.ctypes.state) == int(blocks(1)[0]) >> 32
+    # output=False moves on in chunks, exactly as far as the values it would have returned.
+    bg.random_raw(200003, output=False)
+    assert bg.counter == 1 + 200003
+    assert bg.random_raw() == blocks(1, 200004)[0]

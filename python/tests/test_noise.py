@@ -96,6 +96,17 @@ def test_threads_and_out():
     for t in ts:
         t.join()
     assert all(np.array_equal(r, a) for r in res)
+    x = np.linspace(-50, 50, 200001, dtype=np.float32)
+    want = teanoise.noise("fbm", x, 0.25)
+
+    def points(i):
+        res[i] = teanoise.noise("fbm", x, 0.25)
+    ts = [threading.Thread(target=points, args=(i,)) for i in range(4)]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+    assert all(np.array_equal(r, want) for r in res)
 
 
 def test_bad_noise_arguments():

@@ -44,6 +44,10 @@ def test_write_image(tmp_path):
     assert np.array_equal(np.load(tmp_path / "a.npy"), img)
     teanoise.write_image(tmp_path / "a.png", img * 0.5 + 0.5, bits=16)
     assert (tmp_path / "a.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    teanoise.write_image(tmp_path / "a.exr", img)
+    assert (tmp_path / "a.exr").read_bytes()[:4] == b"\x76\x2f\x31\x01"
+    rgb = np.stack([img * 0.5 + 0.5] * 3, axis=-1)
+    teanoise.write_image(tmp_path / "rgb.png", rgb)
     teanoise.write_image(tmp_path / "b", img, format="raw")
     assert np.array_equal(np.fromfile(tmp_path / "b", "<f4").reshape(30, 40), img)
     with pytest.raises(ValueError):
