@@ -153,6 +153,7 @@ class TEA(np.random.BitGenerator):
 
     @property
     def rounds(self):
+        """TEA rounds per block."""
         return self.state["state"]["rounds"]
 
     @property
