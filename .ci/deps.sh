@@ -2,7 +2,8 @@
 # Install the Debian 12 packages teanoise needs, if any is missing. Runs as root, or through
 # sudo when available. Safe to run again: it does nothing when everything is there.
 set -euo pipefail
-# clang and its runtime libraries (libFuzzer) are for `make fuzz` only.
+# clang and its runtime libraries (libFuzzer) are for `make fuzz` only; python3-venv and
+# python3-dev for `make check-python` (a venv, and Python.h for the extension).
 packages=(build-essential pkg-config libpng-dev libopenexr-dev check libfftw3-dev
           ocl-icd-opencl-dev opencl-headers pocl-opencl-icd libembree-dev dieharder python3
           clang libclang-rt-14-dev python3-venv python3-dev)
