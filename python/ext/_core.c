@@ -16,10 +16,32 @@
 
 /* ---- errors ------------------------------------------------------------------------------ */
 
+/* The errno behind a file status, so that OSError picks its subclass (FileNotFoundError,
+ * PermissionError, ...); 0 for the others. */
+static int status_errno(tn_status st)
+{
+    switch (st) {
+    case TN_ERR_DISK_FULL: return ENOSPC;
+    case TN_ERR_NOT_FOUND: return ENOENT;
+    case TN_ERR_PERMISSION: return EACCES;
+    case TN_ERR_IS_DIRECTORY: return EISDIR;
+    case TN_ERR_NOT_DIRECTORY: return ENOTDIR;
+    case TN_ERR_READ_ONLY: return EROFS;
+    case TN_ERR_NAME_TOO_LONG: return ENAMETOOLONG;
+    case TN_ERR_NO_READER: return EPIPE;
+    case TN_ERR_BAD_DESCRIPTOR: return EBADF;
+    case TN_ERR_SYMLINK_LOOP: return ELOOP;
+    case TN_ERR_FILE_TOO_LARGE: return EFBIG;
+    default: return 0;
+    }
+}
+
 /* Bad arguments are ValueError, file trouble OSError, a part not built NotImplementedError; the
  * status number rides along as the exception's `status` attribute. */
 static PyObject *status_type(tn_status st)
 {
+    if (status_errno(st) != 0)
+        return PyExc_OSError;
     switch (st) {
     case TN_ERR_INVALID_ARGUMENT:
     case TN_ERR_ROUNDS:
@@ -27,7 +49,6 @@ static PyObject *status_type(tn_status st)
     case TN_ERR_FORMAT: return PyExc_ValueError;
     case TN_ERR_NOMEM: return PyExc_MemoryError;
     case TN_ERR_IO:
-    case TN_ERR_DISK_FULL:
     case TN_ERR_LIBPNG:
     case TN_ERR_OPENEXR: return PyExc_OSError;
     case TN_ERR_UNSUPPORTED: return PyExc_NotImplementedError;
@@ -38,8 +59,10 @@ static PyObject *status_type(tn_status st)
 static PyObject *raise_text(tn_status st, const char *text)
 {
     PyObject *type = status_type(st), *exc, *code;
-    if (st == TN_ERR_DISK_FULL)
-        exc = PyObject_CallFunction(type, "is", ENOSPC, text);
+    int err = status_errno(st);
+    /* OSError(errno, text) becomes the subclass of that errno, with .errno and .strerror. */
+    if (err != 0)
+        exc = PyObject_CallFunction(type, "is", err, text);
     else
         exc = PyObject_CallFunction(type, "s", text);
     if (!exc)
@@ -51,7 +74,7 @@ static PyObject *raise_text(tn_status st, const char *text)
         return NULL;
     }
     Py_DECREF(code);
-    PyErr_SetObject(type, exc);
+    PyErr_SetObject((PyObject *)Py_TYPE(exc), exc);
     Py_DECREF(exc);
     return NULL;
 }
@@ -1142,7 +1165,9 @@ PyMODINIT_FUNC PyInit__core(void)
     }
     if (PyModule_AddStringConstant(m, "version", tn_version_string()) < 0 ||
         PyModule_AddIntConstant(m, "ROUNDS_MIN", TN_ROUNDS_MIN) < 0 ||
-        PyModule_AddIntConstant(m, "ROUNDS_MAX", TN_ROUNDS_MAX) < 0) {
+        PyModule_AddIntConstant(m, "ROUNDS_MAX", TN_ROUNDS_MAX) < 0 ||
+        PyModule_AddIntConstant(m, "ROUNDS_NOISE_DEFAULT", TN_ROUNDS_NOISE_DEFAULT) < 0 ||
+        PyModule_AddIntConstant(m, "ROUNDS_WHITE_DEFAULT", TN_ROUNDS_WHITE_DEFAULT) < 0) {
         Py_DECREF(m);
         return NULL;
     }

@@ -1,5 +1,7 @@
 """stream_bytes, keys, image files, vector variants and argument errors."""
 
+import errno
+
 import numpy as np
 import pytest
 
@@ -54,9 +56,16 @@ def test_write_image(tmp_path):
         teanoise.write_image(tmp_path / "a.txt", img)
     with pytest.raises(ValueError):
         teanoise.write_image(tmp_path / "a.png", img, bits=12)
-    with pytest.raises(OSError) as e:
+    # File errors are OSError subclasses by their errno, with the library's message and status.
+    with pytest.raises(FileNotFoundError) as e:
         teanoise.write_image(tmp_path / "missing" / "a.npy", img)
-    assert e.value.status == 5 and "input/output error" in str(e.value)
+    assert e.value.errno == errno.ENOENT and e.value.status == 16
+    assert "no such file or directory" in str(e.value)
+    (tmp_path / "d.npy").mkdir()
+    with pytest.raises(IsADirectoryError):
+        teanoise.write_image(tmp_path / "d.npy", img)
+    with pytest.raises(NotADirectoryError):
+        teanoise.write_image(tmp_path / "a.npy" / "x.npy", img)
 
 
 def test_isa():

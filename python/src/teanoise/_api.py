@@ -71,13 +71,16 @@ def _kind(kind):
         raise ValueError("kind: expected 'white', 'gradient' or 'fbm', got %r" % (kind,)) from None
 
 
-def _params(key, rounds, octaves, lacunarity, gain, period):
+def _params(kind, key, rounds, octaves, lacunarity, gain, period):
+    if rounds is None:  # teagen's defaults: white noise is used as values and wants more
+        rounds = _core.ROUNDS_WHITE_DEFAULT if kind == KINDS["white"] else \
+            _core.ROUNDS_NOISE_DEFAULT
     return (words_of(key), rounds_of(rounds), uint("octaves", octaves, 32), float(lacunarity),
             float(gain), uint("period", 0 if period is None else period, 32))
 
 
 def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, octaves=6,
-               lacunarity=2.0, gain=0.5, period=None, key="fixed", rounds=4, threads=0,
+               lacunarity=2.0, gain=0.5, period=None, key="fixed", rounds=None, threads=0,
                backend="cpu", devices="all", out=None):
     """A float32 image of shape (height, width): pixel (j, i) is noise of ``kind`` ("white",
     "gradient", "fbm") at ``(x0 + i*scale, y0 + j*scale)`` lattice units, and at ``z`` for 3D
@@ -86,14 +89,14 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, octav
 
     Defaults are teagen's: scale 1 for white noise, 1/32 otherwise; 6 octaves, lacunarity 2,
     gain 0.5 (fBm); no tiling (``period`` in lattice cells tiles seamlessly); the fixed key;
-    4 rounds. ``threads`` 0 = every core. ``out``: an existing C-contiguous float32 array of
-    that shape to fill. ``backend="opencl"`` computes it on ``devices`` with the same bits.
+    4 rounds, 6 for white noise (its values need 5 for a flat spectrum). ``threads`` 0 = every
+    core. ``out``: an existing C-contiguous float32 array of that shape to fill. ``backend="opencl"`` computes it on ``devices`` with the same bits.
     The GIL is released while filling."""
     k = _kind(kind)
     if scale is None:
         scale = 1.0 if k == KINDS["white"] else 1.0 / 32.0
     dims, zv = (2, 0.0) if z is None else (3, float(z))
-    args = (k, _params(key, rounds, octaves, lacunarity, gain, period), uint("width", width, 32),
+    args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period), uint("width", width, 32),
             uint("height", height, 32), float(x0), float(y0), float(scale), float(scale), dims,
             zv, threads_of(threads), out)
     if backend == "cpu":
@@ -106,14 +109,15 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, octav
 
 
 def noise(kind, x, y, z=None, *, octaves=6, lacunarity=2.0, gain=0.5, period=None, key="fixed",
-          rounds=4):
+          rounds=None):
     """Noise of ``kind`` at coordinates ``x``, ``y`` (and ``z`` for 3D), broadcast together,
     cast to float32 as C would (same-kind casting: ints and floats, not complex): the C point
-    functions ``tn_white2/3``, ``tn_gradient2/3``, ``tn_fbm2/3`` at every element. Returns a
+    functions ``tn_white2/3``, ``tn_gradient2/3``, ``tn_fbm2/3`` at every element (rounds as
+    for ``noise_grid``: 4, or 6 for white noise). Returns a
     float32 array of the broadcast shape (a numpy float32 for scalars). The GIL is released
     while computing."""
-    r = _core.noise_points(_kind(kind), _params(key, rounds, octaves, lacunarity, gain, period),
-                           x, y, z)
+    k = _kind(kind)
+    r = _core.noise_points(k, _params(k, key, rounds, octaves, lacunarity, gain, period), x, y, z)
     return r[()] if r.ndim == 0 else r
 
 
