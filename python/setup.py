@@ -200,6 +200,9 @@ class BuildCore(build_ext):
 
         feature = ["-DTN_WITH_OPENCL=%d" % with_cl, "-DTN_WITH_EMBREE=0",
                    "-DTN_WITH_VECTORS=%d" % bool(variants)]
+        # The distributions (tn_fill_dist) are bound where the library declares them.
+        have_dist = "tn_fill_dist(" in (ROOT / "include" / "teanoise.h").read_text()
+        module_defs = ["-DTN_PY_HAVE_DIST=%d" % have_dist]
         common = CFLAGS + feature + ["-fPIC", "-I" + str(ROOT / "include"),
                                      "-I" + str(ROOT / "lib")]
         if with_png:
@@ -255,7 +258,7 @@ class BuildCore(build_ext):
         ext.depends = ext.depends + ext.extra_objects
         # numpy's C API is a table of object pointers cast to function pointers, which
         # -Wpedantic rejects in every use; the module is otherwise held to the same flags.
-        ext.extra_compile_args = [f for f in CFLAGS if f != "-Wpedantic"] + feature
+        ext.extra_compile_args = [f for f in CFLAGS if f != "-Wpedantic"] + feature + module_defs
         ext.include_dirs = [str(ROOT / "include")] + ext.include_dirs
         libs = ["-lm", "-pthread"]
         if with_png:

@@ -14,6 +14,10 @@
 
 #include "teanoise.h"
 
+#ifndef TN_PY_HAVE_DIST
+#define TN_PY_HAVE_DIST 0
+#endif
+
 /* ---- errors ------------------------------------------------------------------------------ */
 
 /* The errno behind a file status, so that OSError picks its subclass (FileNotFoundError,
@@ -711,6 +715,77 @@ fail:
     return NULL;
 }
 
+/* ---- distributions (where the C library has them: TN_PY_HAVE_DIST from setup.py) -------- */
+
+#if TN_PY_HAVE_DIST
+static const int dist_npy[4] = {NPY_FLOAT32, NPY_FLOAT64, NPY_INT32, NPY_INT64};
+
+/* (key, rounds, counter, offset, kind, type, p0, p1, low, high, n): checked, with the
+ * library's statuses, before the output is allocated. */
+static int dist_args(PyObject *args, Py_ssize_t first, tn_stream *s, tn_dist *d,
+                     uint64_t *offset, uint64_t *n)
+{
+    PyObject *rest = PyTuple_GetSlice(args, first, PyTuple_GET_SIZE(args));
+    int kind, type, ok;
+    long long low, high;
+    tn_status st;
+    if (!rest)
+        return 0;
+    ok = PyArg_ParseTuple(rest, "O&O&O&O&iiddLLO&", conv_key, &s->key, conv_uint, &s->rounds,
+                          conv_u64, &s->counter, conv_u64, offset, &kind, &type, &d->p0, &d->p1,
+                          &low, &high, conv_u64, n);
+    Py_DECREF(rest);
+    if (!ok)
+        return 0;
+    d->kind = (tn_dist_kind)kind;
+    d->type = (tn_dist_type)type;
+    d->low = (int64_t)low;
+    d->high = (int64_t)high;
+    if (!rounds_ok(s->rounds)) {
+        raise_status(TN_ERR_ROUNDS, "distribution");
+        return 0;
+    }
+    st = type < 0 || type > 3 ? TN_ERR_INVALID_ARGUMENT : tn_dist_check(d);
+    if (st != TN_OK) {
+        raise_status(st, "distribution parameters");
+        return 0;
+    }
+    if (*n > (uint64_t)NPY_MAX_INTP / 8 || (*n > 0 && *offset > UINT64_MAX - (*n - 1))) {
+        raise_status(TN_ERR_OVERFLOW, "distribution");
+        return 0;
+    }
+    return 1;
+}
+
+static PyObject *py_fill_dist(PyObject *self, PyObject *args)
+{
+    tn_stream s;
+    tn_dist d;
+    uint64_t offset, n;
+    unsigned threads;
+    npy_intp dims[1];
+    PyArrayObject *out;
+    tn_status st;
+    (void)self;
+    if (PyTuple_GET_SIZE(args) < 1)
+        return PyErr_Format(PyExc_TypeError, "fill_dist(threads, ...)");
+    if (!conv_uint(PyTuple_GET_ITEM(args, 0), &threads) || !dist_args(args, 1, &s, &d, &offset, &n))
+        return NULL;
+    dims[0] = (npy_intp)n;
+    out = (PyArrayObject *)PyArray_SimpleNew(1, dims, dist_npy[d.type]);
+    if (!out)
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_fill_dist(&s, &d, offset, PyArray_DATA(out), (size_t)n, threads);
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK) {
+        Py_DECREF(out);
+        return raise_status(st, "distribution");
+    }
+    return (PyObject *)out;
+}
+#endif
+
 /* ---- files ------------------------------------------------------------------------------- */
 
 static PyObject *py_write_image(PyObject *self, PyObject *args)
@@ -1088,12 +1163,47 @@ static PyObject *ClContext_noise_fill(ClContext *c, PyObject *args)
     return (PyObject *)out;
 }
 
+#if TN_PY_HAVE_DIST
+static PyObject *ClContext_fill_dist(ClContext *c, PyObject *args)
+{
+    tn_stream s;
+    tn_dist d;
+    uint64_t offset, n;
+    long device;
+    npy_intp dims[1];
+    PyArrayObject *out;
+    tn_status st;
+    if (PyTuple_GET_SIZE(args) < 1)
+        return PyErr_Format(PyExc_TypeError, "fill_dist(device, ...)");
+    device = PyLong_AsLong(PyTuple_GET_ITEM(args, 0));
+    if ((device == -1 && PyErr_Occurred()) || !dist_args(args, 1, &s, &d, &offset, &n) ||
+        !cl_open(c))
+        return NULL;
+    dims[0] = (npy_intp)n;
+    out = (PyArrayObject *)PyArray_SimpleNew(1, dims, dist_npy[d.type]);
+    if (!out)
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    st = tn_cl_fill_dist(c->ctx, cl_device(device), &s, &d, offset, PyArray_DATA(out), (size_t)n);
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK) {
+        Py_DECREF(out);
+        return cl_raise(c, st, "distribution (OpenCL)");
+    }
+    return (PyObject *)out;
+}
+#endif
+
 static PyMethodDef ClContext_methods[] = {
     {"device_count", (PyCFunction)ClContext_device_count, METH_NOARGS, "devices opened"},
     {"fill_bytes", (PyCFunction)ClContext_fill_bytes, METH_VARARGS,
      "fill_bytes(device, key, rounds, counter, offset, n) -> bytes"},
     {"noise_fill", (PyCFunction)ClContext_noise_fill, METH_VARARGS,
      "noise_fill(device, kind, params, w, h, x0, y0, dx, dy, dims, z, threads, out)"},
+#if TN_PY_HAVE_DIST
+    {"fill_dist", (PyCFunction)ClContext_fill_dist, METH_VARARGS,
+     "fill_dist(device, key, rounds, counter, offset, kind, type, p0, p1, low, high, n)"},
+#endif
     {NULL, NULL, 0, NULL}};
 
 static PyTypeObject ClContextType = {
@@ -1130,6 +1240,10 @@ static PyMethodDef module_methods[] = {
     {"noise_points", py_noise_points, METH_VARARGS,
      "noise_points(kind, params, x, y, z or None) -> float32 array"},
     {"write_image", py_write_image, METH_VARARGS, "write_image(path, array, format, bits)"},
+#if TN_PY_HAVE_DIST
+    {"fill_dist", py_fill_dist, METH_VARARGS,
+     "fill_dist(threads, key, rounds, counter, offset, kind, type, p0, p1, low, high, n)"},
+#endif
     {"isa", py_isa, METH_NOARGS, "the vector variant in use"},
     {"isa_variants", py_isa_variants, METH_NOARGS, "[(name, available)] built in"},
     {"isa_select", py_isa_select, METH_VARARGS, "isa_select(name or None)"},

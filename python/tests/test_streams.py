@@ -127,3 +127,10 @@ def test_bad_arguments():
         teanoise.stream_bytes(-1)
     with pytest.raises(ValueError, match="backend"):
         teanoise.stream_bytes(4, backend="cuda")
+
+
+def test_distributions_where_absent():
+    if hasattr(teanoise._core, "fill_dist"):
+        pytest.skip("this build has the distributions (tests/test_dist.py)")
+    with pytest.raises(NotImplementedError, match="tn_fill_dist"):
+        teanoise.normal(4)

@@ -7,9 +7,10 @@ from typing import Any, Literal, TypedDict, overload
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["TEA", "Device", "FIXED_KEY", "device_key", "devices", "generate_key",
-           "identity_d0", "isa", "isa_variants", "noise", "noise_grid", "opencl_available",
-           "select_isa", "stream_bytes", "write_image"]
+__all__ = ["TEA", "Device", "FIXED_KEY", "device_key", "devices", "exponential",
+           "generate_key", "identity_d0", "integers", "isa", "isa_variants", "noise",
+           "noise_grid", "normal", "opencl_available", "select_isa", "stream_bytes", "uniform",
+           "write_image"]
 
 __version__: str
 FIXED_KEY: str
@@ -66,6 +67,22 @@ def stream_bytes(n: int, *, key: _KeyLike = ..., rounds: int = ..., counter: int
                  offset: int = ..., threads: int = ..., backend: _Backend = ...,
                  devices: _Devices = ...) -> bytes: ...
 def generate_key(device: int, seed: int, key: _KeyLike = ...) -> str: ...
+def uniform(n: int, low: float = ..., high: float = ..., *, dtype: npt.DTypeLike = ...,
+            key: _KeyLike = ..., rounds: int = ..., counter: int = ..., offset: int = ...,
+            threads: int = ..., backend: _Backend = ...,
+            devices: _Devices = ...) -> npt.NDArray[np.floating[Any]]: ...
+def normal(n: int, mean: float = ..., sd: float = ..., *, dtype: npt.DTypeLike = ...,
+           key: _KeyLike = ..., rounds: int = ..., counter: int = ..., offset: int = ...,
+           threads: int = ..., backend: _Backend = ...,
+           devices: _Devices = ...) -> npt.NDArray[np.floating[Any]]: ...
+def exponential(n: int, rate: float = ..., *, dtype: npt.DTypeLike = ..., key: _KeyLike = ...,
+                rounds: int = ..., counter: int = ..., offset: int = ..., threads: int = ...,
+                backend: _Backend = ...,
+                devices: _Devices = ...) -> npt.NDArray[np.floating[Any]]: ...
+def integers(n: int, low: int, high: int, *, dtype: npt.DTypeLike = ..., key: _KeyLike = ...,
+             rounds: int = ..., counter: int = ..., offset: int = ..., threads: int = ...,
+             backend: _Backend = ...,
+             devices: _Devices = ...) -> npt.NDArray[np.signedinteger[Any]]: ...
 def identity_d0(identity: str) -> int: ...
 def device_key(identity: str, seed: int) -> str: ...
 def noise_grid(kind: _Kind, width: int, height: int, *, scale: float | None = ...,

@@ -62,6 +62,77 @@ def device_key(identity, seed):
     return generate_key(identity_d0(identity), seed)
 
 
+# ---- distributions -------------------------------------------------------------------------
+
+_DIST_KINDS = {"uniform": 0, "normal": 1, "exponential": 2, "integer": 3}
+_DIST_TYPES = {np.dtype(np.float32): 0, np.dtype(np.float64): 1, np.dtype(np.int32): 2,
+               np.dtype(np.int64): 3}
+
+
+def _dist(kind, n, dtype, p0, p1, low, high, key, rounds, counter, offset, threads, backend,
+          devices):
+    if not hasattr(_core, "fill_dist"):
+        raise NotImplementedError("this build's C library has no distributions (tn_fill_dist)")
+    try:
+        t = _DIST_TYPES[np.dtype(dtype)]
+    except (KeyError, TypeError):
+        raise ValueError("dtype: expected float32 or float64 (int32 or int64 for integers), "
+                         "got %r" % (dtype,)) from None
+    args = (words_of(key), rounds_of(rounds), uint("counter", counter, 64),
+            uint("offset", offset, 64), _DIST_KINDS[kind], t, float(p0), float(p1), int(low),
+            int(high), uint("n", n, 64))
+    if backend == "cpu":
+        return _core.fill_dist(threads_of(threads), *args)
+    if backend == "opencl":
+        ctx, lock, dev = _cl_context(devices)
+        with lock:
+            return ctx.fill_dist(dev, *args)
+    raise ValueError("backend: expected 'cpu' or 'opencl', got %r" % (backend,))
+
+
+_DIST_DOC = """
+
+    Value i depends only on (key, rounds, counter, offset + i): any offset, thread count,
+    vector variant or backend gives the same values, equal to ``teagen sample``. ``threads``:
+    0 = every core. NotImplementedError where the C library has no distributions."""
+
+
+def uniform(n, low=0.0, high=1.0, *, dtype=np.float64, key="fixed", rounds=8, counter=0,
+            offset=0, threads=0, backend="cpu", devices="all"):
+    return _dist("uniform", n, dtype, low, high, 0, 0, key, rounds, counter, offset, threads,
+                 backend, devices)
+
+
+def normal(n, mean=0.0, sd=1.0, *, dtype=np.float64, key="fixed", rounds=8, counter=0,
+           offset=0, threads=0, backend="cpu", devices="all"):
+    return _dist("normal", n, dtype, mean, sd, 0, 0, key, rounds, counter, offset, threads,
+                 backend, devices)
+
+
+def exponential(n, rate=1.0, *, dtype=np.float64, key="fixed", rounds=8, counter=0, offset=0,
+                threads=0, backend="cpu", devices="all"):
+    return _dist("exponential", n, dtype, rate, 0.0, 0, 0, key, rounds, counter, offset,
+                 threads, backend, devices)
+
+
+def integers(n, low, high, *, dtype=np.int64, key="fixed", rounds=8, counter=0, offset=0,
+             threads=0, backend="cpu", devices="all"):
+    if isinstance(low, bool) or isinstance(high, bool):
+        raise TypeError("low, high: expected integers")
+    return _dist("integer", n, dtype, 0.0, 0.0, operator.index(low), operator.index(high), key,
+                 rounds, counter, offset, threads, backend, devices)
+
+
+uniform.__doc__ = ("``n`` values uniform in [low, high) of ``dtype`` (float32 or float64) from "
+                   "the stream (``teagen sample uniform``)." + _DIST_DOC)
+normal.__doc__ = ("``n`` normal values (Box-Muller) of ``dtype`` (float32 or float64) from the "
+                  "stream (``teagen sample normal --mean --sd``)." + _DIST_DOC)
+exponential.__doc__ = ("``n`` exponential values of rate ``rate`` (``dtype`` float32 or "
+                       "float64; ``teagen sample exponential --lambda``)." + _DIST_DOC)
+integers.__doc__ = ("``n`` integers low <= v < high of ``dtype`` (int32 or int64) from the "
+                    "stream (``teagen sample integer``), without rejection." + _DIST_DOC)
+
+
 # ---- noise -------------------------------------------------------------------------------
 
 def _kind(kind):
