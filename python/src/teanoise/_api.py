@@ -76,8 +76,10 @@ def _dist(kind, n, dtype, p0, p1, low, high, key, rounds, counter, offset, threa
     try:
         t = _DIST_TYPES[np.dtype(dtype)]
     except (KeyError, TypeError):
-        raise ValueError("dtype: expected float32 or float64 (int32 or int64 for integers), "
-                         "got %r" % (dtype,)) from None
+        t = -1
+    if (t >= 2) != (kind == "integer") or t < 0:
+        raise ValueError("dtype: expected %s for %s, got %r" % (
+            "int32 or int64" if kind == "integer" else "float32 or float64", kind, dtype))
     args = (words_of(key), rounds_of(rounds), uint("counter", counter, 64),
             uint("offset", offset, 64), _DIST_KINDS[kind], t, float(p0), float(p1), int(low),
             int(high), uint("n", n, 64))
