@@ -5,7 +5,8 @@ CL_KERNEL_SRCS := include/teanoise_core.h cl/tn_stream.cl cl/tn_noise.cl
 
 LIB_SRCS += cl/cl_error.c
 ifeq ($(WITH_OPENCL),1)
-LIB_SRCS += cl/cl_platform.c cl/cl_context.c cl/cl_pipeline.c cl/cl_fill.c cl/cl_noise.c \
+LIB_SRCS += cl/cl_platform.c cl/cl_build.c cl/cl_context.c cl/cl_program.c cl/cl_pipeline.c \
+            cl/cl_fill.c cl/cl_noise.c \
             cl/cl_bench.c cl/cl_batch.c
 GEN_SRCS += $(BUILD)/gen/cl_kernels.c
 EXTRA_CFLAGS_build_gen_cl_kernels := -Icl

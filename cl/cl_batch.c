@@ -60,20 +60,20 @@ static void *grow(void *p, size_t *cap, size_t n, size_t size)
     return q;
 }
 
-tn_status tn__cl_enqueue_batch(tn_cl_context *ctx, tn__cl_dev *d, cl_command_queue q, cl_mem desc,
+tn_status tn__cl_enqueue_batch(tn__cl_err *err, tn__cl_kern *k, cl_command_queue q, cl_mem desc,
                                cl_uint r0, cl_uint n, size_t groups, cl_mem buf, cl_uint nwait,
                                const cl_event *wait, cl_event *done)
 {
-    size_t global = groups * d->fill_local;
-    TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(d->k_batch, 0, sizeof desc, &desc));
-    TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(d->k_batch, 1, sizeof r0, &r0));
-    TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(d->k_batch, 2, sizeof n, &n));
-    TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(d->k_batch, 3, sizeof buf, &buf));
-    TN_CL_TRY(ctx, "clEnqueueNDRangeKernel",
-              clEnqueueNDRangeKernel(q, d->k_batch, 1, NULL, &global, &d->fill_local, nwait, wait,
+    size_t global = groups * k->fill_local;
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_batch, 0, sizeof desc, &desc));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_batch, 1, sizeof r0, &r0));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_batch, 2, sizeof n, &n));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_batch, 3, sizeof buf, &buf));
+    TN_CL_TRY(err, "clEnqueueNDRangeKernel",
+              clEnqueueNDRangeKernel(q, k->k_batch, 1, NULL, &global, &k->fill_local, nwait, wait,
                                      done));
-    d->launches++;
-    d->blocks += (uint64_t)global * d->bpw;
+    k->launches++;
+    k->blocks += (uint64_t)global * k->bpw;
     return TN_OK;
 }
 
@@ -142,7 +142,7 @@ static tn_status table_room(tn_cl_context *ctx, tn__cl_dev *d, size_t n)
         return TN_ERR_NOMEM;
     d->desc = clCreateBuffer(d->context, CL_MEM_READ_ONLY, n * TN_CL_REQ_WORDS * sizeof(cl_uint),
                              NULL, &e);
-    TN_CL_TRY(ctx, "clCreateBuffer", e);
+    TN_CL_TRY(&ctx->err, "clCreateBuffer", e);
     d->desc_reqs = n;
     return TN_OK;
 }
@@ -196,7 +196,7 @@ static tn_status make_plan(const tn_cl_batch *b, plan *pl)
             di = (unsigned)((pl->nl - 1) % b->count);
             d = &b->ctx->dev[b->first + di];
             bd = &pl->dev[di];
-            unit = d->fill_local * d->bpw;
+            unit = d->k.fill_local * d->k.bpw;
             left = pl->buf_bytes / 8 / unit - cur->groups;
             /* Bytes that fit the groups left, from any byte of a block. */
             fit = left ? left * unit * 8 - 8 : 0;
@@ -237,7 +237,7 @@ static tn_status issue(tn_cl_context *ctx, const tn_cl_batch *b, const plan *pl,
         if (pl->dev[di].n == 0)
             continue;
         TN_TRY(table_room(ctx, d, pl->dev[di].n));
-        TN_CL_TRY(ctx, "clEnqueueWriteBuffer",
+        TN_CL_TRY(&ctx->err, "clEnqueueWriteBuffer",
                   clEnqueueWriteBuffer(d->qk, d->desc, CL_FALSE, 0,
                                        pl->dev[di].n * TN_CL_REQ_WORDS * sizeof(cl_uint),
                                        pl->dev[di].req, 0, NULL, NULL));
@@ -253,7 +253,7 @@ static tn_status issue(tn_cl_context *ctx, const tn_cl_batch *b, const plan *pl,
             continue;
         /* The slot's buffer is free once the last read-back from it is done; the in-order
          * kernel queue has the table by then. */
-        st = tn__cl_enqueue_batch(ctx, d, d->qk, d->desc, (cl_uint)l->r0, (cl_uint)l->n,
+        st = tn__cl_enqueue_batch(&ctx->err, &d->k, d->qk, d->desc, (cl_uint)l->r0, (cl_uint)l->n,
                                   l->groups, d->buf[slot], *f ? 1u : 0u, *f ? f : NULL, &kev);
         if (*f)
             clReleaseEvent(*f);
@@ -264,12 +264,12 @@ static tn_status issue(tn_cl_context *ctx, const tn_cl_batch *b, const plan *pl,
             e = clEnqueueReadBuffer(d->qr, d->buf[slot], CL_FALSE, pl->reads[k].src,
                                     pl->reads[k].len, pl->reads[k].dst, 1, &kev, NULL);
         clReleaseEvent(kev);
-        TN_CL_TRY(ctx, "clEnqueueReadBuffer", e);
-        TN_CL_TRY(ctx, "clEnqueueMarkerWithWaitList",
+        TN_CL_TRY(&ctx->err, "clEnqueueReadBuffer", e);
+        TN_CL_TRY(&ctx->err, "clEnqueueMarkerWithWaitList",
                   clEnqueueMarkerWithWaitList(d->qr, 0, NULL, f));
         /* Submit now: some drivers hold commands back until a flush. */
-        TN_CL_TRY(ctx, "clFlush", clFlush(d->qk));
-        TN_CL_TRY(ctx, "clFlush", clFlush(d->qr));
+        TN_CL_TRY(&ctx->err, "clFlush", clFlush(d->qk));
+        TN_CL_TRY(&ctx->err, "clFlush", clFlush(d->qr));
     }
     return TN_OK;
 }
@@ -285,7 +285,7 @@ static tn_status run(tn_cl_batch *b)
 
     memset(&pl, 0, sizeof pl);
     for (di = b->first; di < b->first + b->count; di++) {
-        size_t u = ctx->dev[di].fill_local * ctx->dev[di].bpw * 8;
+        size_t u = ctx->dev[di].k.fill_local * ctx->dev[di].k.bpw * 8;
         if (u > unit)
             unit = u; /* powers of two: a multiple of every device's unit */
         if (u < umin)
@@ -321,9 +321,9 @@ static tn_status run(tn_cl_batch *b)
     for (di = b->first; di < b->first + b->count; di++) {
         cl_int e1 = clFinish(ctx->dev[di].qk), e2 = clFinish(ctx->dev[di].qr);
         if (st == TN_OK && e1 != CL_SUCCESS)
-            st = tn__cl_fail(ctx, "clFinish", e1);
+            st = tn__cl_fail(&ctx->err, "clFinish", e1);
         if (st == TN_OK && e2 != CL_SUCCESS)
-            st = tn__cl_fail(ctx, "clFinish", e2);
+            st = tn__cl_fail(&ctx->err, "clFinish", e2);
     }
     for (i = 0; fr && i < (size_t)b->count * TN_CL_SLOTS; i++)
         if (fr[i])

@@ -52,11 +52,11 @@ static tn_status setup(tn_cl_context *ctx, bench_dev *b, unsigned nq, size_t cal
         b->batch = b->nregions; /* a launch writes regions 0 .. batch - 1 */
     b->q[0] = b->d->qk;
     for (i = 1; i < nq; i++) {
-        b->q[i] = clCreateCommandQueue(b->d->context, b->d->id, CL_QUEUE_PROFILING_ENABLE, &e);
-        TN_CL_TRY(ctx, "clCreateCommandQueue", e);
+        b->q[i] = clCreateCommandQueue(b->d->context, b->d->k.id, CL_QUEUE_PROFILING_ENABLE, &e);
+        TN_CL_TRY(&ctx->err, "clCreateCommandQueue", e);
     }
     b->buf = clCreateBuffer(b->d->context, CL_MEM_READ_WRITE, b->nregions * call_bytes, NULL, &e);
-    TN_CL_TRY(ctx, "clCreateBuffer", e);
+    TN_CL_TRY(&ctx->err, "clCreateBuffer", e);
     b->region = calloc(b->nregions, sizeof *b->region);
     b->ev = calloc(calls, sizeof *b->ev);
     b->table = calloc(calls, TN_CL_REQ_WORDS * sizeof *b->table);
@@ -68,12 +68,12 @@ static tn_status setup(tn_cl_context *ctx, bench_dev *b, unsigned nq, size_t cal
         r.size = call_bytes;
         b->region[i] = clCreateSubBuffer(b->buf, CL_MEM_READ_WRITE, CL_BUFFER_CREATE_TYPE_REGION,
                                          &r, &e);
-        TN_CL_TRY(ctx, "clCreateSubBuffer", e);
+        TN_CL_TRY(&ctx->err, "clCreateSubBuffer", e);
     }
     if (b->batch > 1) {
         b->desc = clCreateBuffer(b->d->context, CL_MEM_READ_ONLY,
                                  calls * TN_CL_REQ_WORDS * sizeof(cl_uint), NULL, &e);
-        TN_CL_TRY(ctx, "clCreateBuffer", e);
+        TN_CL_TRY(&ctx->err, "clCreateBuffer", e);
     }
     b->start = (cl_ulong)-1;
     b->end = 0;
@@ -111,9 +111,9 @@ static void teardown(bench_dev *b, unsigned nq)
 static tn_status call_size(tn_cl_context *ctx, const tn__cl_dev *d, uint64_t want, size_t *out)
 {
     cl_uint align_bits = 0;
-    size_t m = d->fill_local * d->bpw * 8, align;
-    TN_CL_TRY(ctx, "clGetDeviceInfo",
-              clGetDeviceInfo(d->id, CL_DEVICE_MEM_BASE_ADDR_ALIGN, sizeof align_bits,
+    size_t m = d->k.fill_local * d->k.bpw * 8, align;
+    TN_CL_TRY(&ctx->err, "clGetDeviceInfo",
+              clGetDeviceInfo(d->k.id, CL_DEVICE_MEM_BASE_ADDR_ALIGN, sizeof align_bits,
                               &align_bits, NULL));
     align = align_bits / 8 ? align_bits / 8 : 1;
     while (m % align != 0)
@@ -131,14 +131,14 @@ static tn_status call_size(tn_cl_context *ctx, const tn__cl_dev *d, uint64_t wan
 static tn_status upload(tn_cl_context *ctx, bench_dev *b, unsigned di, unsigned count,
                         const tn_cl_bench_params *p, size_t call_bytes, int timed)
 {
-    uint64_t blocks = call_bytes / 8, groups = blocks / (b->d->fill_local * b->d->bpw);
+    uint64_t blocks = call_bytes / 8, groups = blocks / (b->d->k.fill_local * b->d->k.bpw);
     size_t k;
     if (b->batch <= 1 || b->ncalls == 0)
         return TN_OK;
     for (k = 0; k < b->ncalls; k++)
         tn__cl_set_req(b->table, k, p->stream.counter + (k * count + di) * blocks,
                        &p->stream.key, p->stream.rounds, (cl_uint)(k % b->batch * groups));
-    TN_CL_TRY(ctx, "clEnqueueWriteBuffer",
+    TN_CL_TRY(&ctx->err, "clEnqueueWriteBuffer",
               clEnqueueWriteBuffer(b->q[0], b->desc, timed ? CL_FALSE : CL_TRUE, 0,
                                    b->ncalls * TN_CL_REQ_WORDS * sizeof(cl_uint), b->table, 0,
                                    NULL, timed ? &b->up : NULL));
@@ -151,25 +151,25 @@ static tn_status launch(tn_cl_context *ctx, bench_dev *b, unsigned di, unsigned 
                         size_t call_bytes, size_t j, cl_event *done)
 {
     size_t k0 = j * b->batch, n = b->ncalls - k0 < b->batch ? b->ncalls - k0 : b->batch;
-    uint64_t blocks = call_bytes / 8, groups = blocks / (b->d->fill_local * b->d->bpw);
+    uint64_t blocks = call_bytes / 8, groups = blocks / (b->d->k.fill_local * b->d->k.bpw);
     if (b->batch <= 1)
-        return tn__cl_enqueue_blocks(ctx, b->d, q, which, &p->stream,
+        return tn__cl_enqueue_blocks(&ctx->err, &b->d->k, q, which, &p->stream,
                                      p->stream.counter + (k0 * count + di) * blocks, blocks,
                                      b->region[k0 % b->nregions], 0, NULL, done);
     if (which == TN_CL_K_STORE) /* the baseline's stores, as one launch over the regions */
-        return tn__cl_enqueue_blocks(ctx, b->d, q, which, &p->stream, p->stream.counter,
+        return tn__cl_enqueue_blocks(&ctx->err, &b->d->k, q, which, &p->stream, p->stream.counter,
                                      n * blocks, b->buf, 0, NULL, done);
     /* Queues other than the upload's wait for the table. */
-    return tn__cl_enqueue_batch(ctx, b->d, q, b->desc, (cl_uint)k0, (cl_uint)n,
+    return tn__cl_enqueue_batch(&ctx->err, &b->d->k, q, b->desc, (cl_uint)k0, (cl_uint)n,
                                 (size_t)(n * groups), b->buf, b->up ? 1u : 0u,
                                 b->up ? &b->up : NULL, done);
 }
 
 static tn_status times(tn_cl_context *ctx, cl_event ev, cl_ulong *s, cl_ulong *e)
 {
-    TN_CL_TRY(ctx, "clGetEventProfilingInfo",
+    TN_CL_TRY(&ctx->err, "clGetEventProfilingInfo",
               clGetEventProfilingInfo(ev, CL_PROFILING_COMMAND_START, sizeof *s, s, NULL));
-    TN_CL_TRY(ctx, "clGetEventProfilingInfo",
+    TN_CL_TRY(&ctx->err, "clGetEventProfilingInfo",
               clGetEventProfilingInfo(ev, CL_PROFILING_COMMAND_END, sizeof *e, e, NULL));
     return TN_OK;
 }
@@ -186,13 +186,13 @@ static tn_status run(tn_cl_context *ctx, bench_dev *bd, unsigned count, unsigned
      * of the timed kind. */
     for (i = 0; i < count; i++) {
         for (k = 0; k < bd[i].nregions; k++)
-            TN_TRY(tn__cl_enqueue_blocks(ctx, bd[i].d, bd[i].q[0], which, &p->stream,
+            TN_TRY(tn__cl_enqueue_blocks(&ctx->err, &bd[i].d->k, bd[i].q[0], which, &p->stream,
                                          p->stream.counter, call_bytes[i] / 8, bd[i].region[k],
                                          0, NULL, NULL));
         TN_TRY(upload(ctx, &bd[i], i, count, p, call_bytes[i], 0));
         if (bd[i].ncalls > 0)
             TN_TRY(launch(ctx, &bd[i], i, count, bd[i].q[0], p, which, call_bytes[i], 0, NULL));
-        TN_CL_TRY(ctx, "clFinish", clFinish(bd[i].q[0]));
+        TN_CL_TRY(&ctx->err, "clFinish", clFinish(bd[i].q[0]));
         if (launches_of(&bd[i]) > most)
             most = launches_of(&bd[i]);
     }
@@ -211,10 +211,10 @@ static tn_status run(tn_cl_context *ctx, bench_dev *bd, unsigned count, unsigned
         }
     for (i = 0; i < count; i++)
         for (q = 0; q < nq; q++)
-            TN_CL_TRY(ctx, "clFlush", clFlush(bd[i].q[q]));
+            TN_CL_TRY(&ctx->err, "clFlush", clFlush(bd[i].q[q]));
     for (i = 0; i < count; i++)
         for (q = 0; q < nq; q++)
-            TN_CL_TRY(ctx, "clFinish", clFinish(bd[i].q[q]));
+            TN_CL_TRY(&ctx->err, "clFinish", clFinish(bd[i].q[q]));
     r->host_s = now() - t0;
     for (i = 0; i < count; i++) {
         bench_dev *b = &bd[i];

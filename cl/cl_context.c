@@ -1,24 +1,11 @@
-/* cl_context.c - contexts: opening devices, building the program once per device, errors. */
+/* cl_context.c - contexts: opening devices, building the program once per device (cl_build.c),
+ * errors. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cl_internal.h"
-
-tn_status tn__cl_fail(tn_cl_context *ctx, const char *call, cl_int err)
-{
-    if (ctx) {
-        ctx->last_err = err;
-        ctx->last_call = call;
-    }
-    switch (err) {
-    case CL_BUILD_PROGRAM_FAILURE: return TN_ERR_CL_BUILD;
-    case CL_DEVICE_NOT_FOUND:
-    case CL_DEVICE_NOT_AVAILABLE: return TN_ERR_NO_DEVICE;
-    default: return TN_ERR_OPENCL;
-    }
-}
 
 static void release_dev(tn__cl_dev *d)
 {
@@ -28,18 +15,7 @@ static void release_dev(tn__cl_dev *d)
             clReleaseMemObject(d->buf[i]);
     if (d->desc)
         clReleaseMemObject(d->desc);
-    if (d->k_batch)
-        clReleaseKernel(d->k_batch);
-    if (d->k_fill)
-        clReleaseKernel(d->k_fill);
-    if (d->k_fill_fixed)
-        clReleaseKernel(d->k_fill_fixed);
-    if (d->k_store)
-        clReleaseKernel(d->k_store);
-    if (d->k_noise)
-        clReleaseKernel(d->k_noise);
-    if (d->program)
-        clReleaseProgram(d->program);
+    tn__cl_kern_release(&d->k);
     if (d->qk)
         clReleaseCommandQueue(d->qk);
     if (d->qr)
@@ -76,27 +52,27 @@ static tn_status open_dev(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_ref *r
     tn_status st = tn__cl_describe(r, index, mode, &d->info, &e, &call);
     if (st != TN_OK) {
         if (call)
-            tn__cl_fail(ctx, call, e);
+            tn__cl_fail(&ctx->err, call, e);
         return st;
     }
     d->platform = r->platform;
-    d->id = r->device;
+    d->k.id = r->device;
     props[0] = CL_CONTEXT_PLATFORM;
     props[1] = (cl_context_properties)r->platform;
     props[2] = 0;
-    d->context = clCreateContext(props, 1, &d->id, NULL, NULL, &e);
-    TN_CL_TRY(ctx, "clCreateContext", e);
-    d->qk = clCreateCommandQueue(d->context, d->id, CL_QUEUE_PROFILING_ENABLE, &e);
-    TN_CL_TRY(ctx, "clCreateCommandQueue", e);
-    d->qr = clCreateCommandQueue(d->context, d->id, CL_QUEUE_PROFILING_ENABLE, &e);
-    TN_CL_TRY(ctx, "clCreateCommandQueue", e);
-    TN_CL_TRY(ctx, "clGetDeviceInfo",
-              clGetDeviceInfo(d->id, CL_DEVICE_MEM_BASE_ADDR_ALIGN, sizeof align, &align, NULL));
-    d->base_align = align / 8 ? align / 8 : 1;
+    d->context = clCreateContext(props, 1, &d->k.id, NULL, NULL, &e);
+    TN_CL_TRY(&ctx->err, "clCreateContext", e);
+    d->qk = clCreateCommandQueue(d->context, d->k.id, CL_QUEUE_PROFILING_ENABLE, &e);
+    TN_CL_TRY(&ctx->err, "clCreateCommandQueue", e);
+    d->qr = clCreateCommandQueue(d->context, d->k.id, CL_QUEUE_PROFILING_ENABLE, &e);
+    TN_CL_TRY(&ctx->err, "clCreateCommandQueue", e);
+    TN_CL_TRY(&ctx->err, "clGetDeviceInfo",
+              clGetDeviceInfo(d->k.id, CL_DEVICE_MEM_BASE_ADDR_ALIGN, sizeof align, &align, NULL));
+    d->k.base_align = align / 8 ? align / 8 : 1;
     /* CPUs (PoCL) want many blocks in vector lanes per work-item; GPUs want coalesced stores. */
-    d->bpw = bpw ? bpw : (d->info.is_cpu ? 64u : 2u);
+    d->k.bpw = bpw ? bpw : (d->info.is_cpu ? 64u : 2u);
     /* Non-temporal stores (clang's builtin) where the compiler is known to be PoCL's. */
-    d->nt = d->bpw >= 16 && strstr(d->info.platform, "Portable Computing Language") != NULL;
+    d->k.nt = d->k.bpw >= 16 && strstr(d->info.platform, "Portable Computing Language") != NULL;
     return TN_OK;
 }
 
@@ -172,166 +148,44 @@ tn_status tn_cl_context_create(tn_cl_context **out, const tn_cl_params *params)
     return TN_OK;
 }
 
-/* ---- program sources and builds --------------------------------------------------------- */
+/* ---- builds ------------------------------------------------------------------------------ */
 
-/* The whole file dir/name, or NULL when it cannot be read. */
-static char *read_file(const char *dir, const char *name)
+/* Keep the log of the first failed device build, headed by the device it came from. */
+static void keep_log(tn_cl_context *ctx, const tn__cl_dev *d, const char *log)
 {
-    char path[4096];
-    FILE *f;
-    char *buf = NULL;
-    size_t len = 0, cap = 0, got;
-    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path)
-        return NULL;
-    f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    do {
-        if (cap - len < 4096) {
-            char *g = realloc(buf, cap + 65536);
-            if (!g) {
-                free(buf);
-                fclose(f);
-                return NULL;
-            }
-            buf = g;
-            cap += 65536;
-        }
-        got = fread(buf + len, 1, cap - len - 1, f);
-        len += got;
-    } while (got > 0);
-    if (ferror(f)) {
-        free(buf);
-        fclose(f);
-        return NULL;
-    }
-    fclose(f);
-    buf[len] = '\0';
-    return buf;
-}
-
-/* The program as a list of strings: every embedded line, or a whole file from
- * $TEANOISE_CL_DIR where the folder has one of that name. *owned[k] are to be freed. */
-static tn_status sources(const char ***strs, cl_uint *nstr, char **owned)
-{
-    const char *dir = getenv("TEANOISE_CL_DIR");
-    size_t total = 0, k = 0;
-    unsigned f;
-    const char **s;
-    for (f = 0; f < tn__cl_nsrcs; f++) {
-        const char *const *l = tn__cl_srcs[f].lines;
-        owned[f] = dir && *dir ? read_file(dir, tn__cl_srcs[f].name) : NULL;
-        if (owned[f])
-            total++;
-        else
-            while (*l++)
-                total++;
-    }
-    s = malloc((total ? total : 1) * sizeof *s);
-    if (!s)
-        return TN_ERR_NOMEM;
-    for (f = 0; f < tn__cl_nsrcs; f++) {
-        const char *const *l = tn__cl_srcs[f].lines;
-        if (owned[f])
-            s[k++] = owned[f];
-        else
-            while (*l)
-                s[k++] = *l++;
-    }
-    *strs = s;
-    *nstr = (cl_uint)total;
-    return TN_OK;
-}
-
-/* Keep the build log of a failed device build, with the device it came from. */
-static void keep_log(tn_cl_context *ctx, const tn__cl_dev *d)
-{
-    size_t len = 0, head;
-    char *log;
     char title[TN_CL_TEXT_MAX + 64];
+    size_t head, len = log ? strlen(log) : 0;
+    char *all;
     if (ctx->build_log)
         return;
-    if (clGetProgramBuildInfo(d->program, d->id, CL_PROGRAM_BUILD_LOG, 0, NULL, &len) !=
-        CL_SUCCESS)
-        len = 0;
     snprintf(title, sizeof title, "device %u (%s):\n", d->info.index, d->info.name);
     head = strlen(title);
-    log = malloc(head + len + 1);
-    if (!log)
+    all = malloc(head + len + 1);
+    if (!all)
         return;
-    memcpy(log, title, head);
-    if (len == 0 || clGetProgramBuildInfo(d->program, d->id, CL_PROGRAM_BUILD_LOG, len,
-                                          log + head, NULL) != CL_SUCCESS)
-        len = 0;
-    log[head + len] = '\0';
-    ctx->build_log = log;
-}
-
-static tn_status kernel(tn_cl_context *ctx, tn__cl_dev *d, const char *name, cl_kernel *k)
-{
-    cl_int e;
-    *k = clCreateKernel(d->program, name, &e);
-    TN_CL_TRY(ctx, "clCreateKernel", e);
-    return TN_OK;
-}
-
-/* The work-group size: `want`, within what the kernel and device allow. */
-static tn_status local_size(tn_cl_context *ctx, tn__cl_dev *d, cl_kernel k, size_t want,
-                            size_t *out)
-{
-    size_t kmax = 0;
-    TN_CL_TRY(ctx, "clGetKernelWorkGroupInfo",
-              clGetKernelWorkGroupInfo(k, d->id, CL_KERNEL_WORK_GROUP_SIZE, sizeof kmax, &kmax,
-                                       NULL));
-    while (want > 1 && want > kmax)
-        want /= 2;
-    *out = want;
-    return TN_OK;
-}
-
-static tn_status build_dev(tn_cl_context *ctx, tn__cl_dev *d, const char **strs, cl_uint nstr)
-{
-    char opts[64];
-    cl_int e;
-    snprintf(opts, sizeof opts, "-DTN_BPW=%u -DTN_NT=%d", d->bpw, d->nt);
-    d->program = clCreateProgramWithSource(d->context, nstr, strs, NULL, &e);
-    TN_CL_TRY(ctx, "clCreateProgramWithSource", e);
-    /* No fast-math options: teanoise_core.h's FP_CONTRACT OFF and exact operations make the bits. */
-    e = clBuildProgram(d->program, 1, &d->id, opts, NULL, NULL);
-    if (e != CL_SUCCESS) {
-        keep_log(ctx, d);
-        return tn__cl_fail(ctx, "clBuildProgram", e);
-    }
-    TN_TRY(kernel(ctx, d, "tn_fill", &d->k_fill));
-    TN_TRY(kernel(ctx, d, "tn_fill_fixed", &d->k_fill_fixed));
-    TN_TRY(kernel(ctx, d, "tn_store", &d->k_store));
-    TN_TRY(kernel(ctx, d, "tn_noise", &d->k_noise));
-    TN_TRY(kernel(ctx, d, "tn_fill_batch", &d->k_batch));
-    TN_TRY(local_size(ctx, d, d->k_fill, d->info.is_cpu ? 64 : 256, &d->fill_local));
-    /* Batch launches share the stream kernels' work-groups (and so their output layout). */
-    TN_TRY(local_size(ctx, d, d->k_batch, d->fill_local, &d->fill_local));
-    return local_size(ctx, d, d->k_noise, d->info.is_cpu ? 16 : 128, &d->noise_local);
+    memcpy(all, title, head);
+    if (len)
+        memcpy(all + head, log, len);
+    all[head + len] = '\0';
+    ctx->build_log = all;
 }
 
 tn_status tn__cl_ready(tn_cl_context *ctx)
 {
-    char *owned[16] = {0};
-    const char **strs = NULL;
-    cl_uint nstr = 0;
     unsigned i;
-    tn_status st;
+    tn_status st = TN_OK;
     if (ctx->built == 1)
         return TN_OK;
     if (ctx->built == -1)
         return ctx->build_status;
-    if (tn__cl_nsrcs > sizeof owned / sizeof owned[0])
-        return TN_ERR_INVALID_ARGUMENT;
-    st = sources(&strs, &nstr, owned);
-    for (i = 0; st == TN_OK && i < ctx->ndev; i++)
-        st = build_dev(ctx, &ctx->dev[i], strs, nstr);
-    free(strs);
-    for (i = 0; i < tn__cl_nsrcs; i++)
-        free(owned[i]);
+    for (i = 0; st == TN_OK && i < ctx->ndev; i++) {
+        tn__cl_dev *d = &ctx->dev[i];
+        char *log = NULL;
+        st = tn__cl_kern_build(&ctx->err, &d->k, d->context, d->info.is_cpu, NULL, &log);
+        if (st == TN_ERR_CL_BUILD)
+            keep_log(ctx, d, log);
+        free(log);
+    }
     ctx->built = st == TN_OK ? 1 : -1;
     ctx->build_status = st;
     return st;
@@ -352,8 +206,8 @@ const char *tn_cl_build_log(const tn_cl_context *ctx)
 int tn_cl_last_error(const tn_cl_context *ctx, const char **call)
 {
     if (call)
-        *call = ctx && ctx->last_call ? ctx->last_call : "";
-    return ctx ? (int)ctx->last_err : 0;
+        *call = ctx && ctx->err.call ? ctx->err.call : "";
+    return ctx ? (int)ctx->err.code : 0;
 }
 
 unsigned tn_cl_device_count(const tn_cl_context *ctx)
@@ -393,7 +247,7 @@ tn_status tn__cl_buffers(tn_cl_context *ctx, tn__cl_dev *d, size_t bytes)
     d->buf_bytes = 0;
     for (i = 0; i < TN_CL_SLOTS; i++) {
         d->buf[i] = clCreateBuffer(d->context, CL_MEM_READ_WRITE, bytes, NULL, &e);
-        TN_CL_TRY(ctx, "clCreateBuffer", e);
+        TN_CL_TRY(&ctx->err, "clCreateBuffer", e);
     }
     d->buf_bytes = bytes;
     return TN_OK;

@@ -152,3 +152,116 @@ tn_status tn_cl_batch_run(tn_cl_batch *b)
     (void)b;
     return TN_ERR_UNSUPPORTED;
 }
+
+/* teanoise_cl.h's functions, so the library exports the same API with OpenCL off. That header
+ * needs the OpenCL headers, which such a build may lack: the handles are declared here as the
+ * Khronos headers declare them (pointers to incomplete structs), so the symbols match. */
+typedef struct _cl_context *tn__cl_context;
+typedef struct _cl_device_id *tn__cl_device_id;
+typedef struct _cl_command_queue *tn__cl_command_queue;
+typedef struct _cl_mem *tn__cl_mem;
+typedef struct _cl_event *tn__cl_event;
+typedef struct tn_cl_program tn_cl_program;
+
+tn_status tn_cl_program_create(tn_cl_program **out, tn__cl_context context,
+                               tn__cl_device_id device, const char *options);
+void tn_cl_program_free(tn_cl_program *p);
+const char *tn_cl_program_build_log(const tn_cl_program *p);
+int tn_cl_program_last_error(const tn_cl_program *p, const char **call);
+tn_status tn_cl_enqueue_stream(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+                               size_t buf_offset_bytes, const tn_stream *s,
+                               uint64_t offset_bytes, size_t nbytes, uint32_t nwait,
+                               const tn__cl_event *wait, tn__cl_event *done);
+tn_status tn_cl_enqueue_u32(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+                            size_t buf_offset_bytes, const tn_stream *s, uint64_t index, size_t n,
+                            uint32_t nwait, const tn__cl_event *wait, tn__cl_event *done);
+tn_status tn_cl_enqueue_noise(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+                              size_t buf_offset_bytes, const tn_noise_params *np,
+                              tn_noise_kind kind, const tn_grid *g, uint32_t nwait,
+                              const tn__cl_event *wait, tn__cl_event *done);
+
+tn_status tn_cl_program_create(tn_cl_program **out, tn__cl_context context,
+                               tn__cl_device_id device, const char *options)
+{
+    (void)context;
+    (void)device;
+    (void)options;
+    if (out)
+        *out = NULL;
+    return TN_ERR_UNSUPPORTED;
+}
+
+void tn_cl_program_free(tn_cl_program *p)
+{
+    (void)p;
+}
+
+const char *tn_cl_program_build_log(const tn_cl_program *p)
+{
+    (void)p;
+    return "";
+}
+
+int tn_cl_program_last_error(const tn_cl_program *p, const char **call)
+{
+    (void)p;
+    if (call)
+        *call = "";
+    return 0;
+}
+
+tn_status tn_cl_enqueue_stream(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+                               size_t buf_offset_bytes, const tn_stream *s,
+                               uint64_t offset_bytes, size_t nbytes, uint32_t nwait,
+                               const tn__cl_event *wait, tn__cl_event *done)
+{
+    (void)p;
+    (void)queue;
+    (void)buf;
+    (void)buf_offset_bytes;
+    (void)s;
+    (void)offset_bytes;
+    (void)nbytes;
+    (void)nwait;
+    (void)wait;
+    if (done)
+        *done = NULL;
+    return TN_ERR_UNSUPPORTED;
+}
+
+tn_status tn_cl_enqueue_u32(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+                            size_t buf_offset_bytes, const tn_stream *s, uint64_t index, size_t n,
+                            uint32_t nwait, const tn__cl_event *wait, tn__cl_event *done)
+{
+    (void)p;
+    (void)queue;
+    (void)buf;
+    (void)buf_offset_bytes;
+    (void)s;
+    (void)index;
+    (void)n;
+    (void)nwait;
+    (void)wait;
+    if (done)
+        *done = NULL;
+    return TN_ERR_UNSUPPORTED;
+}
+
+tn_status tn_cl_enqueue_noise(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+                              size_t buf_offset_bytes, const tn_noise_params *np,
+                              tn_noise_kind kind, const tn_grid *g, uint32_t nwait,
+                              const tn__cl_event *wait, tn__cl_event *done)
+{
+    (void)p;
+    (void)queue;
+    (void)buf;
+    (void)buf_offset_bytes;
+    (void)np;
+    (void)kind;
+    (void)g;
+    (void)nwait;
+    (void)wait;
+    if (done)
+        *done = NULL;
+    return TN_ERR_UNSUPPORTED;
+}

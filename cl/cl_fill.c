@@ -40,32 +40,63 @@ int tn__cl_is_fixed(const tn_key *key)
     return memcmp(key->k, fixed, sizeof fixed) == 0;
 }
 
-tn_status tn__cl_enqueue_blocks(tn_cl_context *ctx, tn__cl_dev *d, cl_command_queue q,
+tn_status tn__cl_enqueue_blocks(tn__cl_err *err, tn__cl_kern *k, cl_command_queue q,
                                 tn__cl_kernel which, const tn_stream *s, uint64_t counter,
                                 uint64_t nblocks, cl_mem buf, cl_uint nwait,
                                 const cl_event *wait, cl_event *done)
 {
-    size_t unit = d->fill_local * d->bpw;
-    size_t global = (size_t)((nblocks + unit - 1) / unit) * d->fill_local;
+    size_t unit = k->fill_local * k->bpw;
+    size_t global = (size_t)((nblocks + unit - 1) / unit) * k->fill_local;
     cl_ulong c0 = counter;
     cl_uint rounds = s->rounds;
-    cl_kernel k = which == TN_CL_K_STORE ? d->k_store
-                  : which == TN_CL_K_FIXED ? d->k_fill_fixed
-                                           : d->k_fill;
+    cl_kernel kern = which == TN_CL_K_STORE ? k->k_store
+                     : which == TN_CL_K_FIXED ? k->k_fill_fixed
+                                              : k->k_fill;
     cl_uint arg = 0;
-    TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(k, arg++, sizeof c0, &c0));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(kern, arg++, sizeof c0, &c0));
     if (which == TN_CL_K_KEYED) {
         cl_uint4 key;
         memcpy(key.s, s->key.k, sizeof key.s);
-        TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(k, arg++, sizeof key, &key));
+        TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(kern, arg++, sizeof key, &key));
     }
     if (which != TN_CL_K_STORE)
-        TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(k, arg++, sizeof rounds, &rounds));
-    TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(k, arg++, sizeof buf, &buf));
-    TN_CL_TRY(ctx, "clEnqueueNDRangeKernel",
-              clEnqueueNDRangeKernel(q, k, 1, NULL, &global, &d->fill_local, nwait, wait, done));
-    d->launches++;
-    d->blocks += (uint64_t)global * d->bpw;
+        TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(kern, arg++, sizeof rounds, &rounds));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(kern, arg++, sizeof buf, &buf));
+    TN_CL_TRY(err, "clEnqueueNDRangeKernel",
+              clEnqueueNDRangeKernel(q, kern, 1, NULL, &global, &k->fill_local, nwait, wait,
+                                     done));
+    k->launches++;
+    k->blocks += (uint64_t)global * k->bpw;
+    return TN_OK;
+}
+
+tn_status tn__cl_enqueue_range(tn__cl_err *err, tn__cl_kern *k, cl_command_queue q,
+                               const tn_stream *s, uint64_t counter, unsigned skip, uint64_t n,
+                               cl_mem buf, size_t off, cl_uint nwait, const cl_event *wait,
+                               cl_event *done)
+{
+    uint64_t nblocks = (skip + n + 7) / 8;
+    size_t global = (size_t)((nblocks + k->range_local - 1) / k->range_local) * k->range_local;
+    cl_ulong c0 = counter, cskip = skip, cn = n, coff = off;
+    cl_uint rounds = s->rounds, words = (off - skip) % 4 == 0;
+    cl_uint4 key;
+    cl_uint a = 0;
+    memcpy(key.s, s->key.k, sizeof key.s);
+#define TN_CL_ARG(v) TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_range, a++, sizeof(v), &(v)))
+    TN_CL_ARG(c0);
+    TN_CL_ARG(key);
+    TN_CL_ARG(rounds);
+    TN_CL_ARG(cskip);
+    TN_CL_ARG(cn);
+    TN_CL_ARG(words);
+    TN_CL_ARG(coff);
+    TN_CL_ARG(buf);
+#undef TN_CL_ARG
+    TN_CL_TRY(err, "clEnqueueNDRangeKernel",
+              clEnqueueNDRangeKernel(q, k->k_range, 1, NULL, &global, &k->range_local, nwait,
+                                     wait, done));
+    k->launches++;
+    k->range_launches++;
     return TN_OK;
 }
 
@@ -76,7 +107,7 @@ static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job
     uint64_t b0 = (uint64_t)c * j->chunk_blocks;
     uint64_t nb = j->blocks - b0 < j->chunk_blocks ? j->blocks - b0 : j->chunk_blocks;
     /* The counter wraps modulo 2^64, as in the core. */
-    return tn__cl_enqueue_blocks(ctx, d, d->qk, j->fixed ? TN_CL_K_FIXED : TN_CL_K_KEYED, &j->s,
+    return tn__cl_enqueue_blocks(&ctx->err, &d->k, d->qk, j->fixed ? TN_CL_K_FIXED : TN_CL_K_KEYED, &j->s,
                                  j->s.counter + j->first_block + b0, nb, buf, nwait, wait, done);
 }
 
@@ -98,7 +129,7 @@ static size_t max_unit(const tn_cl_context *ctx, unsigned first, unsigned count)
     size_t u = 1;
     unsigned i;
     for (i = first; i < first + count; i++) {
-        size_t ui = ctx->dev[i].fill_local * ctx->dev[i].bpw;
+        size_t ui = ctx->dev[i].k.fill_local * ctx->dev[i].k.bpw;
         if (ui > u)
             u = ui;
     }
@@ -177,28 +208,29 @@ static tn_status in_place_body(tn_cl_context *ctx, unsigned first, unsigned coun
         cl_mem m = clCreateBuffer(d->context, CL_MEM_USE_HOST_PTR | CL_MEM_WRITE_ONLY, bytes,
                                   p + done * 8, &e);
         if (e != CL_SUCCESS) {
-            st = tn__cl_fail(ctx, "clCreateBuffer", e);
+            st = tn__cl_fail(&ctx->err, "clCreateBuffer", e);
             break;
         }
-        st = tn__cl_enqueue_blocks(ctx, d, d->qk, which, s, counter + done, nb, m, 0, NULL, NULL);
+        st = tn__cl_enqueue_blocks(&ctx->err, &d->k, d->qk, which, s, counter + done, nb, m, 0,
+                                   NULL, NULL);
         if (st == TN_OK)
             d->in_place++;
         /* Mapping is what makes the bytes the caller's again (free on a CPU device). */
         if (st == TN_OK) {
             map = clEnqueueMapBuffer(d->qk, m, CL_FALSE, CL_MAP_READ, 0, bytes, 0, NULL, NULL, &e);
             if (e != CL_SUCCESS)
-                st = tn__cl_fail(ctx, "clEnqueueMapBuffer", e);
+                st = tn__cl_fail(&ctx->err, "clEnqueueMapBuffer", e);
             else if ((e = clEnqueueUnmapMemObject(d->qk, m, map, 0, NULL, NULL)) != CL_SUCCESS)
-                st = tn__cl_fail(ctx, "clEnqueueUnmapMemObject", e);
+                st = tn__cl_fail(&ctx->err, "clEnqueueUnmapMemObject", e);
         }
         clReleaseMemObject(m); /* freed once its commands are done */
         if (st == TN_OK && (e = clFlush(d->qk)) != CL_SUCCESS)
-            st = tn__cl_fail(ctx, "clFlush", e);
+            st = tn__cl_fail(&ctx->err, "clFlush", e);
     }
     for (i = first; i < first + count; i++) {
         cl_int e = clFinish(ctx->dev[i].qk);
         if (st == TN_OK && e != CL_SUCCESS)
-            st = tn__cl_fail(ctx, "clFinish", e);
+            st = tn__cl_fail(&ctx->err, "clFinish", e);
     }
     return st;
 }
@@ -224,9 +256,9 @@ static tn_status fill(tn_cl_context *ctx, unsigned first, unsigned count, const 
         ((uintptr_t)(out + head) & 3) != 0)
         return pipelined(ctx, first, count, s, offset, nbytes, out, NULL, NULL);
     for (i = first; i < first + count; i++) {
-        if (ctx->dev[i].base_align > align)
-            align = ctx->dev[i].base_align;
-        if (ctx->dev[i].nt && align < 64)
+        if (ctx->dev[i].k.base_align > align)
+            align = ctx->dev[i].k.base_align;
+        if (ctx->dev[i].k.nt && align < 64)
             align = 64; /* non-temporal vector stores */
     }
     /* Start the body at the devices' base alignment when block boundaries allow it, so the

@@ -10,36 +10,35 @@ typedef struct noise_job {
     tn_noise_kind kind;
     tn_grid g;
     tn_noise_params p;
-    tn_core_fbm fbm;
-    cl_uint rounds;
     size_t rows_per_chunk;
 } noise_job;
 
-static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job, size_t c,
-                        cl_mem buf, cl_uint nwait, const cl_event *wait, cl_event *done)
+tn_status tn__cl_enqueue_noise(tn__cl_err *err, tn__cl_kern *k, cl_command_queue q,
+                               const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
+                               uint32_t row0, uint32_t rows, cl_mem buf, uint64_t out0,
+                               cl_uint nwait, const cl_event *wait, cl_event *done)
 {
-    const noise_job *j = job->data;
-    cl_uint row0 = (cl_uint)(c * j->rows_per_chunk);
-    cl_uint rows = (cl_uint)(j->g.height - row0 < j->rows_per_chunk ? j->g.height - row0
-                                                                      : j->rows_per_chunk);
-    cl_uint kind = (cl_uint)j->kind, dims = (cl_uint)j->g.dims, width = j->g.width;
-    cl_uint octaves = j->fbm.octaves, period = j->p.period, period_mul = j->fbm.period_mul;
-    cl_float lac = j->fbm.lacunarity, gain = j->fbm.gain, norm = j->fbm.norm;
-    cl_float x0 = j->g.x0, y0 = j->g.y0, dx = j->g.dx, dy = j->g.dy, z = j->g.z;
+    tn_core_fbm fbm = tn__fbm_of(p);
+    cl_uint ckind = (cl_uint)kind, dims = (cl_uint)g->dims, width = g->width;
+    cl_uint rounds = tn__noise_rounds(p), octaves = fbm.octaves, period = p->period;
+    cl_uint period_mul = fbm.period_mul, crows = rows, crow0 = row0;
+    cl_float lac = fbm.lacunarity, gain = fbm.gain, norm = fbm.norm;
+    cl_float x0 = g->x0, y0 = g->y0, dx = g->dx, dy = g->dy, z = g->z;
+    cl_ulong cout0 = out0;
     cl_uint4 key;
     size_t local[2], global[2];
     cl_uint a = 0;
-    cl_kernel k = d->k_noise;
-    memcpy(key.s, j->p.key.k, sizeof key.s);
-    local[0] = d->noise_local;
+    cl_kernel kern = k->k_noise;
+    memcpy(key.s, p->key.k, sizeof key.s);
+    local[0] = k->noise_local;
     local[1] = 1;
-    global[0] = (j->g.width + local[0] - 1) / local[0] * local[0];
+    global[0] = (g->width + local[0] - 1) / local[0] * local[0];
     global[1] = rows;
-#define TN_CL_ARG(v) TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(k, a++, sizeof(v), &(v)))
-    TN_CL_ARG(kind);
+#define TN_CL_ARG(v) TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(kern, a++, sizeof(v), &(v)))
+    TN_CL_ARG(ckind);
     TN_CL_ARG(dims);
     TN_CL_ARG(key);
-    TN_CL_ARG(j->rounds);
+    TN_CL_ARG(rounds);
     TN_CL_ARG(octaves);
     TN_CL_ARG(lac);
     TN_CL_ARG(gain);
@@ -52,14 +51,26 @@ static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job
     TN_CL_ARG(dy);
     TN_CL_ARG(z);
     TN_CL_ARG(width);
-    TN_CL_ARG(rows);
-    TN_CL_ARG(row0);
+    TN_CL_ARG(crows);
+    TN_CL_ARG(crow0);
+    TN_CL_ARG(cout0);
     TN_CL_ARG(buf);
 #undef TN_CL_ARG
-    TN_CL_TRY(ctx, "clEnqueueNDRangeKernel",
-              clEnqueueNDRangeKernel(d->qk, k, 2, NULL, global, local, nwait, wait, done));
-    d->launches++;
+    TN_CL_TRY(err, "clEnqueueNDRangeKernel",
+              clEnqueueNDRangeKernel(q, kern, 2, NULL, global, local, nwait, wait, done));
+    k->launches++;
     return TN_OK;
+}
+
+static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job, size_t c,
+                        cl_mem buf, cl_uint nwait, const cl_event *wait, cl_event *done)
+{
+    const noise_job *j = job->data;
+    uint32_t row0 = (uint32_t)(c * j->rows_per_chunk);
+    uint32_t rows = (uint32_t)(j->g.height - row0 < j->rows_per_chunk ? j->g.height - row0
+                                                                        : j->rows_per_chunk);
+    return tn__cl_enqueue_noise(&ctx->err, &d->k, d->qk, &j->p, j->kind, &j->g, row0, rows, buf,
+                                0, nwait, wait, done);
 }
 
 static void span(const tn__cl_job *job, size_t c, size_t *src, size_t *len, size_t *dst)
@@ -90,8 +101,6 @@ tn_status tn_cl_noise_fill(tn_cl_context *ctx, unsigned device, const tn_noise_p
     j.kind = kind;
     j.g = *g;
     j.p = *p;
-    j.fbm = tn__fbm_of(p);
-    j.rounds = tn__noise_rounds(p);
     row_bytes = (size_t)g->width * sizeof(float);
     limit = tn__cl_chunk_limit(ctx, first, count);
     j.rows_per_chunk = limit / row_bytes;

@@ -47,10 +47,10 @@ static tn_status issue(tn_cl_context *ctx, const tn__cl_job *job, slot *sl, size
     sl->dst = dst;
     sl->map = clEnqueueMapBuffer(d->qr, sl->buf, CL_FALSE, CL_MAP_READ, src, len, 1, &sl->kernel,
                                  &sl->read, &e);
-    TN_CL_TRY(ctx, "clEnqueueMapBuffer", e);
+    TN_CL_TRY(&ctx->err, "clEnqueueMapBuffer", e);
     /* Submit now: some drivers hold commands back until a flush. */
-    TN_CL_TRY(ctx, "clFlush", clFlush(d->qk));
-    TN_CL_TRY(ctx, "clFlush", clFlush(d->qr));
+    TN_CL_TRY(&ctx->err, "clFlush", clFlush(d->qk));
+    TN_CL_TRY(&ctx->err, "clFlush", clFlush(d->qr));
     return TN_OK;
 }
 
@@ -58,15 +58,15 @@ static tn_status issue(tn_cl_context *ctx, const tn__cl_job *job, slot *sl, size
 static tn_status complete(tn_cl_context *ctx, const tn__cl_job *job, slot *sl)
 {
     tn_status st = TN_OK;
-    TN_CL_TRY(ctx, "clWaitForEvents", clWaitForEvents(1, &sl->read));
+    TN_CL_TRY(&ctx->err, "clWaitForEvents", clWaitForEvents(1, &sl->read));
     if (job->sink)
         st = job->sink(job->user, sl->map, sl->len);
     else
         memcpy(job->out + sl->dst, sl->map, sl->len);
-    TN_CL_TRY(ctx, "clEnqueueUnmapMemObject",
+    TN_CL_TRY(&ctx->err, "clEnqueueUnmapMemObject",
               clEnqueueUnmapMemObject(sl->dev->qr, sl->buf, sl->map, 0, NULL, &sl->release));
     sl->map = NULL;
-    TN_CL_TRY(ctx, "clFlush", clFlush(sl->dev->qr));
+    TN_CL_TRY(&ctx->err, "clFlush", clFlush(sl->dev->qr));
     drop(&sl->kernel);
     drop(&sl->read);
     return st;
@@ -102,9 +102,9 @@ tn_status tn__cl_run(tn_cl_context *ctx, const tn__cl_job *job)
         tn__cl_dev *d = &ctx->dev[job->first + i];
         cl_int e1 = clFinish(d->qk), e2 = clFinish(d->qr);
         if (st == TN_OK && e1 != CL_SUCCESS)
-            st = tn__cl_fail(ctx, "clFinish", e1);
+            st = tn__cl_fail(&ctx->err, "clFinish", e1);
         if (st == TN_OK && e2 != CL_SUCCESS)
-            st = tn__cl_fail(ctx, "clFinish", e2);
+            st = tn__cl_fail(&ctx->err, "clFinish", e2);
     }
     for (i = 0; i < nslots; i++) {
         slot *sl = &slots[i];

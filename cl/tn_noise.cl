@@ -4,14 +4,16 @@
  * rounded to float (contraction is off), so the images are equal bit for bit.
  *
  * A launch covers rows row0 .. row0 + rows - 1 of a grid `width` samples wide and writes them
- * from out[0] on; the host pads the range to whole work-groups, hence the bounds test. fBm's norm
- * comes from the host (tn__fbm_of): devices may divide inexactly. */
+ * from out[out0] on (0 for the library's own buffers; a caller's buffer may start the image
+ * anywhere); the host pads the range to whole work-groups, hence the bounds test, which also
+ * keeps every write inside the image. fBm's norm comes from the host (tn__fbm_of): devices may
+ * divide inexactly. */
 
 /* kind: 0 white, 1 gradient, 2 fBm (tn_noise_kind); dims: 2 or 3. */
 __kernel void tn_noise(uint kind, uint dims, uint4 key, uint rounds, uint octaves,
                        float lacunarity, float gain, float norm, uint period, uint period_mul,
                        float x0, float y0, float dx, float dy, float z, uint width, uint rows,
-                       uint row0, __global float *out)
+                       uint row0, ulong out0, __global float *out)
 {
     uint i = (uint)get_global_id(0), j = (uint)get_global_id(1);
     tn_core_key k = tn_core_key_make(key.s0, key.s1, key.s2, key.s3);
@@ -36,5 +38,5 @@ __kernel void tn_noise(uint kind, uint dims, uint4 key, uint rounds, uint octave
         f.period_mul = period_mul;
         v = tn_core_fbm_eval(x, y, z, dims, k, rounds, f);
     }
-    out[(size_t)j * width + i] = v;
+    out[out0 + (ulong)j * width + i] = v;
 }

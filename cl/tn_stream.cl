@@ -161,6 +161,37 @@ __kernel void tn_store(ulong c0, __global uint *out)
     tn_cl_store_blocks(c0 + (ulong)g * TN_BPW, out + g * (2 * TN_BPW));
 }
 
+/* Stream bytes into any byte range of a buffer, writing nothing outside it: for what the
+ * whole-block kernels cannot write into a caller's buffer (a partial first or last block, blocks
+ * short of a work-group, a destination whose blocks are not aligned for a sub-buffer). Bytes
+ * are counted from byte 0 of block c0 (byte b of block c0 + g is byte 8g + b); bytes
+ * [skip, skip + n) go to out[off], out[off + 1], ... Work-item g computes block c0 + g and
+ * stores those of its bytes that fall in the range: whole words where the destination is
+ * word-aligned (words = 1, set by the host when off - skip is a multiple of 4), else byte by
+ * byte, little-endian. The host pads the launch to whole work-groups; padding items store
+ * nothing. */
+__kernel void tn_fill_range(ulong c0, uint4 key, uint rounds, ulong skip, ulong n, uint words,
+                            ulong off, __global uchar *out)
+{
+    ulong g = get_global_id(0), r0 = 8u * g, end = skip + n;
+    tn_core_pair p;
+    uint w, b;
+    if (r0 >= end)
+        return;
+    p = tn_core_block(c0 + g, tn_core_key_make(key.s0, key.s1, key.s2, key.s3), rounds);
+    for (w = 0u; w < 2u; w++) {
+        ulong r = r0 + 4u * w;
+        uint v = w ? p.y : p.x;
+        if (words && r >= skip && r + 4u <= end) {
+            *(__global uint *)(out + off + (r - skip)) = v;
+        } else {
+            for (b = 0u; b < 4u; b++)
+                if (r + b >= skip && r + b < end)
+                    out[off + (r + b - skip)] = (uchar)(v >> (8u * b));
+        }
+    }
+}
+
 /* Many requests in one launch (tn_cl_batch, and the benchmark's batched calls): requests
  * req[r0 .. r0 + nreq) in turn, request r owning the work-groups from its first one on (ascending
  * from 0) up to the next request's, where it writes its blocks exactly as tn_fill would in a

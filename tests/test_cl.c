@@ -48,7 +48,7 @@ START_TEST(embedded_sources_match_files)
         const char *const *l;
         size_t n = 0, got = 0;
         FILE *fp;
-        snprintf(rel, sizeof rel, "%s/%s", f == 0 ? "lib" : "cl", tn__cl_srcs[f].name);
+        snprintf(rel, sizeof rel, "%s/%s", f == 0 ? "include" : "cl", tn__cl_srcs[f].name);
         fp = tn_test_open_src(rel);
         ck_assert_msg(fp != NULL, "cannot open %s", rel);
         want = xmalloc(1 << 20);
@@ -280,8 +280,8 @@ static void work_of(const tn_cl_context *ctx, uint64_t *launches, uint64_t *bloc
 {
     unsigned i;
     for (i = 0; i < ctx->ndev; i++) {
-        launches[i] = ctx->dev[i].launches;
-        blocks[i] = ctx->dev[i].blocks;
+        launches[i] = ctx->dev[i].k.launches;
+        blocks[i] = ctx->dev[i].k.blocks;
     }
 }
 
@@ -292,10 +292,10 @@ static void assert_every_device(const tn_cl_context *ctx, const uint64_t *l0, co
 {
     unsigned i;
     for (i = 0; i < ctx->ndev; i++) {
-        ck_assert_msg(ctx->dev[i].launches > l0[i], "%s: device %u ran nothing", what, i);
-        ck_assert_msg(ctx->dev[i].blocks - b0[i] >= need / ctx->ndev / 4,
+        ck_assert_msg(ctx->dev[i].k.launches > l0[i], "%s: device %u ran nothing", what, i);
+        ck_assert_msg(ctx->dev[i].k.blocks - b0[i] >= need / ctx->ndev / 4,
                       "%s: device %u ran %llu of %llu blocks", what, i,
-                      (unsigned long long)(ctx->dev[i].blocks - b0[i]), (unsigned long long)need);
+                      (unsigned long long)(ctx->dev[i].k.blocks - b0[i]), (unsigned long long)need);
     }
 }
 
@@ -369,9 +369,9 @@ static void check_batch(tn_cl_context *ctx, unsigned device, size_t chunk, size_
              * PoCL), the shares are estimates and may take one more each. */
             uint64_t launches = 0, most = ctx->ndev;
             for (d = 0; d < ctx->ndev; d++) {
-                launches += ctx->dev[d].launches - l0[d];
-                if (ctx->dev[d].fill_local * ctx->dev[d].bpw !=
-                    ctx->dev[0].fill_local * ctx->dev[0].bpw)
+                launches += ctx->dev[d].k.launches - l0[d];
+                if (ctx->dev[d].k.fill_local * ctx->dev[d].k.bpw !=
+                    ctx->dev[0].k.fill_local * ctx->dev[0].k.bpw)
                     most = 2 * ctx->ndev;
             }
             ck_assert_msg(launches <= most, "%zu requests took %llu launches", nreq,
@@ -566,8 +566,8 @@ static void assert_in_place(const tn_cl_context *ctx, unsigned device, const uin
     unsigned count = device == TN_CL_ALL ? ctx->ndev : 1, i;
     size_t head = (size_t)((8 - (offset & 7)) & 7), unit = 1;
     for (i = first; i < first + count; i++)
-        if (ctx->dev[i].fill_local * ctx->dev[i].bpw > unit)
-            unit = ctx->dev[i].fill_local * ctx->dev[i].bpw;
+        if (ctx->dev[i].k.fill_local * ctx->dev[i].k.bpw > unit)
+            unit = ctx->dev[i].k.fill_local * ctx->dev[i].k.bpw;
     if (n <= head || (n - head) / 8 < (size_t)count * unit)
         return;
     /* In place only where every device of the call has host memory (a GPU beside PoCL: none). */
@@ -762,7 +762,7 @@ START_TEST(noise_matches_core)
                 uint64_t before[16];
                 unsigned i;
                 for (i = 0; i < ndev && i < 16; i++)
-                    before[i] = all_ctx->dev[i].launches;
+                    before[i] = all_ctx->dev[i].k.launches;
 #endif
                 memset(got, 0xFF, n * sizeof *got);
                 ck_assert_int_eq(tn_cl_noise_fill(all_ctx, dv == ndev ? TN_CL_ALL : dv, &p,
@@ -773,7 +773,7 @@ START_TEST(noise_matches_core)
 #if TN_WITH_OPENCL
                 /* Split (mode b): every device drew some of the rows. */
                 for (i = 0; dv == ndev && i < ndev && i < 16; i++)
-                    ck_assert_msg(all_ctx->dev[i].launches > before[i],
+                    ck_assert_msg(all_ctx->dev[i].k.launches > before[i],
                                   "noise split: device %u drew nothing", i);
 #endif
             }
