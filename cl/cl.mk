@@ -27,3 +27,8 @@ EXTRA_CFLAGS_tests_test_cl := -Icl -Icli
 TEST_LIBS_test_cl := $(OBJDIR)/cli/backend.o $(OBJDIR)/cli/cli_util.o
 tests/test_cl: $(OBJDIR)/cli/backend.o $(OBJDIR)/cli/cli_util.o
 -include bench/cl.mk
+
+# The caller's view: teanoise_cl.h on the test's own context and buffers, teanoise_core.h in its
+# own kernel (TN_CORE_INCLUDE=DIR builds that kernel against an installed include folder).
+TEST_PROGS += tests/test_cl_user
+EXTRA_CFLAGS_tests_test_cl_user := -Icl

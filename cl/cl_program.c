@@ -51,9 +51,29 @@ static tn_status create(tn_cl_program *p, cl_context context, const char *option
     cl_device_type type = 0;
     cl_uint align = 0;
     cl_bool little = CL_TRUE;
+    cl_int e;
     int is_cpu;
+    cl_uint ndev = 0, i;
+    cl_device_id *devs;
+    int found = 0;
     TN_CL_TRY(&p->err, "clRetainContext", clRetainContext(context));
     p->context = context;
+    TN_CL_TRY(&p->err, "clGetContextInfo",
+              clGetContextInfo(context, CL_CONTEXT_NUM_DEVICES, sizeof ndev, &ndev, NULL));
+    devs = malloc((ndev ? ndev : 1) * sizeof *devs);
+    if (!devs)
+        return TN_ERR_NOMEM;
+    if ((e = clGetContextInfo(context, CL_CONTEXT_DEVICES, ndev * sizeof *devs, devs, NULL)) !=
+        CL_SUCCESS) {
+        free(devs);
+        return tn__cl_fail(&p->err, "clGetContextInfo", e);
+    }
+    for (i = 0; i < ndev; i++)
+        found |= devs[i] == p->k.id;
+    free(devs);
+    /* Drivers differ in how they refuse to build for a device outside the context. */
+    if (!found)
+        return TN_ERR_INVALID_ARGUMENT;
     TN_CL_TRY(&p->err, "clGetDeviceInfo",
               clGetDeviceInfo(p->k.id, CL_DEVICE_TYPE, sizeof type, &type, NULL));
     TN_CL_TRY(&p->err, "clGetDeviceInfo",

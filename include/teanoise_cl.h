@@ -56,13 +56,15 @@ typedef struct tn_cl_program tn_cl_program;
  * tn_cl_program_free). options (may be NULL) are appended to the build options: anything your
  * platform takes, except options that change floating-point results (-cl-fast-relaxed-math,
  * -cl-mad-enable, -cl-unsafe-math-optimizations, -cl-finite-math-only, -cl-no-signed-zeros,
- * -cl-denorms-are-zero) and anything naming teanoise's own macros (TN_...):
- * TN_ERR_INVALID_ARGUMENT. Also TN_ERR_INVALID_ARGUMENT for a NULL out, context or device.
- * Otherwise *out is always set, also when the build fails: TN_ERR_CL_BUILD (the compiler's log
- * in tn_cl_program_build_log), TN_ERR_OPENCL (the failed call in tn_cl_program_last_error),
- * TN_ERR_UNSUPPORTED (a big-endian device), TN_ERR_NOMEM. Such a program only reports: every
- * enqueue on it returns its creation's status. Free *out in every case. A build takes from
- * milliseconds (GPU drivers cache it) to seconds (PoCL): create a program once and reuse it. */
+ * -cl-denorms-are-zero) and anything naming teanoise's own macros (TN_...).
+ * Returns TN_ERR_INVALID_ARGUMENT with *out NULL for a NULL out, context or device or refused
+ * options. Otherwise *out is set (NULL only when it could not be allocated: TN_ERR_NOMEM), and
+ * the status is TN_OK or why the program cannot be used: TN_ERR_INVALID_ARGUMENT (the device is
+ * not one of the context's), TN_ERR_CL_BUILD (the compiler's log in tn_cl_program_build_log),
+ * TN_ERR_OPENCL (the failed call in tn_cl_program_last_error), TN_ERR_UNSUPPORTED (a big-endian
+ * device), TN_ERR_NOMEM. Such a program only reports: every enqueue on it returns that status.
+ * Free *out in every case. A build takes from milliseconds (GPU drivers cache it) to seconds
+ * (PoCL): create a program once and reuse it. */
 tn_status tn_cl_program_create(tn_cl_program **out, cl_context context, cl_device_id device,
                                const char *options);
 
