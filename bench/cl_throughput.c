@@ -3,7 +3,7 @@
  *   cl_throughput [--device I|gpu] [--bpw B] [--reps R] [--rounds LIST]
  *                 [--compare MIB] [--big MIB]
  *                 [--calls N --call-kib K --queues LIST --batch LIST] [--host-calls N]
- *                 [--verify MIB]
+ *                 [--verify MIB] [--user-buffer MIB]
  *
  * --compare: the C core (tn_fill_bytes, all cores) against the device filling host memory
  *   (tn_cl_fill_bytes) and against its kernel alone, in the same run (the PoCL comparison).
@@ -16,6 +16,13 @@
  *   tn_cl_fill_bytes calls one after the other, against one tn_cl_batch of the N requests; both
  *   checked against the C core byte for byte.
  * --verify: MIB MiB from the device at an odd offset against the C core, byte for byte.
+ * --user-buffer: teanoise_cl.h's tn_cl_enqueue_stream filling MIB MiB of a buffer of the
+ *   program's own cl_context on the same device (nothing read back), timed by profiling events,
+ *   against the store kernel and the stream kernel (tn_cl_bench, one launch of MIB MiB) in the
+ *   same run; at offset 0 (one launch of the whole-block kernel), at lined-up odd offsets (head,
+ *   body and tail: timed from a marker before the call to the end of its event) and at a word
+ *   offset that does not line up with the blocks (the exact-bytes kernel throughout). Each fill
+ *   is checked against the C core byte for byte.
  * Every figure is the best of R repetitions. GB/s are 10^9 bytes written per second. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
@@ -23,7 +30,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "teanoise.h"
+#define CL_TARGET_OPENCL_VERSION 120
+#include "teanoise_cl.h"
 
 #define MAX_ROUNDS 16
 
@@ -323,6 +331,209 @@ static int verify(tn_cl_context *ctx, size_t mib, uint32_t d0)
     return 0;
 }
 
+/* ---- --user-buffer ------------------------------------------------------------------------ */
+
+/* The cl_device_id of list index `index` (tn_cl_list_devices' order: platforms in the loader's
+ * order, each platform's devices), or NULL. */
+static cl_device_id device_of_index(unsigned index)
+{
+    cl_platform_id plats[16];
+    cl_uint np = 0, p, nd;
+    unsigned at = 0;
+    if (clGetPlatformIDs(16, plats, &np) != CL_SUCCESS)
+        return NULL;
+    for (p = 0; p < np && p < 16; p++) {
+        cl_device_id devs[64];
+        if (clGetDeviceIDs(plats[p], CL_DEVICE_TYPE_ALL, 64, devs, &nd) != CL_SUCCESS)
+            continue;
+        if (index < at + nd)
+            return devs[index - at];
+        at += nd;
+    }
+    return NULL;
+}
+
+static int cl_fail(const char *what, cl_int e)
+{
+    fprintf(stderr, "cl_throughput: %s: %s\n", what, tn_cl_error_name(e));
+    return 1;
+}
+
+static int prog_fail(const char *what, tn_status st, const tn_cl_program *tp)
+{
+    const char *call = "";
+    int code = tn_cl_program_last_error(tp, &call);
+    fprintf(stderr, "cl_throughput: %s: %s%s%s%s %s\n%s", what, tn_strerror(st),
+            code ? " (" : "", code ? call : "", code ? ")" : "", code ? tn_cl_error_name(code) : "",
+            tn_cl_program_build_log(tp));
+    return 1;
+}
+
+/* One timed fill into buf: bytes [offset, offset + n) of s from buf byte off. *kernel_s is the
+ * done event's START to END (the kernel itself when the fill is one launch), *span_s a marker's
+ * END just before to done's END (every launch of the fill); -1 where the driver gave no times. */
+static int timed_fill(tn_cl_program *tp, cl_command_queue q, cl_mem buf, size_t off,
+                      const tn_stream *s, uint64_t offset, size_t n, double *kernel_s,
+                      double *span_s)
+{
+    cl_event m = NULL, done = NULL;
+    cl_ulong m_end = 0, start = 0, end = 0;
+    cl_int e;
+    tn_status st;
+    if ((e = clEnqueueMarkerWithWaitList(q, 0, NULL, &m)) != CL_SUCCESS)
+        return cl_fail("clEnqueueMarkerWithWaitList", e);
+    if ((st = tn_cl_enqueue_stream(tp, q, buf, off, s, offset, n, 0, NULL, &done)) != TN_OK)
+        return prog_fail("tn_cl_enqueue_stream", st, tp);
+    if ((e = clFinish(q)) != CL_SUCCESS)
+        return cl_fail("clFinish", e);
+    *kernel_s = *span_s = -1.0;
+    if (clGetEventProfilingInfo(done, CL_PROFILING_COMMAND_START, sizeof start, &start, NULL) ==
+            CL_SUCCESS &&
+        clGetEventProfilingInfo(done, CL_PROFILING_COMMAND_END, sizeof end, &end, NULL) ==
+            CL_SUCCESS &&
+        end >= start) {
+        *kernel_s = (double)(end - start) * 1e-9;
+        if (clGetEventProfilingInfo(m, CL_PROFILING_COMMAND_END, sizeof m_end, &m_end, NULL) ==
+                CL_SUCCESS &&
+            m_end > 0 && end >= m_end)
+            *span_s = (double)(end - m_end) * 1e-9;
+    }
+    clReleaseEvent(m);
+    clReleaseEvent(done);
+    return 0;
+}
+
+/* The fill of buf [off, off + n) equals the C core's bytes [offset, offset + n). */
+static int user_check(cl_command_queue q, cl_mem buf, size_t off, const tn_stream *s,
+                      uint64_t offset, size_t n, unsigned char *want, unsigned char *got)
+{
+    cl_int e;
+    tn_status st;
+    if ((st = tn_fill_bytes(s, offset, want, n, 0)) != TN_OK)
+        return fail("tn_fill_bytes", st, NULL);
+    if ((e = clEnqueueReadBuffer(q, buf, CL_TRUE, off, n, got, 0, NULL, NULL)) != CL_SUCCESS)
+        return cl_fail("clEnqueueReadBuffer", e);
+    return memcmp(want, got, n) != 0;
+}
+
+static int user_buffer(tn_cl_context *ctx, unsigned device, size_t mib, const unsigned *rl,
+                       unsigned nr, unsigned reps, uint32_t d0)
+{
+    /* Fills: offset 0; lined-up odd offsets (3 and 3: head, body, tail); a word offset that
+     * does not line up (buffer 0, stream byte 4: exact bytes throughout). */
+    static const struct {
+        const char *name;
+        size_t off, less;
+        uint64_t offset;
+    } fills[] = {
+        {"offset 0", 0, 0, 0},
+        {"odd, lined up", 3, 11, 8 * 1000 + 3},
+        {"word, not lined up", 0, 4, 4},
+    };
+    size_t n = mib << 20, i;
+    cl_device_id dev = device_of_index(device);
+    cl_context c;
+    cl_command_queue q;
+    cl_mem buf;
+    cl_int e;
+    tn_cl_program *tp = NULL;
+    tn_status st;
+    unsigned char *want = malloc(n), *got = malloc(n);
+    unsigned ri, k, r;
+    int rc = 0;
+    if (!want || !got)
+        return fprintf(stderr, "cl_throughput: out of memory\n"), 1;
+    if (!dev)
+        return fprintf(stderr, "cl_throughput: no device %u\n", device), 1;
+    c = clCreateContext(NULL, 1, &dev, NULL, NULL, &e);
+    if (e != CL_SUCCESS)
+        return cl_fail("clCreateContext", e);
+    q = clCreateCommandQueue(c, dev, CL_QUEUE_PROFILING_ENABLE, &e);
+    if (e != CL_SUCCESS)
+        return cl_fail("clCreateCommandQueue", e);
+    buf = clCreateBuffer(c, CL_MEM_READ_WRITE, n, NULL, &e);
+    if (e != CL_SUCCESS)
+        return cl_fail("clCreateBuffer", e);
+    if ((st = tn_cl_program_create(&tp, c, dev, NULL)) != TN_OK)
+        return prog_fail("tn_cl_program_create", st, tp);
+    printf("\n## Into a user buffer: %zu MiB with tn_cl_enqueue_stream on the caller's context"
+           " and queue (best of %u)\n\n",
+           mib, reps);
+    printf("Store and stream kernel: tn_cl_bench, one launch of %zu MiB (the context's geometry;"
+           " the program uses the default). user: the done event's START to END (one launch at"
+           " offset 0); span: a marker's END before the call to the done event's END (every"
+           " launch). GB/s of the requested bytes.\n\n",
+           mib);
+    printf("| rounds | key | store GB/s | stream kernel GB/s | fill | user GB/s | span GB/s |"
+           " user / store | span / store | = C core |\n"
+           "|---|---|---|---|---|---|---|---|---|---|\n");
+    for (ri = 0; ri < nr && !rc; ri++)
+        for (k = 0; k < 2 && !rc; k++) {
+            tn_stream s = stream_of(rl[ri], (int)k, d0);
+            tn_cl_bench_params bp;
+            double ts[2], tk[2];
+            uint64_t sb = 0, kb = 0;
+            memset(&bp, 0, sizeof bp);
+            bp.stream = s;
+            bp.bytes_per_call = n;
+            bp.calls = 1;
+            bp.queues = 1;
+            bp.kernel = TN_CL_BENCH_STORE;
+            if ((st = best(ctx, &bp, reps, ts, &sb)) != TN_OK)
+                return fail("tn_cl_bench store", st, ctx);
+            bp.kernel = TN_CL_BENCH_STREAM;
+            if ((st = best(ctx, &bp, reps, tk, &kb)) != TN_OK)
+                return fail("tn_cl_bench", st, ctx);
+            for (i = 0; i < sizeof fills / sizeof fills[0] && !rc; i++) {
+                size_t len = n - fills[i].less;
+                double bk = 1e30, bs = 1e30, tkr, tsr;
+                int same;
+                /* Warm-up: the first launch pays for lazy set-up. */
+                rc = timed_fill(tp, q, buf, fills[i].off, &s, fills[i].offset, len, &tkr, &tsr);
+                for (r = 0; r < reps && !rc; r++) {
+                    rc = timed_fill(tp, q, buf, fills[i].off, &s, fills[i].offset, len, &tkr,
+                                    &tsr);
+                    if (tkr >= 0 && tkr < bk)
+                        bk = tkr;
+                    if (tsr >= 0 && tsr < bs)
+                        bs = tsr;
+                }
+                if (rc)
+                    break;
+                same = !user_check(q, buf, fills[i].off, &s, fills[i].offset, len, want, got);
+                printf("| %u | %s | %.1f | %.1f | %s |", rl[ri], k ? "derived" : "fixed",
+                       sb / ts[0] / 1e9, kb / tk[0] / 1e9, fills[i].name);
+                if (i == 0 && bk < 1e30)
+                    printf(" %.1f |", len / bk / 1e9);
+                else
+                    printf(" - |");
+                if (bs < 1e30)
+                    printf(" %.1f |", len / bs / 1e9);
+                else
+                    printf(" n/a |");
+                if (i == 0 && bk < 1e30)
+                    printf(" %.1f%% |", 100.0 * (len / bk) / (sb / ts[0]));
+                else
+                    printf(" - |");
+                if (bs < 1e30)
+                    printf(" %.1f%% |", 100.0 * (len / bs) / (sb / ts[0]));
+                else
+                    printf(" n/a |");
+                printf(" %s |\n", same ? "yes" : "DIFFERENT");
+                fflush(stdout);
+                if (!same)
+                    rc = 1;
+            }
+        }
+    tn_cl_program_free(tp);
+    clReleaseMemObject(buf);
+    clReleaseCommandQueue(q);
+    clReleaseContext(c);
+    free(want);
+    free(got);
+    return rc;
+}
+
 /* The list index of the first GPU (0 when there is none). */
 static unsigned first_gpu(void)
 {
@@ -340,7 +551,7 @@ int main(int argc, char **argv)
 {
     unsigned rl[MAX_ROUNDS] = {2, 4, 8, 16}, nr = 4, ql[8] = {1}, nq = 1, reps = 5;
     unsigned bl[8] = {1}, nb = 1, device = 0, ncalls = 0, nhost = 0, i;
-    size_t cmp_mib = 0, big_mib = 0, call_kib = 1024, verify_mib = 0;
+    size_t cmp_mib = 0, big_mib = 0, call_kib = 1024, verify_mib = 0, user_mib = 0;
     tn_cl_params p;
     tn_cl_context *ctx = NULL;
     tn_cl_device_info info;
@@ -378,6 +589,8 @@ int main(int argc, char **argv)
             nhost = (unsigned)atoi(v);
         else if (strcmp(a, "--verify") == 0)
             verify_mib = (size_t)atoi(v);
+        else if (strcmp(a, "--user-buffer") == 0)
+            user_mib = (size_t)atoi(v);
         else {
             fprintf(stderr, "cl_throughput: unknown option %s\n", a);
             return 2;
@@ -408,6 +621,8 @@ int main(int argc, char **argv)
         rc = calls(ctx, ncalls, call_kib, ql, nq, bl, nb, rl, nr, reps, info.d0);
     if (nhost && !rc)
         rc = host_calls(ctx, nhost, call_kib, rl, nr, reps, info.d0);
+    if (user_mib && !rc)
+        rc = user_buffer(ctx, device, user_mib, rl, nr, reps, info.d0);
     tn_cl_context_free(ctx);
     return rc;
 }

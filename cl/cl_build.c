@@ -167,9 +167,11 @@ static tn_status build(tn__cl_err *err, tn__cl_kern *k, cl_context context, int 
     TN_TRY(kernel(err, k, "tn_noise", &k->k_noise));
     TN_TRY(kernel(err, k, "tn_fill_batch", &k->k_batch));
     TN_TRY(kernel(err, k, "tn_fill_range", &k->k_range));
+    TN_TRY(kernel(err, k, "tn_fill_words", &k->k_words));
     TN_TRY(local_size(err, k, k->k_fill, is_cpu ? 64 : 256, &k->fill_local));
     /* Batch launches share the stream kernels' work-groups (and so their output layout). */
     TN_TRY(local_size(err, k, k->k_batch, k->fill_local, &k->fill_local));
+    TN_TRY(local_size(err, k, k->k_words, k->fill_local, &k->fill_local));
     TN_TRY(local_size(err, k, k->k_range, is_cpu ? 64 : 256, &k->range_local));
     return local_size(err, k, k->k_noise, is_cpu ? 16 : 128, &k->noise_local);
 }
@@ -195,7 +197,7 @@ tn_status tn__cl_kern_build(tn__cl_err *err, tn__cl_kern *k, cl_context context,
 
 void tn__cl_kern_release(tn__cl_kern *k)
 {
-    cl_kernel *ks[6];
+    cl_kernel *ks[7];
     unsigned i;
     ks[0] = &k->k_fill;
     ks[1] = &k->k_fill_fixed;
@@ -203,7 +205,8 @@ void tn__cl_kern_release(tn__cl_kern *k)
     ks[3] = &k->k_noise;
     ks[4] = &k->k_batch;
     ks[5] = &k->k_range;
-    for (i = 0; i < 6; i++) {
+    ks[6] = &k->k_words;
+    for (i = 0; i < 7; i++) {
         if (*ks[i])
             clReleaseKernel(*ks[i]);
         *ks[i] = NULL;

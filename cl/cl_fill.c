@@ -70,6 +70,31 @@ tn_status tn__cl_enqueue_blocks(tn__cl_err *err, tn__cl_kern *k, cl_command_queu
     return TN_OK;
 }
 
+tn_status tn__cl_enqueue_words(tn__cl_err *err, tn__cl_kern *k, cl_command_queue q,
+                               const tn_stream *s, uint64_t counter, uint64_t nblocks, cl_mem buf,
+                               uint64_t woff, cl_uint nwait, const cl_event *wait,
+                               cl_event *done)
+{
+    size_t unit = k->fill_local * k->bpw;
+    size_t global = (size_t)((nblocks + unit - 1) / unit) * k->fill_local;
+    cl_ulong c0 = counter, cwoff = woff;
+    cl_uint rounds = s->rounds;
+    cl_uint4 key;
+    memcpy(key.s, s->key.k, sizeof key.s);
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_words, 0, sizeof c0, &c0));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_words, 1, sizeof key, &key));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_words, 2, sizeof rounds, &rounds));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_words, 3, sizeof cwoff, &cwoff));
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_words, 4, sizeof buf, &buf));
+    TN_CL_TRY(err, "clEnqueueNDRangeKernel",
+              clEnqueueNDRangeKernel(q, k->k_words, 1, NULL, &global, &k->fill_local, nwait, wait,
+                                     done));
+    k->launches++;
+    k->words_launches++;
+    k->blocks += (uint64_t)global * k->bpw;
+    return TN_OK;
+}
+
 tn_status tn__cl_enqueue_range(tn__cl_err *err, tn__cl_kern *k, cl_command_queue q,
                                const tn_stream *s, uint64_t counter, unsigned skip, uint64_t n,
                                cl_mem buf, size_t off, cl_uint nwait, const cl_event *wait,

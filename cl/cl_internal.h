@@ -43,7 +43,7 @@ tn_status tn__cl_fail(tn__cl_err *err, const char *call, cl_int code);
 typedef struct tn__cl_kern {
     cl_device_id id;
     cl_program program;
-    cl_kernel k_fill, k_fill_fixed, k_store, k_noise, k_batch, k_range;
+    cl_kernel k_fill, k_fill_fixed, k_store, k_noise, k_batch, k_range, k_words;
     unsigned bpw;       /* stream blocks per work-item (the program's TN_BPW) */
     int nt;             /* the program's TN_NT: stream kernels need 64-byte aligned output */
     size_t fill_local;  /* work-group size of the stream kernels */
@@ -52,8 +52,8 @@ typedef struct tn__cl_kern {
     size_t base_align;  /* CL_DEVICE_MEM_BASE_ADDR_ALIGN, in bytes */
     /* Work enqueued since the build, so tests can tell which kernels and paths a call used:
      * launches of every kind, stream blocks the whole-block kernels compute, and launches of
-     * tn_fill_range. */
-    uint64_t launches, blocks, range_launches;
+     * tn_fill_range and of tn_fill_words. */
+    uint64_t launches, blocks, range_launches, words_launches;
 } tn__cl_kern;
 
 /* Build our program for k->id in `context`: the sources embedded by cl/embed.sh (or from
@@ -166,6 +166,12 @@ tn_status tn__cl_enqueue_blocks(tn__cl_err *err, tn__cl_kern *k, cl_command_queu
                                 tn__cl_kernel which, const tn_stream *s, uint64_t counter,
                                 uint64_t nblocks, cl_mem buf, cl_uint nwait,
                                 const cl_event *wait, cl_event *done);
+
+/* Enqueue tn_fill_words: as tn__cl_enqueue_blocks (keyed), into buf from its word woff on. */
+tn_status tn__cl_enqueue_words(tn__cl_err *err, tn__cl_kern *k, cl_command_queue q,
+                               const tn_stream *s, uint64_t counter, uint64_t nblocks, cl_mem buf,
+                               uint64_t woff, cl_uint nwait, const cl_event *wait,
+                               cl_event *done);
 
 /* Enqueue tn_fill_range: stream bytes [skip, skip + n) counted from byte 0 of block `counter`
  * (skip < 8) of s's key and rounds, into buf from byte `off` on, and nothing else of buf. */

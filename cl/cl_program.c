@@ -12,8 +12,9 @@
  *         tn_fill_fixed, as tn_cl_bench measures it) into a sub-buffer at that position;
  *   tail  the rest, by tn_fill_range.
  * A range whose buffer bytes do not line up with the stream's blocks (buf_offset_bytes and
- * offset_bytes unequal modulo 8) cannot have a block-aligned sub-buffer: tn_fill_range writes
- * all of it. */
+ * offset_bytes unequal modulo 8) cannot have a block-aligned sub-buffer: when they are 4 apart
+ * (words from an odd index into a uint array) the body is tn_fill_words with a word offset,
+ * otherwise tn_fill_range writes all of it. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -258,16 +259,20 @@ static tn_status range_part(tn_cl_program *p, cl_command_queue q, chain *ch, con
     return TN_OK;
 }
 
+/* The most blocks of one whole-block launch: launch_blocks in whole work-group units. */
+static uint64_t most_blocks(const tn_cl_program *p)
+{
+    uint64_t unit = (uint64_t)p->k.fill_local * p->k.bpw, most = p->launch_blocks / unit * unit;
+    return most ? most : unit;
+}
+
 /* nblocks whole blocks from block c (a multiple of the work-group unit) to bytes from root_off
  * of root (aligned to the device's base alignment), by the whole-block kernel on sub-buffers. */
 static tn_status body_part(tn_cl_program *p, cl_command_queue q, chain *ch, const tn_stream *s,
                            uint64_t c, uint64_t nblocks, cl_mem root, size_t root_off)
 {
-    uint64_t unit = (uint64_t)p->k.fill_local * p->k.bpw;
-    uint64_t most = p->launch_blocks / unit * unit;
+    uint64_t most = most_blocks(p);
     tn__cl_kernel which = tn__cl_is_fixed(&s->key) ? TN_CL_K_FIXED : TN_CL_K_KEYED;
-    if (most == 0)
-        most = unit;
     while (nblocks > 0) {
         uint64_t nb = nblocks < most ? nblocks : most;
         cl_buffer_region r;
@@ -292,6 +297,29 @@ static tn_status body_part(tn_cl_program *p, cl_command_queue q, chain *ch, cons
     return TN_OK;
 }
 
+/* The same blocks to buf from its word woff on, where blocks sit 4 bytes off 8-byte boundaries:
+ * tn_fill_words, whose stores need only word alignment. */
+static tn_status words_part(tn_cl_program *p, cl_command_queue q, chain *ch, const tn_stream *s,
+                            uint64_t c, uint64_t nblocks, cl_mem buf, uint64_t woff)
+{
+    uint64_t most = most_blocks(p);
+    while (nblocks > 0) {
+        uint64_t nb = nblocks < most ? nblocks : most;
+        cl_event ev = NULL;
+        TN_TRY(tn__cl_enqueue_words(&p->err, &p->k, q, s, c, nb, buf, woff, chain_nwait(ch),
+                                    chain_wait(ch), &ev));
+        chain_push(ch, ev);
+        c += nb;
+        woff += 2 * nb;
+        nblocks -= nb;
+    }
+    return TN_OK;
+}
+
+/* Head (exact bytes), body (whole blocks) and tail (exact bytes) of a request. The body is
+ * written by the whole-block kernel into a sub-buffer when the buffer's bytes line up with the
+ * blocks (from the first block at an aligned position), by tn_fill_words when they are 4 bytes
+ * off, and not at all otherwise (exact bytes throughout). */
 static tn_status stream_parts(tn_cl_program *p, cl_command_queue q, chain *ch, const target *t,
                               const tn_stream *s, uint64_t offset, size_t nbytes)
 {
@@ -299,21 +327,26 @@ static tn_status stream_parts(tn_cl_program *p, cl_command_queue q, chain *ch, c
     unsigned skip = (unsigned)(offset & 7);
     size_t head = (8 - skip) & 7, align = p->k.base_align < 8 ? 8 : p->k.base_align;
     uint64_t unit = (uint64_t)p->k.fill_local * p->k.bpw, nb = 0, cb;
+    int words = 0;
     if (head > nbytes)
         head = nbytes;
-    /* The body starts at the first block boundary at an aligned buffer position, if the
-     * buffer's bytes line up with the blocks at all. */
     if ((t->root_off + head) % 8 == 0) {
         while ((t->root_off + head) % align != 0 && nbytes - head >= 8)
             head += 8;
         if ((t->root_off + head) % align == 0)
             nb = (nbytes - head) / 8 / unit * unit;
+    } else if ((t->root_off + head) % 4 == 0) {
+        words = 1;
+        nb = (nbytes - head) / 8 / unit * unit;
     }
     if (nb == 0)
         return range_part(p, q, ch, s, c, skip, nbytes, t->buf, t->off);
     cb = c + (skip + head) / 8; /* the block at stream byte offset + head */
     TN_TRY(range_part(p, q, ch, s, c, skip, head, t->buf, t->off));
-    TN_TRY(body_part(p, q, ch, s, cb, nb, t->root, t->root_off + head));
+    if (words)
+        TN_TRY(words_part(p, q, ch, s, cb, nb, t->buf, (t->off + head) / 4));
+    else
+        TN_TRY(body_part(p, q, ch, s, cb, nb, t->root, t->root_off + head));
     return range_part(p, q, ch, s, cb + nb, 0, nbytes - head - (size_t)nb * 8, t->buf,
                       t->off + head + (size_t)nb * 8);
 }

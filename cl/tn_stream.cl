@@ -161,6 +161,17 @@ __kernel void tn_store(ulong c0, __global uint *out)
     tn_cl_store_blocks(c0 + (ulong)g * TN_BPW, out + g * (2 * TN_BPW));
 }
 
+/* The stream into a caller's buffer whose words are aligned but whose blocks are not (the
+ * stream's bytes start 4 bytes off an 8-byte boundary of the buffer, as when words from an odd
+ * index fill a uint array): tn_fill's blocks and stores, from word woff of out on. Vector stores
+ * need only word alignment. Never built with TN_NT's aligned stores in use (the host's rule). */
+__kernel void tn_fill_words(ulong c0, uint4 key, uint rounds, ulong woff, __global uint *out)
+{
+    size_t g = get_global_id(0);
+    tn_cl_blocks(c0 + (ulong)g * TN_BPW, tn_core_key_make(key.s0, key.s1, key.s2, key.s3), rounds,
+                 out + woff + g * (2 * TN_BPW));
+}
+
 /* Stream bytes into any byte range of a buffer, writing nothing outside it: for what the
  * whole-block kernels cannot write into a caller's buffer (a partial first or last block, blocks
  * short of a work-group, a destination whose blocks are not aligned for a sub-buffer). Bytes

@@ -175,14 +175,17 @@ typedef struct range_case {
 } range_case;
 
 /* Write case c of stream s through tn_cl_enqueue_stream into a guarded buffer, compare with
- * tn_fill_bytes; *body and *range say whether the whole-block and the exact-byte kernels ran. */
-static void check_range(const tn_stream *s0, const range_case *c, int *body, int *range)
+ * tn_fill_bytes; *body, *words and *range say whether the whole-block kernel (on a sub-buffer),
+ * tn_fill_words and the exact-byte kernel ran. */
+static void check_range(const tn_stream *s0, const range_case *c, int *body, int *words,
+                        int *range)
 {
     tn_stream s = *s0;
     size_t size = c->buf_off + c->n + 77;
     cl_mem b = new_buf(ctx, CL_MEM_READ_WRITE, size);
     unsigned char *want = xmalloc(c->n), *got;
     uint64_t blocks0 = prog->k.blocks, ranges0 = prog->k.range_launches;
+    uint64_t words0 = prog->k.words_launches;
     cl_event done = NULL;
     cl_int status = 0;
     s.counter = c->counter;
@@ -201,7 +204,8 @@ static void check_range(const tn_stream *s0, const range_case *c, int *body, int
                   (unsigned long long)c->counter, (unsigned long long)c->offset, c->n, c->buf_off,
                   s.rounds);
     assert_untouched(got, size, c->buf_off, c->n, 0xA5, "stream");
-    *body = prog->k.blocks > blocks0;
+    *words = prog->k.words_launches > words0;
+    *body = prog->k.blocks > blocks0 && !*words;
     *range = prog->k.range_launches > ranges0;
     free(want);
     free(got);
@@ -226,10 +230,11 @@ START_TEST(stream_matches_core)
         {0xFFFFFFFFFFFFFF00ull, 7, 2 * u + 8195, align + 7}, /* counter wraps */
         {5, 0, u - 8, 0},                          /* short of a unit: exact bytes only */
         {0, 8, 4095, 0},
-        /* not lined up: exact bytes throughout, by words (buf_off - offset = 0 mod 4) or bytes */
+        /* not lined up: 4 bytes off (tn_fill_words), or exact bytes throughout */
         {0x123456789ull, 13, 2 * u + 3, 0},
         {0, 4, 2 * u, 0},
-        {0, 6, 100003, 2},
+        {0x1FFFFFFFFull, 6, 3 * u + 100003, 2},
+        {0, 12, 5 * u + 3, 16}, /* u32 from an odd index into a uint array */
         {0xFFFFFFFFull, 1, u + 1, 0},
         {0, 0, 3 * u + 1, 1},
         /* the last bytes of the stream's 2^64 */
@@ -247,16 +252,20 @@ START_TEST(stream_matches_core)
             s.rounds = r;
             s.counter = 0;
             for (c = 0; c < ncases; c++) {
-                int body = 0, range = 0;
-                int lined = (cases[c].buf_off - cases[c].offset) % 8 == 0;
+                int body = 0, words = 0, range = 0;
+                unsigned rel = (unsigned)((cases[c].buf_off - cases[c].offset) % 8);
                 uint64_t l0 = prog->k.launches;
-                check_range(&s, &cases[c], &body, &range);
+                check_range(&s, &cases[c], &body, &words, &range);
                 /* Lined-up ranges with a unit of blocks past the aligned start use the
-                 * whole-block kernel; others never do. */
-                if (lined && cases[c].n >= align + 8 + u + 8)
+                 * whole-block kernel, ranges 4 bytes off tn_fill_words, others neither. */
+                if (rel == 0 && cases[c].n >= align + 8 + u + 8)
                     ck_assert_msg(body, "case %u: whole-block kernel not used", c);
-                if (!lined)
-                    ck_assert_msg(!body && range, "case %u: not exact bytes", c);
+                if (rel == 4 && cases[c].n >= 8 + u + 8)
+                    ck_assert_msg(words, "case %u: tn_fill_words not used", c);
+                if (rel != 0)
+                    ck_assert_msg(!body, "case %u: whole-block kernel used", c);
+                if (rel != 0 && rel != 4)
+                    ck_assert_msg(!words && range, "case %u: not exact bytes", c);
                 if (small && cases[c].n > u + 24)
                     ck_assert_msg(prog->k.launches - l0 >= 2, "case %u: one launch", c);
             }
@@ -272,10 +281,10 @@ START_TEST(stream_aligned_is_one_launch)
     tn_stream s = {TN_KEY_FIXED_INIT, 4, 0};
     range_case c = {0, 0, 0, 0};
     uint64_t l0 = prog->k.launches;
-    int body = 0, range = 0;
+    int body = 0, words = 0, range = 0;
     c.n = 8 * unit_bytes;
-    check_range(&s, &c, &body, &range);
-    ck_assert(body && !range);
+    check_range(&s, &c, &body, &words, &range);
+    ck_assert(body && !words && !range);
     ck_assert_uint_eq(prog->k.launches - l0, 1);
 }
 END_TEST
