@@ -1,14 +1,16 @@
 #!/bin/bash
 # cl_gpu_run.sh OUTDIR - the OpenCL checks and measurements of docs/BENCHMARKS.md on a GPU machine,
 # from a bundle made here with ../shared/device/bundle.sh (bin/teagen, bin/test_cl,
-# bin/cl_throughput, lib/..., opencl-env.sh) in $BUNDLE (default .dev), run from the repo root:
+# bin/test_cl_user, bin/cl_throughput, bin/cuda_core if built, lib/..., opencl-env.sh) in
+# $BUNDLE (default .dev), run from the repo root:
 #   bash bench/cl_gpu_run.sh "$OUT"
-# Writes devices.txt, test_cl.txt, exact.txt, big.txt, calls.txt and second.txt into OUTDIR.
+# Writes devices.txt, test_cl.txt, exact.txt, big.txt, calls.txt, second.txt, user.txt and
+# cuda.txt into OUTDIR.
 # QUEUES and BATCHES pick the call protocol's queue counts and calls per launch.
 # BIG_MIB, CALLS, RAW_BYTES and IMG shrink the run for a dry run on a CPU; PARTS picks parts.
 # The benchmarks and the image checks run on the first GPU (the CPU platform may come first).
 set -u
-PARTS=${PARTS:-devices test exact big calls second}
+PARTS=${PARTS:-devices test exact big calls second user cuda}
 has() { case " $PARTS " in *" $1 "*) return 0 ;; esac; return 1; }
 BIG_MIB=${BIG_MIB:-2048}
 CALLS=${CALLS:-2048}
@@ -42,6 +44,9 @@ has devices && {
 has test && {
     TN_TEAGEN=$T TN_SRCDIR=$PWD timeout 300 "$B/bin/test_cl"
     echo "test_cl exit status $?"
+    # teanoise_cl.h on the test's own context (the first GPU), teanoise_core.h in its kernel.
+    TN_SRCDIR=$PWD timeout 300 "$B/bin/test_cl_user"
+    echo "test_cl_user exit status $?"
 } >"$out/test_cl.txt" 2>&1
 
 has exact && {
@@ -82,6 +87,25 @@ has calls && {
         --batch "${BATCHES:-1,16,64,256,2048}" --rounds 2,4,8,16 --reps 3
     timeout 200 "$CT" --device gpu --host-calls "$CALLS" --call-kib 1024 --rounds 2,8 --reps 3
 } >"$out/calls.txt" 2>&1
+
+# Into a caller's buffer (teanoise_cl.h): tn_cl_enqueue_stream filling BIG_MIB MiB of a buffer of
+# the program's own context, against the store kernel timed in the same run (goal: >= 97% of it
+# for TEA <= 4 at offset 0), also at odd offsets; every fill checked against the C core.
+has user && {
+    timeout 300 "$CT" --device gpu --user-buffer "$BIG_MIB" --rounds 1,2,4,8 --reps 5
+} >"$out/user.txt" 2>&1
+
+# teanoise_core.h in a CUDA kernel (examples/cuda_core.cu, built here with nvcc --fmad=false):
+# words and noise floats against the C core, bit for bit.
+has cuda && {
+    if [ -x "$B/bin/cuda_core" ]; then
+        nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>&1
+        timeout 120 "$B/bin/cuda_core"
+        echo "cuda_core exit status $?"
+    else
+        echo "no $B/bin/cuda_core in the bundle: CUDA example not run"
+    fi
+} >"$out/cuda.txt" 2>&1
 
 # A second device: the machine's own OpenCL CPU platform next to the GPU, where it has one.
 has second && {

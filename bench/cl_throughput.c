@@ -20,9 +20,9 @@
  *   program's own cl_context on the same device (nothing read back), timed by profiling events,
  *   against the store kernel and the stream kernel (tn_cl_bench, one launch of MIB MiB) in the
  *   same run; at offset 0 (one launch of the whole-block kernel), at lined-up odd offsets (head,
- *   body and tail: timed from a marker before the call to the end of its event) and at a word
- *   offset that does not line up with the blocks (the exact-bytes kernel throughout). Each fill
- *   is checked against the C core byte for byte.
+ *   body and tail: timed from a marker before the call to the end of its event), 4 bytes off
+ *   the blocks (tn_fill_words) and 1 byte off (the exact-bytes kernel throughout). Each fill is
+ *   checked against the C core byte for byte.
  * Every figure is the best of R repetitions. GB/s are 10^9 bytes written per second. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
@@ -419,8 +419,8 @@ static int user_check(cl_command_queue q, cl_mem buf, size_t off, const tn_strea
 static int user_buffer(tn_cl_context *ctx, unsigned device, size_t mib, const unsigned *rl,
                        unsigned nr, unsigned reps, uint32_t d0)
 {
-    /* Fills: offset 0; lined-up odd offsets (3 and 3: head, body, tail); a word offset that
-     * does not line up (buffer 0, stream byte 4: exact bytes throughout). */
+    /* Fills: offset 0; lined-up odd offsets (3 and 3: head, body, tail); 4 bytes off the
+     * blocks (u32 from an odd index: tn_fill_words); 1 byte off (exact bytes throughout). */
     static const struct {
         const char *name;
         size_t off, less;
@@ -428,7 +428,8 @@ static int user_buffer(tn_cl_context *ctx, unsigned device, size_t mib, const un
     } fills[] = {
         {"offset 0", 0, 0, 0},
         {"odd, lined up", 3, 11, 8 * 1000 + 3},
-        {"word, not lined up", 0, 4, 4},
+        {"4 bytes off", 0, 4, 4},
+        {"1 byte off", 0, 1, 1},
     };
     size_t n = mib << 20, i;
     cl_device_id dev = device_of_index(device);
