@@ -296,10 +296,12 @@ tn_status tn_write_image(const char *path, tn_format format, const tn_image *img
  * A context opens some of them; each device's stream key is tn_generate_key(ik, d0, seed) with
  * its device identifier d0 (tn_cl_device_info), so every device of a system gets its own stream
  * (mode a), or one stream is split over the devices by counter range (mode b, TN_CL_ALL), equal
- * to tn_fill_bytes() whatever the number of devices. Kernels are the core's (tn_core.h) built
- * from sources embedded in the library; $TEANOISE_CL_DIR may name a folder whose tn_core.h,
- * tn_stream.cl or tn_noise.cl replace the embedded ones (debugging). Built without OpenCL, every
- * tn_cl_ function returns TN_ERR_UNSUPPORTED (tn_cl_available() says 0). */
+ * to tn_fill_bytes() whatever the number of devices. Kernels are the core's (teanoise_core.h)
+ * built from sources embedded in the library; $TEANOISE_CL_DIR may name a folder whose
+ * teanoise_core.h, tn_stream.cl or tn_noise.cl replace the embedded ones (debugging). Built
+ * without OpenCL, every tn_cl_ function returns TN_ERR_UNSUPPORTED (tn_cl_available() says 0).
+ * To have the results stay on the device, in your own buffers on your own context and queue,
+ * see teanoise_cl.h; to compute them in your own kernels, teanoise_core.h. */
 
 /* Where a device's identity came from. */
 typedef enum tn_cl_id_source {
