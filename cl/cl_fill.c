@@ -107,7 +107,8 @@ tn_status tn__cl_enqueue_range(tn__cl_err *err, tn__cl_kern *k, cl_command_queue
     cl_uint4 key;
     cl_uint a = 0;
     memcpy(key.s, s->key.k, sizeof key.s);
-#define TN_CL_ARG(v) TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_range, a++, sizeof(v), &(v)))
+#define TN_CL_ARG(v)                                                                          \
+    TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(k->k_range, a++, sizeof(v), &(v)))
     TN_CL_ARG(c0);
     TN_CL_ARG(key);
     TN_CL_ARG(rounds);
@@ -132,8 +133,9 @@ static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job
     uint64_t b0 = (uint64_t)c * j->chunk_blocks;
     uint64_t nb = j->blocks - b0 < j->chunk_blocks ? j->blocks - b0 : j->chunk_blocks;
     /* The counter wraps modulo 2^64, as in the core. */
-    return tn__cl_enqueue_blocks(&ctx->err, &d->k, d->qk, j->fixed ? TN_CL_K_FIXED : TN_CL_K_KEYED, &j->s,
-                                 j->s.counter + j->first_block + b0, nb, buf, nwait, wait, done);
+    return tn__cl_enqueue_blocks(&ctx->err, &d->k, d->qk, j->fixed ? TN_CL_K_FIXED : TN_CL_K_KEYED,
+                                 &j->s, j->s.counter + j->first_block + b0, nb, buf, nwait, wait,
+                                 done);
 }
 
 /* Chunk c covers stream-relative bytes [c * CB * 8, (c + 1) * CB * 8) of the block range. */

@@ -140,9 +140,8 @@ START_TEST(program_build_failure)
 }
 END_TEST
 
-/* A device that is not in the context: refused, by a program that says so; and a context that
- * OpenCL refuses to describe... is not testable without undefined behaviour, so the failed-call
- * record is checked in stream_bad_arguments. */
+/* A device that is not in the context: refused (drivers disagree on how they would refuse the
+ * build), by a program that makes every enqueue say so. */
 START_TEST(program_device_not_in_context)
 {
     tn_cl_program *p = NULL;
@@ -446,60 +445,82 @@ END_TEST
 
 /* ---- arguments --------------------------------------------------------------------------- */
 
-/* A call that must fail: its status, *done cleared, the buffer untouched. */
-#define EXPECT_FAIL(want, call)                                                               \
-    do {                                                                                      \
-        cl_event d_ = marker;                                                                 \
-        done = &d_;                                                                           \
-        ck_assert_int_eq((call), (want));                                                     \
-        ck_assert_ptr_null(d_);                                                               \
-    } while (0)
+/* A live event that stands in *done before a call that must fail, which must clear it. */
+static cl_event stand_in;
+
+/* tn_cl_enqueue_stream (u32 = 0) or tn_cl_enqueue_u32 (u32 = 1, offset and n in words) with no
+ * wait list: its status; *done NULL unless it succeeded. */
+static tn_status try_stream(int u32, tn_cl_program *p, cl_command_queue qq, cl_mem b, size_t off,
+                            const tn_stream *s, uint64_t offset, size_t n)
+{
+    cl_event d = stand_in;
+    tn_status st = u32 ? tn_cl_enqueue_u32(p, qq, b, off, s, offset, n, 0, NULL, &d)
+                       : tn_cl_enqueue_stream(p, qq, b, off, s, offset, n, 0, NULL, &d);
+    if (st != TN_OK)
+        ck_assert_ptr_null(d);
+    else if (d)
+        clReleaseEvent(d);
+    return st;
+}
+
+/* The same with a wait list, as given. */
+static tn_status try_wait(cl_mem b, const tn_stream *s, size_t n, cl_uint nwait,
+                          const cl_event *wait)
+{
+    cl_event d = stand_in;
+    tn_status st = tn_cl_enqueue_stream(prog, q, b, 0, s, 0, n, nwait, wait, &d);
+    if (st != TN_OK)
+        ck_assert_ptr_null(d);
+    return st;
+}
 
 START_TEST(stream_bad_arguments)
 {
     const size_t size = 256;
+    const tn_status INVAL = TN_ERR_INVALID_ARGUMENT;
     tn_stream s = {TN_KEY_FIXED_INIT, 8, 0};
     cl_mem b = new_buf(ctx, CL_MEM_READ_WRITE, size), ro = new_buf(ctx, CL_MEM_READ_ONLY, size);
     cl_mem foreign = new_buf(ctx2, CL_MEM_READ_WRITE, size);
-    cl_event marker, *done, ev = NULL;
+    cl_event ev = NULL;
     unsigned char *got;
     const char *call = NULL;
     cl_int e;
-    marker = clCreateUserEvent(ctx, &e); /* a live event to stand in *done before each call */
+    stand_in = clCreateUserEvent(ctx, &e);
     CL_OK(e);
     set_bytes(q, b, size, 0x11);
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(NULL, q, b, 0, &s, 0, 8, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, NULL, b, 0, &s, 0, 8, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, b, 0, NULL, 0, 8, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, b, 0, &s, 0, 8, 1, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, b, 0, &s, 0, 8, 0, &marker, done));
+    ck_assert_int_eq(try_stream(0, NULL, q, b, 0, &s, 0, 8), INVAL);
+    ck_assert_int_eq(try_stream(0, prog, NULL, b, 0, &s, 0, 8), INVAL);
+    ck_assert_int_eq(try_stream(0, prog, q, b, 0, NULL, 0, 8), INVAL);
+    ck_assert_int_eq(try_stream(1, prog, q, b, 0, NULL, 0, 2), INVAL);
+    ck_assert_int_eq(try_wait(b, &s, 8, 1, NULL), INVAL);
+    ck_assert_int_eq(try_wait(b, &s, 8, 0, &stand_in), INVAL);
     s.rounds = 0;
-    EXPECT_FAIL(TN_ERR_ROUNDS, tn_cl_enqueue_stream(prog, q, b, 0, &s, 0, 8, 0, NULL, done));
+    ck_assert_int_eq(try_stream(0, prog, q, b, 0, &s, 0, 8), TN_ERR_ROUNDS);
     s.rounds = 65;
-    EXPECT_FAIL(TN_ERR_ROUNDS, tn_cl_enqueue_u32(prog, q, b, 0, &s, 0, 2, 0, NULL, done));
+    ck_assert_int_eq(try_stream(1, prog, q, b, 0, &s, 0, 2), TN_ERR_ROUNDS);
     s.rounds = 8;
     /* Past byte 2^64 (ending exactly there is fine), word 2^64, or 4n beyond size_t. */
-    EXPECT_FAIL(TN_ERR_OVERFLOW, tn_cl_enqueue_stream(prog, q, b, 0, &s, UINT64_MAX - 6, 8, 0, NULL, done));
-    ck_assert_int_eq(tn_cl_enqueue_stream(prog, q, b, 0, &s, UINT64_MAX - 7, 8, 0, NULL, NULL), TN_OK);
-    EXPECT_FAIL(TN_ERR_OVERFLOW, tn_cl_enqueue_u32(prog, q, b, 0, &s, UINT64_MAX, 2, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_OVERFLOW, tn_cl_enqueue_u32(prog, q, b, 0, &s, 0, SIZE_MAX / 4 + 1, 0, NULL, done));
-    /* Queues and buffers of another context or device. */
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q2, b, 0, &s, 0, 8, 0, NULL, done));
+    ck_assert_int_eq(try_stream(0, prog, q, b, 0, &s, UINT64_MAX - 6, 8), TN_ERR_OVERFLOW);
+    ck_assert_int_eq(try_stream(0, prog, q, b, 0, &s, UINT64_MAX - 7, 8), TN_OK);
+    ck_assert_int_eq(try_stream(1, prog, q, b, 0, &s, UINT64_MAX, 2), TN_ERR_OVERFLOW);
+    ck_assert_int_eq(try_stream(1, prog, q, b, 0, &s, 0, SIZE_MAX / 4 + 1), TN_ERR_OVERFLOW);
+    /* Queues and buffers of another context or device, read-only, none. */
+    ck_assert_int_eq(try_stream(0, prog, q2, b, 0, &s, 0, 8), INVAL);
     if (q_other)
-        EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q_other, b, 0, &s, 0, 8, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, foreign, 0, &s, 0, 8, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, ro, 0, &s, 0, 8, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, NULL, 0, &s, 0, 8, 0, NULL, done));
+        ck_assert_int_eq(try_stream(0, prog, q_other, b, 0, &s, 0, 8), INVAL);
+    ck_assert_int_eq(try_stream(0, prog, q, foreign, 0, &s, 0, 8), INVAL);
+    ck_assert_int_eq(try_stream(0, prog, q, ro, 0, &s, 0, 8), INVAL);
+    ck_assert_int_eq(try_stream(0, prog, q, NULL, 0, &s, 0, 8), INVAL);
     /* The buffer's end. */
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, b, 1, &s, 0, size, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, b, size, &s, 0, 1, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_stream(prog, q, b, SIZE_MAX, &s, 0, 2, 0, NULL, done));
-    EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, tn_cl_enqueue_u32(prog, q, b, 4, &s, 0, size / 4, 0, NULL, done));
+    ck_assert_int_eq(try_stream(0, prog, q, b, 1, &s, 0, size), INVAL);
+    ck_assert_int_eq(try_stream(0, prog, q, b, size, &s, 0, 1), INVAL);
+    ck_assert_int_eq(try_stream(0, prog, q, b, SIZE_MAX, &s, 0, 2), INVAL);
+    ck_assert_int_eq(try_stream(1, prog, q, b, 4, &s, 0, size / 4), INVAL);
     /* OpenCL's own refusal, recorded: an event of another context in the wait list of the
      * marker that an empty request enqueues for *done (PoCL checks that for markers, not for
      * kernels). Completed before anything is asserted, so nothing can stay blocked. */
     {
-        cl_event alien = clCreateUserEvent(ctx2, &e), d_ = marker;
+        cl_event alien = clCreateUserEvent(ctx2, &e), d_ = stand_in;
         tn_status got_st;
         CL_OK(e);
         got_st = tn_cl_enqueue_stream(prog, q, b, 0, &s, 0, 0, 1, &alien, &d_);
@@ -522,7 +543,7 @@ START_TEST(stream_bad_arguments)
     free(got);
     /* Nothing to write: no buffer needed, and *done still follows the wait list. */
     ck_assert_int_eq(tn_cl_enqueue_stream(prog, q, NULL, 0, &s, 0, 0, 0, NULL, NULL), TN_OK);
-    ck_assert_int_eq(tn_cl_enqueue_u32(prog, q, NULL, 0, &s, UINT64_MAX, 0, 1, &marker, &ev),
+    ck_assert_int_eq(tn_cl_enqueue_u32(prog, q, NULL, 0, &s, UINT64_MAX, 0, 1, &stand_in, &ev),
                      TN_OK);
     ck_assert_ptr_nonnull(ev);
     {
@@ -530,11 +551,11 @@ START_TEST(stream_bad_arguments)
         CL_OK(clFlush(q));
         CL_OK(clGetEventInfo(ev, CL_EVENT_COMMAND_EXECUTION_STATUS, sizeof st, &st, NULL));
         ck_assert_int_ne(st, CL_COMPLETE);
-        CL_OK(clSetUserEventStatus(marker, CL_COMPLETE));
+        CL_OK(clSetUserEventStatus(stand_in, CL_COMPLETE));
         CL_OK(clWaitForEvents(1, &ev));
     }
     clReleaseEvent(ev);
-    clReleaseEvent(marker);
+    clReleaseEvent(stand_in);
     clReleaseMemObject(b);
     clReleaseMemObject(ro);
     clReleaseMemObject(foreign);
@@ -543,6 +564,20 @@ END_TEST
 
 /* Noise: tn_noise_fill's statuses for the same requests (and the stated ones), then the
  * buffer's. */
+/* tn_cl_enqueue_noise: its status; *done NULL unless it succeeded. */
+static tn_status try_noise(tn_cl_program *p, cl_command_queue qq, cl_mem b, size_t off,
+                           const tn_noise_params *np, tn_noise_kind kind, const tn_grid *g,
+                           cl_uint nwait, const cl_event *wait)
+{
+    cl_event d = stand_in;
+    tn_status st = tn_cl_enqueue_noise(p, qq, b, off, np, kind, g, nwait, wait, &d);
+    if (st != TN_OK)
+        ck_assert_ptr_null(d);
+    else if (d)
+        clReleaseEvent(d);
+    return st;
+}
+
 START_TEST(noise_bad_arguments)
 {
     enum { P_NULL = 1, G_NULL = 2, BUF_NULL = 4 };
@@ -568,12 +603,11 @@ START_TEST(noise_bad_arguments)
     };
     const size_t size = 5 * 3 * 4 + 8;
     cl_mem b = new_buf(ctx, CL_MEM_READ_WRITE, size);
-    cl_event marker, *done;
     unsigned char *got;
     float out[16];
     unsigned c;
     cl_int e;
-    marker = clCreateUserEvent(ctx, &e);
+    stand_in = clCreateUserEvent(ctx, &e);
     CL_OK(e);
     set_bytes(q, b, size, 0x22);
     for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
@@ -593,24 +627,21 @@ START_TEST(noise_bad_arguments)
         ck_assert_msg(core == cases[c].want, "case %u: core %d, want %d", c, core, cases[c].want);
         if (core == TN_OK)
             continue;
-        EXPECT_FAIL(core, tn_cl_enqueue_noise(prog, q, cases[c].nulls & BUF_NULL ? NULL : b, 0,
-                                              pp, (tn_noise_kind)cases[c].kind, gp, 0, NULL,
-                                              done));
+        ck_assert_int_eq(try_noise(prog, q, cases[c].nulls & BUF_NULL ? NULL : b, 0, pp,
+                                   (tn_noise_kind)cases[c].kind, gp, 0, NULL),
+                         core);
     }
     {
         tn_noise_params p;
         tn_grid g = tn_grid_make(5, 3, 0.5f);
+        const tn_status INVAL = TN_ERR_INVALID_ARGUMENT;
         tn_noise_params_default(&p);
-        EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT,
-                    tn_cl_enqueue_noise(NULL, q, b, 0, &p, TN_NOISE_FBM, &g, 0, NULL, done));
-        EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT,
-                    tn_cl_enqueue_noise(prog, q, b, 0, &p, TN_NOISE_FBM, &g, 2, NULL, done));
-        EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT,
-                    tn_cl_enqueue_noise(prog, q2, b, 0, &p, TN_NOISE_FBM, &g, 0, NULL, done));
-        EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, /* not a multiple of 4 */
-                    tn_cl_enqueue_noise(prog, q, b, 2, &p, TN_NOISE_FBM, &g, 0, NULL, done));
-        EXPECT_FAIL(TN_ERR_INVALID_ARGUMENT, /* 60 bytes do not fit from 12 on */
-                    tn_cl_enqueue_noise(prog, q, b, 12, &p, TN_NOISE_FBM, &g, 0, NULL, done));
+        ck_assert_int_eq(try_noise(NULL, q, b, 0, &p, TN_NOISE_FBM, &g, 0, NULL), INVAL);
+        ck_assert_int_eq(try_noise(prog, q, b, 0, &p, TN_NOISE_FBM, &g, 2, NULL), INVAL);
+        ck_assert_int_eq(try_noise(prog, q2, b, 0, &p, TN_NOISE_FBM, &g, 0, NULL), INVAL);
+        /* An offset not a multiple of 4; 60 bytes that do not fit from byte 12 on. */
+        ck_assert_int_eq(try_noise(prog, q, b, 2, &p, TN_NOISE_FBM, &g, 0, NULL), INVAL);
+        ck_assert_int_eq(try_noise(prog, q, b, 12, &p, TN_NOISE_FBM, &g, 0, NULL), INVAL);
         ck_assert_int_eq(tn_cl_enqueue_noise(prog, q, b, 8, &p, TN_NOISE_FBM, &g, 0, NULL, NULL),
                          TN_OK);
     }
@@ -618,8 +649,8 @@ START_TEST(noise_bad_arguments)
     got = get_bytes(q, b, size, 0, NULL);
     assert_untouched(got, size, 8, 60, 0x22, "noise bad arguments");
     free(got);
-    CL_OK(clSetUserEventStatus(marker, CL_COMPLETE));
-    clReleaseEvent(marker);
+    CL_OK(clSetUserEventStatus(stand_in, CL_COMPLETE));
+    clReleaseEvent(stand_in);
     clReleaseMemObject(b);
 }
 END_TEST
@@ -776,7 +807,8 @@ static size_t user_points(float *pts, size_t cap)
         unsigned a;
         for (a = 0; a < 3; a++) {
             r = r * 1664525u + 1013904223u;
-            pts[3 * i + a] = i < ns ? special[i][a] : (float)(r >> 8) * (600.0f / 16777216.0f) - 300.0f;
+            pts[3 * i + a] =
+                i < ns ? special[i][a] : (float)(r >> 8) * (600.0f / 16777216.0f) - 300.0f;
         }
     }
     pts[3 * 8] = inf; /* non-finite coordinates sample cell 0 */
