@@ -5,7 +5,8 @@
  *   - teanoise_core.h included by this test's own kernel, built with "-I DIR", DIR the source
  *     tree's include/ or $TN_CORE_INCLUDE (an installed include folder).
  * The device is the first GPU, else list device 0, or list device $TN_CL_USER_DEVICE. PoCL
- * builds slowly, so the program is built once and shared, and the tests do not fork. */
+ * builds slowly, so the program is built once and shared, and the tests do not fork.
+ * CK_RUN_CASE=core_header runs the header test alone. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -967,9 +968,13 @@ static Suite *suite(void)
     tcase_add_test(t, stream_bad_arguments);
     tcase_add_test(t, noise_bad_arguments);
     tcase_add_test(t, events_honoured);
-    tcase_add_test(t, user_kernel_includes_core_header);
     tcase_add_test(t, program_build_failure);
     tcase_add_test(t, program_device_not_in_context);
+    suite_add_tcase(s, t);
+    /* A case of its own, so CK_RUN_CASE=core_header runs it alone (against an install). */
+    t = tcase_create("core_header");
+    tcase_set_timeout(t, 300);
+    tcase_add_test(t, user_kernel_includes_core_header);
     suite_add_tcase(s, t);
     return s;
 }
