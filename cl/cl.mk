@@ -5,7 +5,8 @@ CL_KERNEL_SRCS := include/teanoise_core.h cl/tn_stream.cl cl/tn_noise.cl
 
 LIB_SRCS += cl/cl_error.c
 ifeq ($(WITH_OPENCL),1)
-LIB_SRCS += cl/cl_platform.c cl/cl_context.c cl/cl_pipeline.c cl/cl_fill.c cl/cl_noise.c \
+LIB_SRCS += cl/cl_platform.c cl/cl_build.c cl/cl_context.c cl/cl_program.c cl/cl_pipeline.c \
+            cl/cl_fill.c cl/cl_noise.c \
             cl/cl_bench.c cl/cl_batch.c
 GEN_SRCS += $(BUILD)/gen/cl_kernels.c
 EXTRA_CFLAGS_build_gen_cl_kernels := -Icl
@@ -26,3 +27,8 @@ EXTRA_CFLAGS_tests_test_cl := -Icl -Icli
 TEST_LIBS_test_cl := $(OBJDIR)/cli/backend.o $(OBJDIR)/cli/cli_util.o
 tests/test_cl: $(OBJDIR)/cli/backend.o $(OBJDIR)/cli/cli_util.o
 -include bench/cl.mk
+
+# The caller's view: teanoise_cl.h on the test's own context and buffers, teanoise_core.h in its
+# own kernel (TN_CORE_INCLUDE=DIR builds that kernel against an installed include folder).
+TEST_PROGS += tests/test_cl_user
+EXTRA_CFLAGS_tests_test_cl_user := -Icl

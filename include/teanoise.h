@@ -388,10 +388,12 @@ const char *tn_output_temp_path(const tn_output *o);
  * follows the hardware's identity (UUID, else PCI address, else vendor, name and index): another
  * card, or the same job on another machine, gets another stream with the same seed. Runs that
  * must repeat on other hardware use TN_CL_IDS_INDEX (d0 = list index, as in the paper), or pass
- * the keys themselves. Kernels are the core's (tn_core.h) built
- * from sources embedded in the library; $TEANOISE_CL_DIR may name a folder whose tn_core.h,
- * tn_stream.cl or tn_noise.cl replace the embedded ones (debugging). Built without OpenCL, every
- * tn_cl_ function returns TN_ERR_UNSUPPORTED (tn_cl_available() says 0). */
+ * the keys themselves. Kernels are the core's (teanoise_core.h) built from sources embedded in
+ * the library; $TEANOISE_CL_DIR may name a folder whose teanoise_core.h, tn_stream.cl or
+ * tn_noise.cl replace the embedded ones (debugging). Built without OpenCL, every tn_cl_ function
+ * returns TN_ERR_UNSUPPORTED (tn_cl_available() says 0). To have the results stay on the
+ * device, in your own buffers on your own context and queue, see teanoise_cl.h; to compute them
+ * in your own kernels, teanoise_core.h. */
 
 /* Where a device's identity came from. */
 typedef enum tn_cl_id_source {
