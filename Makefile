@@ -112,6 +112,7 @@ include cli/cli.mk
 -include stats/stats.mk
 -include tests/tests.mk
 -include bench/bench.mk
+-include examples/examples.mk
 
 obj_of = $(patsubst %.c,$(OBJDIR)/%.o,$(1))
 KERN_OBJS := $(foreach v,$(VARIANTS),$(patsubst %.c,$(OBJDIR)/%.$(v).o,$(KERN_SRCS)))
@@ -181,6 +182,7 @@ install: all
 	install -d $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGCONFIGDIR)
 	install -d $(DESTDIR)$(CMAKEDIR)
 	install -m 644 include/teanoise.h include/teanoise_core.h $(DESTDIR)$(INCLUDEDIR)/
+	$(if $(filter 1,$(WITH_OPENCL)),install -m 644 include/teanoise_cl.h $(DESTDIR)$(INCLUDEDIR)/)
 	install -m 644 $(STATIC_LIB) $(DESTDIR)$(LIBDIR)/
 	install -m 755 $(SHARED_LIB) $(DESTDIR)$(LIBDIR)/
 	ln -sf $(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/$(SONAME)
@@ -195,6 +197,7 @@ uninstall:
 	rm -f $(DESTDIR)$(CMAKEDIR)/teanoiseConfig.cmake $(DESTDIR)$(CMAKEDIR)/teanoiseConfigVersion.cmake
 	rmdir $(DESTDIR)$(CMAKEDIR) 2>/dev/null || true
 	rm -f $(DESTDIR)$(INCLUDEDIR)/teanoise.h $(DESTDIR)$(INCLUDEDIR)/teanoise_core.h \
+	      $(DESTDIR)$(INCLUDEDIR)/teanoise_cl.h \
 	      $(DESTDIR)$(LIBDIR)/libteanoise.a \
 	      $(DESTDIR)$(LIBDIR)/$(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/$(SONAME) \
 	      $(DESTDIR)$(LIBDIR)/libteanoise.so $(DESTDIR)$(PKGCONFIGDIR)/teanoise.pc \

@@ -309,7 +309,7 @@ TN_CORE float tn_core_gradient3(float x, float y, float z, tn_core_key k, tn_u32
 }
 
 /* fBm parameters shared by host and devices. norm is 1 / (sum of octave amplitudes), computed
- * once on the host (tn_core_fbm_norm) and passed in, because devices may divide inexactly. */
+ * once on the host (tn_core_fbm_make) and passed in, because devices may divide inexactly. */
 typedef struct tn_core_fbm {
     tn_u32 octaves;
     float lacunarity;
@@ -318,6 +318,30 @@ typedef struct tn_core_fbm {
     tn_u32 period;     /* period of octave 0; octave o tiles with period * lacunarity^o */
     tn_u32 period_mul; /* lacunarity as an integer when tiling, else 0 */
 } tn_core_fbm;
+
+#if !defined(__OPENCL_VERSION__)
+/* The fBm block for these parameters, as the library makes it (host code only: its one division
+ * is correctly rounded there). The amplitudes 1, gain, gain^2, ... are summed in float and norm
+ * is 1.0f / sum; with tiling (period > 0) the lacunarity must be a whole number. */
+static inline tn_core_fbm tn_core_fbm_make(tn_u32 octaves, float lacunarity, float gain,
+                                           tn_u32 period)
+{
+    tn_core_fbm f;
+    float total = 0.0f, amp = 1.0f;
+    tn_u32 o;
+    for (o = 0u; o < octaves; o++) {
+        total += amp;
+        amp *= gain;
+    }
+    f.octaves = octaves;
+    f.lacunarity = lacunarity;
+    f.gain = gain;
+    f.norm = 1.0f / total;
+    f.period = period;
+    f.period_mul = period ? (tn_u32)lacunarity : 0u;
+    return f;
+}
+#endif
 
 /* fBm: sum over octaves o of gain^o * noise(lacunarity^o * p) under octave o's key, times norm,
  * so the result stays in [-1, 1]. dims is 2 or 3. */

@@ -79,20 +79,7 @@ tn_status tn__noise_request_check(const tn_noise_params *p, tn_noise_kind kind, 
 
 tn_core_fbm tn__fbm_of(const tn_noise_params *p)
 {
-    tn_core_fbm f;
-    float total = 0.0f, amp = 1.0f;
-    unsigned o;
-    f.octaves = p->octaves;
-    f.lacunarity = p->lacunarity;
-    f.gain = p->gain;
-    for (o = 0; o < p->octaves; o++) {
-        total += amp;
-        amp *= p->gain;
-    }
-    f.norm = 1.0f / total;
-    f.period = p->period;
-    f.period_mul = p->period ? (tn_u32)p->lacunarity : 0u;
-    return f;
+    return tn_core_fbm_make(p->octaves, p->lacunarity, p->gain, p->period);
 }
 
 unsigned tn__noise_rounds(const tn_noise_params *p)

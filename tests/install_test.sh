@@ -43,6 +43,22 @@ for kind in shared static; do
 done
 passed=$((passed + 1))
 [ -f "$stage/opt/teanoise/include/teanoise_core.h" ] || fail "device header not installed"
+# The device header as a user's C++11 code includes it: its words and floats are the library's.
+c++ -std=c++11 -Wall -Wextra -pedantic -Werror -ffp-contract=off ${TN_CC_FLAGS:-} "$src/examples/core_cxx.cpp" \
+    $(pc --cflags teanoise) $(pc --libs teanoise) -Wl,-rpath,"$lib" -o core_cxx >core_cxx.log 2>&1 ||
+  { cat core_cxx.log >&2; fail "C++11 build of the device header"; }
+./core_cxx > core_cxx.out || { cat core_cxx.out >&2; fail "C++11 device header differs from the library"; }
+passed=$((passed + 1))
+if [ -f "$stage/opt/teanoise/include/teanoise_cl.h" ]; then
+  # A user's own OpenCL kernel including the installed header (on the first device, PoCL in CI),
+  # and the cl_mem example through pkg-config.
+  CK_RUN_CASE=core_header TN_CORE_INCLUDE="$stage/opt/teanoise/include" TN_SRCDIR="$src" \
+      "$src/tests/test_cl_user" > cl_user.log 2>&1 || { cat cl_user.log >&2; fail "installed device header in a user's OpenCL kernel"; }
+  cc -std=c99 -Wall -Wextra -Wpedantic -Werror ${TN_CC_FLAGS:-} "$src/examples/cl_buffer.c" $(pc --cflags teanoise) \
+      $(pc --libs teanoise) -lOpenCL -Wl,-rpath,"$lib" -o cl_buffer || fail "teanoise_cl.h example build"
+  ./cl_buffer > cl_buffer.out || { cat cl_buffer.out >&2; fail "teanoise_cl.h example run"; }
+  passed=$((passed + 1))
+fi
 make -s -C "$src" uninstall DESTDIR="$stage" PREFIX=/opt/teanoise >/dev/null
 [ -z "$(find "$stage/opt/teanoise" -type f -o -type l)" ] || fail "uninstall left files: $(find "$stage/opt/teanoise" -type f -o -type l)"
 passed=$((passed + 1))
