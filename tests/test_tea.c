@@ -60,6 +60,40 @@ START_TEST(frozen_all_rounds)
 }
 END_TEST
 
+/* The readers pick lines by their tag and pass over the rest, so a line with a mistyped tag
+ * would go untested unnoticed: every line must be a comment or one of the four kinds, and the
+ * legend must name each kind's columns. */
+START_TEST(frozen_file_lines)
+{
+    static const char *const tags[] = {"tea ", "key ", "stream ", "noise "};
+    FILE *f = tn_test_open_src("tests/kat/vectors.txt");
+    char line[1024];
+    int lineno = 0, legend[4] = {0}, body = 0;
+    size_t t;
+    ck_assert_ptr_nonnull(f);
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        ck_assert_msg(strchr(line, '\n') != NULL, "line %d too long", lineno);
+        for (t = 0; t < 4; t++)
+            if (strncmp(line, tags[t], strlen(tags[t])) == 0)
+                break;
+        if (line[0] == '#') {
+            ck_assert_msg(!body, "line %d: a comment after the vectors", lineno);
+            for (t = 0; t < 4; t++)
+                if (strncmp(line + 2, tags[t], strlen(tags[t])) == 0)
+                    legend[t] = 1;
+        } else {
+            ck_assert_msg(t < 4, "line %d: unknown kind: %s", lineno, line);
+            body++;
+        }
+    }
+    fclose(f);
+    ck_assert_int_ge(body, 1600);
+    for (t = 0; t < 4; t++)
+        ck_assert_msg(legend[t], "the legend does not describe '%s' lines", tags[t]);
+}
+END_TEST
+
 START_TEST(rounds_checked)
 {
     tn_key k = TN_KEY_FIXED;
@@ -227,6 +261,7 @@ int main(void)
     TCase *tc = tcase_create("core");
     tcase_add_loop_test(tc, published_vectors, 0, 4);
     tcase_add_test(tc, frozen_all_rounds);
+    tcase_add_test(tc, frozen_file_lines);
     tcase_add_test(tc, rounds_checked);
     tcase_add_test(tc, fixed_key_value);
     tcase_add_test(tc, key_derivation_frozen);

@@ -172,6 +172,24 @@ def fbm(x, y, z, dims, k, r, period, octaves, lac, gain):
     return f32(acc * norm)
 
 
+# The column legend printed at the top of vectors.txt, so that the table can be read (and
+# checked in another language) without this script.
+LEGEND = [
+    'One vector a line, fields separated by one space; lines starting with "#" are comments.',
+    'ROUNDS, DIMS, PERIOD and OCTAVES are decimal; every other number is hex without "0x":',
+    '32-bit words as 8 digits, COUNTER and INDEX as 16, floats as the 8 digits of their bits.',
+    'tea ROUNDS K0 K1 K2 K3 V0 V1 OUT0 OUT1',
+    '    tn_tea((V0, V1), key (K0, K1, K2, K3), ROUNDS) = (OUT0, OUT1)',
+    'key IK0 IK1 IK2 IK3 D0 D1 R0 R1 R2 R3',
+    '    tn_generate_key(key (IK0, IK1, IK2, IK3), D0, D1) = key (R0, R1, R2, R3)',
+    'stream ROUNDS K0 K1 K2 K3 COUNTER INDEX WORD',
+    '    tn_stream_word({key (K0, K1, K2, K3), ROUNDS, COUNTER}, INDEX) = WORD',
+    'noise KIND DIMS ROUNDS K0 K1 K2 K3 PERIOD OCTAVES LACUNARITY GAIN X Y Z VALUE',
+    '    KIND white, gradient or fbm; DIMS 2 or 3; the other fields are tn_noise_params (PERIOD',
+    '    0: no tiling); tn_KIND2(p, X, Y) (Z unused) or tn_KIND3(p, X, Y, Z) = VALUE',
+]
+
+
 def main():
     # The reference's TEA must reproduce the published 32-round vectors before anything else.
     assert tea((0, 0), (0, 0, 0, 0), 32) == (0x41EA3A0A, 0x94BAA940)
@@ -224,6 +242,7 @@ def main():
                                '%08x %08x' % ((kind, dims, r) + k + (period, octaves, bits(lac),
                                               bits(gain), bits(x), bits(y), bits(z), bits(val))))
     print('# teanoise known-answer vectors, from tests/kat/gen_vectors.py (independent reference)')
+    print('\n'.join('# ' + line for line in LEGEND))
     print('\n'.join(out))
 
 
