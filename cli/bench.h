@@ -1,4 +1,6 @@
-/* bench.h - what the parts of teagen bench share. */
+/* bench.h - what the tables of teagen bench share (bench.c). A table is a function of the run's
+ * settings that prints its lines, adds its CSV rows and returns an exit code; cmd_bench.c lists
+ * them, runs the C core's and parses the options, bench_cl.c has the OpenCL tables. */
 #ifndef TN_CLI_BENCH_H
 #define TN_CLI_BENCH_H
 
@@ -13,6 +15,11 @@ typedef struct bench_ctx {
     tn_status csv_st; /* the first failed row write */
 } bench_ctx;
 
+/* The paper's Table 2 (Sebald; GeForce GT 330M, 2048 calls of 1 MB, TEA-8), which the C core's
+ * and each OpenCL device's Table 2 are printed beside. */
+#define BENCH_PAPER_FIXED_MBS 4610.74
+#define BENCH_PAPER_DERIVED_MBS 4477.06
+
 double bench_now(void);                /* monotonic seconds */
 double bench_median(double *v, int n); /* sorts v */
 
@@ -20,9 +27,8 @@ double bench_median(double *v, int n); /* sorts v */
 void bench_row(bench_ctx *b, const char *table, const char *name, const char *backend,
                double value, const char *unit, double ratio, const char *ratio_to);
 
-/* Backend tables beyond the C core (OpenCL devices): run those that `only` selects (NULL: all),
- * and their lines for --help. */
-int bench_extra(bench_ctx *b, const char *only);
-const char *bench_extra_help(void);
+/* The OpenCL tables, per device (bench_cl.c): skipped with a line when this build or machine
+ * has no OpenCL. */
+int bench_opencl(bench_ctx *b);
 
 #endif

@@ -6,15 +6,6 @@
 #include "bench.h"
 #include "cli.h"
 
-/* The paper's Table 2 (GeForce GT 330M, 2048 calls of 1 MB). */
-#define PAPER_FIXED_MBS 4610.74
-#define PAPER_DERIVED_MBS 4477.06
-
-const char *bench_extra_help(void)
-{
-    return "  opencl  per OpenCL device: Table 2, the rounds sweep against a store kernel, noise\n";
-}
-
 static int cl_error(tn_cl_context *ctx, tn_status st, const char *what)
 {
     const char *call = NULL;
@@ -93,8 +84,8 @@ static tn_status table2(bench_ctx *b, tn_cl_context *ctx, unsigned d, const char
         }
         printf("    derived/fixed speed %.3f", t[m][0] / t[m][1]);
         if (m == 0)
-            printf("; paper (GT 330M): %.2f and %.2f MB/s, %.3f\n", PAPER_FIXED_MBS,
-                   PAPER_DERIVED_MBS, PAPER_DERIVED_MBS / PAPER_FIXED_MBS);
+            printf("; paper (GT 330M): %.2f and %.2f MB/s, %.3f\n", BENCH_PAPER_FIXED_MBS,
+                   BENCH_PAPER_DERIVED_MBS, BENCH_PAPER_DERIVED_MBS / BENCH_PAPER_FIXED_MBS);
         else
             printf("; batched/one launch each %.2fx (fixed)\n", t[0][0] / t[1][0]);
     }
@@ -185,13 +176,11 @@ static tn_status noise(bench_ctx *b, tn_cl_context *ctx, unsigned d, const char 
     return TN_OK;
 }
 
-int bench_extra(bench_ctx *b, const char *only)
+int bench_opencl(bench_ctx *b)
 {
     tn_cl_context *ctx = NULL;
     tn_status st;
     unsigned n, d;
-    if (only && !strstr(only, "opencl"))
-        return CLI_OK;
     if (!tn_cl_available()) {
         printf("\nOpenCL: skipped, this teagen was built without OpenCL.\n");
         return CLI_OK;

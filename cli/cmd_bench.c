@@ -12,34 +12,10 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "bench.h"
 #include "cli.h"
-
-/* The paper's Table 2 (GeForce GT 330M, 2048 calls of 1 MB). */
-#define PAPER_FIXED_MBS 4610.74
-#define PAPER_DERIVED_MBS 4477.06
-
-double bench_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + (double)t.tv_nsec * 1e-9;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-double bench_median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /* ---- baselines on the same threads ------------------------------------------------------- */
 
@@ -116,21 +92,6 @@ static double baseline(int what, unsigned char *buf, size_t bytes, unsigned thre
 }
 
 /* ---- tables ------------------------------------------------------------------------------ */
-
-void bench_row(bench_ctx *b, const char *table, const char *name, const char *backend,
-               double value, const char *unit, double ratio, const char *ratio_to)
-{
-    char line[512];
-    int n;
-    if (!b->csv || b->csv_st != TN_OK)
-        return;
-    n = snprintf(line, sizeof line, "%s,%s,%s,%.6g,%s,%.4f,%s\n", table, name, backend, value,
-                 unit, ratio, ratio_to);
-    if (n < 0 || (size_t)n >= sizeof line)
-        b->csv_st = TN_ERR_OVERFLOW;
-    else
-        b->csv_st = tn_output_write(b->csv, line, (size_t)n);
-}
 
 /* Stream fill for each round count against memset and the plain loop, same threads. */
 static int table_sweep(bench_ctx *b)
@@ -262,7 +223,8 @@ static int table_paper(bench_ctx *b)
     printf("  derived/fixed speed: %.3f (1 MB calls), %.3f (one call)\n", us[0][0] / us[1][0],
            us[0][1] / us[1][1]);
     printf("  paper (GeForce GT 330M): fixed %.2f MB/s, derived %.2f MB/s, ratio %.3f\n",
-           PAPER_FIXED_MBS, PAPER_DERIVED_MBS, PAPER_DERIVED_MBS / PAPER_FIXED_MBS);
+           BENCH_PAPER_FIXED_MBS, BENCH_PAPER_DERIVED_MBS,
+           BENCH_PAPER_DERIVED_MBS / BENCH_PAPER_FIXED_MBS);
     free(buf);
     free(big);
     return CLI_OK;
@@ -373,20 +335,31 @@ static int table_raw(bench_ctx *b)
     return CLI_OK;
 }
 
+/* The tables in the order they run: the name --only takes, and the line --help gives. */
+static const struct {
+    const char *name, *help;
+    int (*run)(bench_ctx *b);
+} tables[] = {
+    {"sweep", "stream fill for rounds 1..32 against memset and a plain C loop", table_sweep},
+    {"paper", "the paper's Table 2: 2048 x 1 MB calls, fixed against derived key", table_paper},
+    {"noise", "2D/3D gradient noise, 1 and 6 octaves, samples per second", table_noise},
+    {"raw", "teagen raw > /dev/null against the core fill", table_raw},
+    {"opencl", "per OpenCL device: Table 2, the rounds sweep against a store kernel, noise",
+     bench_opencl},
+};
+enum { NTABLES = sizeof tables / sizeof tables[0] };
+
 static void help(void)
 {
+    int k;
     printf("usage: teagen bench [--quick] [--threads T] [--csv FILE] [--only LIST]\n\n"
-           "Speed tables, each figure a ratio measured in the same run:\n"
-           "  sweep   stream fill for rounds 1..32 against memset and a plain C loop\n"
-           "  paper   the paper's Table 2: 2048 x 1 MB calls, fixed against derived key\n"
-           "  noise   2D/3D gradient noise, 1 and 6 octaves, samples per second\n"
-           "  raw     teagen raw > /dev/null against the core fill\n"
-           "%s"
-           "  --quick       smaller sizes, fewer repetitions (under a minute)\n"
+           "Speed tables, each figure a ratio measured in the same run:\n");
+    for (k = 0; k < NTABLES; k++)
+        printf("  %-7s %s\n", tables[k].name, tables[k].help);
+    printf("  --quick       smaller sizes, fewer repetitions (under a minute)\n"
            "  --threads T   threads for the C core and the baselines (default: all cores)\n"
            "  --csv FILE    also write table,name,backend,value,unit,ratio,ratio_to rows\n"
-           "  --only LIST   comma-separated tables to run (default: all)\n",
-           bench_extra_help());
+           "  --only LIST   comma-separated tables to run (default: all)\n");
 }
 
 static int wanted(const char *only, const char *name)
@@ -412,12 +385,6 @@ int cmd_bench(int argc, char **argv)
                                          {"only", required_argument, 0, O_ONLY},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
-    static const struct {
-        const char *name;
-        int (*run)(bench_ctx *b);
-    } tables[] = {{"sweep", table_sweep}, {"paper", table_paper}, {"noise", table_noise},
-                  {"raw", table_raw}};
-    enum { NTABLES = sizeof tables / sizeof tables[0] };
     bench_ctx b;
     const char *csv = NULL, *only = NULL;
     int c, rc = CLI_OK, k, ntables = 0, done = 0;
@@ -443,9 +410,7 @@ int cmd_bench(int argc, char **argv)
     if (optind < argc)
         return cli_usage("bench: unexpected argument '%s'", argv[optind]);
     if (only) {
-        static const char *const known[] = {"sweep", "paper", "noise", "raw", "opencl"};
-        char buf[256], *tok, *save = NULL;
-        size_t k;
+        char buf[256], names[128] = "", *tok, *save = NULL;
         size_t len = strlen(only);
         if (len >= sizeof buf)
             return cli_usage("--only: list too long");
@@ -453,12 +418,15 @@ int cmd_bench(int argc, char **argv)
             return cli_usage("--only: expected tables like sweep,noise, got '%s'", only);
         strcpy(buf, only);
         for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-            for (k = 0; k < sizeof known / sizeof known[0]; k++)
-                if (strcmp(tok, known[k]) == 0)
+            for (k = 0; k < NTABLES; k++)
+                if (strcmp(tok, tables[k].name) == 0)
                     break;
-            if (k == sizeof known / sizeof known[0])
-                return cli_usage("--only: unknown table '%s' (sweep, paper, noise, raw, opencl)",
-                                 tok);
+            if (k < NTABLES)
+                continue;
+            for (k = 0; k < NTABLES; k++)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+                         k ? ", " : "", tables[k].name);
+            return cli_usage("--only: unknown table '%s' (%s)", tok, names);
         }
     }
     if (b.threads == 0)
@@ -486,10 +454,6 @@ int cmd_bench(int argc, char **argv)
         cli_progress_report(&prog, done, ntables);
         rc = tables[k].run(&b);
         cli_progress_report(&prog, ++done, ntables);
-    }
-    if (rc == CLI_OK) {
-        cli_progress_label(&prog, "bench: opencl tables");
-        rc = bench_extra(&b, only);
     }
     cli_progress_end(&prog);
     if (getrusage(RUSAGE_SELF, &ru) == 0)
