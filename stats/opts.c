@@ -4,9 +4,9 @@
 
 #include "../cli/cli.h"
 
-#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char *st_prog = "tn_stats";
@@ -75,36 +75,43 @@ void st_key_describe(const st_keyopt *o, char *buf, unsigned cap)
 FILE *st_out_open(st_out *o, const char *path)
 {
     memset(o, 0, sizeof *o);
-    errno = 0;
-    o->status = tn__out_open(&o->out, path);
-    if (o->status != TN_OK) {
-        o->err = errno; /* what mkstemp or open said, for a clearer message than the status */
+    o->status = tn_output_open(&o->out, path);
+    if (o->status != TN_OK)
         return NULL;
+    o->f = open_memstream(&o->text, &o->len);
+    if (!o->f) {
+        tn_output_abort(o->out);
+        o->out = NULL;
+        o->status = TN_ERR_NOMEM;
     }
-    o->f = o->out.f;
     return o->f;
 }
 
 int st_out_close(st_out *o, int keep)
 {
+    int bad;
     if (!o->f)
         return keep ? -1 : 0;
+    bad = ferror(o->f); /* an fprintf failed: the text is incomplete */
+    bad |= fclose(o->f) != 0;
     o->f = NULL;
-    o->err = 0;
-    if (!keep) {
-        tn__out_abort(&o->out);
-        return 0;
+    if (bad)
+        o->status = TN_ERR_NOMEM; /* a memory stream fails only for want of memory */
+    else if (keep)
+        o->status = tn_output_write(o->out, o->text, o->len);
+    free(o->text);
+    o->text = NULL;
+    if (!keep || o->status != TN_OK) {
+        tn_output_abort(o->out);
+        o->out = NULL;
+        return keep ? -1 : 0;
     }
-    if (ferror(o->out.f)) { /* an fprintf failed: the data is incomplete */
-        o->status = TN_ERR_IO;
-        tn__out_abort(&o->out);
-        return -1;
-    }
-    o->status = tn__out_commit(&o->out);
+    o->status = tn_output_commit(o->out);
+    o->out = NULL;
     return o->status == TN_OK ? 0 : -1;
 }
 
 const char *st_out_why(const st_out *o)
 {
-    return o->err ? strerror(o->err) : tn_strerror(o->status);
+    return tn_strerror(o->status);
 }

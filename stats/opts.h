@@ -5,7 +5,6 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "io_internal.h" /* tn__out, linked from lib/libteanoise.a */
 #include "teanoise.h"
 
 /* Exit codes, as teagen's. */
@@ -37,16 +36,18 @@ int st_key_resolve(const st_keyopt *o, tn_key *out); /* 0, or -1 on malformed te
 /* A short description of the key for reports: "fixed", "derived(d=1,s=2)" or the hex. */
 void st_key_describe(const st_keyopt *o, char *buf, unsigned cap);
 
-/* Result files go through the library's atomic writer (lib/io_internal.h): a temporary file
- * beside the target, synced and renamed into place only when complete. The programs print to
- * st_out.f. st_out_open returns NULL on failure; st_out_close checks every write, then commits
- * (keep) or discards, and returns 0 on success (a discard always succeeds). Either way
- * st_out_why then says what failed. A st_out that is all zero bytes, or already closed, may be
- * closed again. */
+/* Result files go through the library's tn_output: the target is opened first (a bad path
+ * fails before any work), the programs print to st_out.f, which collects the text in memory
+ * (results are tables, a few kB), and st_out_close checks every write, then hands the text to
+ * the output and commits it (keep) or discards it, so a target is replaced only by a complete
+ * file. st_out_open returns NULL on failure; st_out_close returns 0 on success (a discard
+ * always succeeds). Either way st_out_why then says what failed. A st_out that is all zero
+ * bytes, or already closed, may be closed again. */
 typedef struct st_out {
-    tn__out out;
-    FILE *f;   /* the open stream, NULL when none */
-    int err;   /* errno of a failed open, 0 if none was recorded */
+    tn_output *out; /* the target, NULL when none */
+    FILE *f;        /* the text so far (open_memstream), NULL when none */
+    char *text;
+    size_t len;
     tn_status status;
 } st_out;
 FILE *st_out_open(st_out *o, const char *path);

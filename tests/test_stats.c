@@ -682,8 +682,8 @@ START_TEST(test_programs_reject_bad_usage)
     snprintf(cmdbuf, sizeof cmdbuf, "%s/stats/tn_figures --out /nonexistent/dir --only fig5",
              srcdir());
     ck_assert_int_eq(tn_test_sh(cmdbuf, err, sizeof err), 1);
-    /* An --md that cannot be created: one line with the system's reason, and the --csv already
-     * opened is removed again. */
+    /* An --md that cannot be created: one line with the reason (tn_strerror's), and the --csv
+     * already opened is removed again. */
     {
         char *dir = tn_test_tmpdir();
         ck_assert(dir != NULL);
@@ -691,7 +691,7 @@ START_TEST(test_programs_reject_bad_usage)
                  "%s/stats/tn_stats --table --md /nonexistent/x.md --csv %s/t.csv", srcdir(),
                  dir);
         ck_assert_int_eq(tn_test_sh(cmdbuf, err, sizeof err), 1);
-        ck_assert_msg(strstr(err, "cannot create /nonexistent/x.md: No such file") != NULL &&
+        ck_assert_msg(strstr(err, "cannot create /nonexistent/x.md: no such file or directory") != NULL &&
                           strchr(err, '\n') == err + strlen(err) - 1,
                       "%s", err);
         ck_assert_int_eq(tn_test_count_entries(dir), 0);

@@ -15,6 +15,9 @@ check: all $(TEST_PROGS)
 	@fail=0; for t in $(TEST_PROGS); do \
 	    echo "== $$t"; TN_TEAGEN=$(CURDIR)/$(TEAGEN) TN_SRCDIR=$(CURDIR) ./$$t || fail=1; \
 	done; \
+	echo "== tests/public_api_test.sh"; \
+	bash tests/public_api_test.sh $(CURDIR) $(CLI_OBJS) $(STATS_OBJS) \
+	    $(patsubst %,$(OBJDIR)/%.o,$(STATS_PROGS)) || fail=1; \
 	echo "== tests/install_test.sh"; \
 	MAKEFLAGS= TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
 	if [ $$fail = 0 ]; then echo "make check: all test programs passed"; \
