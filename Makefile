@@ -86,6 +86,10 @@ LIB_DEPLIBS += -lembree3
 endif
 
 ALL_CFLAGS = $(WARNFLAGS) $(OPTFLAGS) $(BASEFLAGS) $(SANFLAGS) $(FEATURE_DEFS) $(PNG_CFLAGS) $(CFLAGS)
+# The libraries' objects: a shared library exports only the declarations its public headers mark
+# TN_API (tests/exports_test.sh checks it). Programs linking the static library still reach the
+# internals, as the tests do.
+LIB_VISIBILITY := -fvisibility=hidden
 ALL_LDFLAGS = $(SANFLAGS) -pthread $(LDFLAGS)
 
 BUILD := build
@@ -117,11 +121,12 @@ obj_of = $(patsubst %.c,$(OBJDIR)/%.o,$(1))
 KERN_OBJS := $(foreach v,$(VARIANTS),$(patsubst %.c,$(OBJDIR)/%.$(v).o,$(KERN_SRCS)))
 LIB_OBJS := $(call obj_of,$(LIB_SRCS) $(GEN_SRCS)) $(KERN_OBJS)
 CLI_OBJS := $(call obj_of,$(CLI_SRCS))
+$(LIB_OBJS): ALL_CFLAGS += $(LIB_VISIBILITY)
 
 
 # A stamp that changes when the flags change, so switching SANITIZE or options rebuilds all.
 FLAGS_STAMP := $(BUILD)/flags.stamp
-$(shell mkdir -p $(BUILD) && echo '$(CC) $(ALL_CFLAGS) $(ALL_LDFLAGS)' > $(BUILD)/flags.new && \
+$(shell mkdir -p $(BUILD) && echo '$(CC) $(ALL_CFLAGS) $(LIB_VISIBILITY) $(ALL_LDFLAGS)' > $(BUILD)/flags.new && \
   (cmp -s $(BUILD)/flags.new $(FLAGS_STAMP) || mv $(BUILD)/flags.new $(FLAGS_STAMP)); rm -f $(BUILD)/flags.new)
 
 .PHONY: all check bench stats figures deps install uninstall clean distclean demo
@@ -144,8 +149,11 @@ $(STATIC_LIB): $(LIB_OBJS)
 	@rm -f $@
 	$(AR) rcs $@ $^
 
-$(SHARED_LIB): $(LIB_OBJS)
-	$(CC) -shared -Wl,-soname,$(SONAME) $(ALL_LDFLAGS) -o $@ $^ $(LIB_DEPLIBS)
+# The version script hides the internals that visibility alone cannot (lib/teanoise.map).
+LIB_EXPORTS := -Wl,--version-script=lib/teanoise.map
+$(SHARED_LIB): $(LIB_OBJS) lib/teanoise.map
+	$(CC) -shared -Wl,-soname,$(SONAME) $(LIB_EXPORTS) $(ALL_LDFLAGS) -o $@ $(LIB_OBJS) \
+	    $(LIB_DEPLIBS)
 
 lib/libteanoise.so: $(SHARED_LIB)
 	ln -sf $(notdir $(SHARED_LIB)) lib/$(SONAME)

@@ -32,6 +32,18 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* TN_API marks the declarations a shared library of teanoise exports: the libraries are built
+ * with -fvisibility=hidden, so everything else stays internal. Every public header uses it
+ * (each defines it the same way, guarded, so any of them may come first); a program may define
+ * it itself before including them. */
+#ifndef TN_API
+#if defined(__GNUC__) || defined(__clang__)
+#define TN_API __attribute__((visibility("default")))
+#else
+#define TN_API
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -44,9 +56,9 @@ extern "C" {
 #define TN_VERSION_NUMBER (TN_VERSION_MAJOR * 10000 + TN_VERSION_MINOR * 100 + TN_VERSION_PATCH)
 
 /* The library's version as MAJOR*10000 + MINOR*100 + PATCH (may differ from the header's). */
-unsigned tn_version_number(void);
+TN_API unsigned tn_version_number(void);
 /* The library's version as "MAJOR.MINOR.PATCH". */
-const char *tn_version_string(void);
+TN_API const char *tn_version_string(void);
 
 /* ---- errors ------------------------------------------------------------------------------ */
 
@@ -83,7 +95,7 @@ typedef enum tn_status {
 } tn_status;
 
 /* A short, constant, human-readable description of a status; never NULL. */
-const char *tn_strerror(tn_status status);
+TN_API const char *tn_strerror(tn_status status);
 
 /* ---- TEA and keys ------------------------------------------------------------------------ */
 
@@ -101,37 +113,37 @@ typedef struct tn_key {
 
 /* The fixed key of Zafar et al. 2010 (and the OptiX SDK). */
 #define TN_KEY_FIXED_INIT {{0xA341316Cu, 0xC8013EA4u, 0xAD90777Du, 0x7E95761Eu}}
-extern const tn_key tn_key_fixed;
+TN_API extern const tn_key tn_key_fixed;
 #define TN_KEY_FIXED (tn_key_fixed)
 
 /* Encrypt the two words in[0], in[1] under key with the given rounds into out (which may alias
  * in). Standard TEA: sum grows by 0x9E3779B9 before each round. Returns TN_ERR_ROUNDS for rounds
  * outside 1..64, TN_ERR_INVALID_ARGUMENT for NULL pointers. */
-tn_status tn_tea(const uint32_t in[2], uint32_t out[2], const tn_key *key, unsigned rounds);
+TN_API tn_status tn_tea(const uint32_t in[2], uint32_t out[2], const tn_key *key, unsigned rounds);
 
 /* The inverse of tn_tea() for the same key and rounds. */
-tn_status tn_tea_decrypt(const uint32_t in[2], uint32_t out[2], const tn_key *key,
-                         unsigned rounds);
+TN_API tn_status tn_tea_decrypt(const uint32_t in[2], uint32_t out[2], const tn_key *key,
+                                unsigned rounds);
 
 /* The paper's key derivation (16-round TEA): d0 is the device identifier, d1 the seed.
  * With t = tea16((d0, d1), ik): rv = (ik.k[1], t.x, ik.k[3], t.y), u = tea16((d0, d1), rv),
  * result = (u.x, t.x, u.y, t.y). */
-tn_key tn_generate_key(tn_key ik, uint32_t d0, uint32_t d1);
+TN_API tn_key tn_generate_key(tn_key ik, uint32_t d0, uint32_t d1);
 
 /* tn_generate_key(TN_KEY_FIXED, device, seed). The seed is 32 bits, as in the paper: n jobs
  * that each pick a random seed share one with probability about n^2 / 2^33 (1% at ~9,300
  * jobs, more likely than not beyond ~77,000), so large farms should make whole keys from their
  * own entropy instead (tn_key_parse, teagen --key HEX). */
-tn_key tn_device_key(uint32_t device, uint32_t seed);
+TN_API tn_key tn_device_key(uint32_t device, uint32_t seed);
 
 /* Parse 32 hex digits (optionally "0x"-prefixed, optionally separated into four words of 8
  * digits by one ',' or ':' between each pair of words, the same character each time) into a
  * key; word 0 comes first. Returns TN_ERR_INVALID_ARGUMENT on anything else (white space,
  * repeated or missing separators, too few or too many digits). */
-tn_status tn_key_parse(const char *text, tn_key *key);
+TN_API tn_status tn_key_parse(const char *text, tn_key *key);
 
 /* Format a key as 32 lower-case hex digits, word 0 first, into buf (at least 33 bytes). */
-void tn_key_format(const tn_key *key, char buf[33]);
+TN_API void tn_key_format(const tn_key *key, char buf[33]);
 
 /* ---- counter streams --------------------------------------------------------------------- */
 
@@ -144,35 +156,35 @@ typedef struct tn_stream {
 
 /* Word `index` of the stream (block counter + index / 2, word index & 1). Rounds outside 1..64
  * are clamped into that range. */
-uint32_t tn_stream_word(const tn_stream *s, uint64_t index);
+TN_API uint32_t tn_stream_word(const tn_stream *s, uint64_t index);
 
 /* Fill out[0..n) with words offset..offset+n of the stream. threads = 0 uses every core; the
  * result never depends on threads. Block counters wrap modulo 2^64 (counter + index / 2); the
  * index range itself may not: offset + n above 2^64 is TN_ERR_OVERFLOW (likewise bytes and
  * doubles for the functions below). */
-tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t n,
-                      unsigned threads);
+TN_API tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t n,
+                             unsigned threads);
 
 /* Fill nbytes bytes starting at byte `offset` of the stream (little-endian words). */
-tn_status tn_fill_bytes(const tn_stream *s, uint64_t offset, void *out, size_t nbytes,
-                        unsigned threads);
+TN_API tn_status tn_fill_bytes(const tn_stream *s, uint64_t offset, void *out, size_t nbytes,
+                               unsigned threads);
 
 /* Floats in [0, 1): value i is tn_u32_to_float(word offset + i). */
-tn_status tn_fill_float(const tn_stream *s, uint64_t offset, float *out, size_t n,
-                        unsigned threads);
+TN_API tn_status tn_fill_float(const tn_stream *s, uint64_t offset, float *out, size_t n,
+                               unsigned threads);
 
 /* Doubles in [0, 1): value i uses block counter + offset + i, words x (low) and y (high):
  * ((uint64)y << 32 | x) >> 11, times 2^-53. */
-tn_status tn_fill_double(const tn_stream *s, uint64_t offset, double *out, size_t n,
-                         unsigned threads);
+TN_API tn_status tn_fill_double(const tn_stream *s, uint64_t offset, double *out, size_t n,
+                                unsigned threads);
 
 /* (w >> 8) * 2^-24: exact, in [0, 1), identical on every backend. */
-float tn_u32_to_float(uint32_t w);
+TN_API float tn_u32_to_float(uint32_t w);
 /* (w >> 11) * 2^-53: exact, in [0, 1). */
-double tn_u64_to_double(uint64_t w);
+TN_API double tn_u64_to_double(uint64_t w);
 
 /* The number of threads that threads = 0 means (the online processor count). */
-unsigned tn_default_threads(void);
+TN_API unsigned tn_default_threads(void);
 
 /* Vector variants. The hot loops (stream fills, noise fills) are compiled once per instruction
  * set the build targets: "scalar" (the plain reference code, always present), "baseline"
@@ -180,15 +192,15 @@ unsigned tn_default_threads(void);
  * the same bits. The best one the CPU runs is used, unless the environment variable TEANOISE_ISA
  * names another runnable one (for tests, benchmarks and bug reports; an unknown or unrunnable
  * name is ignored). */
-const char *tn_isa_name(void); /* the variant in use */
+TN_API const char *tn_isa_name(void); /* the variant in use */
 /* 1: built in and runnable here; 0: built in or known but not runnable; -1: unknown name. */
-int tn_isa_available(const char *name);
+TN_API int tn_isa_available(const char *name);
 /* The name of variant i if this build contains it, else NULL (i from 0 up to 8). */
-const char *tn_isa_variant(unsigned i);
+TN_API const char *tn_isa_variant(unsigned i);
 /* Use variant `name` from now on (NULL: the best runnable one again). TN_ERR_INVALID_ARGUMENT
  * for an unknown name, TN_ERR_UNSUPPORTED when this build or CPU cannot run it. Not thread-safe:
  * call it while no other thread is inside the library. */
-tn_status tn_isa_select(const char *name);
+TN_API tn_status tn_isa_select(const char *name);
 
 /* Progress of a long call. The library calls fn(ctx, done, total) as work completes: done counts
  * finished units out of total (the call documents its unit), never decreases, and the last call
@@ -244,20 +256,20 @@ typedef struct tn_noise_params {
  * suit gradient noise and fBm (indistinguishable from 16 there); white noise, whose hashes are
  * the values themselves, needs 5 for a flat spectrum and wants TN_ROUNDS_WHITE_DEFAULT (6),
  * which is what teagen noise white uses. */
-void tn_noise_params_default(tn_noise_params *p);
+TN_API void tn_noise_params_default(tn_noise_params *p);
 
 /* Check parameters; TN_OK or the reason they are unusable. */
-tn_status tn_noise_params_check(const tn_noise_params *p);
+TN_API tn_status tn_noise_params_check(const tn_noise_params *p);
 
 /* Point functions. Parameters must pass tn_noise_params_check (they are not re-checked here;
  * out-of-range rounds are clamped into 1..64). Coordinates are lattice units: one integer cell
  * per unit. Accurate for |coordinate| < 2^20 (float resolution). */
-float tn_white2(const tn_noise_params *p, float x, float y);
-float tn_white3(const tn_noise_params *p, float x, float y, float z);
-float tn_gradient2(const tn_noise_params *p, float x, float y);
-float tn_gradient3(const tn_noise_params *p, float x, float y, float z);
-float tn_fbm2(const tn_noise_params *p, float x, float y);
-float tn_fbm3(const tn_noise_params *p, float x, float y, float z);
+TN_API float tn_white2(const tn_noise_params *p, float x, float y);
+TN_API float tn_white3(const tn_noise_params *p, float x, float y, float z);
+TN_API float tn_gradient2(const tn_noise_params *p, float x, float y);
+TN_API float tn_gradient3(const tn_noise_params *p, float x, float y, float z);
+TN_API float tn_fbm2(const tn_noise_params *p, float x, float y);
+TN_API float tn_fbm3(const tn_noise_params *p, float x, float y, float z);
 
 /* A regular grid of sample positions: sample (i, j), 0 <= i < width, 0 <= j < height, is taken
  * at x = x0 + (float)i * dx, y = y0 + (float)j * dy and, for 3D noise, at z. Each operation is
@@ -270,17 +282,18 @@ typedef struct tn_grid {
 } tn_grid;
 
 /* A grid of width x height samples, dx = dy = scale, from (0, 0); dims 2. */
-tn_grid tn_grid_make(uint32_t width, uint32_t height, float scale);
+TN_API tn_grid tn_grid_make(uint32_t width, uint32_t height, float scale);
 
 /* Fill out[j * width + i] with noise of `kind` at grid sample (i, j). Equal, bit for bit, to
  * the point functions at the same coordinates; threads = 0 uses every core. Sizes are limited
  * to 2^24 per side and 2^34 samples in all (TN_ERR_OVERFLOW). */
-tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
-                        float *out, unsigned threads);
+TN_API tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
+                               float *out, unsigned threads);
 
 /* tn_noise_fill reporting its progress in samples (done of width * height). */
-tn_status tn_noise_fill_progress(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
-                                 float *out, unsigned threads, const tn_progress *progress);
+TN_API tn_status tn_noise_fill_progress(const tn_noise_params *p, tn_noise_kind kind,
+                                        const tn_grid *g, float *out, unsigned threads,
+                                        const tn_progress *progress);
 
 /* ---- image and data files ---------------------------------------------------------------- */
 
@@ -297,7 +310,7 @@ typedef enum tn_format {
 } tn_format;
 
 /* The format named by a path's extension (.png .exr .pgm .npy .raw), or TN_FORMAT_NONE. */
-tn_format tn_format_from_path(const char *path);
+TN_API tn_format tn_format_from_path(const char *path);
 
 /* An image of width x height pixels with 1 (grey) or 3 (RGB) interleaved float channels. */
 typedef struct tn_image {
@@ -314,11 +327,12 @@ typedef struct tn_image {
  * known format), TN_ERR_OVERFLOW (too large for the format). Then the statuses of
  * tn_output_open() and tn_output_write(), and TN_ERR_LIBPNG, TN_ERR_OPENEXR, TN_ERR_NOMEM. A
  * failure leaves no partial file and an existing target intact. */
-tn_status tn_write_image(const char *path, tn_format format, const tn_image *img, unsigned bits);
+TN_API tn_status tn_write_image(const char *path, tn_format format, const tn_image *img,
+                                unsigned bits);
 
 /* tn_write_image reporting its progress in rows (done of img->height) as they are encoded. */
-tn_status tn_write_image_progress(const char *path, tn_format format, const tn_image *img,
-                                  unsigned bits, const tn_progress *progress);
+TN_API tn_status tn_write_image_progress(const char *path, tn_format format, const tn_image *img,
+                                         unsigned bits, const tn_progress *progress);
 
 /* ---- output files ------------------------------------------------------------------------ */
 /* The library's one way of writing a file, open to programs for their own data: a failed or
@@ -345,37 +359,37 @@ typedef struct tn_output tn_output;
  * TN_ERR_NOT_DIRECTORY, TN_ERR_IS_DIRECTORY, TN_ERR_PERMISSION, TN_ERR_READ_ONLY,
  * TN_ERR_NAME_TOO_LONG, TN_ERR_SYMLINK_LOOP, TN_ERR_NO_READER, TN_ERR_BAD_DESCRIPTOR,
  * TN_ERR_DISK_FULL, TN_ERR_NOMEM or TN_ERR_IO; then *out is NULL and nothing was created. */
-tn_status tn_output_open(tn_output **out, const char *path);
+TN_API tn_status tn_output_open(tn_output **out, const char *path);
 
 /* An output writing in place to the open descriptor fd, which stays open afterwards (the output
  * writes through a duplicate). TN_ERR_BAD_DESCRIPTOR if fd is not open for writing. */
-tn_status tn_output_open_fd(tn_output **out, int fd);
+TN_API tn_status tn_output_open_fd(tn_output **out, int fd);
 
 /* Append n bytes (buffered). The first failure is kept: later writes and the commit return it.
  * Statuses: TN_ERR_DISK_FULL (ENOSPC, EDQUOT), TN_ERR_NO_READER (the pipe's reader went away;
  * SIGPIPE must be ignored or handled to see it), TN_ERR_FILE_TOO_LARGE, TN_ERR_BAD_DESCRIPTOR,
  * TN_ERR_IO. */
-tn_status tn_output_write(tn_output *o, const void *data, size_t n);
+TN_API tn_status tn_output_write(tn_output *o, const void *data, size_t n);
 
 /* Encode an image into o (which must not have been written yet, for the formats to be valid
  * files), as tn_write_image does; progress in rows as for tn_write_image_progress (may be NULL).
  * TN_FORMAT_NONE takes the format from the path o was opened with (TN_ERR_FORMAT for a
  * descriptor). A failure makes o fail: its commit returns the status. */
-tn_status tn_output_write_image(tn_output *o, tn_format format, const tn_image *img,
-                                unsigned bits, const tn_progress *progress);
+TN_API tn_status tn_output_write_image(tn_output *o, tn_format format, const tn_image *img,
+                                       unsigned bits, const tn_progress *progress);
 
 /* Flush, sync and rename the temporary file into place (in place: flush), then free o. On any
  * failure, also an earlier write's, the temporary file is removed and the status returned. NULL
  * gives TN_ERR_INVALID_ARGUMENT. */
-tn_status tn_output_commit(tn_output *o);
+TN_API tn_status tn_output_commit(tn_output *o);
 
 /* Throw the data away: close, remove the temporary file, free o. Accepts NULL. */
-void tn_output_abort(tn_output *o);
+TN_API void tn_output_abort(tn_output *o);
 
 /* The temporary file's path while o has one (NULL when written in place); valid until o is
  * committed or aborted. A program that dies on a signal may unlink() it from its handler, so
  * that even an interrupted run leaves nothing behind. */
-const char *tn_output_temp_path(const tn_output *o);
+TN_API const char *tn_output_temp_path(const tn_output *o);
 
 /* ---- OpenCL backend ---------------------------------------------------------------------- */
 /* TN_SECTION_OPENCL_BEGIN (owned by cl/) */
@@ -437,12 +451,12 @@ typedef struct tn_cl_device_info {
 } tn_cl_device_info;
 
 /* 1 if this library was built with OpenCL, else 0. */
-int tn_cl_available(void);
+TN_API int tn_cl_available(void);
 
 /* Describe the devices: up to cap entries into out (may be NULL when cap is 0) and the total in
  * *count. No OpenCL platform is not an error: *count is 0. */
-tn_status tn_cl_list_devices(tn_cl_id_mode mode, tn_cl_device_info *out, unsigned cap,
-                             unsigned *count);
+TN_API tn_status tn_cl_list_devices(tn_cl_id_mode mode, tn_cl_device_info *out, unsigned cap,
+                                    unsigned *count);
 
 /* Context options. Start from tn_cl_params_default(). */
 typedef struct tn_cl_params {
@@ -455,37 +469,37 @@ typedef struct tn_cl_params {
                                 0 = 64 on CPUs, 2 elsewhere */
 } tn_cl_params;
 
-void tn_cl_params_default(tn_cl_params *p);
+TN_API void tn_cl_params_default(tn_cl_params *p);
 
 /* An open set of devices, each with its own OpenCL context, queues and program. */
 typedef struct tn_cl_context tn_cl_context;
 
 /* Open the devices of p (NULL = defaults). TN_ERR_NO_DEVICE when there is none or an index is
  * not in the list. Programs are built on first use, or by tn_cl_build(). */
-tn_status tn_cl_context_create(tn_cl_context **out, const tn_cl_params *p);
-void tn_cl_context_free(tn_cl_context *ctx); /* accepts NULL */
+TN_API tn_status tn_cl_context_create(tn_cl_context **out, const tn_cl_params *p);
+TN_API void tn_cl_context_free(tn_cl_context *ctx); /* accepts NULL */
 
 /* Build the programs now (else the first generating call does). TN_ERR_CL_BUILD: see
  * tn_cl_build_log(). A failed build is not retried by this context. */
-tn_status tn_cl_build(tn_cl_context *ctx);
+TN_API tn_status tn_cl_build(tn_cl_context *ctx);
 
 /* The log of a failed build, with the device it came from; "" when none. Owned by ctx. */
-const char *tn_cl_build_log(const tn_cl_context *ctx);
+TN_API const char *tn_cl_build_log(const tn_cl_context *ctx);
 
 /* The last failed OpenCL call in ctx: its OpenCL error code (0 if none) and, when call is not
  * NULL, its name ("clBuildProgram", ...). */
-int tn_cl_last_error(const tn_cl_context *ctx, const char **call);
+TN_API int tn_cl_last_error(const tn_cl_context *ctx, const char **call);
 
 /* The name of an OpenCL error code ("CL_OUT_OF_RESOURCES"), or "unknown OpenCL error". */
-const char *tn_cl_error_name(int code);
+TN_API const char *tn_cl_error_name(int code);
 
-unsigned tn_cl_device_count(const tn_cl_context *ctx);
+TN_API unsigned tn_cl_device_count(const tn_cl_context *ctx);
 /* Device i of the context (0 <= i < count, in the order opened). */
-tn_status tn_cl_device(const tn_cl_context *ctx, unsigned i, tn_cl_device_info *info);
+TN_API tn_status tn_cl_device(const tn_cl_context *ctx, unsigned i, tn_cl_device_info *info);
 
 /* Output per launch (and size of each of the two device buffers per device); rounded to whole
  * work-groups, clamped to what the devices allow. */
-tn_status tn_cl_set_chunk_bytes(tn_cl_context *ctx, size_t bytes);
+TN_API tn_status tn_cl_set_chunk_bytes(tn_cl_context *ctx, size_t bytes);
 
 /* `device` in the generating calls: a context device index (mode a: that device alone) or: */
 #define TN_CL_ALL (~0u) /* every device, the output split by counter range (mode b) */
@@ -496,8 +510,8 @@ tn_status tn_cl_set_chunk_bytes(tn_cl_context *ctx, size_t bytes);
  * overlaps the previous chunk's read-back into out; with TN_CL_ALL the chunks go to the devices
  * in turn, none larger than an equal share, so every device takes part. Devices whose memory is
  * host memory (CPUs) write the bulk in place, straight into out. */
-tn_status tn_cl_fill_bytes(tn_cl_context *ctx, unsigned device, const tn_stream *s,
-                           uint64_t offset, void *out, size_t nbytes);
+TN_API tn_status tn_cl_fill_bytes(tn_cl_context *ctx, unsigned device, const tn_stream *s,
+                                  uint64_t offset, void *out, size_t nbytes);
 
 /* Called with the stream's bytes in order, a chunk at a time; data is valid during the call. A
  * status other than TN_OK stops the generation and is returned. */
@@ -505,8 +519,8 @@ typedef tn_status (*tn_cl_sink)(void *user, const void *data, size_t n);
 
 /* As tn_cl_fill_bytes(), handing the bytes to sink instead: while sink writes one chunk, the
  * devices compute and read back the next ones. */
-tn_status tn_cl_generate(tn_cl_context *ctx, unsigned device, const tn_stream *s,
-                         uint64_t offset, uint64_t nbytes, tn_cl_sink sink, void *user);
+TN_API tn_status tn_cl_generate(tn_cl_context *ctx, unsigned device, const tn_stream *s,
+                                uint64_t offset, uint64_t nbytes, tn_cl_sink sink, void *user);
 
 /* Many requests, few launches: the calls of tn_cl_fill_bytes() queued without waiting on each.
  * tn_cl_batch_add() checks a request as tn_cl_fill_bytes() does and queues it (out must stay
@@ -521,16 +535,16 @@ tn_status tn_cl_generate(tn_cl_context *ctx, unsigned device, const tn_stream *s
  * to the devices in turn, in about equal shares. Devices whose memory is host memory (CPUs) run
  * the requests one by one in place (tn_cl_fill_bytes), where launches are cheap. */
 typedef struct tn_cl_batch tn_cl_batch;
-tn_status tn_cl_batch_create(tn_cl_context *ctx, unsigned device, tn_cl_batch **out);
-void tn_cl_batch_free(tn_cl_batch *b); /* accepts NULL; the context must still be open */
-tn_status tn_cl_batch_add(tn_cl_batch *b, const tn_stream *s, uint64_t offset, void *out,
-                          size_t nbytes);
-tn_status tn_cl_batch_run(tn_cl_batch *b);
+TN_API tn_status tn_cl_batch_create(tn_cl_context *ctx, unsigned device, tn_cl_batch **out);
+TN_API void tn_cl_batch_free(tn_cl_batch *b); /* accepts NULL; the context must still be open */
+TN_API tn_status tn_cl_batch_add(tn_cl_batch *b, const tn_stream *s, uint64_t offset, void *out,
+                                 size_t nbytes);
+TN_API tn_status tn_cl_batch_run(tn_cl_batch *b);
 
 /* A noise image, equal to tn_noise_fill() (the same argument checks and statuses); with
  * TN_CL_ALL the rows are dealt to the devices. */
-tn_status tn_cl_noise_fill(tn_cl_context *ctx, unsigned device, const tn_noise_params *p,
-                           tn_noise_kind kind, const tn_grid *g, float *out);
+TN_API tn_status tn_cl_noise_fill(tn_cl_context *ctx, unsigned device, const tn_noise_params *p,
+                                  tn_noise_kind kind, const tn_grid *g, float *out);
 
 /* Benchmarks: kernels only, timed by OpenCL profiling events; nothing is read back. */
 typedef enum tn_cl_bench_kernel {
@@ -559,8 +573,8 @@ typedef struct tn_cl_bench_result {
 
 /* Run the calls on `device` (or spread round-robin over all with TN_CL_ALL), after one untimed
  * warm-up launch per device. */
-tn_status tn_cl_bench(tn_cl_context *ctx, unsigned device, const tn_cl_bench_params *p,
-                      tn_cl_bench_result *r);
+TN_API tn_status tn_cl_bench(tn_cl_context *ctx, unsigned device, const tn_cl_bench_params *p,
+                             tn_cl_bench_result *r);
 /* TN_SECTION_OPENCL_END */
 
 /* ---- fog renderer ------------------------------------------------------------------------ */
@@ -586,46 +600,46 @@ typedef struct tn_render_scene tn_render_scene;   /* the built scene (opaque) */
 /* Parameters, created with the defaults: 1080x720, the paper's camera (eye (7, 9.2, -6), at
  * (0, 4, 0), 60 degrees vertical), fog on with fBm of 4 octaves, step 0.05, density 0.6, jitter on,
  * fog-free shadow rays, key TN_KEY_FIXED, 4 rounds, 1 sample per pixel, every core. */
-tn_status tn_render_params_create(tn_render_params **out);
-void tn_render_params_free(tn_render_params *p);
-void tn_render_params_default(tn_render_params *p);
+TN_API tn_status tn_render_params_create(tn_render_params **out);
+TN_API void tn_render_params_free(tn_render_params *p);
+TN_API void tn_render_params_default(tn_render_params *p);
 
 /* Setters check their values and leave p unchanged when they fail. Sizes 1..TN_RENDER_MAX_SIDE
  * per side and at most TN_RENDER_MAX_PIXELS (TN_ERR_INVALID_ARGUMENT for 0, TN_ERR_OVERFLOW
  * beyond). */
-tn_status tn_render_set_size(tn_render_params *p, uint32_t width, uint32_t height);
-void tn_render_get_size(const tn_render_params *p, uint32_t *width, uint32_t *height);
+TN_API tn_status tn_render_set_size(tn_render_params *p, uint32_t width, uint32_t height);
+TN_API void tn_render_get_size(const tn_render_params *p, uint32_t *width, uint32_t *height);
 /* Finite eye and target, each coordinate within +-TN_RENDER_COORD_MAX, not equal and not
  * straight above one another; vfov in [1, 170]. */
-tn_status tn_render_set_camera(tn_render_params *p, const float eye[3], const float at[3],
-                               float vfov_degrees);
+TN_API tn_status tn_render_set_camera(tn_render_params *p, const float eye[3], const float at[3],
+                                      float vfov_degrees);
 /* Fog on or off; step in [TN_RENDER_STEP_MIN, TN_RENDER_STEP_MAX] world units (checked either
  * way). */
-tn_status tn_render_set_fog(tn_render_params *p, int enabled, float step);
+TN_API tn_status tn_render_set_fog(tn_render_params *p, int enabled, float step);
 /* TN_NOISE_GRADIENT or TN_NOISE_FBM with 1..16 octaves (ignored for gradient). */
-tn_status tn_render_set_fog_noise(tn_render_params *p, tn_noise_kind kind, unsigned octaves);
+TN_API tn_status tn_render_set_fog_noise(tn_render_params *p, tn_noise_kind kind, unsigned octaves);
 /* Extinction per world unit where the noise density is 1, in (0, 1000]. */
-tn_status tn_render_set_fog_density(tn_render_params *p, float density);
+TN_API tn_status tn_render_set_fog_density(tn_render_params *p, float density);
 /* Jittered march start per pixel (from TEA) instead of mid-step samples. */
-tn_status tn_render_set_jitter(tn_render_params *p, int enabled);
+TN_API tn_status tn_render_set_jitter(tn_render_params *p, int enabled);
 /* Let shadow rays through the fog attenuate the light (the paper's shadows ignore the fog). */
-tn_status tn_render_set_fog_shadows(tn_render_params *p, int enabled);
+TN_API tn_status tn_render_set_fog_shadows(tn_render_params *p, int enabled);
 /* Key and TEA rounds (1..64) of every hash: fog, textures and jitter. */
-tn_status tn_render_set_key(tn_render_params *p, const tn_key *key, unsigned rounds);
+TN_API tn_status tn_render_set_key(tn_render_params *p, const tn_key *key, unsigned rounds);
 /* Samples per pixel, 1..TN_RENDER_MAX_SPP; beyond 1 they are TEA-jittered in the pixel. */
-tn_status tn_render_set_spp(tn_render_params *p, unsigned spp);
+TN_API tn_status tn_render_set_spp(tn_render_params *p, unsigned spp);
 /* A moving camera: frame `frame` of `frames` orbits the eye about the vertical axis through the
  * target, a full turn over `frames` (0 = the camera as set); the frame also picks the jitter. */
-tn_status tn_render_set_path(tn_render_params *p, uint32_t frame, uint32_t frames);
+TN_API tn_status tn_render_set_path(tn_render_params *p, uint32_t frame, uint32_t frames);
 /* Threads, 0 (every core) .. 256. */
-tn_status tn_render_set_threads(tn_render_params *p, unsigned threads);
+TN_API tn_status tn_render_set_threads(tn_render_params *p, unsigned threads);
 /* Report the progress of each tn_render_frame() in pixels (done of width * height) as its
  * tiles finish; the callback and its context are copied. NULL (the default) reports nothing. */
-tn_status tn_render_set_progress(tn_render_params *p, const tn_progress *progress);
+TN_API tn_status tn_render_set_progress(tn_render_params *p, const tn_progress *progress);
 
 /* Build the scene (Embree device, geometry, textures from the parameters' key and rounds). */
-tn_status tn_render_scene_create(tn_render_scene **out, const tn_render_params *p);
-void tn_render_scene_free(tn_render_scene *s);
+TN_API tn_status tn_render_scene_create(tn_render_scene **out, const tn_render_params *p);
+TN_API void tn_render_scene_free(tn_render_scene *s);
 
 typedef struct tn_render_stats {
     uint64_t rays;      /* Embree queries: camera, reflected, refracted and shadow rays */
@@ -635,11 +649,11 @@ typedef struct tn_render_stats {
 /* Render into rgb: width * height pixels, row 0 at the top, 3 linear floats each; nfloats is
  * the buffer's length and must be at least width * height * 3. stats may be NULL. A scene is
  * used by one call at a time (a key or rounds unlike the scene's rebuild its textures). */
-tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *rgb,
-                          size_t nfloats, tn_render_stats *stats);
+TN_API tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *rgb,
+                                 size_t nfloats, tn_render_stats *stats);
 
 /* Clamp linear values to [0, 1] and apply the sRGB transfer curve, in place (for PNG). */
-void tn_render_encode_srgb(float *rgb, size_t nfloats);
+TN_API void tn_render_encode_srgb(float *rgb, size_t nfloats);
 /* TN_SECTION_RENDER_END */
 
 #ifdef __cplusplus

@@ -16,6 +16,9 @@ fail() { echo "install: $*" >&2; echo "install: $passed passed, 1 failed"; exit 
 [ "$(readlink "$lib/libteanoise.so")" = "$(readlink "$lib/libteanoise.so.0")" ] || fail "soname links"
 objdump -p "$lib/libteanoise.so" | grep -q 'SONAME *libteanoise.so.0' || fail "soname"
 passed=$((passed + 1))
+# The installed libraries export exactly what the installed headers declare TN_API.
+bash "$src/tests/exports_test.sh" "$stage/opt/teanoise" || fail "exported symbols (above)"
+passed=$((passed + 1))
 cd "$stage"
 cc ${TN_CC_FLAGS:-} -std=c99 -Wall -Wextra -Wpedantic "$src/docs/example.c" $(pc --cflags teanoise) \
    $(pc --libs teanoise) -Wl,-rpath,"$lib" -o example_shared || fail "shared build"

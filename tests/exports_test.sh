@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Each shared library exports exactly the API of its public headers: the functions and data
+# declared TN_API there, nothing else (no tn__ internals), and every function or data
+# declaration of those headers carries TN_API (an unmarked one would be hidden, and missing
+# from both sides of the comparison).
+#
+#   bash tests/exports_test.sh ROOT    ROOT holds include/ and lib/: an install prefix, or the
+#                                      source tree after make
+# Prints "exports: N passed, 0 failed" or fails, naming the symbols that differ.
+set -euo pipefail
+root=${1:?usage: exports_test.sh ROOT}
+
+# Public header (under include/) and the shared library (under lib/) that exports its TN_API
+# declarations. Several headers may share a library. A pair whose header and library are both
+# absent is skipped (a part not built, such as one that needs Embree); one without the other
+# fails.
+pairs=(
+  "teanoise.h libteanoise.so"
+)
+
+passed=0
+fail() { echo "exports: $*" >&2; echo "exports: $passed passed, 1 failed"; exit 1; }
+
+# The declarations of a header, one per line as "API|UNMARKED name": comments, the
+# `#ifdef __cplusplus` blocks (extern "C" and its brace), the other preprocessor lines (with
+# their continuations) and every brace block (struct and enum bodies, inline function bodies)
+# removed, then every statement up to ';' that declares a function (has a parameter list) or
+# extern data. typedefs and static (inline) functions declare nothing a library exports.
+decls() {
+  perl -0777 -ne '
+    s{/\*.*?\*/}{ }gs; s{//[^\n]*}{}g;
+    s{^[ \t]*#[ \t]*ifdef[ \t]+__cplusplus\b.*?^[ \t]*#[ \t]*endif[^\n]*}{}gms;
+    s{^[ \t]*#(?:[^\n]*\\\n)*[^\n]*}{}mg;
+    1 while s{\{[^{}]*\}}{;}gs;
+    for my $d (split /;/) {
+      $d =~ s/^\s+|\s+$//g;
+      next if $d eq "" || $d =~ /^(typedef|static)\b/;
+      my $api = $d =~ s/\bTN_API\b//g;
+      my $name;
+      if ($d =~ /(\w+)\s*\(/) { $name = $1; }
+      elsif ($d =~ /\bextern\b/) { $d =~ s/\[.*//s; $d =~ s/=.*//s; ($name) = $d =~ /(\w+)\s*$/; }
+      else { next; }
+      print(($api ? "API" : "UNMARKED"), " $name\n");
+    }' "$1"
+}
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+want=$tmp/want got=$tmp/got
+libs=$(printf '%s\n' "${pairs[@]}" | awk '{print $2}' | sort -u)
+for lib in $libs; do
+  : > "$want"
+  present=0
+  for pair in "${pairs[@]}"; do
+    set -- $pair
+    [ "$2" = "$lib" ] || continue
+    h=$root/include/$1
+    if [ ! -f "$h" ]; then
+      [ ! -e "$root/lib/$lib" ] || fail "$lib is there but its header $1 is not"
+      continue
+    fi
+    [ -e "$root/lib/$lib" ] || fail "$1 is there but its library $lib is not"
+    present=1
+    unmarked=$(decls "$h" | awk '$1 == "UNMARKED" {print $2}')
+    [ -z "$unmarked" ] || fail "$1 declares without TN_API: $(echo $unmarked)"
+    decls "$h" | awk '{print $2}' >> "$want"
+  done
+  [ $present = 1 ] || continue
+  sort -u -o "$want" "$want"
+  [ -s "$want" ] || fail "no TN_API declarations found for $lib (parser broken?)"
+  # Defined dynamic symbols: functions, data and indirect functions; the linker's own (_init,
+  # _end, ...) are not ours but absolute or section markers, and do not appear with a version
+  # script that names no globals.
+  nm -D --defined-only "$root/lib/$lib" | awk '{print $NF}' | sort -u > "$got"
+  extra=$(comm -13 "$want" "$got")
+  missing=$(comm -23 "$want" "$got")
+  [ -z "$extra$missing" ] || fail "$lib${extra:+ exports what no header declares: $(echo $extra);}${missing:+ does not export: $(echo $missing)}"
+  passed=$((passed + 1))
+done
+[ $passed -gt 0 ] || fail "no library found under $root/lib"
+echo "exports: $passed passed, 0 failed"
