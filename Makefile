@@ -8,7 +8,7 @@
 #   make stats | figures    statistics and the paper's figures
 #   make fuzz [FUZZ_TIME=s] libFuzzer runs of the parsers (clang; not part of check)
 #   make deps               install the Debian packages the build needs (needs root)
-#   make install/uninstall  honour DESTDIR, PREFIX (and LIBDIR, INCLUDEDIR, PKGCONFIGDIR)
+#   make install/uninstall  honour DESTDIR, PREFIX (and LIBDIR, INCLUDEDIR, PKGCONFIGDIR, MANDIR)
 #   WITH_OPENCL=0 / WITH_EMBREE=0 build without those parts (default: on when found)
 
 .DEFAULT_GOAL := all
@@ -178,6 +178,9 @@ CMAKE_SED = sed -e 's|@CMAKE_TO_PREFIX@|$(call rel,$(CMAKEDIR),$(PREFIX))|' \
 	    -e 's|@RENDER_LIBS_CMAKE@|$(subst $(space),;,$(strip $(RENDER_DEPLIBS)))|'
 space := $(subst ,, )
 
+# The pages' footer names the version being installed (the sources say only "teanoise").
+MAN_SED = sed -e '/^\.TH /s/"teanoise"/"teanoise $(VERSION)"/'
+
 # Programs link the static library so they run from the build tree without installing.
 $(TEAGEN): $(CLI_OBJS) $(STATIC_LIB)
 	$(CC) $(ALL_LDFLAGS) -o $@ $(CLI_OBJS) $(STATIC_LIB) $(LIB_DEPLIBS)
@@ -198,6 +201,9 @@ install: all
 	$(CMAKE_SED) lib/cmake/teanoiseConfig.cmake.in > $(DESTDIR)$(CMAKEDIR)/teanoiseConfig.cmake
 	$(CMAKE_SED) lib/cmake/teanoiseConfigVersion.cmake.in \
 	    > $(DESTDIR)$(CMAKEDIR)/teanoiseConfigVersion.cmake
+	install -d $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3
+	$(MAN_SED) man/teagen.1 > $(DESTDIR)$(MANDIR)/man1/teagen.1
+	$(MAN_SED) man/teanoise.3 > $(DESTDIR)$(MANDIR)/man3/teanoise.3
 
 uninstall:
 	rm -f $(DESTDIR)$(CMAKEDIR)/teanoiseConfig.cmake $(DESTDIR)$(CMAKEDIR)/teanoiseConfigVersion.cmake
@@ -206,7 +212,8 @@ uninstall:
 	      $(DESTDIR)$(LIBDIR)/libteanoise.a \
 	      $(DESTDIR)$(LIBDIR)/$(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/$(SONAME) \
 	      $(DESTDIR)$(LIBDIR)/libteanoise.so $(DESTDIR)$(PKGCONFIGDIR)/teanoise.pc \
-	      $(DESTDIR)$(BINDIR)/teagen
+	      $(DESTDIR)$(BINDIR)/teagen \
+	      $(DESTDIR)$(MANDIR)/man1/teagen.1 $(DESTDIR)$(MANDIR)/man3/teanoise.3
 
 # The main job: demo noise images and a raw sample into out/.
 demo: all

@@ -2,10 +2,11 @@
 # Install the Debian 12 packages teanoise needs, if any is missing. Runs as root, or through
 # sudo when available. Safe to run again: it does nothing when everything is there.
 set -euo pipefail
-# clang and its runtime libraries (libFuzzer) are for `make fuzz` only.
+# clang and its runtime libraries (libFuzzer) are for `make fuzz` only; groff-base renders the
+# manual pages in make check.
 packages=(build-essential pkg-config libpng-dev libopenexr-dev check libfftw3-dev
           ocl-icd-opencl-dev opencl-headers pocl-opencl-icd libembree-dev dieharder python3
-          clang libclang-rt-14-dev)
+          groff-base clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -6,9 +6,9 @@
 #
 #   bash tests/exports_test.sh ROOT    ROOT holds include/ and lib/: an install prefix, or the
 #                                      source tree after make
+#   bash tests/exports_test.sh --names HEADER   only list HEADER's TN_API names (man_test.sh)
 # Prints "exports: N passed, 0 failed" or fails, naming the symbols that differ.
 set -euo pipefail
-root=${1:?usage: exports_test.sh ROOT}
 
 # Public header (under include/) and the shared library (under lib/) that exports its TN_API
 # declarations. Several headers may share a library. A pair whose header and library are both
@@ -44,6 +44,11 @@ decls() {
     }' "$1"
 }
 
+if [ "${1:-}" = --names ]; then
+  decls "${2:?usage: exports_test.sh --names HEADER}" | awk '$1 == "API" {print $2}'
+  exit 0
+fi
+root=${1:?usage: exports_test.sh ROOT}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 want=$tmp/want got=$tmp/got
@@ -68,9 +73,7 @@ for lib in $libs; do
   [ $present = 1 ] || continue
   sort -u -o "$want" "$want"
   [ -s "$want" ] || fail "no TN_API declarations found for $lib (parser broken?)"
-  # Defined dynamic symbols: functions, data and indirect functions; the linker's own (_init,
-  # _end, ...) are not ours but absolute or section markers, and do not appear with a version
-  # script that names no globals.
+  # Every defined dynamic symbol counts, whatever its type (function, data, indirect function).
   nm -D --defined-only "$root/lib/$lib" | awk '{print $NF}' | sort -u > "$got"
   extra=$(comm -13 "$want" "$got")
   missing=$(comm -23 "$want" "$got")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Install into a staging folder, then build and run the README's example against it through
-# pkg-config, static and shared. Prints "install: N passed, 0 failed" or fails.
+# Install into a staging folder, then check the exported symbols (exports_test.sh) and the
+# manual pages, build and run the README's example against it through pkg-config, static and
+# shared, and through CMake, and uninstall. Prints "install: N passed, 0 failed" or fails.
 set -euo pipefail
 src=$(cd "${TN_SRCDIR:-.}" && pwd)
 stage=$(mktemp -d)
@@ -18,6 +19,18 @@ objdump -p "$lib/libteanoise.so" | grep -q 'SONAME *libteanoise.so.0' || fail "s
 passed=$((passed + 1))
 # The installed libraries export exactly what the installed headers declare TN_API.
 bash "$src/tests/exports_test.sh" "$stage/opt/teanoise" || fail "exported symbols (above)"
+passed=$((passed + 1))
+# The manual pages, with the version in their footer, render without a warning.
+command -v groff >/dev/null || fail "groff not found (bash .ci/deps.sh installs groff-base)"
+version=$("$stage/opt/teanoise/bin/teagen" --version | awk '{print $2}')
+for page in man1/teagen.1 man3/teanoise.3; do
+  f=$stage/opt/teanoise/share/man/$page
+  [ -f "$f" ] || fail "$page not installed"
+  grep -q "^\.TH .*\"teanoise $version\"" "$f" || fail "$page: .TH does not name teanoise $version"
+  warn=$(groff -man -Tutf8 -ww -z "$f" 2>&1) || fail "$page: groff failed: $warn"
+  [ -z "$warn" ] || fail "$page: groff warns: $warn"
+  [ "$(groff -man -Tutf8 "$f" 2>/dev/null | grep -c .)" -gt 50 ] || fail "$page renders almost empty"
+done
 passed=$((passed + 1))
 cd "$stage"
 cc ${TN_CC_FLAGS:-} -std=c99 -Wall -Wextra -Wpedantic "$src/docs/example.c" $(pc --cflags teanoise) \
