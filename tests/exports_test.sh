@@ -73,8 +73,11 @@ for lib in $libs; do
   [ $present = 1 ] || continue
   sort -u -o "$want" "$want"
   [ -s "$want" ] || fail "no TN_API declarations found for $lib (parser broken?)"
-  # Every defined dynamic symbol counts, whatever its type (function, data, indirect function).
-  nm -D --defined-only "$root/lib/$lib" | awk '{print $NF}' | sort -u > "$got"
+  # Every defined dynamic symbol counts, whatever its type (function, data, indirect function),
+  # except the ODR indicator AddressSanitizer gives each exported global (SANITIZE=1 builds:
+  # __odr_asan.tn_key_fixed), which belongs to the instrumentation, not to the API.
+  nm -D --defined-only "$root/lib/$lib" | awk '$NF !~ /^__odr_asan\./ {print $NF}' |
+    sort -u > "$got"
   extra=$(comm -13 "$want" "$got")
   missing=$(comm -23 "$want" "$got")
   [ -z "$extra$missing" ] || fail "$lib${extra:+ exports what no header declares: $(echo $extra);}${missing:+ does not export: $(echo $missing)}"
