@@ -86,11 +86,11 @@ LIB_DEPLIBS += -lembree3
 endif
 
 ALL_CFLAGS = $(WARNFLAGS) $(OPTFLAGS) $(BASEFLAGS) $(SANFLAGS) $(FEATURE_DEFS) $(PNG_CFLAGS) $(CFLAGS)
-# The libraries' objects: a shared library exports only the declarations its public headers mark
-# TN_API (tests/exports_test.sh checks it). Programs linking the static library still reach the
-# internals, as the tests do.
-LIB_VISIBILITY := -fvisibility=hidden
 ALL_LDFLAGS = $(SANFLAGS) -pthread $(LDFLAGS)
+# The library's objects are compiled hidden, so that a shared library exports only what its
+# public headers mark TN_API (tests/exports_test.sh). Programs that link the static library, as
+# the tests do, still reach the internals.
+LIB_VISIBILITY := -fvisibility=hidden
 
 BUILD := build
 OBJDIR := $(BUILD)/obj
@@ -126,7 +126,8 @@ $(LIB_OBJS): ALL_CFLAGS += $(LIB_VISIBILITY)
 
 # A stamp that changes when the flags change, so switching SANITIZE or options rebuilds all.
 FLAGS_STAMP := $(BUILD)/flags.stamp
-$(shell mkdir -p $(BUILD) && echo '$(CC) $(ALL_CFLAGS) $(LIB_VISIBILITY) $(ALL_LDFLAGS)' > $(BUILD)/flags.new && \
+$(shell mkdir -p $(BUILD) && \
+  echo '$(CC) $(ALL_CFLAGS) $(LIB_VISIBILITY) $(ALL_LDFLAGS)' > $(BUILD)/flags.new && \
   (cmp -s $(BUILD)/flags.new $(FLAGS_STAMP) || mv $(BUILD)/flags.new $(FLAGS_STAMP)); rm -f $(BUILD)/flags.new)
 
 .PHONY: all check bench stats figures deps install uninstall clean distclean demo

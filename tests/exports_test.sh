@@ -80,7 +80,10 @@ for lib in $libs; do
     sort -u > "$got"
   extra=$(comm -13 "$want" "$got")
   missing=$(comm -23 "$want" "$got")
-  [ -z "$extra$missing" ] || fail "$lib${extra:+ exports what no header declares: $(echo $extra);}${missing:+ does not export: $(echo $missing)}"
+  msg=""
+  [ -z "$extra" ] || msg="$msg exports what no header declares: $(echo $extra);"
+  [ -z "$missing" ] || msg="$msg does not export: $(echo $missing)"
+  [ -z "$msg" ] || fail "$lib$msg"
   passed=$((passed + 1))
 done
 [ $passed -gt 0 ] || fail "no library found under $root/lib"

@@ -29,7 +29,8 @@ for page in man1/teagen.1 man3/teanoise.3; do
   grep -q "^\.TH .*\"teanoise $version\"" "$f" || fail "$page: .TH does not name teanoise $version"
   warn=$(groff -man -Tutf8 -ww -z "$f" 2>&1) || fail "$page: groff failed: $warn"
   [ -z "$warn" ] || fail "$page: groff warns: $warn"
-  [ "$(groff -man -Tutf8 "$f" 2>/dev/null | grep -c .)" -gt 50 ] || fail "$page renders almost empty"
+  lines=$(groff -man -Tutf8 "$f" 2>/dev/null | grep -c .)
+  [ "$lines" -gt 50 ] || fail "$page renders almost empty ($lines lines)"
 done
 passed=$((passed + 1))
 cd "$stage"
