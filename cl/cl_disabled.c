@@ -163,19 +163,19 @@ typedef struct _cl_mem *tn__cl_mem;
 typedef struct _cl_event *tn__cl_event;
 typedef struct tn_cl_program tn_cl_program;
 
-tn_status tn_cl_program_create(tn_cl_program **out, tn__cl_context context,
+TN_API tn_status tn_cl_program_create(tn_cl_program **out, tn__cl_context context,
                                tn__cl_device_id device, const char *options);
-void tn_cl_program_free(tn_cl_program *p);
-const char *tn_cl_program_build_log(const tn_cl_program *p);
-int tn_cl_program_last_error(const tn_cl_program *p, const char **call);
-tn_status tn_cl_enqueue_stream(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+TN_API void tn_cl_program_free(tn_cl_program *p);
+TN_API const char *tn_cl_program_build_log(const tn_cl_program *p);
+TN_API int tn_cl_program_last_error(const tn_cl_program *p, const char **call);
+TN_API tn_status tn_cl_enqueue_stream(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
                                size_t buf_offset_bytes, const tn_stream *s,
                                uint64_t offset_bytes, size_t nbytes, uint32_t nwait,
                                const tn__cl_event *wait, tn__cl_event *done);
-tn_status tn_cl_enqueue_u32(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+TN_API tn_status tn_cl_enqueue_u32(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
                             size_t buf_offset_bytes, const tn_stream *s, uint64_t index, size_t n,
                             uint32_t nwait, const tn__cl_event *wait, tn__cl_event *done);
-tn_status tn_cl_enqueue_noise(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+TN_API tn_status tn_cl_enqueue_noise(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
                               size_t buf_offset_bytes, const tn_noise_params *np,
                               tn_noise_kind kind, const tn_grid *g, uint32_t nwait,
                               const tn__cl_event *wait, tn__cl_event *done);

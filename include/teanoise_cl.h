@@ -65,20 +65,20 @@ typedef struct tn_cl_program tn_cl_program;
  * device), TN_ERR_NOMEM. Such a program only reports: every enqueue on it returns that status.
  * Free *out in every case. A build takes from milliseconds (GPU drivers cache it) to seconds
  * (PoCL): create a program once and reuse it. */
-tn_status tn_cl_program_create(tn_cl_program **out, cl_context context, cl_device_id device,
+TN_API tn_status tn_cl_program_create(tn_cl_program **out, cl_context context, cl_device_id device,
                                const char *options);
 
 /* Release the program and the context reference it holds; accepts NULL. Commands already
  * enqueued still complete. */
-void tn_cl_program_free(tn_cl_program *p);
+TN_API void tn_cl_program_free(tn_cl_program *p);
 
 /* The compiler's log of the program's build (warnings too, when the compiler gave any); "" when
  * there is none or p is NULL. Owned by p. */
-const char *tn_cl_program_build_log(const tn_cl_program *p);
+TN_API const char *tn_cl_program_build_log(const tn_cl_program *p);
 
 /* The last failed OpenCL call made for p: its OpenCL error code (0 if none) and, when call is not
  * NULL, its name ("clEnqueueNDRangeKernel", ...; "" if none). tn_cl_error_name() names the code. */
-int tn_cl_program_last_error(const tn_cl_program *p, const char **call);
+TN_API int tn_cl_program_last_error(const tn_cl_program *p, const char **call);
 
 /* Enqueue the writing of bytes [offset_bytes, offset_bytes + nbytes) of stream s (the bytes
  * tn_fill_bytes() gives) into buf, from byte buf_offset_bytes of buf on; no other byte of buf is
@@ -93,7 +93,7 @@ int tn_cl_program_last_error(const tn_cl_program *p, const char **call);
  * TN_ERR_OPENCL when OpenCL refuses a query or an enqueue (tn_cl_program_last_error says which;
  * launches enqueued before such a failure still run). nbytes 0 enqueues nothing, except a marker
  * for *done when done is not NULL. *done is NULL after any failure. */
-tn_status tn_cl_enqueue_stream(tn_cl_program *p, cl_command_queue queue, cl_mem buf,
+TN_API tn_status tn_cl_enqueue_stream(tn_cl_program *p, cl_command_queue queue, cl_mem buf,
                                size_t buf_offset_bytes, const tn_stream *s,
                                uint64_t offset_bytes, size_t nbytes, cl_uint nwait,
                                const cl_event *wait, cl_event *done);
@@ -102,7 +102,7 @@ tn_status tn_cl_enqueue_stream(tn_cl_program *p, cl_command_queue queue, cl_mem 
  * uint32 in buf) from byte buf_offset_bytes of buf on (any offset; multiples of 4 are the usual
  * uint array). As tn_cl_enqueue_stream, with TN_ERR_OVERFLOW when index + n is above 2^64 or
  * 4 * n does not fit a size_t. */
-tn_status tn_cl_enqueue_u32(tn_cl_program *p, cl_command_queue queue, cl_mem buf,
+TN_API tn_status tn_cl_enqueue_u32(tn_cl_program *p, cl_command_queue queue, cl_mem buf,
                             size_t buf_offset_bytes, const tn_stream *s, uint64_t index, size_t n,
                             cl_uint nwait, const cl_event *wait, cl_event *done);
 
@@ -114,7 +114,7 @@ tn_status tn_cl_enqueue_u32(tn_cl_program *p, cl_command_queue queue, cl_mem buf
  * buf stands where its NULL out would); p's creation status; TN_ERR_INVALID_ARGUMENT for a queue
  * of another context or device, for buf_offset_bytes not a multiple of 4, and for buf as in
  * tn_cl_enqueue_stream; TN_ERR_OPENCL. */
-tn_status tn_cl_enqueue_noise(tn_cl_program *p, cl_command_queue queue, cl_mem buf,
+TN_API tn_status tn_cl_enqueue_noise(tn_cl_program *p, cl_command_queue queue, cl_mem buf,
                               size_t buf_offset_bytes, const tn_noise_params *np,
                               tn_noise_kind kind, const tn_grid *g, cl_uint nwait,
                               const cl_event *wait, cl_event *done);

@@ -16,6 +16,7 @@ set -euo pipefail
 # fails.
 pairs=(
   "teanoise.h libteanoise.so"
+  "teanoise_cl.h libteanoise.so"
 )
 
 passed=0

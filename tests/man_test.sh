@@ -13,7 +13,7 @@ set -euo pipefail
 src=${1:?usage: man_test.sh SRCDIR TEAGEN}
 teagen=${2:?usage: man_test.sh SRCDIR TEAGEN}
 # Public headers whose API teanoise.3 documents.
-man3_headers=(teanoise.h)
+man3_headers=(teanoise.h teanoise_cl.h)
 
 passed=0
 fail() { echo "man: $*" >&2; echo "man: $passed passed, 1 failed"; exit 1; }
