@@ -6,8 +6,9 @@
 #   make check              build and run the test suite (SANITIZE=1: under ASan + UBSan)
 #   make bench [QUICK=1]    benchmarks (results/ is not committed)
 #   make stats | figures    statistics and the paper's figures
+#   make fuzz [FUZZ_TIME=s] libFuzzer runs of the parsers (clang; not part of check)
 #   make deps               install the Debian packages the build needs (needs root)
-#   make install/uninstall  honour DESTDIR, PREFIX (and LIBDIR, INCLUDEDIR, PKGCONFIGDIR)
+#   make install/uninstall  honour DESTDIR, PREFIX (and LIBDIR, INCLUDEDIR, PKGCONFIGDIR, MANDIR)
 #   WITH_OPENCL=0 / WITH_EMBREE=0 build without those parts (default: on when found)
 
 .DEFAULT_GOAL := all
@@ -86,6 +87,10 @@ endif
 
 ALL_CFLAGS = $(WARNFLAGS) $(OPTFLAGS) $(BASEFLAGS) $(SANFLAGS) $(FEATURE_DEFS) $(PNG_CFLAGS) $(CFLAGS)
 ALL_LDFLAGS = $(SANFLAGS) -pthread $(LDFLAGS)
+# The library's objects are compiled hidden, so that a shared library exports only what its
+# public headers mark TN_API (tests/exports_test.sh). Programs that link the static library, as
+# the tests do, still reach the internals.
+LIB_VISIBILITY := -fvisibility=hidden
 
 BUILD := build
 OBJDIR := $(BUILD)/obj
@@ -111,16 +116,19 @@ include cli/cli.mk
 -include stats/stats.mk
 -include tests/tests.mk
 -include bench/bench.mk
+-include examples/examples.mk
 
 obj_of = $(patsubst %.c,$(OBJDIR)/%.o,$(1))
 KERN_OBJS := $(foreach v,$(VARIANTS),$(patsubst %.c,$(OBJDIR)/%.$(v).o,$(KERN_SRCS)))
 LIB_OBJS := $(call obj_of,$(LIB_SRCS) $(GEN_SRCS)) $(KERN_OBJS)
 CLI_OBJS := $(call obj_of,$(CLI_SRCS))
+$(LIB_OBJS): ALL_CFLAGS += $(LIB_VISIBILITY)
 
 
 # A stamp that changes when the flags change, so switching SANITIZE or options rebuilds all.
 FLAGS_STAMP := $(BUILD)/flags.stamp
-$(shell mkdir -p $(BUILD) && echo '$(CC) $(ALL_CFLAGS) $(ALL_LDFLAGS)' > $(BUILD)/flags.new && \
+$(shell mkdir -p $(BUILD) && \
+  echo '$(CC) $(ALL_CFLAGS) $(LIB_VISIBILITY) $(ALL_LDFLAGS)' > $(BUILD)/flags.new && \
   (cmp -s $(BUILD)/flags.new $(FLAGS_STAMP) || mv $(BUILD)/flags.new $(FLAGS_STAMP)); rm -f $(BUILD)/flags.new)
 
 .PHONY: all check bench stats figures deps install uninstall clean distclean demo
@@ -143,8 +151,11 @@ $(STATIC_LIB): $(LIB_OBJS)
 	@rm -f $@
 	$(AR) rcs $@ $^
 
-$(SHARED_LIB): $(LIB_OBJS)
-	$(CC) -shared -Wl,-soname,$(SONAME) $(ALL_LDFLAGS) -o $@ $^ $(LIB_DEPLIBS)
+# The version script hides the internals that visibility alone cannot (lib/teanoise.map).
+LIB_EXPORTS := -Wl,--version-script=lib/teanoise.map
+$(SHARED_LIB): $(LIB_OBJS) lib/teanoise.map
+	$(CC) -shared -Wl,-soname,$(SONAME) $(LIB_EXPORTS) $(ALL_LDFLAGS) -o $@ $(LIB_OBJS) \
+	    $(LIB_DEPLIBS)
 
 lib/libteanoise.so: $(SHARED_LIB)
 	ln -sf $(notdir $(SHARED_LIB)) lib/$(SONAME)
@@ -169,6 +180,9 @@ CMAKE_SED = sed -e 's|@CMAKE_TO_PREFIX@|$(call rel,$(CMAKEDIR),$(PREFIX))|' \
 	    -e 's|@RENDER_LIBS_CMAKE@|$(subst $(space),;,$(strip $(RENDER_DEPLIBS)))|'
 space := $(subst ,, )
 
+# The pages' footer names the version being installed (the sources say only "teanoise").
+MAN_SED = sed -e '/^\.TH /s/"teanoise"/"teanoise $(VERSION)"/'
+
 # Programs link the static library so they run from the build tree without installing.
 $(TEAGEN): $(CLI_OBJS) $(STATIC_LIB)
 	$(CC) $(ALL_LDFLAGS) -o $@ $(CLI_OBJS) $(STATIC_LIB) $(LIB_DEPLIBS)
@@ -180,6 +194,7 @@ install: all
 	install -d $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGCONFIGDIR)
 	install -d $(DESTDIR)$(CMAKEDIR)
 	install -m 644 include/teanoise.h include/teanoise_core.h $(DESTDIR)$(INCLUDEDIR)/
+	$(if $(filter 1,$(WITH_OPENCL)),install -m 644 include/teanoise_cl.h $(DESTDIR)$(INCLUDEDIR)/)
 	install -m 644 $(STATIC_LIB) $(DESTDIR)$(LIBDIR)/
 	install -m 755 $(SHARED_LIB) $(DESTDIR)$(LIBDIR)/
 	ln -sf $(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/$(SONAME)
@@ -189,15 +204,20 @@ install: all
 	$(CMAKE_SED) lib/cmake/teanoiseConfig.cmake.in > $(DESTDIR)$(CMAKEDIR)/teanoiseConfig.cmake
 	$(CMAKE_SED) lib/cmake/teanoiseConfigVersion.cmake.in \
 	    > $(DESTDIR)$(CMAKEDIR)/teanoiseConfigVersion.cmake
+	install -d $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3
+	$(MAN_SED) man/teagen.1 > $(DESTDIR)$(MANDIR)/man1/teagen.1
+	$(MAN_SED) man/teanoise.3 > $(DESTDIR)$(MANDIR)/man3/teanoise.3
 
 uninstall:
 	rm -f $(DESTDIR)$(CMAKEDIR)/teanoiseConfig.cmake $(DESTDIR)$(CMAKEDIR)/teanoiseConfigVersion.cmake
 	rmdir $(DESTDIR)$(CMAKEDIR) 2>/dev/null || true
 	rm -f $(DESTDIR)$(INCLUDEDIR)/teanoise.h $(DESTDIR)$(INCLUDEDIR)/teanoise_core.h \
+	      $(DESTDIR)$(INCLUDEDIR)/teanoise_cl.h \
 	      $(DESTDIR)$(LIBDIR)/libteanoise.a \
 	      $(DESTDIR)$(LIBDIR)/$(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/$(SONAME) \
 	      $(DESTDIR)$(LIBDIR)/libteanoise.so $(DESTDIR)$(PKGCONFIGDIR)/teanoise.pc \
-	      $(DESTDIR)$(BINDIR)/teagen
+	      $(DESTDIR)$(BINDIR)/teagen \
+	      $(DESTDIR)$(MANDIR)/man1/teagen.1 $(DESTDIR)$(MANDIR)/man3/teanoise.3
 
 # The main job: demo noise images and a raw sample into out/.
 demo: all

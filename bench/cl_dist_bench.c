@@ -83,12 +83,13 @@ static tn_status bench_dist(tn_cl_context *ctx, const tn_dist *pub, const tn_str
     tn_status st;
     TN_TRY(tn__dist_make(pub, &dd));
     size = tn__dist_size(&dd);
-    TN_TRY(tn__cl_dist_kernel(ctx, d, &dd, &k, &local));
+    TN_TRY(tn__cl_dist_kernel(&ctx->err, &d->k, &dd, &k, &local));
     *best = 1e30;
     for (r = 0; r < reps; r++) {
         cl_event ev;
         cl_ulong t0 = 0, t1 = 0;
-        st = tn__cl_dist_enqueue(ctx, d, k, local, &dd, s, 0, n, buf, 0, NULL, &ev);
+        st = tn__cl_dist_enqueue(&ctx->err, &d->k, k, local, d->qk, &dd, s, 0, n, buf, 0, 0,
+                                 NULL, &ev);
         if (st != TN_OK) {
             clReleaseKernel(k);
             return st;

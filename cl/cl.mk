@@ -7,7 +7,8 @@ LIB_SRCS += cl/cl_error.c
 # Distributions on the devices (cl_dist.c; a stub that says unsupported without OpenCL).
 LIB_SRCS += cl/cl_dist.c
 ifeq ($(WITH_OPENCL),1)
-LIB_SRCS += cl/cl_platform.c cl/cl_context.c cl/cl_pipeline.c cl/cl_fill.c cl/cl_noise.c \
+LIB_SRCS += cl/cl_platform.c cl/cl_build.c cl/cl_context.c cl/cl_program.c cl/cl_pipeline.c \
+            cl/cl_fill.c cl/cl_noise.c \
             cl/cl_bench.c cl/cl_batch.c
 GEN_SRCS += $(BUILD)/gen/cl_kernels.c
 EXTRA_CFLAGS_build_gen_cl_kernels := -Icl
@@ -31,3 +32,8 @@ tests/test_cl: $(OBJDIR)/cli/backend.o $(OBJDIR)/cli/cli_util.o
 TEST_PROGS += tests/test_dist_cl
 EXTRA_CFLAGS_tests_test_dist_cl := -Icl
 -include bench/cl.mk
+
+# The caller's view: teanoise_cl.h on the test's own context and buffers, teanoise_core.h in its
+# own kernel (TN_CORE_INCLUDE=DIR builds that kernel against an installed include folder).
+TEST_PROGS += tests/test_cl_user
+EXTRA_CFLAGS_tests_test_cl_user := -Icl

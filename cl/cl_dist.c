@@ -1,6 +1,7 @@
 /* cl_dist.c - distributions on OpenCL devices (cl/tn_dist.cl) into host memory, in chunks
- * through the double-buffered pipeline: tn_fill_dist() bit for bit. Built without OpenCL, the
- * call says TN_ERR_UNSUPPORTED. */
+ * through the double-buffered pipeline: tn_fill_dist() bit for bit; the kernel helpers that
+ * tn_cl_enqueue_dist (cl_program.c, a caller's cl_mem) shares. Built without OpenCL, both calls
+ * say TN_ERR_UNSUPPORTED. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -32,13 +33,13 @@ static const char *kernel_name(const tn__dist *d)
     }
 }
 
-tn_status tn__cl_dist_enqueue(tn_cl_context *ctx, tn__cl_dev *d, cl_kernel k, size_t local,
-                              const tn__dist *dd, const tn_stream *s, uint64_t first64,
-                              uint64_t n64, cl_mem buf, cl_uint nwait, const cl_event *wait,
-                              cl_event *done)
+tn_status tn__cl_dist_enqueue(tn__cl_err *err, tn__cl_kern *k, cl_kernel kern, size_t local,
+                              cl_command_queue q, const tn__dist *dd, const tn_stream *s,
+                              uint64_t first64, uint64_t n64, cl_mem buf, uint64_t out064,
+                              cl_uint nwait, const cl_event *wait, cl_event *done)
 {
     size_t global, items;
-    cl_ulong counter = s->counter, first = first64, n = n64;
+    cl_ulong counter = s->counter, first = first64, n = n64, out0 = out064;
     cl_uint op = (cl_uint)dd->op, rounds = s->rounds, a = 0;
     cl_uint4 key;
     memcpy(key.s, s->key.k, sizeof key.s);
@@ -47,7 +48,7 @@ tn_status tn__cl_dist_enqueue(tn_cl_context *ctx, tn__cl_dev *d, cl_kernel k, si
     global = tn__cl_round_up(items, local);
     if (global == 0)
         return TN_ERR_OVERFLOW;
-#define TN_CL_ARG(v) TN_CL_TRY(ctx, "clSetKernelArg", clSetKernelArg(k, a++, sizeof(v), &(v)))
+#define TN_CL_ARG(v) TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(kern, a++, sizeof(v), &(v)))
     TN_CL_ARG(op);
     TN_CL_ARG(counter);
     TN_CL_ARG(first);
@@ -72,11 +73,12 @@ tn_status tn__cl_dist_enqueue(tn_cl_context *ctx, tn__cl_dev *d, cl_kernel k, si
         TN_CL_ARG(db);
         TN_CL_ARG(dc);
     }
+    TN_CL_ARG(out0);
     TN_CL_ARG(buf);
 #undef TN_CL_ARG
-    TN_CL_TRY(ctx, "clEnqueueNDRangeKernel",
-              clEnqueueNDRangeKernel(d->qk, k, 1, NULL, &global, &local, nwait, wait, done));
-    d->launches++;
+    TN_CL_TRY(err, "clEnqueueNDRangeKernel",
+              clEnqueueNDRangeKernel(q, kern, 1, NULL, &global, &local, nwait, wait, done));
+    k->launches++;
     return TN_OK;
 }
 
@@ -86,8 +88,8 @@ static tn_status launch(tn_cl_context *ctx, tn__cl_dev *d, const tn__cl_job *job
     const dist_job *j = job->data;
     size_t di = (size_t)(d - ctx->dev);
     size_t n = c + 1 == job->nchunks ? j->n - c * j->per : j->per;
-    return tn__cl_dist_enqueue(ctx, d, j->k[di], j->local[di], &j->d, &j->s,
-                               j->offset + (uint64_t)c * j->per, n, buf, nwait, wait, done);
+    return tn__cl_dist_enqueue(&ctx->err, &d->k, j->k[di], j->local[di], d->qk, &j->d, &j->s,
+                               j->offset + (uint64_t)c * j->per, n, buf, 0, nwait, wait, done);
 }
 
 static void span(const tn__cl_job *job, size_t c, size_t *src, size_t *len, size_t *dst)
@@ -99,23 +101,23 @@ static void span(const tn__cl_job *job, size_t c, size_t *src, size_t *len, size
     *dst = c * j->per * j->size;
 }
 
-tn_status tn__cl_dist_kernel(tn_cl_context *ctx, tn__cl_dev *d, const tn__dist *dd,
-                             cl_kernel *k, size_t *local)
+tn_status tn__cl_dist_kernel(tn__cl_err *err, tn__cl_kern *k, const tn__dist *dd,
+                             cl_kernel *kern, size_t *local)
 {
-    size_t kmax = 0, want = d->info.is_cpu ? 64 : 256;
+    size_t kmax = 0, want = k->fill_local; /* the stream kernels' choice for this device */
     cl_int e;
-    *k = clCreateKernel(d->program, kernel_name(dd), &e);
+    *kern = clCreateKernel(k->program, kernel_name(dd), &e);
     if (e == CL_INVALID_KERNEL_NAME) {
-        *k = NULL;
+        *kern = NULL;
         return TN_ERR_UNSUPPORTED;
     }
-    TN_CL_TRY(ctx, "clCreateKernel", e);
-    TN_CL_TRY(ctx, "clGetKernelWorkGroupInfo",
-              clGetKernelWorkGroupInfo(*k, d->id, CL_KERNEL_WORK_GROUP_SIZE, sizeof kmax, &kmax,
+    TN_CL_TRY(err, "clCreateKernel", e);
+    TN_CL_TRY(err, "clGetKernelWorkGroupInfo",
+              clGetKernelWorkGroupInfo(*kern, k->id, CL_KERNEL_WORK_GROUP_SIZE, sizeof kmax, &kmax,
                                        NULL));
     while (want > 1 && want > kmax)
         want /= 2;
-    *local = want;
+    *local = want ? want : 1;
     return TN_OK;
 }
 
@@ -152,7 +154,7 @@ tn_status tn_cl_fill_dist(tn_cl_context *ctx, unsigned device, const tn_stream *
         return TN_ERR_NOMEM;
     }
     for (i = first, st = TN_OK; i < first + count && st == TN_OK; i++)
-        st = tn__cl_dist_kernel(ctx, &ctx->dev[i], &j.d, &j.k[i], &j.local[i]);
+        st = tn__cl_dist_kernel(&ctx->err, &ctx->dev[i].k, &j.d, &j.k[i], &j.local[i]);
     if (st == TN_OK) {
         memset(&job, 0, sizeof job);
         job.nchunks = (n + j.per - 1) / j.per;
@@ -186,6 +188,37 @@ tn_status tn_cl_fill_dist(struct tn_cl_context *ctx, unsigned device, const tn_s
     (void)offset;
     (void)out;
     (void)n;
+    return TN_ERR_UNSUPPORTED;
+}
+
+/* teanoise_cl.h's, with the handles declared as the Khronos headers declare them (this build may
+ * have no OpenCL headers), as cl_disabled.c does for the others. */
+typedef struct _cl_command_queue *tn__cl_command_queue;
+typedef struct _cl_mem *tn__cl_mem;
+typedef struct _cl_event *tn__cl_event;
+typedef struct tn_cl_program tn_cl_program;
+TN_API tn_status tn_cl_enqueue_dist(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+                                    size_t buf_offset_bytes, const tn_stream *s,
+                                    const tn_dist *d, uint64_t offset, size_t n, uint32_t nwait,
+                                    const tn__cl_event *wait, tn__cl_event *done);
+
+tn_status tn_cl_enqueue_dist(tn_cl_program *p, tn__cl_command_queue queue, tn__cl_mem buf,
+                             size_t buf_offset_bytes, const tn_stream *s, const tn_dist *d,
+                             uint64_t offset, size_t n, uint32_t nwait, const tn__cl_event *wait,
+                             tn__cl_event *done)
+{
+    (void)p;
+    (void)queue;
+    (void)buf;
+    (void)buf_offset_bytes;
+    (void)s;
+    (void)d;
+    (void)offset;
+    (void)n;
+    (void)nwait;
+    (void)wait;
+    if (done)
+        *done = NULL;
     return TN_ERR_UNSUPPORTED;
 }
 

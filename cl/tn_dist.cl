@@ -1,7 +1,7 @@
 /* tn_dist.cl - distributions on the device through teanoise_core.h's transforms (in front of
  * this file), so every value equals the C core's bit for bit.
  *
- * A launch writes values first .. first + n - 1 of a draw from out[0] on. Work-item g computes
+ * A launch writes values first .. first + n - 1 of a draw from out[out0] on. Work-item g computes
  * one unit (lib/dist_internal.h): the block, or for double normals the two blocks, of the unit
  * that holds value first + (g units) and writes those of its values that fall inside the range
  * (the first unit may start one value before `first`); the host pads the launch to whole
@@ -14,10 +14,12 @@
  * (1: a = mean, b = sd), float exponential (2: a = 1/rate), int32 (3: lo + (w * range >> 32)).
  * Floats are stored as their bits. */
 __kernel void tn_dist32(uint op, ulong counter, ulong first, ulong n, uint4 key, uint rounds,
-                        float a, float b, float c, uint lo, uint range, __global uint *out)
+                        float a, float b, float c, uint lo, uint range, ulong out0,
+                        __global uint *out)
 {
     size_t g = get_global_id(0);
     tn_core_key k = tn_core_key_make(key.s0, key.s1, key.s2, key.s3);
+    out += out0;
     tn_core_pair p = tn_core_block(counter + first / 2ul + (ulong)g, k, rounds);
     ulong r0 = TN_DIST_R0(g, first);
     uint v0, v1;
@@ -43,10 +45,11 @@ __kernel void tn_dist32(uint op, ulong counter, ulong first, ulong n, uint4 key,
 
 /* int64 as its bits: op 4, a word a value (range < 2^32); op 7, a block a value. */
 __kernel void tn_dist_i64(uint op, ulong counter, ulong first, ulong n, uint4 key, uint rounds,
-                          ulong lo, ulong range, __global ulong *out)
+                          ulong lo, ulong range, ulong out0, __global ulong *out)
 {
     size_t g = get_global_id(0);
     tn_core_key k = tn_core_key_make(key.s0, key.s1, key.s2, key.s3);
+    out += out0;
     if (op == 4u) {
         tn_core_pair p = tn_core_block(counter + first / 2ul + (ulong)g, k, rounds);
         ulong r0 = TN_DIST_R0(g, first);
@@ -64,10 +67,11 @@ __kernel void tn_dist_i64(uint op, ulong counter, ulong first, ulong n, uint4 ke
 /* Doubles: uniform (op 5, a = low, b = scale, c = top) and exponential (6, a = 1/rate) a block
  * a value; normal (8, a = mean, b = sd) two blocks a pair. */
 __kernel void tn_dist_f64(uint op, ulong counter, ulong first, ulong n, uint4 key, uint rounds,
-                          double a, double b, double c, __global double *out)
+                          double a, double b, double c, ulong out0, __global double *out)
 {
     size_t g = get_global_id(0);
     tn_core_key k = tn_core_key_make(key.s0, key.s1, key.s2, key.s3);
+    out += out0;
     if (op == 8u) {
         ulong b0 = counter + 2ul * (first / 2ul + (ulong)g), r0 = TN_DIST_R0(g, first);
         tn_core_pair p = tn_core_block(b0, k, rounds), q = tn_core_block(b0 + 1ul, k, rounds);

@@ -26,6 +26,8 @@ static int parse_devices(const char *text, unsigned *idx, unsigned *n)
     *n = 0;
     if (!text || strcmp(text, "all") == 0)
         return CLI_OK;
+    if (!*text) /* not "all": an empty list is a mistake, e.g. an unset shell variable */
+        return cli_usage("--devices: expected all or indices like 0,1, got ''");
     while (*p) {
         char item[16];
         size_t len = strcspn(p, ",");
@@ -112,9 +114,11 @@ static int open_cl(cli_gen *g, const unsigned *idx, unsigned n, int quiet)
             rc = cli_fail("--devices: an OpenCL device named is not available");
         else if (st == TN_ERR_NO_DEVICE)
             rc = cli_fail("--backend opencl: no OpenCL platform or device found");
-        else if (st == TN_ERR_CL_BUILD)
-            rc = cli_fail("OpenCL kernel build failed:\n%s", tn_cl_build_log(g->cl));
-        else if (code)
+        else if (st == TN_ERR_CL_BUILD) {
+            /* The log is what the user needs, after the one-line error. */
+            rc = cli_fail("OpenCL kernel build failed; the compiler's log follows");
+            fprintf(stderr, "%s\n", tn_cl_build_log(g->cl));
+        } else if (code)
             rc = cli_fail("OpenCL: %s failed: %s", call, tn_cl_error_name(code));
         else
             rc = cli_status(st, "OpenCL");
@@ -217,11 +221,11 @@ tn_status cli_gen_stream(cli_gen *g, const tn_stream *s, uint64_t offset, uint64
 }
 
 tn_status cli_gen_noise(cli_gen *g, const tn_noise_params *p, tn_noise_kind kind,
-                        const tn_grid *grid, float *out)
+                        const tn_grid *grid, float *out, const tn_progress *progress)
 {
     if (g->cl)
         return tn_cl_noise_fill(g->cl, TN_CL_ALL, p, kind, grid, out);
-    return tn_noise_fill(p, kind, grid, out, g->threads);
+    return tn_noise_fill_progress(p, kind, grid, out, g->threads, progress);
 }
 
 unsigned cli_gen_devices(const cli_gen *g)

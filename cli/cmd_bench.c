@@ -12,34 +12,10 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "bench.h"
 #include "cli.h"
-
-/* The paper's Table 2 (GeForce GT 330M, 2048 calls of 1 MB). */
-#define PAPER_FIXED_MBS 4610.74
-#define PAPER_DERIVED_MBS 4477.06
-
-double bench_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + (double)t.tv_nsec * 1e-9;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-double bench_median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /* ---- baselines on the same threads ------------------------------------------------------- */
 
@@ -116,14 +92,6 @@ static double baseline(int what, unsigned char *buf, size_t bytes, unsigned thre
 }
 
 /* ---- tables ------------------------------------------------------------------------------ */
-
-void bench_row(bench_ctx *b, const char *table, const char *name, const char *backend,
-               double value, const char *unit, double ratio, const char *ratio_to)
-{
-    if (b->csv)
-        fprintf(b->csv, "%s,%s,%s,%.6g,%s,%.4f,%s\n", table, name, backend, value, unit, ratio,
-                ratio_to);
-}
 
 /* Stream fill for each round count against memset and the plain loop, same threads. */
 static int table_sweep(bench_ctx *b)
@@ -255,7 +223,8 @@ static int table_paper(bench_ctx *b)
     printf("  derived/fixed speed: %.3f (1 MB calls), %.3f (one call)\n", us[0][0] / us[1][0],
            us[0][1] / us[1][1]);
     printf("  paper (GeForce GT 330M): fixed %.2f MB/s, derived %.2f MB/s, ratio %.3f\n",
-           PAPER_FIXED_MBS, PAPER_DERIVED_MBS, PAPER_DERIVED_MBS / PAPER_FIXED_MBS);
+           BENCH_PAPER_FIXED_MBS, BENCH_PAPER_DERIVED_MBS,
+           BENCH_PAPER_DERIVED_MBS / BENCH_PAPER_FIXED_MBS);
     free(buf);
     free(big);
     return CLI_OK;
@@ -366,20 +335,31 @@ static int table_raw(bench_ctx *b)
     return CLI_OK;
 }
 
+/* The tables in the order they run: the name --only takes, and the line --help gives. */
+static const struct {
+    const char *name, *help;
+    int (*run)(bench_ctx *b);
+} tables[] = {
+    {"sweep", "stream fill for rounds 1..32 against memset and a plain C loop", table_sweep},
+    {"paper", "the paper's Table 2: 2048 x 1 MB calls, fixed against derived key", table_paper},
+    {"noise", "2D/3D gradient noise, 1 and 6 octaves, samples per second", table_noise},
+    {"raw", "teagen raw > /dev/null against the core fill", table_raw},
+    {"opencl", "per OpenCL device: Table 2, the rounds sweep against a store kernel, noise",
+     bench_opencl},
+};
+enum { NTABLES = sizeof tables / sizeof tables[0] };
+
 static void help(void)
 {
+    int k;
     printf("usage: teagen bench [--quick] [--threads T] [--csv FILE] [--only LIST]\n\n"
-           "Speed tables, each figure a ratio measured in the same run:\n"
-           "  sweep   stream fill for rounds 1..32 against memset and a plain C loop\n"
-           "  paper   the paper's Table 2: 2048 x 1 MB calls, fixed against derived key\n"
-           "  noise   2D/3D gradient noise, 1 and 6 octaves, samples per second\n"
-           "  raw     teagen raw > /dev/null against the core fill\n"
-           "%s"
-           "  --quick       smaller sizes, fewer repetitions (under a minute)\n"
+           "Speed tables, each figure a ratio measured in the same run:\n");
+    for (k = 0; k < NTABLES; k++)
+        printf("  %-7s %s\n", tables[k].name, tables[k].help);
+    printf("  --quick       smaller sizes, fewer repetitions (under a minute)\n"
            "  --threads T   threads for the C core and the baselines (default: all cores)\n"
            "  --csv FILE    also write table,name,backend,value,unit,ratio,ratio_to rows\n"
-           "  --only LIST   comma-separated tables to run (default: all)\n",
-           bench_extra_help());
+           "  --only LIST   comma-separated tables to run (default: all)\n");
 }
 
 static int wanted(const char *only, const char *name)
@@ -407,12 +387,14 @@ int cmd_bench(int argc, char **argv)
                                          {0, 0, 0, 0}};
     bench_ctx b;
     const char *csv = NULL, *only = NULL;
-    int c, rc = CLI_OK;
+    int c, rc = CLI_OK, k, ntables = 0, done = 0;
+    cli_progress prog;
+    char label[64];
     double t0 = bench_now();
     struct rusage ru;
     memset(&b, 0, sizeof b);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "h", opts)) != -1) {
         switch (c) {
         case O_QUICK: b.quick = 1; break;
         case O_THREADS:
@@ -428,45 +410,63 @@ int cmd_bench(int argc, char **argv)
     if (optind < argc)
         return cli_usage("bench: unexpected argument '%s'", argv[optind]);
     if (only) {
-        static const char *const known[] = {"sweep", "paper", "noise", "raw", "opencl"};
-        char buf[256], *tok, *save = NULL;
-        size_t k;
-        if (strlen(only) >= sizeof buf)
+        char buf[256], names[128] = "", *tok, *save = NULL;
+        size_t len = strlen(only);
+        if (len >= sizeof buf)
             return cli_usage("--only: list too long");
+        if (len == 0 || only[0] == ',' || only[len - 1] == ',' || strstr(only, ",,"))
+            return cli_usage("--only: expected tables like sweep,noise, got '%s'", only);
         strcpy(buf, only);
         for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-            for (k = 0; k < sizeof known / sizeof known[0]; k++)
-                if (strcmp(tok, known[k]) == 0)
+            for (k = 0; k < NTABLES; k++)
+                if (strcmp(tok, tables[k].name) == 0)
                     break;
-            if (k == sizeof known / sizeof known[0])
-                return cli_usage("--only: unknown table '%s' (sweep, paper, noise, raw, opencl)",
-                                 tok);
+            if (k < NTABLES)
+                continue;
+            for (k = 0; k < NTABLES; k++)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+                         k ? ", " : "", tables[k].name);
+            return cli_usage("--only: unknown table '%s' (%s)", tok, names);
         }
     }
     if (b.threads == 0)
         b.threads = tn_default_threads();
     if (csv) {
-        b.csv = fopen(csv, "w");
-        if (!b.csv)
-            return cli_fail("%s: %s", csv, strerror(errno));
-        fprintf(b.csv, "table,name,backend,value,unit,ratio,ratio_to\n");
+        static const char head[] = "table,name,backend,value,unit,ratio,ratio_to\n";
+        tn_status st = cli_output_open(&b.csv, csv);
+        if (st != TN_OK)
+            return cli_output_fail(csv, st);
+        b.csv_st = tn_output_write(b.csv, head, sizeof head - 1);
     }
+    /* Progress by tables, when the tables themselves do not show it (stdout not a terminal). */
+    cli_progress_begin(&prog, "bench");
+    if (isatty(STDOUT_FILENO))
+        prog.on = 0;
     printf("teagen bench %s: %u threads, %s run\n", tn_version_string(), b.threads,
            b.quick ? "quick" : "full");
-    if (rc == CLI_OK && wanted(only, "sweep"))
-        rc = table_sweep(&b);
-    if (rc == CLI_OK && wanted(only, "paper"))
-        rc = table_paper(&b);
-    if (rc == CLI_OK && wanted(only, "noise"))
-        rc = table_noise(&b);
-    if (rc == CLI_OK && wanted(only, "raw"))
-        rc = table_raw(&b);
-    if (rc == CLI_OK)
-        rc = bench_extra(&b, only);
+    for (k = 0; k < NTABLES; k++)
+        ntables += wanted(only, tables[k].name);
+    for (k = 0; k < NTABLES && rc == CLI_OK; k++) {
+        if (!wanted(only, tables[k].name))
+            continue;
+        snprintf(label, sizeof label, "bench: %s table", tables[k].name);
+        cli_progress_label(&prog, label);
+        cli_progress_report(&prog, done, ntables);
+        rc = tables[k].run(&b);
+        cli_progress_report(&prog, ++done, ntables);
+    }
+    cli_progress_end(&prog);
     if (getrusage(RUSAGE_SELF, &ru) == 0)
         printf("\npeak memory (RSS): %ld MiB; whole run: %.1f s\n", ru.ru_maxrss / 1024,
                bench_now() - t0);
-    if (b.csv && fclose(b.csv) != 0 && rc == CLI_OK)
-        rc = cli_fail("%s: write failed", csv);
+    if (b.csv) {
+        tn_status st = b.csv_st;
+        if (rc == CLI_OK && st == TN_OK)
+            st = cli_output_commit(b.csv);
+        else
+            cli_output_abort(b.csv);
+        if (rc == CLI_OK && st != TN_OK)
+            rc = cli_output_fail(csv, st);
+    }
     return rc;
 }

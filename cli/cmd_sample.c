@@ -4,14 +4,11 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "backend.h"
 #include "cli.h"
-#include "io_internal.h" /* atomic output files, as raw and the image writers use them */
 
 /* Values generated and written per step: the file is written as it is made, so any count runs
  * in a few tens of MiB. */
@@ -23,7 +20,8 @@ static void help(void)
            "                  [--type f32|f64|i32|i64] [--mean M] [--sd S] [--lambda L]\n"
            "                  [--low A] [--high B] [--offset I] [--rounds N]\n"
            "                  [--key fixed|derived|HEX] [--seed S] [--device D] [--counter C]\n"
-           "                  [--threads T] [--backend cpu|opencl|auto] [--devices all|LIST]\n\n"
+           "                  [--threads T] [--backend cpu|opencl|auto] [--devices all|LIST]\n"
+           "                  [--force]\n\n"
            "Values offset .. offset + N - 1 of a distribution over the TEA counter stream;\n"
            "value i depends only on (key, rounds, counter, i), so every backend, device count\n"
            "and split gives the same bits (include/teanoise.h says exactly how).\n\n"
@@ -39,61 +37,45 @@ static void help(void)
            "  --counter C    the stream's first block counter (default 0)\n"
            "  -o FILE        .npy (shape (N,), the type's dtype) or .raw (little-endian values)\n"
            "                 written whole, then renamed; - for raw values on standard output\n"
-           "  --backend B    cpu, opencl or auto (default auto); --devices as for raw\n");
+           "  --backend B    cpu, opencl or auto (default auto); --devices as for raw\n"
+           "  --force        write to stdout even when it is a terminal\n");
 }
 
 typedef enum out_kind { OUT_NPY, OUT_RAW, OUT_STDOUT } out_kind;
 
-/* ---- output: the one place that writes files (through the library's atomic writer) ------ */
+/* ---- output: the one place that writes (teagen's guarded outputs over tn_output: a temporary
+ * file renamed when complete, "-" standard output) ----------------------------------------- */
 
 typedef struct sample_out {
-    tn__out file; /* a file, unless to stdout */
-    int to_stdout;
-    int err;     /* errno of a failed write to standard output */
-    int stopped; /* the reader went away (EPIPE): a quiet end */
+    tn_output *o;
+    const char *path;
+    cli_progress prog;
 } sample_out;
 
-static tn_status out_open(sample_out *o, const char *path, out_kind k)
+static tn_status out_open(sample_out *so, const char *path)
 {
-    memset(o, 0, sizeof *o);
-    if (k == OUT_STDOUT) {
-        /* a reader that stops (head) ends the run quietly: EPIPE, not SIGPIPE */
-        signal(SIGPIPE, SIG_IGN);
-        o->to_stdout = 1;
-        return TN_OK;
-    }
-    return tn__out_open(&o->file, path);
+    so->path = path;
+    so->o = NULL;
+    return cli_output_open(&so->o, path);
 }
 
-static tn_status out_write(sample_out *o, const void *data, size_t n)
+static tn_status out_write(sample_out *so, const void *data, size_t n)
 {
-    const unsigned char *p = data;
-    if (!o->to_stdout)
-        return tn__out_write(&o->file, data, n);
-    while (n > 0) {
-        ssize_t w = write(STDOUT_FILENO, p, n);
-        if (w < 0) {
-            if (errno == EINTR)
-                continue;
-            o->err = errno;
-            o->stopped = errno == EPIPE;
-            return TN_ERR_IO;
-        }
-        p += w;
-        n -= (size_t)w;
-    }
-    return TN_OK;
+    return tn_output_write(so->o, data, n);
 }
 
-static tn_status out_commit(sample_out *o)
+/* Commit when ok, else abort; the exit code. A reader that went away is a quiet end. */
+static int out_close(sample_out *so, int rc)
 {
-    return o->to_stdout ? TN_OK : tn__out_commit(&o->file);
-}
-
-static void out_abort(sample_out *o)
-{
-    if (!o->to_stdout)
-        tn__out_abort(&o->file);
+    tn_status st = TN_OK;
+    if (rc == CLI_OK)
+        st = cli_output_commit(so->o);
+    else
+        cli_output_abort(so->o);
+    so->o = NULL;
+    if (rc == CLI_OK && st != TN_OK && st != TN_ERR_NO_READER)
+        rc = cli_output_fail(so->path, st);
+    return rc;
 }
 
 /* ---- the .npy header ----------------------------------------------------------------------- */
@@ -252,15 +234,17 @@ static int check_params(tn_dist *d, unsigned have, const char *low_s, const char
 
 /* Values [offset, offset + count) into o, a chunk at a time, from the C core or OpenCL. */
 static int generate(cli_gen *gen, unsigned threads, const tn_stream *s, const tn_dist *d,
-                    uint64_t offset, uint64_t count, sample_out *o, const char *path)
+                    uint64_t offset, uint64_t count, sample_out *o)
 {
     const size_t size = tn_dist_type_size(d->type);
     size_t chunk = count < SAMPLE_CHUNK ? (size_t)count : SAMPLE_CHUNK;
     void *buf = malloc(chunk * size);
     tn_cl_context *cl = cli_gen_context(gen);
+    uint64_t done = 0, total = count;
     int rc = CLI_OK;
     if (!buf)
         return cli_fail("out of memory for %lu values", (unsigned long)chunk);
+    cli_progress_begin(&o->prog, "sample");
     while (count > 0 && rc == CLI_OK) {
         size_t n = count < chunk ? (size_t)count : chunk;
         tn_status st = cl ? tn_cl_fill_dist(cl, TN_CL_ALL, s, d, offset, buf, n)
@@ -271,15 +255,16 @@ static int generate(cli_gen *gen, unsigned threads, const tn_stream *s, const tn
         }
         to_le(buf, n, size);
         st = out_write(o, buf, n * size);
-        if (st != TN_OK) {
-            if (o->stopped)
-                break;
-            rc = o->to_stdout ? cli_fail("standard output: %s", strerror(o->err))
-                              : cli_fail("%s: %s", path, tn_strerror(st));
-        }
+        if (st == TN_ERR_NO_READER)
+            break; /* the reader stopped (head): a quiet end, committed as raw does */
+        if (st != TN_OK)
+            rc = cli_output_fail(o->path, st);
         offset += n; /* wraps to 0 only after the last value of the stream */
         count -= n;
+        done += n;
+        cli_progress_report(&o->prog, done, total);
     }
+    cli_progress_end(&o->prog);
     free(buf);
     return rc;
 }
@@ -287,7 +272,7 @@ static int generate(cli_gen *gen, unsigned threads, const tn_stream *s, const tn
 int cmd_sample(int argc, char **argv)
 {
     enum { O_COUNT = 256, O_TYPE, O_MEAN, O_SD, O_LAMBDA, O_LOW, O_HIGH, O_OFFSET, O_ROUNDS,
-           O_KEY, O_SEED, O_DEVICE, O_COUNTER, O_THREADS, O_BACKEND, O_DEVICES };
+           O_KEY, O_SEED, O_DEVICE, O_COUNTER, O_THREADS, O_BACKEND, O_DEVICES, O_FORCE };
     static const struct option opts[] = {
         {"count", required_argument, 0, O_COUNT},     {"type", required_argument, 0, O_TYPE},
         {"mean", required_argument, 0, O_MEAN},       {"sd", required_argument, 0, O_SD},
@@ -297,14 +282,14 @@ int cmd_sample(int argc, char **argv)
         {"seed", required_argument, 0, O_SEED},       {"device", required_argument, 0, O_DEVICE},
         {"counter", required_argument, 0, O_COUNTER}, {"threads", required_argument, 0, O_THREADS},
         {"backend", required_argument, 0, O_BACKEND}, {"devices", required_argument, 0, O_DEVICES},
-        {"output", required_argument, 0, 'o'},        {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0}};
+        {"output", required_argument, 0, 'o'},        {"force", no_argument, 0, O_FORCE},
+        {"help", no_argument, 0, 'h'},                {0, 0, 0, 0}};
     cli_keyopt ko = {0};
     tn_stream s;
     tn_dist d;
     uint64_t count = 0, offset = 0;
     unsigned threads = 0, have = 0;
-    int have_count = 0, have_type = 0, c, rc;
+    int have_count = 0, have_type = 0, force = 0, c, rc;
     const char *out = NULL, *backend = "auto", *devices = "all", *type_s = NULL;
     const char *low_s = NULL, *high_s = NULL, *ext;
     double mean = 0.0, sd = 1.0, lambda = 1.0, low = 0.0, high = 1.0;
@@ -317,7 +302,7 @@ int cmd_sample(int argc, char **argv)
     s.counter = 0;
     memset(&d, 0, sizeof d);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:h", opts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:h", opts)) != -1) {
         switch (c) {
         case O_COUNT:
             if (cli_parse_size(optarg, &count) || count == 0)
@@ -370,6 +355,7 @@ int cmd_sample(int argc, char **argv)
             break;
         case O_BACKEND: backend = optarg; break;
         case O_DEVICES: devices = optarg; break;
+        case O_FORCE: force = 1; break;
         case 'o': out = optarg; break;
         case 'h': help(); return CLI_OK;
         default: return CLI_USAGE;
@@ -413,29 +399,26 @@ int cmd_sample(int argc, char **argv)
         ok = OUT_RAW;
     else
         return cli_usage("%s: unknown extension (use .npy, .raw, or - for standard output)", out);
+    if (ok == OUT_STDOUT && (rc = cli_refuse_terminal(force)) != CLI_OK)
+        return rc;
     if ((rc = cli_resolve_key(&ko, &s.key)) != CLI_OK)
         return rc;
-    if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK)
+    /* The target before the devices, so that a wrong path fails at once. */
+    if ((st = out_open(&o, out)) != TN_OK)
+        return cli_output_fail(out, st);
+    if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK) {
+        out_close(&o, rc);
         return rc;
-    if ((st = out_open(&o, out, ok)) != TN_OK) {
-        cli_gen_close(gen);
-        return cli_fail("%s: %s", out, tn_strerror(st));
     }
     cli_announce();
     if (ok == OUT_NPY) {
         unsigned char head[128];
         size_t hl = npy_header(head, d.type, count);
         if ((st = out_write(&o, head, hl)) != TN_OK)
-            rc = cli_fail("%s: %s", out, tn_strerror(st));
+            rc = cli_output_fail(out, st);
     }
     if (rc == CLI_OK)
-        rc = generate(gen, threads, &s, &d, offset, count, &o, out);
-    if (rc == CLI_OK) {
-        if ((st = out_commit(&o)) != TN_OK)
-            rc = cli_fail("%s: %s", out, tn_strerror(st));
-    } else {
-        out_abort(&o);
-    }
+        rc = generate(gen, threads, &s, &d, offset, count, &o);
     cli_gen_close(gen);
-    return rc;
+    return out_close(&o, rc);
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Install into a staging folder, then build and run the README's example against it through
-# pkg-config, static and shared. Prints "install: N passed, 0 failed" or fails.
+# Install into a staging folder, then check the exported symbols (exports_test.sh) and the
+# manual pages, build and run the README's example against it through pkg-config, static and
+# shared, and through CMake, and uninstall. Prints "install: N passed, 0 failed" or fails.
 set -euo pipefail
 src=$(cd "${TN_SRCDIR:-.}" && pwd)
 stage=$(mktemp -d)
@@ -15,6 +16,22 @@ fail() { echo "install: $*" >&2; echo "install: $passed passed, 1 failed"; exit 
 [ -x "$stage/opt/teanoise/bin/teagen" ] || fail "teagen not installed"
 [ "$(readlink "$lib/libteanoise.so")" = "$(readlink "$lib/libteanoise.so.0")" ] || fail "soname links"
 objdump -p "$lib/libteanoise.so" | grep -q 'SONAME *libteanoise.so.0' || fail "soname"
+passed=$((passed + 1))
+# The installed libraries export exactly what the installed headers declare TN_API.
+bash "$src/tests/exports_test.sh" "$stage/opt/teanoise" || fail "exported symbols (above)"
+passed=$((passed + 1))
+# The manual pages, with the version in their footer, render without a warning.
+command -v groff >/dev/null || fail "groff not found (bash .ci/deps.sh installs groff-base)"
+version=$("$stage/opt/teanoise/bin/teagen" --version | awk '{print $2}')
+for page in man1/teagen.1 man3/teanoise.3; do
+  f=$stage/opt/teanoise/share/man/$page
+  [ -f "$f" ] || fail "$page not installed"
+  grep -q "^\.TH .*\"teanoise $version\"" "$f" || fail "$page: .TH does not name teanoise $version"
+  warn=$(groff -man -Tutf8 -ww -z "$f" 2>&1) || fail "$page: groff failed: $warn"
+  [ -z "$warn" ] || fail "$page: groff warns: $warn"
+  lines=$(groff -man -Tutf8 "$f" 2>/dev/null | grep -c .)
+  [ "$lines" -gt 50 ] || fail "$page renders almost empty ($lines lines)"
+done
 passed=$((passed + 1))
 cd "$stage"
 cc ${TN_CC_FLAGS:-} -std=c99 -Wall -Wextra -Wpedantic "$src/docs/example.c" $(pc --cflags teanoise) \
@@ -43,6 +60,22 @@ for kind in shared static; do
 done
 passed=$((passed + 1))
 [ -f "$stage/opt/teanoise/include/teanoise_core.h" ] || fail "device header not installed"
+# The device header as a user's C++11 code includes it: its words and floats are the library's.
+c++ -std=c++11 -Wall -Wextra -pedantic -Werror -ffp-contract=off ${TN_CC_FLAGS:-} "$src/examples/core_cxx.cpp" \
+    $(pc --cflags teanoise) $(pc --libs teanoise) -Wl,-rpath,"$lib" -o core_cxx >core_cxx.log 2>&1 ||
+  { cat core_cxx.log >&2; fail "C++11 build of the device header"; }
+./core_cxx > core_cxx.out || { cat core_cxx.out >&2; fail "C++11 device header differs from the library"; }
+passed=$((passed + 1))
+if [ -f "$stage/opt/teanoise/include/teanoise_cl.h" ]; then
+  # A user's own OpenCL kernel including the installed header (on the first device, PoCL in CI),
+  # and the cl_mem example through pkg-config.
+  CK_RUN_CASE=core_header TN_CORE_INCLUDE="$stage/opt/teanoise/include" TN_SRCDIR="$src" \
+      "$src/tests/test_cl_user" > cl_user.log 2>&1 || { cat cl_user.log >&2; fail "installed device header in a user's OpenCL kernel"; }
+  cc -std=c99 -Wall -Wextra -Wpedantic -Werror ${TN_CC_FLAGS:-} "$src/examples/cl_buffer.c" $(pc --cflags teanoise) \
+      $(pc --libs teanoise) -lOpenCL -Wl,-rpath,"$lib" -o cl_buffer || fail "teanoise_cl.h example build"
+  ./cl_buffer > cl_buffer.out || { cat cl_buffer.out >&2; fail "teanoise_cl.h example run"; }
+  passed=$((passed + 1))
+fi
 make -s -C "$src" uninstall DESTDIR="$stage" PREFIX=/opt/teanoise >/dev/null
 [ -z "$(find "$stage/opt/teanoise" -type f -o -type l)" ] || fail "uninstall left files: $(find "$stage/opt/teanoise" -type f -o -type l)"
 passed=$((passed + 1))

@@ -11,6 +11,7 @@
 
 #if TN_WITH_OPENCL
 #include "cl_internal.h" /* per-device work counters */
+#include "teanoise_cl.h"
 #endif
 #include "teanoise.h"
 #include "tn_test.h"
@@ -123,13 +124,87 @@ START_TEST(every_device_takes_part)
     unsigned i;
     ck_assert_uint_le(ndev, 16);
     for (i = 0; i < ndev; i++)
-        before[i] = ctx->dev[i].launches;
+        before[i] = ctx->dev[i].k.launches;
     ck_assert_int_eq(tn_cl_set_chunk_bytes(ctx, 16384), TN_OK);
     ck_assert_int_eq(tn_cl_fill_dist(ctx, TN_CL_ALL, &s, &d, 0, out, n), TN_OK);
     for (i = 0; i < ndev; i++)
-        ck_assert_msg(ctx->dev[i].launches > before[i], "device %u did not take part", i);
+        ck_assert_msg(ctx->dev[i].k.launches > before[i], "device %u did not take part", i);
     ck_assert_int_eq(tn_cl_set_chunk_bytes(ctx, (size_t)64 << 20), TN_OK);
     free(out);
+}
+END_TEST
+#endif
+
+#if TN_WITH_OPENCL
+/* teanoise_cl.h: into a buffer of the test's own context, at a byte offset, nothing else of the
+ * buffer written; the argument checks. */
+START_TEST(into_callers_buffer)
+{
+    cl_platform_id plat;
+    cl_device_id dev;
+    cl_context c;
+    cl_command_queue q;
+    cl_mem buf;
+    cl_int e;
+    cl_event ev = NULL;
+    tn_cl_program *tp = NULL;
+    tn_stream s = {TN_KEY_FIXED_INIT, 8, 77};
+    const size_t n = 10007, off = 16, bytes = n * 8 + 64;
+    unsigned char *got = xmalloc(bytes), *want = xmalloc(n * 8);
+    int di;
+    size_t i;
+    ck_assert_int_eq(clGetPlatformIDs(1, &plat, NULL), CL_SUCCESS);
+    ck_assert_int_eq(clGetDeviceIDs(plat, CL_DEVICE_TYPE_ALL, 1, &dev, NULL), CL_SUCCESS);
+    c = clCreateContext(NULL, 1, &dev, NULL, NULL, &e);
+    ck_assert_int_eq(e, CL_SUCCESS);
+    q = clCreateCommandQueue(c, dev, 0, &e);
+    ck_assert_int_eq(e, CL_SUCCESS);
+    buf = clCreateBuffer(c, CL_MEM_READ_WRITE, bytes, NULL, &e);
+    ck_assert_int_eq(e, CL_SUCCESS);
+    ck_assert_int_eq(tn_cl_program_create(&tp, c, dev, NULL), TN_OK);
+    for (di = 0; di < 9; di++) {
+        tn_dist d = dists(di);
+        size_t sz = tn_dist_type_size(d.type);
+        memset(got, 0xA5, bytes);
+        ck_assert_int_eq(clEnqueueWriteBuffer(q, buf, CL_TRUE, 0, bytes, got, 0, NULL, NULL),
+                         CL_SUCCESS);
+        ck_assert_int_eq(tn_cl_enqueue_dist(tp, q, buf, off, &s, &d, 3, n, 0, NULL, &ev), TN_OK);
+        ck_assert_ptr_nonnull(ev);
+        ck_assert_int_eq(clEnqueueReadBuffer(q, buf, CL_TRUE, 0, bytes, got, 1, &ev, NULL),
+                         CL_SUCCESS);
+        clReleaseEvent(ev);
+        ck_assert_int_eq(tn_fill_dist(&s, &d, 3, want, n, 0), TN_OK);
+        ck_assert_msg(memcmp(got + off, want, n * sz) == 0, "distribution %d differs", di);
+        for (i = 0; i < off; i++)
+            ck_assert_uint_eq(got[i], 0xA5);
+        for (i = off + n * sz; i < bytes; i++)
+            ck_assert_uint_eq(got[i], 0xA5);
+    }
+    {
+        tn_dist d = dists(1), bad = real(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, -1.0);
+        ck_assert_int_eq(tn_cl_enqueue_dist(NULL, q, buf, 0, &s, &d, 0, 4, 0, NULL, NULL),
+                         TN_ERR_INVALID_ARGUMENT);
+        ck_assert_int_eq(tn_cl_enqueue_dist(tp, q, buf, 0, &s, &bad, 0, 4, 0, NULL, NULL),
+                         TN_ERR_INVALID_ARGUMENT);
+        ck_assert_int_eq(tn_cl_enqueue_dist(tp, q, buf, 4, &s, &d, 0, 4, 0, NULL, NULL),
+                         TN_ERR_INVALID_ARGUMENT); /* not a multiple of 8 */
+        ck_assert_int_eq(tn_cl_enqueue_dist(tp, q, buf, 8, &s, &d, 0, bytes / 8, 0, NULL, NULL),
+                         TN_ERR_INVALID_ARGUMENT); /* past the end */
+        ck_assert_int_eq(tn_cl_enqueue_dist(tp, q, NULL, 0, &s, &d, 0, 4, 0, NULL, NULL),
+                         TN_ERR_INVALID_ARGUMENT);
+        ck_assert_int_eq(tn_cl_enqueue_dist(tp, q, buf, 0, &s, &d, UINT64_MAX, 2, 0, NULL, NULL),
+                         TN_ERR_OVERFLOW);
+        ck_assert_int_eq(tn_cl_enqueue_dist(tp, q, NULL, 0, &s, &d, 0, 0, 0, NULL, &ev), TN_OK);
+        ck_assert_ptr_nonnull(ev); /* a marker */
+        ck_assert_int_eq(clWaitForEvents(1, &ev), CL_SUCCESS);
+        clReleaseEvent(ev);
+    }
+    tn_cl_program_free(tp);
+    clReleaseMemObject(buf);
+    clReleaseCommandQueue(q);
+    clReleaseContext(c);
+    free(got);
+    free(want);
 }
 END_TEST
 #endif
@@ -286,6 +361,7 @@ int main(void)
     tcase_add_loop_test(t, matches_core, 0, (int)(sizeof ccases / sizeof ccases[0]));
 #if TN_WITH_OPENCL
     tcase_add_test(t, every_device_takes_part);
+    tcase_add_test(t, into_callers_buffer);
 #endif
     tcase_add_test(t, frozen_values);
     tcase_add_test(t, bad_arguments);

@@ -60,6 +60,45 @@ START_TEST(frozen_all_rounds)
 }
 END_TEST
 
+/* The readers pick lines by their tag and pass over the rest, so a line with a mistyped tag
+ * would go untested unnoticed: every line must be a comment or one of the known kinds, and the
+ * legend must name each kind's columns. */
+START_TEST(frozen_file_lines)
+{
+    static const char *const tags[] = {"tea ", "key ", "stream ", "noise ",
+                                       /* distributions */
+                                       "normal_f32 ", "normal_f64 ", "exponential_f32 ",
+                                       "exponential_f64 ", "uniform_f32 ", "uniform_f64 ",
+                                       "integer_i32 ", "integer_i64 "};
+    enum { NTAGS = sizeof tags / sizeof tags[0] };
+    FILE *f = tn_test_open_src("tests/kat/vectors.txt");
+    char line[1024];
+    int lineno = 0, legend[NTAGS] = {0}, body = 0;
+    size_t t;
+    ck_assert_ptr_nonnull(f);
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        ck_assert_msg(strchr(line, '\n') != NULL, "line %d too long", lineno);
+        for (t = 0; t < NTAGS; t++)
+            if (strncmp(line, tags[t], strlen(tags[t])) == 0)
+                break;
+        if (line[0] == '#') {
+            ck_assert_msg(!body, "line %d: a comment after the vectors", lineno);
+            for (t = 0; t < NTAGS; t++)
+                if (strncmp(line + 2, tags[t], strlen(tags[t])) == 0)
+                    legend[t] = 1;
+        } else {
+            ck_assert_msg(t < NTAGS, "line %d: unknown kind: %s", lineno, line);
+            body++;
+        }
+    }
+    fclose(f);
+    ck_assert_int_ge(body, 1600);
+    for (t = 0; t < NTAGS; t++)
+        ck_assert_msg(legend[t], "the legend does not describe '%s' lines", tags[t]);
+}
+END_TEST
+
 START_TEST(rounds_checked)
 {
     tn_key k = TN_KEY_FIXED;
@@ -146,17 +185,75 @@ START_TEST(key_text)
                      TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_key_parse("", &k), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_key_parse(NULL, &k), TN_ERR_INVALID_ARGUMENT);
+    /* Separators: one between each pair of words, the same each time, or none at all. */
+    {
+        static const char *const bad[] = {
+            "a341316c,,c8013ea4,ad90777d,7e95761e", "a341316c:::c8013ea4:ad90777d:7e95761e",
+            "a341316c,c8013ea4,ad90777d,7e95761e,", ",a341316c,c8013ea4,ad90777d,7e95761e",
+            "a341316c,c8013ea4ad90777d7e95761e",    "a341316c,c8013ea4:ad90777d,7e95761e",
+            "0x,a341316cc8013ea4ad90777d7e95761e",  " a341316cc8013ea4ad90777d7e95761e",
+            "a341316cc8013ea4ad90777d7e95761e ",    "0x0xa341316cc8013ea4ad90777d7e9576",
+            "a341316c, c8013ea4, ad90777d, 7e95761e"};
+        size_t i;
+        for (i = 0; i < sizeof bad / sizeof bad[0]; i++)
+            ck_assert_msg(tn_key_parse(bad[i], &k) == TN_ERR_INVALID_ARGUMENT, "'%s' accepted",
+                          bad[i]);
+    }
+}
+END_TEST
+
+/* TEA's equivalent keys, as the header documents them: bit 31 of k0 and k1 flipped together,
+ * or of k2 and k3, gives the same stream and noise; one of them alone does not. */
+START_TEST(equivalent_keys)
+{
+    static uint32_t a[256], b[256];
+    tn_stream s = {TN_KEY_FIXED_INIT, 8, 12345};
+    tn_stream t = s;
+    tn_noise_params p, q;
+    int pair;
+    ck_assert_int_eq(tn_fill_u32(&s, 0, a, 256, 1), TN_OK);
+    for (pair = 0; pair < 2; pair++) {
+        t = s;
+        t.key.k[2 * pair] ^= 0x80000000u;
+        t.key.k[2 * pair + 1] ^= 0x80000000u;
+        ck_assert_int_eq(tn_fill_u32(&t, 0, b, 256, 1), TN_OK);
+        ck_assert_mem_eq(a, b, sizeof a);
+        tn_noise_params_default(&p);
+        q = p;
+        q.key = t.key;
+        ck_assert_float_eq(tn_fbm3(&p, 1.3f, 2.7f, -0.4f), tn_fbm3(&q, 1.3f, 2.7f, -0.4f));
+        ck_assert_float_eq(tn_white2(&p, 17.0f, 3.0f), tn_white2(&q, 17.0f, 3.0f));
+    }
+    t = s;
+    t.key.k[0] ^= 0x80000000u;
+    ck_assert_int_eq(tn_fill_u32(&t, 0, b, 256, 1), TN_OK);
+    ck_assert(memcmp(a, b, sizeof a) != 0);
 }
 END_TEST
 
 START_TEST(status_and_version)
 {
-    int s;
-    for (s = 0; s <= 15; s++) {
+    int s, t;
+    /* Values are pinned: the file-error statuses follow TN_ERR_DISK_FULL in this order. */
+    ck_assert_int_eq(TN_ERR_DISK_FULL, 15);
+    ck_assert_int_eq(TN_ERR_NOT_FOUND, 16);
+    ck_assert_int_eq(TN_ERR_PERMISSION, 17);
+    ck_assert_int_eq(TN_ERR_IS_DIRECTORY, 18);
+    ck_assert_int_eq(TN_ERR_NOT_DIRECTORY, 19);
+    ck_assert_int_eq(TN_ERR_READ_ONLY, 20);
+    ck_assert_int_eq(TN_ERR_NAME_TOO_LONG, 21);
+    ck_assert_int_eq(TN_ERR_NO_READER, 22);
+    ck_assert_int_eq(TN_ERR_BAD_DESCRIPTOR, 23);
+    ck_assert_int_eq(TN_ERR_SYMLINK_LOOP, 24);
+    ck_assert_int_eq(TN_ERR_FILE_TOO_LARGE, 25);
+    for (s = 0; s <= 25; s++) {
         const char *m = tn_strerror((tn_status)s);
         ck_assert_ptr_nonnull(m);
         ck_assert_str_ne(m, "unknown status");
+        for (t = 0; t < s; t++) /* every status says something of its own */
+            ck_assert_str_ne(m, tn_strerror((tn_status)t));
     }
+    ck_assert_str_eq(tn_strerror((tn_status)26), "unknown status");
     ck_assert_str_eq(tn_strerror((tn_status)999), "unknown status");
     ck_assert_uint_eq(tn_version_number(), TN_VERSION_NUMBER);
     ck_assert_ptr_nonnull(strchr(tn_version_string(), '.'));
@@ -169,11 +266,13 @@ int main(void)
     TCase *tc = tcase_create("core");
     tcase_add_loop_test(tc, published_vectors, 0, 4);
     tcase_add_test(tc, frozen_all_rounds);
+    tcase_add_test(tc, frozen_file_lines);
     tcase_add_test(tc, rounds_checked);
     tcase_add_test(tc, fixed_key_value);
     tcase_add_test(tc, key_derivation_frozen);
     tcase_add_test(tc, derived_keys_differ);
     tcase_add_test(tc, key_text);
+    tcase_add_test(tc, equivalent_keys);
     tcase_add_test(tc, status_and_version);
     suite_add_tcase(s, tc);
     return tn_test_run(s);

@@ -1,9 +1,10 @@
 # tests/tests.mk - the Check test programs and `make check`.
 # A part adds its program with `TEST_PROGS += tests/test_NAME` (source tests/test_NAME.c) and may
 # set TEST_LIBS_test_NAME for extra libraries. Every program links the static library.
-TEST_PROGS += tests/test_tea tests/test_stream tests/test_noise tests/test_cli
+TEST_PROGS += tests/test_tea tests/test_stream tests/test_noise tests/test_cli tests/test_cli_io
 TEST_PROGS += tests/test_dist
 -include tests/io.mk
+-include tests/python.mk
 
 $(TEST_PROGS): tests/%: $(OBJDIR)/tests/%.o $(OBJDIR)/tests/tn_test.o $(STATIC_LIB)
 	$(CC) $(ALL_LDFLAGS) -o $@ $< $(OBJDIR)/tests/tn_test.o $(STATIC_LIB) $(TEST_LIBS_$*) \
@@ -16,8 +17,15 @@ check: all $(TEST_PROGS)
 	@fail=0; for t in $(TEST_PROGS); do \
 	    echo "== $$t"; TN_TEAGEN=$(CURDIR)/$(TEAGEN) TN_SRCDIR=$(CURDIR) ./$$t || fail=1; \
 	done; \
+	echo "== tests/public_api_test.sh"; \
+	bash tests/public_api_test.sh $(CURDIR) $(CLI_OBJS) $(STATS_OBJS) \
+	    $(patsubst %,$(OBJDIR)/%.o,$(STATS_PROGS)) || fail=1; \
+	echo "== tests/man_test.sh"; \
+	bash tests/man_test.sh $(CURDIR) $(CURDIR)/$(TEAGEN) || fail=1; \
 	echo "== tests/install_test.sh"; \
 	MAKEFLAGS= TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
+	echo "== python (tests/python.mk)"; \
+	$(MAKE) --no-print-directory check-python-if-available || fail=1; \
 	if [ $$fail = 0 ]; then echo "make check: all test programs passed"; \
 	else echo "make check: FAILED"; exit 1; fi
 
@@ -31,3 +39,4 @@ check-arm64:
 EXTRA_CFLAGS_tests_test_dist := -Istats
 TEST_LIBS_test_dist = $(DIST_STATS_OBJS) $(OBJDIR)/stats/pvalue.o lib/libteanoise.a
 tests/test_dist: $(DIST_STATS_OBJS) $(OBJDIR)/stats/pvalue.o
+-include tests/fuzz/fuzz.mk

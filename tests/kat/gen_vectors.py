@@ -172,6 +172,35 @@ def fbm(x, y, z, dims, k, r, period, octaves, lac, gain):
     return f32(acc * norm)
 
 
+# The column legend printed at the top of vectors.txt, so that the table can be read (and
+# checked in another language) without this script.
+LEGEND = [
+    'One vector a line, fields separated by one space; lines starting with "#" are comments.',
+    'ROUNDS, DIMS, PERIOD and OCTAVES are decimal; every other number is hex without "0x":',
+    '32-bit words as 8 digits, COUNTER and INDEX as 16, floats as the 8 digits of their bits.',
+    'tea ROUNDS K0 K1 K2 K3 V0 V1 OUT0 OUT1',
+    '    tn_tea((V0, V1), key (K0, K1, K2, K3), ROUNDS) = (OUT0, OUT1)',
+    'key IK0 IK1 IK2 IK3 D0 D1 R0 R1 R2 R3',
+    '    tn_generate_key(key (IK0, IK1, IK2, IK3), D0, D1) = key (R0, R1, R2, R3)',
+    'stream ROUNDS K0 K1 K2 K3 COUNTER INDEX WORD',
+    '    tn_stream_word({key (K0, K1, K2, K3), ROUNDS, COUNTER}, INDEX) = WORD',
+    'noise KIND DIMS ROUNDS K0 K1 K2 K3 PERIOD OCTAVES LACUNARITY GAIN X Y Z VALUE',
+    '    KIND white, gradient or fbm; DIMS 2 or 3; the other fields are tn_noise_params (PERIOD',
+    '    0: no tiling); tn_KIND2(p, X, Y) (Z unused) or tn_KIND3(p, X, Y, Z) = VALUE',
+    'normal_f32 ROUNDS K0 K1 K2 K3 COUNTER INDEX MEAN SD VALUE',
+    'normal_f64 ROUNDS K0 K1 K2 K3 COUNTER INDEX MEAN SD VALUE',
+    'exponential_f32 ROUNDS K0 K1 K2 K3 COUNTER INDEX LAMBDA VALUE',
+    'exponential_f64 ROUNDS K0 K1 K2 K3 COUNTER INDEX LAMBDA VALUE',
+    'uniform_f32 ROUNDS K0 K1 K2 K3 COUNTER INDEX LOW HIGH VALUE',
+    'uniform_f64 ROUNDS K0 K1 K2 K3 COUNTER INDEX LOW HIGH VALUE',
+    '    value INDEX of tn_fill_KIND_f32 (_f64) over the stream {key (K0, K1, K2, K3), ROUNDS,',
+    '    COUNTER} with those parameters = VALUE; floats as their bits, doubles as 16 digits',
+    'integer_i32 ROUNDS K0 K1 K2 K3 COUNTER INDEX LOW HIGH VALUE',
+    'integer_i64 ROUNDS K0 K1 K2 K3 COUNTER INDEX LOW HIGH VALUE',
+    '    value INDEX of tn_fill_integers_i32 (_i64) = VALUE; LOW, HIGH, VALUE signed decimal',
+]
+
+
 # ---- distributions ------------------------------------------------------------------------
 # From the "distributions" block of include/teanoise.h / teanoise_core.h: the words each value
 # uses, the transforms' operations in order. float32 operations in double then rounded (exact
@@ -478,6 +507,7 @@ def main():
                                               bits(gain), bits(x), bits(y), bits(z), bits(val))))
     out.extend(distribution_lines(keys))
     print('# teanoise known-answer vectors, from tests/kat/gen_vectors.py (independent reference)')
+    print('\n'.join('# ' + line for line in LEGEND))
     print('\n'.join(out))
 
 
