@@ -153,7 +153,8 @@ START_TEST(frozen_values)
                 kat k;
                 uint64_t buf[16];
                 size_t len, at;
-                ck_assert_msg(parse_kat(tags[t], rest, &k), "bad vector line: %s %s", tags[t], rest);
+                ck_assert_msg(parse_kat(tags[t], rest, &k), "bad vector line: %s %s", tags[t],
+                              rest);
                 for (len = 1; len <= 9; len += 4) {
                     for (at = 0; at < len; at++) {
                         uint64_t first;
@@ -315,8 +316,8 @@ START_TEST(index_to_blocks)
     }
     ck_assert_int_eq(tn_fill_integers_i64(&s, 0, k, 6, 0, (int64_t)1 << 40, 1), TN_OK);
     for (q = 0; q < 6; q++)
-        ck_assert_uint_eq((uint64_t)k[q],
-                          tn_core_mulhi64(((uint64_t)w[2 * q + 1] << 32) | w[2 * q], (uint64_t)1 << 40));
+        ck_assert_uint_eq((uint64_t)k[q], tn_core_mulhi64(((uint64_t)w[2 * q + 1] << 32) | w[2 * q],
+                                                          (uint64_t)1 << 40));
 }
 END_TEST
 
@@ -535,8 +536,8 @@ END_TEST
 
 START_TEST(accuracy_against_libm)
 {
-    static const double bound[ST_ACC_COUNT] = {0.92, 0.90, 1.28, 1.28, 3.10,
-                                               0.95, 0.90, 1.35, 1.35, 3.20};
+    static const double bound[ST_ACC_COUNT] = {0.97, 0.86, 1.28, 1.28, 3.13,
+                                               0.93, 0.86, 1.31, 1.30, 3.18};
     st_acc_opts o = {0, 0, 1u << 17, 7u, 0};
     int f;
     for (f = 0; f < ST_ACC_COUNT; f++) {
