@@ -154,7 +154,8 @@ int main(int argc, char **argv)
             break;
     }
     if (i < (unsigned)argc || mib == 0 || reps == 0 || rounds < 1 || rounds > 64) {
-        fprintf(stderr, "usage: cl_dist_bench [--device gpu|I] [--mib M] [--reps R] [--rounds N]\n");
+        fprintf(stderr,
+                "usage: cl_dist_bench [--device gpu|I] [--mib M] [--reps R] [--rounds N]\n");
         return 2;
     }
     if ((st = tn_cl_list_devices(TN_CL_IDS_AUTO, info, 64, &n)) != TN_OK || n == 0)

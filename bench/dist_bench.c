@@ -74,8 +74,10 @@ static int numpy_rates(size_t n, double *rate)
     int i, got = 0;
     len = (size_t)snprintf(cmd, sizeof cmd,
                            "python3 -c 'import time\n"
-                           "try:\n import numpy as np\nexcept ImportError:\n print(\"none\"); raise SystemExit\n"
-                           "n=%zu; g=np.random.Generator(np.random.PCG64(1)); f4=np.empty(n,np.float32); f8=np.empty(n)\n"
+                           "try:\n import numpy as np\n"
+                           "except ImportError:\n print(\"none\"); raise SystemExit\n"
+                           "n=%zu; g=np.random.Generator(np.random.PCG64(1))\n"
+                           "f4=np.empty(n,np.float32); f8=np.empty(n)\n"
                            "for c in [",
                            n);
     for (i = 0; i < NDIST && len < sizeof cmd; i++)
@@ -147,7 +149,8 @@ int main(int argc, char **argv)
         if (have_numpy) {
             char g[48] = "";
             if (goal[i] > 0.0)
-                snprintf(g, sizeof g, ">= %.0fx: %s", goal[i], bm / bn >= goal[i] ? "met" : "NOT met");
+                snprintf(g, sizeof g, ">= %.0fx: %s", goal[i],
+                         bm / bn >= goal[i] ? "met" : "NOT met");
             printf("| %s | %.1f | %.1f | %.2fx | %.2f .. %.2f | %s | `%s` |\n", names[i],
                    bm / 1e6, bn / 1e6, bm / bn, lo, hi, g, numpy_calls[i]);
         } else {

@@ -370,8 +370,9 @@ int cmd_sample(int argc, char **argv)
     if (optind + 1 < argc)
         return cli_usage("sample: unexpected argument '%s'", argv[optind + 1]);
     d.type = d.kind == TN_DIST_INTEGER ? TN_TYPE_I64 : TN_TYPE_F64;
-    if (have_type && (parse_type(type_s, &d.type) ||
-                      (d.kind == TN_DIST_INTEGER) != (d.type == TN_TYPE_I32 || d.type == TN_TYPE_I64)))
+    if (have_type &&
+        (parse_type(type_s, &d.type) ||
+         (d.kind == TN_DIST_INTEGER) != (d.type == TN_TYPE_I32 || d.type == TN_TYPE_I64)))
         return cli_usage("--type: expected %s, got '%s'",
                          d.kind == TN_DIST_INTEGER ? "i32 or i64" : "f32 or f64", type_s);
     if (d.kind != TN_DIST_INTEGER) {

@@ -81,11 +81,9 @@ static void ref_sincos(unsigned o, long double h, long double *c, long double *s
 /* Two sample words for input i. */
 static tn_core_pair sample(const st_acc_opts *o, uint64_t i)
 {
-    return tn_core_block(i, tn_core_generate_key(tn_core_key_make(TN_CORE_FIXED_K0, TN_CORE_FIXED_K1,
-                                                                  TN_CORE_FIXED_K2,
-                                                                  TN_CORE_FIXED_K3),
-                                                 0x5EEDu, o->seed),
-                         8u);
+    tn_core_key fixed = tn_core_key_make(TN_CORE_FIXED_K0, TN_CORE_FIXED_K1, TN_CORE_FIXED_K2,
+                                         TN_CORE_FIXED_K3);
+    return tn_core_block(i, tn_core_generate_key(fixed, 0x5EEDu, o->seed), 8u);
 }
 
 static float f32_of(uint32_t u)
@@ -215,7 +213,8 @@ static uint64_t set_size(st_acc_fn f, const st_acc_opts *o)
     if (!o->exhaustive || dbl)
         return o->samples;
     switch (f) {
-    case ST_ACC_LOG_F32: return o->used_range ? 0x3F800001u - 0x2F000000u : 0x7F800000u - 0x00800000u;
+    case ST_ACC_LOG_F32:
+        return o->used_range ? 0x3F800001u - 0x2F000000u : 0x7F800000u - 0x00800000u;
     case ST_ACC_SQRT_F32: return 1u + (0x7F800000u - 0x00800000u);
     default: return (uint64_t)1 << 27;
     }

@@ -70,8 +70,10 @@ static int figure(const float *x, size_t n, st_law law, const char *path)
     }
     for (i = 0; i < FINE; i++) {
         fx[i] = lo + (hi - lo) * (double)i / (FINE - 1);
-        fy[i] = law == ST_LAW_NORMAL ? -0.5 * fx[i] * fx[i] / log(10.0) - log10(sqrt(2.0 * 3.14159265358979323846))
-                                     : -fx[i] / log(10.0);
+        /* log10 of the density: -x^2 / 2 / ln 10 - log10(sqrt(2 pi)), or -x / ln 10 */
+        fy[i] = law == ST_LAW_NORMAL
+                    ? -0.5 * fx[i] * fx[i] / log(10.0) - log10(sqrt(2.0 * 3.14159265358979323846))
+                    : -fx[i] / log(10.0);
     }
     s[0].x = fx;
     s[0].y = fy;
@@ -305,7 +307,8 @@ int main(int argc, char **argv)
         }
     }
     fprintf(md, "\nIntegers, %zu values a draw: Pearson chi-square against equal cells.\n\n"
-                "| key | rounds | range | df | chi^2 | p | verdict |\n|---|---|---|---|---|---|---|\n",
+                "| key | rounds | range | df | chi^2 | p | verdict |\n"
+                "|---|---|---|---|---|---|---|\n",
             r.n);
     for (k = 0; k < 2 && rc == ST_EXIT_OK; k++) {
         if ((k == 0 && !use_fixed) || (k == 1 && !use_derived))

@@ -99,8 +99,8 @@ START_TEST(matches_core)
         ck_assert_int_eq(tn_fill_dist(&s, &d, c->offset, ref, c->n, 0), TN_OK);
         for (dev = 0; dev < 2; dev++) {
             memset(got, 0x5A, bytes);
-            ck_assert_int_eq(tn_cl_fill_dist(ctx, dev ? 0u : TN_CL_ALL, &s, &d, c->offset, got, c->n),
-                             TN_OK);
+            ck_assert_int_eq(
+                tn_cl_fill_dist(ctx, dev ? 0u : TN_CL_ALL, &s, &d, c->offset, got, c->n), TN_OK);
             ck_assert_msg(memcmp(ref, got, len) == 0, "case %d distribution %d device %s differs",
                           _i, di, dev ? "0" : "all");
             ck_assert_uint_eq(got[len], 0x5A);
