@@ -8,9 +8,46 @@
 #include <sys/stat.h>
 
 #include "fog/fog_internal.h"
-#include "fog/march_simd.h"
+#include "fog/fog_kern.h"
 #include "teanoise.h"
 #include "tn_test.h"
+
+/* ---- vector variants --------------------------------------------------------------------- */
+
+/* The variants this build holds that this CPU runs, scalar first, into run[] (returns their
+ * count); the ones it holds but cannot run into notrun[] (*nnot). */
+static int fog_variants(tn__isa run[TN__ISA_COUNT], tn__isa notrun[TN__ISA_COUNT], int *nnot)
+{
+    int i, n = 0;
+    *nnot = 0;
+    for (i = 0; i < TN__ISA_COUNT; i++) {
+        if (!tn__isa_built((tn__isa)i))
+            continue;
+        if (tn__isa_runs((tn__isa)i))
+            run[n++] = (tn__isa)i;
+        else
+            notrun[(*nnot)++] = (tn__isa)i;
+    }
+    return n;
+}
+
+/* "fog variants compared: scalar baseline avx2 (not run: avx512)" on stdout. */
+static void report_variants(const char *what)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, n = fog_variants(run, notrun, &nnot), i;
+    printf("%s variants compared:", what);
+    for (i = 0; i < n; i++)
+        printf(" %s", tn__isa_name(run[i]));
+    if (nnot > 0) {
+        printf(" (not run:");
+        for (i = 0; i < nnot; i++)
+            printf(" %s", tn__isa_name(notrun[i]));
+        printf(")");
+    }
+    printf("\n");
+    fflush(stdout);
+}
 
 /* ---- the marcher ------------------------------------------------------------------------- */
 
@@ -57,6 +94,8 @@ static void sample_xz(const tn__seg *s, float scale, uint32_t i, float *x, float
     *z = (s->o[2] + t * s->d[2]) * scale;
 }
 
+/* The portable path's noise (tn__fog_noise) against tn_fbm2(): the runs, the lane loop (large
+ * steps, where cells change within a few samples) and hashing without tables. */
 static void check_noise_exact(int use_lut)
 {
     static const float steps[4] = {0.01f, 0.05f, 0.1f, 0.7f};
@@ -72,8 +111,6 @@ static void check_noise_exact(int use_lut)
         tn__fog_from_params(&f, p);
         if (use_lut) {
             ck_assert_int_eq(tn__fog_lut_update(&lut, &f), TN_OK);
-            if (use_lut == 2)
-                lut.simd = 0; /* the portable lane loop, whatever this CPU has */
             f.lut = &lut;
         }
         tn_noise_params_default(&np);
@@ -108,12 +145,6 @@ static void check_noise_exact(int use_lut)
 START_TEST(marcher_noise_equals_point_noise)
 {
     check_noise_exact(1);
-}
-END_TEST
-
-START_TEST(marcher_noise_portable_lanes)
-{
-    check_noise_exact(2);
 }
 END_TEST
 
@@ -163,23 +194,28 @@ START_TEST(marcher_depth_matches_density_sum)
             want += wt * (d > 0.0 ? d : 0.0) * (w > 0.0 ? w : 0.0);
         }
         want *= (double)f.sigma * (double)s.dt;
+        f.ops = NULL;
         got = tn__fog_depth(&f, &s, INFINITY, &steps);
         ck_assert_uint_eq(steps, n + (rest > 0.0f));
         {
-            /* Every path (AVX-512 kernels, portable lanes and runs, hashing) sums the same. */
-            int simd = lut.simd;
-            const tn__fog_lut *keep = f.lut;
-            float portable, hashed;
-            lut.simd = 0;
-            portable = tn__fog_depth(&f, &s, INFINITY, &steps);
-            lut.simd = simd;
+            /* Every path (each variant's kernels, portable lanes and runs, hashing) sums the
+             * same. */
+            tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+            int nnot, nv = fog_variants(run, notrun, &nnot), v;
+            float other;
+            for (v = 0; v < nv; v++) {
+                f.ops = tn__march_ops_for(run[v]);
+                other = tn__fog_depth(&f, &s, INFINITY, &steps);
+                ck_assert_msg(memcmp(&got, &other, sizeof got) == 0,
+                              "%s: segment %u: depth %.9g, scalar %.9g", tn__isa_name(run[v]), k,
+                              (double)other, (double)got);
+            }
+            f.ops = NULL;
             f.lut = NULL;
-            hashed = tn__fog_depth(&f, &s, INFINITY, &steps);
-            f.lut = keep;
-            ck_assert_msg(memcmp(&got, &portable, sizeof got) == 0 &&
-                              memcmp(&got, &hashed, sizeof got) == 0,
-                          "segment %u: depths %.9g, %.9g, %.9g differ", k, (double)got,
-                          (double)portable, (double)hashed);
+            other = tn__fog_depth(&f, &s, INFINITY, &steps);
+            f.lut = &lut;
+            ck_assert_msg(memcmp(&got, &other, sizeof got) == 0,
+                          "segment %u: depth %.9g, hashed %.9g", k, (double)got, (double)other);
         }
         ck_assert_msg(fabs((double)got - want) <= 1e-4 * want + 1e-5,
                       "segment %u: depth %.7g, want %.7g", k, (double)got, want);
@@ -189,14 +225,16 @@ START_TEST(marcher_depth_matches_density_sum)
 }
 END_TEST
 
-/* The AVX-512 kernel fetches corner codes in several ways, chosen per segment and octave from
- * the step and the direction (rows of the table or of its transpose, 2 or 4 of them, or a
- * gather; the portable path near the tables' edges): over many segments, steps and octave
- * counts, every way gives the portable path's depth bit for bit. */
+/* The vector kernels fetch corner codes in several ways, chosen per segment and octave from the
+ * step and the direction (windows of the table or of its transpose, 2 or 4 rows of 4 to 16
+ * cells, or a gather; the portable path near the tables' edges): over many segments, steps and
+ * octave counts, every variant gives the portable path's depth bit for bit. */
 START_TEST(marcher_kernel_paths_agree)
 {
-    static const float steps[6] = {0.01f, 0.03f, 0.05f, 0.1f, 0.25f, 0.7f};
+    static const float steps[7] = {0.01f, 0.03f, 0.05f, 0.1f, 0.25f, 0.7f, 2.0f};
     static const unsigned octaves[4] = {1, 3, 4, 6};
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
     tn_render_params *p;
     tn__fog_lut lut;
     unsigned oi, si, k, bad = 0;
@@ -208,24 +246,30 @@ START_TEST(marcher_kernel_paths_agree)
         tn__fog_from_params(&f, p);
         ck_assert_int_eq(tn__fog_lut_update(&lut, &f), TN_OK);
         f.lut = &lut;
-        for (si = 0; si < 6; si++)
+        for (si = 0; si < 7; si++)
             for (k = 0; k < 60; k++) {
                 tn__seg s = random_seg(steps[si]);
-                int simd = lut.simd;
                 uint64_t steps_a = 0, steps_b = 0;
                 float a, b;
-                if (k % 3 == 0) /* mostly inside the tables, where the row fetches run */
+                if (k % 3 == 0) /* mostly inside the tables, where the windows are used */
                     s.o[0] *= 0.5f, s.o[2] *= 0.5f;
-                a = tn__fog_depth(&f, &s, INFINITY, &steps_a);
-                lut.simd = 0;
+                if (k % 5 == 1) /* long, mostly along one axis: wide windows of few rows */
+                    s.d[k % 2 ? 0 : 2] *= 0.05f, s.tb += 30.0f;
+                f.ops = NULL;
                 b = tn__fog_depth(&f, &s, INFINITY, &steps_b);
-                lut.simd = simd;
-                if ((memcmp(&a, &b, sizeof a) != 0 || steps_a != steps_b) && bad++ < 5)
-                    fprintf(stderr, "octaves %u step %g segment %u: %.9g, portable %.9g\n",
-                            octaves[oi], (double)steps[si], k, (double)a, (double)b);
+                for (v = 0; v < nv; v++) {
+                    f.ops = tn__march_ops_for(run[v]);
+                    steps_a = 0;
+                    a = tn__fog_depth(&f, &s, INFINITY, &steps_a);
+                    if ((memcmp(&a, &b, sizeof a) != 0 || steps_a != steps_b) && bad++ < 5)
+                        fprintf(stderr, "%s: octaves %u step %g segment %u: %.9g, scalar %.9g\n",
+                                tn__isa_name(run[v]), octaves[oi], (double)steps[si], k, (double)a,
+                                (double)b);
+                }
             }
     }
     ck_assert_msg(bad == 0, "%u segments differ", bad);
+    report_variants("marcher");
     tn__fog_lut_free(&lut);
     tn_render_params_free(p);
 }
@@ -237,6 +281,8 @@ END_TEST
 START_TEST(marcher_batches_agree)
 {
     static const float steps[3] = {0.1f, 0.05f, 0.01f};
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
     tn_render_params *p;
     tn__fog f;
     tn__fog_lut lut;
@@ -248,12 +294,11 @@ START_TEST(marcher_batches_agree)
     ck_assert_int_eq(tn__fog_lut_update(&lut, &f), TN_OK);
     f.lut = &lut;
     for (si = 0; si < 3; si++) {
-        f.kern = tn__fog_kern_init(&kern, &f, steps[si]) ? &kern : NULL;
         for (k = 0; k < 40; k++) {
             tn__seg s[16];
-            float got[16];
+            float got[16], one[16];
             unsigned n = 1 + k % 16;
-            uint64_t st_batch = 0, st_one = 0;
+            uint64_t st_batch, st_one = 0;
             for (i = 0; i < n; i++) {
                 s[i] = random_seg(steps[si]);
                 s[i].inv_dt = 1.0f / steps[si];
@@ -262,14 +307,22 @@ START_TEST(marcher_batches_agree)
                 if (i % 7 == 5)
                     s[i].tb = s[i].ta; /* empty */
             }
-            tn__fog_depth16(&f, s, n, 6.9f, got, &st_batch);
-            for (i = 0; i < n; i++) {
-                float one = tn__fog_depth(&f, &s[i], 6.9f, &st_one);
-                if (memcmp(&one, &got[i], sizeof one) != 0 && bad++ < 5)
-                    fprintf(stderr, "step %g batch %u segment %u: %.9g, alone %.9g\n",
-                            (double)steps[si], k, i, (double)got[i], (double)one);
+            f.ops = NULL; /* the scalar reference, one by one */
+            f.kern = NULL;
+            for (i = 0; i < n; i++)
+                one[i] = tn__fog_depth(&f, &s[i], 6.9f, &st_one);
+            for (v = 0; v < nv; v++) {
+                f.ops = tn__march_ops_for(run[v]);
+                f.kern = tn__fog_kern_init(&kern, &f, steps[si]) ? &kern : NULL;
+                st_batch = 0;
+                tn__fog_depth16(&f, s, n, 6.9f, got, &st_batch);
+                for (i = 0; i < n; i++)
+                    if (memcmp(&one[i], &got[i], sizeof one[i]) != 0 && bad++ < 5)
+                        fprintf(stderr, "%s: step %g batch %u segment %u: %.9g, alone %.9g\n",
+                                tn__isa_name(run[v]), (double)steps[si], k, i, (double)got[i],
+                                (double)one[i]);
+                ck_assert_uint_eq(st_batch, st_one);
             }
-            ck_assert_uint_eq(st_batch, st_one);
         }
     }
     ck_assert_msg(bad == 0, "%u depths differ", bad);
@@ -285,6 +338,8 @@ START_TEST(marcher_rays16_agree)
 {
     static const float steps[3] = {0.1f, 0.05f, 0.01f};
     static const float eyes[3][3] = {{7.0f, 9.2f, -6.0f}, {3.0f, 1.2f, 2.0f}, {-70.0f, 1.0f, 0.5f}};
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
     tn_render_params *p;
     tn__fog f;
     tn__fog_lut lut;
@@ -297,12 +352,12 @@ START_TEST(marcher_rays16_agree)
     ck_assert_int_eq(tn__fog_lut_update(&lut, &f), TN_OK);
     f.lut = &lut;
     for (si = 0; si < 3; si++) {
-        f.kern = tn__fog_kern_init(&kern, &f, steps[si]) ? &kern : NULL;
         for (k = 0; k < 30; k++) {
             const float *o = eyes[k % 3];
             float o0[16], o1[16], o2[16], d0[16], d1[16], d2[16], th[16], jit[16], got[16];
+            float one[16];
             unsigned valid = 0xFFFFu & ~(1u << (k % 16));
-            uint64_t st_batch = 0, st_one = 0;
+            uint64_t st_batch, st_one = 0;
             for (i = 0; i < 16; i++) {
                 float x, y, z, l;
                 h = h * 1664525u + 1013904223u;
@@ -329,23 +384,32 @@ START_TEST(marcher_rays16_agree)
             }
             for (i = 0; i < 16; i++) /* one origin, as for camera rays, or one per ray */
                 o0[i] = o[0] + (k % 4 == 1 ? (float)i * 0.25f : 0.0f), o1[i] = o[1], o2[i] = o[2];
-            tn__fog_rays16(&f, o0, o1, o2, d0, d1, d2, th, valid, jit, steps[si],
-                           1.0f / steps[si], 6.9f, got, &st_batch);
+            f.ops = NULL; /* the scalar reference, ray by ray */
+            f.kern = NULL;
             for (i = 0; i < 16; i++) {
                 tn__seg s;
-                float one = 0.0f;
+                one[i] = 0.0f;
                 s.o[0] = o0[i], s.o[1] = o1[i], s.o[2] = o2[i];
                 s.d[0] = d0[i], s.d[1] = d1[i], s.d[2] = d2[i];
                 s.dt = steps[si];
                 s.inv_dt = 1.0f / steps[si];
                 s.jit = jit[i];
                 if ((valid >> i & 1u) && tn__fog_clip(s.o, s.d, 0.0f, th[i], &s.ta, &s.tb))
-                    one = tn__fog_depth(&f, &s, 6.9f, &st_one);
-                if (memcmp(&one, &got[i], sizeof one) != 0 && bad++ < 5)
-                    fprintf(stderr, "step %g batch %u ray %u: %.9g, alone %.9g\n",
-                            (double)steps[si], k, i, (double)got[i], (double)one);
+                    one[i] = tn__fog_depth(&f, &s, 6.9f, &st_one);
             }
-            ck_assert_uint_eq(st_batch, st_one);
+            for (v = 0; v < nv; v++) {
+                f.ops = tn__march_ops_for(run[v]);
+                f.kern = tn__fog_kern_init(&kern, &f, steps[si]) ? &kern : NULL;
+                st_batch = 0;
+                tn__fog_rays16(&f, o0, o1, o2, d0, d1, d2, th, valid, jit, steps[si],
+                               1.0f / steps[si], 6.9f, got, &st_batch);
+                for (i = 0; i < 16; i++)
+                    if (memcmp(&one[i], &got[i], sizeof one[i]) != 0 && bad++ < 5)
+                        fprintf(stderr, "%s: step %g batch %u ray %u: %.9g, alone %.9g\n",
+                                tn__isa_name(run[v]), (double)steps[si], k, i, (double)got[i],
+                                (double)one[i]);
+                ck_assert_uint_eq(st_batch, st_one);
+            }
         }
     }
     ck_assert_msg(bad == 0, "%u depths differ", bad);
@@ -773,7 +837,6 @@ static Suite *suite(void)
     tcase_set_timeout(r, 300);
     tcase_set_timeout(c, 300);
     tcase_add_test(m, marcher_noise_equals_point_noise);
-    tcase_add_test(m, marcher_noise_portable_lanes);
     tcase_add_test(m, marcher_noise_without_table);
     tcase_add_test(m, marcher_depth_matches_density_sum);
     tcase_add_test(m, marcher_kernel_paths_agree);

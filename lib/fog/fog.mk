@@ -1,7 +1,9 @@
 # lib/fog/fog.mk - the fog renderer (Embree 3): library sources, `teagen render`, its tests and
 # the Table 1 benchmark (bench/render.mk). Without Embree the parameter functions and the fog
 # marcher still build, and the render entry points return TN_ERR_UNSUPPORTED.
-LIB_SRCS += lib/fog/params.c lib/fog/march.c lib/fog/march_simd.c
+LIB_SRCS += lib/fog/params.c lib/fog/march.c
+# The marcher's vector kernels, compiled once per variant (Makefile: VARIANTS, lib/isa.h).
+KERN_SRCS += lib/fog/kern/march_k.c
 ifeq ($(WITH_EMBREE),1)
 LIB_SRCS += lib/fog/scene.c lib/fog/textures.c lib/fog/trace.c lib/fog/render.c
 else

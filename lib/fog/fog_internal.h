@@ -10,6 +10,7 @@
 #include <stdint.h>
 
 #include "internal.h"
+#include "isa.h"
 
 #define TN__FOG_TOP 2.0f
 #define TN__FLOOR_HALF 64.0f /* the floor and the fog span x, z in [-64, 64] */
@@ -40,8 +41,8 @@ struct tn_render_params {
  * that an index is a shift away). A cache of exactly what the hash would give, so that
  * marching costs table loads instead of TEA encryptions. codet is the same table transposed
  * (entry (i << shift) + j), so that a run of cells along z is also one row. Both have
- * TN__LUT_PAD_ROWS zeroed rows and 16 entries after the last row: the AVX-512 kernel loads 16
- * entries from up to four rows at once (what lies past a row's n cells is never used). */
+ * TN__LUT_PAD_ROWS zeroed rows and 16 entries after the last row: the vector kernels load up to
+ * 16 entries from up to four rows at once (what lies past a row's n cells is never used). */
 typedef struct tn__fog_lut {
     unsigned octaves; /* octaves 0 .. octaves-1 have a table */
     int32_t lo[TN__LUT_OCTAVES];
@@ -51,7 +52,6 @@ typedef struct tn__fog_lut {
     uint32_t *codet[TN__LUT_OCTAVES];
     float gx16[16], gz16[16]; /* gradient of code c & 7 at index c, c < 16 */
     float safe_lo, safe_hi;   /* x and z (cells of octave 0) whose cells every table holds */
-    int simd;                 /* the CPU runs the AVX-512 lane kernel */
     tn_core_key key; /* what it was built for */
     tn_u32 rounds;
     float scale;
@@ -66,18 +66,20 @@ typedef struct tn__fog {
     float sigma;     /* extinction (per unit) at density 1 */
     float bias, contrast;
     const tn__fog_lut *lut; /* NULL: hash every cell */
-    const struct tn__fog_kern *kern; /* the AVX-512 kernel's fixed arguments, or NULL */
+    const struct tn__fog_kern *kern; /* the vector kernels' fixed arguments, or NULL */
+    const struct tn__march_ops *ops; /* the variant's kernels; NULL: the portable path alone */
 } tn__fog;
 
+/* f for p, with the active variant's kernels (tn__isa_active()). */
 void tn__fog_from_params(tn__fog *f, const struct tn_render_params *p);
 
 /* Build (or keep, when it already matches f) the lattice table for f; l starts zeroed. */
 tn_status tn__fog_lut_update(tn__fog_lut *l, const tn__fog *f);
 void tn__fog_lut_free(tn__fog_lut *l);
 
-/* The AVX-512 kernel's fixed arguments for f (its lut set) at step dt; 0 when the kernel cannot
- * run (no such CPU, or an octave without a table). A frame makes them once and points f->kern
- * at them; without, the marcher makes them per segment. */
+/* The vector kernels' fixed arguments for f (its lut set) at step dt; 0 when they cannot run (the
+ * scalar variant, or an octave without a table). A frame makes them once and points f->kern at
+ * them; without, the marcher makes them per segment. */
 struct tn__fog_kern;
 int tn__fog_kern_init(struct tn__fog_kern *k, const tn__fog *f, float dt);
 
@@ -103,7 +105,7 @@ float tn__seg_rest(const tn__seg *s, uint32_t n);
 float tn__fog_depth(const tn__fog *f, const tn__seg *s, float tau_stop, uint64_t *steps);
 
 /* tau[i] = tn__fog_depth(f, &s[i], tau_stop, steps) for i < n <= 16, bit for bit: segments of
- * one chunk or less at the frame's step go through the AVX-512 kernel together. */
+ * one chunk or less at the frame's step go through the vector kernel together. */
 void tn__fog_depth16(const tn__fog *f, const tn__seg *s, unsigned n, float tau_stop, float *tau,
                      uint64_t *steps);
 

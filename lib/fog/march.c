@@ -1,18 +1,21 @@
 /* march.c - the fog ray marcher: optical depth along a segment through the noise fog.
  *
  * The marcher is the renderer's hot loop (about 370 M samples a frame at step 0.01). Samples are
- * processed in chunks. For each fBm octave the chunk is walked cell by cell: since the lattice
- * cell is monotonic along a ray, each cell's run of samples is found from a linear estimate
- * checked against the samples themselves, its four gradients come from a table of the whole
- * fog box's lattice (or from the hash, outside it), and the run is evaluated in fixed-width
- * masked blocks that the compiler vectorises. The per-sample operations are exactly those of
+ * processed in chunks. The vector variants' kernels (fog_kern.h, lib/fog/kern/march_k.c) take
+ * every block of 16 samples whose cells the lattice tables hold; this file is the portable path,
+ * the scalar variant and the reference they equal: for each fBm octave the chunk is walked cell
+ * by cell: since the lattice cell is monotonic along a ray, each cell's run of samples is found
+ * from a linear estimate checked against the samples themselves, its four gradients come from a
+ * table of the whole fog box's lattice (or from the hash, outside it), and the run is evaluated
+ * in fixed-width masked blocks. The per-sample operations are exactly those of
  * tn_core_gradient2_mix() and tn_core_fbm_eval(), so every noise value equals tn_fbm2() bit for
  * bit, whatever the vector width. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "fog/fog_internal.h"
-#include "fog/march_simd.h"
+#include "fog/fog_kern.h"
 
 #define CHUNK 256
 /* Samples per block of the noise loops (a multiple of every vector width in use). */
@@ -21,7 +24,7 @@
  * as a block, so that the sum is one vector chain. */
 #define LANES BLOCK
 /* Above about this many cell changes per sample the portable lane loop beats runs of samples
- * (measured; the AVX-512 lane kernel beats runs at any rate). */
+ * (measured). */
 #define LANE_CROSSINGS (1.0f / 24.0f)
 /* Lattice margin of the tables beyond the fog box, in cells (float rounding at its faces). */
 #define LUT_MARGIN 2
@@ -58,6 +61,28 @@ void tn__fog_from_params(tn__fog *f, const struct tn_render_params *p)
     f->contrast = 1.6f;
     f->lut = NULL;
     f->kern = NULL;
+    f->ops = tn__march_ops_for(tn__isa_active());
+}
+
+#ifndef TN_WITH_VECTORS
+#define TN_WITH_VECTORS 0
+#endif
+
+const tn__march_ops *tn__march_ops_for(tn__isa isa)
+{
+    if (!tn__isa_runs(isa))
+        return NULL;
+    switch (isa) {
+#if TN_WITH_VECTORS && defined(__x86_64__)
+    case TN__ISA_BASELINE: return &tn__march_ops_baseline;
+    case TN__ISA_AVX2: return &tn__march_ops_avx2;
+    case TN__ISA_AVX512: return &tn__march_ops_avx512;
+#endif
+#if TN_WITH_VECTORS && defined(__aarch64__)
+    case TN__ISA_NEON: return &tn__march_ops_neon;
+#endif
+    default: return NULL;
+    }
 }
 
 /* ---- the lattice table -------------------------------------------------------------------- */
@@ -144,7 +169,6 @@ tn_status tn__fog_lut_update(tn__fog_lut *l, const tn__fog *f)
         l->gx16[o] = tn_core_grad2_x((tn_u32)(o & 7u) << 29);
         l->gz16[o] = tn_core_grad2_y((tn_u32)(o & 7u) << 29);
     }
-    l->simd = tn__fog_simd_available();
     l->octaves = want;
     l->key = f->key;
     l->rounds = f->rounds;
@@ -166,7 +190,6 @@ HOT_INLINE float seg_inv_dt(const tn__seg *s)
     return s->inv_dt > 0.0f ? s->inv_dt : 1.0f / s->dt;
 }
 
-/* Inline, so that inside the cloned marcher floorf is one instruction. */
 HOT_INLINE uint32_t seg_count(const tn__seg *s)
 {
     float est;
@@ -363,7 +386,7 @@ HOT_INLINE void octave_runs(const tn__fog *f, unsigned o, tn_core_key ko, float 
 /* One block of one octave, lane by lane: each sample looks its cell up in the table (cells
  * change too often along the ray for runs to pay). The caller checked that the block's cells
  * lie in the table. */
-TN_HOT static void octave_lanes(const float *restrict xs, const float *restrict zs,
+static void octave_lanes(const float *restrict xs, const float *restrict zs,
                              float *restrict nsum, float freq, float amp,
                              const uint32_t *restrict tab, int32_t lo, int shift)
 {
@@ -391,9 +414,9 @@ HOT_INLINE int block_in_table(const float *xs, const float *zs, float freq, floa
            z1 <= hi;
 }
 
-/* One octave over samples 0 .. n-1 (padded to npad) of a chunk: the AVX-512 lane kernel where
- * the CPU has it; otherwise runs where a cell holds many samples and the portable lane loop
- * where cells change within a few. All compute the same operations on the same gradients. */
+/* One octave over samples 0 .. n-1 (padded to npad) of a chunk: runs where a cell holds many
+ * samples and the lane loop where cells change within a few. Both compute the same operations
+ * on the same gradients. */
 HOT_INLINE void octave_chunk(const tn__fog *f, unsigned o, float freq, float amp,
                              const float *restrict xs, const float *restrict zs,
                              float *restrict nsum, uint32_t n, uint32_t npad, float dx, float dz,
@@ -403,15 +426,6 @@ HOT_INLINE void octave_chunk(const tn__fog *f, unsigned o, float freq, float amp
     tn_core_key ko = tn_core_octave_key(f->key, o);
     uint32_t b;
     float crossings = (fabsf(dx) + fabsf(dz)) * freq; /* cell changes per sample, about */
-    if (l && o < l->octaves && l->simd) {
-        uint32_t missed = tn__fog_lanes16(xs, zs, nsum, npad, freq, amp, l->code[o], l->lo[o],
-                                          (int32_t)l->n[o], l->shift[o], l->gx16, l->gz16);
-        for (b = 0; missed; b += BLOCK, missed >>= 1)
-            if (missed & 1u)
-                octave_runs(f, o, ko, freq, amp, xs, zs, nsum, b, b + BLOCK < n ? b + BLOCK : n,
-                            dx, dz, c);
-        return;
-    }
     if (l && o < l->octaves && crossings > LANE_CROSSINGS) {
         const float lo = (float)l->lo[o], hi = (float)(l->lo[o] + (int32_t)l->n[o] - 1);
         for (b = 0; b < npad; b += BLOCK) {
@@ -483,7 +497,7 @@ int tn__fog_kern_init(tn__fog_kern *k, const tn__fog *f, float dt)
     const tn__fog_lut *l = f->lut;
     float amp = 1.0f, freq = 1.0f;
     unsigned o;
-    if (!l || !l->simd || f->fbm.octaves > l->octaves)
+    if (!f->ops || !l || f->fbm.octaves > l->octaves)
         return 0;
     k->octaves = f->fbm.octaves;
     k->scale = f->scale;
@@ -503,6 +517,12 @@ int tn__fog_kern_init(tn__fog_kern *k, const tn__fog *f, float dt)
     }
     k->gx16 = l->gx16;
     k->gz16 = l->gz16;
+    for (o = 0; o < 16; o++) {
+        uint32_t gx, gz;
+        memcpy(&gx, &l->gx16[o], sizeof gx);
+        memcpy(&gz, &l->gz16[o], sizeof gz);
+        k->gxz16[o] = (gx & 0xFFFF0000u) | gz >> 16;
+    }
     k->norm = f->fbm.norm;
     k->bias = f->bias;
     k->contrast = f->contrast;
@@ -512,7 +532,8 @@ int tn__fog_kern_init(tn__fog_kern *k, const tn__fog *f, float dt)
 }
 
 /* The kernel's arguments for one segment. */
-HOT_INLINE void kseg_of(const tn__fog_kern *k, const tn__seg *s, const seg_plan *p, tn__fog_kseg *a)
+HOT_INLINE void kseg_of(const tn__fog *f, const tn__fog_kern *k, const tn__seg *s,
+                        const seg_plan *p, tn__fog_kseg *a)
 {
     a->o[0] = s->o[0];
     a->o[1] = s->o[1];
@@ -526,7 +547,7 @@ HOT_INLINE void kseg_of(const tn__fog_kern *k, const tn__seg *s, const seg_plan 
     a->nfull = p->nfull;
     a->rest = p->rest;
     a->jrest = p->jrest;
-    tn__fog_kseg_prepare(k, a, p->total);
+    f->ops->prepare(k, a, p->total);
 }
 
 /* The lane sums added pairwise, in a fixed order. */
@@ -539,7 +560,7 @@ static float pairwise(const float *acc)
     return ((h[0] + h[4]) + (h[1] + h[5])) + ((h[2] + h[6]) + (h[3] + h[7]));
 }
 
-TN_HOT float tn__fog_depth(const tn__fog *f, const tn__seg *s, float tau_stop, uint64_t *steps)
+float tn__fog_depth(const tn__fog *f, const tn__seg *s, float tau_stop, uint64_t *steps)
 {
     float xs[CHUNK], zs[CHUNK], ws[CHUNK], nsum[CHUNK];
     float acc[LANES] = {0};
@@ -553,7 +574,7 @@ TN_HOT float tn__fog_depth(const tn__fog *f, const tn__seg *s, float tau_stop, u
     tn__fog_kseg ka;
     const tn__fog_kern *kern = f->kern ? f->kern : tn__fog_kern_init(&kl, f, s->dt) ? &kl : NULL;
     if (kern)
-        kseg_of(kern, s, &p, &ka);
+        kseg_of(f, kern, s, &p, &ka);
     for (o = 0; o < f->fbm.octaves; o++)
         cc[o].valid = 0;
     for (first = 0; first < p.total; first += CHUNK) {
@@ -561,7 +582,7 @@ TN_HOT float tn__fog_depth(const tn__fog *f, const tn__seg *s, float tau_stop, u
         uint32_t npad = (n + BLOCK - 1) / BLOCK * BLOCK, b = 0;
         if (kern) {
             /* The fused kernel, and the portable path in its place for any block it leaves. */
-            while ((b = tn__fog_blocks16(kern, &ka, first, n, b, acc)) < npad) {
+            while ((b = f->ops->blocks16(kern, &ka, first, n, b, acc)) < npad) {
                 chunk_noise(f, s, &p, first + b, n - b < BLOCK ? n - b : BLOCK, xs, zs, ws, nsum,
                             cc);
                 for (l = 0; l < LANES; l++) {
@@ -624,7 +645,7 @@ static void pack_run(const tn__fog *f, tn__fog_pack *pk, unsigned m, uint32_t le
     pk->start[16] = len;
     pk->nseg = m;
     pk->dt = f->kern->dt;
-    if (!tn__fog_pack16(f->kern, pk, acc)) {
+    if (!f->ops->pack16(f->kern, pk, acc)) {
         for (i = 0; i < m; i++) /* a cell outside the tables: one by one, with the checks */
             tau[idx[i]] = tn__fog_depth(f, &s[i], tau_stop, steps);
         return;
@@ -696,7 +717,7 @@ void tn__fog_rays16(const tn__fog *f, const float *o0, const float *o1, const fl
         return;
     }
     /* the clip and the plans of all 16 with vector operations */
-    hit = tn__fog_plan16(o0, o1, o2, lo, hi, d0, d1, d2, th, valid, jit, dt, inv_dt, &pl);
+    hit = f->ops->plan16(o0, o1, o2, lo, hi, d0, d1, d2, th, valid, jit, dt, inv_dt, &pl);
     for (i = 0; i < 16; i++) {
         seg_plan p;
         tn__seg *q = &s[m];

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fog/march_simd.h"
+#include "fog/fog_kern.h"
 #include "fog/textures.h"
 #include "fog/trace.h"
 

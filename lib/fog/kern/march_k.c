@@ -1,0 +1,630 @@
+/* march_k.c - the fog marcher's kernels, compiled once per variant (lib/isa.h): 2D gradient
+ * noise and fBm for blocks of 16 samples, each sample's cell corner codes from the lattice
+ * tables, and the clip and step counts of 16 rays.
+ *
+ * A block is TN_FNB vectors (fog_simd.h); every lane does the operations of the portable path
+ * (march.c) for its sample, in the same order, so the results equal it bit for bit: +, -, *
+ * only, no contraction (-ffp-contract=off), and one fused multiply-add that is exact (see
+ * dot). The kernels are bound by the number of vector operations, so what they save is
+ * operations. The costliest step is fetching each sample's corner codes: along a ray the
+ * lattice cells are monotonic, so a block's cells lie in a small window of the table (or of
+ * its transpose) from its first sample's, whose size the segment's step and direction bound;
+ * the window is loaded as one to four vectors and each lane picks its entry with a permute,
+ * instead of a gather. */
+#include "fog/fog_kern.h"
+#include "fog/kern/fog_simd.h"
+
+#define INLINE static inline __attribute__((always_inline))
+
+/* ---- windows of the lattice tables -------------------------------------------------------- */
+
+/* How blocks fetch an octave's corner codes (tn__fog_kseg.mode): GATHER, or the window shape s
+ * (1 << lw columns by 1 << lr rows) of the table, or of its transpose (a run along z is a row
+ * there): mode 1 + 2 s + transposed. */
+enum { GATHER = 0 };
+#define NSHAPES 6
+static const int shape_lw[NSHAPES] = {2, 3, 2, 4, 3, 4};
+static const int shape_lr[NSHAPES] = {1, 1, 2, 1, 2, 2};
+
+/* Whether this variant uses shape s: windows of one to four vectors, where permutes are cheap. */
+static int shape_ok(int s)
+{
+    int k = 1 << (shape_lw[s] + shape_lr[s]);
+    return TN_FOG_PERMUTES && k >= TN_FL && k <= 4 * TN_FL;
+}
+
+/* The cheapest window that holds cells spanning cols x rows (rows x cols when transposed). */
+static int window_mode(uint32_t sx, uint32_t sz)
+{
+    int s;
+    /* shapes come in order of size */
+    for (s = 0; s < NSHAPES; s++) {
+        uint32_t w = 1u << shape_lw[s], r = 1u << shape_lr[s];
+        if (!shape_ok(s))
+            continue;
+        if (sx + 1u <= w && sz + 1u <= r)
+            return 1 + 2 * s;
+        if (sz + 1u <= w && sx + 1u <= r)
+            return 2 + 2 * s;
+    }
+    return GATHER;
+}
+
+/* The segment's plan: where its first and last samples lie (u0, u1: their offsets in steps
+ * from ta, as its blocks compute them), whether it lies where every table holds every cell, and
+ * per octave the window of its blocks. */
+static void plan_segment(const tn__fog_kern *k, float o0, float o2, float d0, float d2, float ta,
+                         float dt, float u0, float u1, int *mode, int32_t *offx, int32_t *offz)
+{
+    int inside = 1, i;
+    unsigned o;
+    for (i = 0; i < 2 && inside; i++) {
+        float t = ta + (i ? u1 : u0) * dt;
+        float ex = (o0 + t * d0) * k->scale, ez = (o2 + t * d2) * k->scale;
+        inside = ex >= k->safe_lo && ex <= k->safe_hi && ez >= k->safe_lo && ez <= k->safe_hi;
+    }
+    for (o = 0; o < k->octaves; o++) {
+        /* A block spans at most 16 steps; its cells along an axis at most this many more than
+         * its first (a cell of slack for rounding). */
+        float len = dt == k->dt ? k->len[o] : 16.0f * dt * k->scale * k->freq[o] * 1.0001f;
+        float fx = len * fabsf(d0), fz = len * fabsf(d2);
+        uint32_t sx = fx < 64.0f ? (uint32_t)fx + 1u : 64u, sz = fz < 64.0f ? (uint32_t)fz + 1u : 64u;
+        mode[o] = inside ? window_mode(sx, sz) : GATHER;
+        /* the first sample has the highest cell along an axis the ray runs down */
+        offx[o] = d0 < 0.0f ? (int32_t)sx : 0;
+        offz[o] = d2 < 0.0f ? (int32_t)sz : 0;
+    }
+}
+
+/* Sample g's offset from ta in steps: the rest's sample (index nfull) has its own. */
+static float sample_u(uint32_t g, uint32_t nfull, float jit, float urest)
+{
+    return g >= nfull ? urest : (float)(int32_t)g + jit;
+}
+
+static void TN_V(prepare)(const tn__fog_kern *k, tn__fog_kseg *a, uint32_t total)
+{
+    float urest = (float)(int32_t)a->nfull + a->jrest;
+    if (total == 0) {
+        unsigned o;
+        for (o = 0; o < k->octaves; o++)
+            a->mode[o] = GATHER, a->offx[o] = a->offz[o] = 0;
+        return;
+    }
+    plan_segment(k, a->o[0], a->o[2], a->d[0], a->d[2], a->ta, a->dt,
+                 sample_u(0, a->nfull, a->jit, urest), sample_u(total - 1u, a->nfull, a->jit, urest),
+                 a->mode, a->offx, a->offz);
+}
+
+#if TN_FL == 8
+typedef uint32_t tn_fu_half __attribute__((vector_size(16)));
+#elif TN_FL == 16
+typedef uint32_t tn_fu_quarter __attribute__((vector_size(16)));
+typedef uint32_t tn_fu_half __attribute__((vector_size(32)));
+#endif
+
+/* One vector of TN_FL / w rows of w < TN_FL entries each, rows `row` apart. */
+INLINE tn_fu rows_vec(const uint32_t *r, size_t row, int w)
+{
+#if TN_FL == 8
+    tn_fu_half a, b;
+    (void)w; /* 4 */
+    memcpy(&a, r, sizeof a);
+    memcpy(&b, r + row, sizeof b);
+    return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
+#elif TN_FL == 16
+    if (w == 8) {
+        tn_fu_half a, b;
+        memcpy(&a, r, sizeof a);
+        memcpy(&b, r + row, sizeof b);
+        return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    } else {
+        tn_fu_quarter a, b, c, d;
+        tn_fu_half ab, cd;
+        memcpy(&a, r, sizeof a);
+        memcpy(&b, r + row, sizeof b);
+        memcpy(&c, r + 2 * row, sizeof c);
+        memcpy(&d, r + 3 * row, sizeof d);
+        ab = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
+        cd = __builtin_shufflevector(c, d, 0, 1, 2, 3, 4, 5, 6, 7);
+        return __builtin_shufflevector(ab, cd, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    }
+#else
+    (void)row, (void)w;
+    return tn_fldu(r); /* not reached: every window row is at least a vector */
+#endif
+}
+
+/* The corner codes of window shape (lw, lr) from r (rows `row` apart) for lanes idx = column
+ * + (row << lw): entry e of the window is lane e % TN_FL of vector e / TN_FL. */
+INLINE tn_fu window_pick(const uint32_t *r, size_t row, const int lw, const int lr, tn_fi idx)
+{
+    const int w = 1 << lw, rows = 1 << lr, nv = w * rows / TN_FL;
+    tn_fu v[4];
+    int i, j;
+    if (nv < 1 || nv > 4) /* a shape this variant does not use (window_mode) */
+        return (tn_fu){0};
+    if (w >= TN_FL) {
+        for (i = 0; i < rows; i++)
+            for (j = 0; j < w / TN_FL; j++)
+                v[i * (w / TN_FL) + j] = tn_fldu(r + (size_t)i * row + (size_t)j * TN_FL);
+    } else {
+        for (i = 0; i < nv; i++)
+            v[i] = rows_vec(r + (size_t)i * (size_t)(TN_FL / w) * row, row, w);
+    }
+    if (nv == 1)
+        return __builtin_shuffle(v[0], idx);
+    if (nv == 2)
+        return __builtin_shuffle(v[0], v[1], idx);
+    return (tn_fu)tn_fseli((idx & (2 * TN_FL)) != 0, (tn_fi)__builtin_shuffle(v[2], v[3], idx),
+                           (tn_fi)__builtin_shuffle(v[0], v[1], idx));
+}
+
+/* The corner codes of octave o's cells (ix, iz) for one vector of a block's samples; 0 when a
+ * cell lies outside the table (GATHER mode only: prepare chose a window only for segments
+ * inside the tables). A vector's samples are consecutive, so their cells lie in the window from
+ * its first lane's that the segment's 16-sample bound gives. */
+INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int32_t offz,
+                 tn_fi ix, tn_fi iz, tn_fu *c)
+{
+    const int32_t lo = k->lo[o];
+    const int shift = k->shift[o];
+    if (TN_FOG_PERMUTES && mode != GATHER) {
+        const int s = (mode - 1) >> 1, tr = (mode - 1) & 1;
+        /* lane 0's cell, less the span where the ray runs down, not below the table */
+        int32_t bx = ix[0] - offx, bz = iz[0] - offz;
+        const uint32_t *r;
+        tn_fi col, row;
+        bx = bx > lo ? bx : lo;
+        bz = bz > lo ? bz : lo;
+        if (!tr) {
+            r = k->tab[o] + ((size_t)(uint32_t)(bz - lo) << shift) + (uint32_t)(bx - lo);
+            col = ix - bx, row = iz - bz;
+        } else {
+            r = k->tabt[o] + ((size_t)(uint32_t)(bx - lo) << shift) + (uint32_t)(bz - lo);
+            col = iz - bz, row = ix - bx;
+        }
+#define PICK(lw, lr) *c = window_pick(r, (size_t)1 << shift, lw, lr, col + (row << (lw))); break
+        switch (s) {
+        case 0: PICK(2, 1);
+        case 1: PICK(3, 1);
+        case 2: PICK(2, 2);
+        case 3: PICK(4, 1);
+        case 4: PICK(3, 2);
+        default: PICK(4, 2);
+        }
+#undef PICK
+        return 1;
+    }
+    {
+        const tn_fu n = (tn_fu){0} + (uint32_t)k->n[o];
+        tn_fu jx = (tn_fu)(ix - lo), jz = (tn_fu)(iz - lo);
+        /* out-of-range conversions (0x80000000) fail this test too */
+        if (tn_fbits((jx < n) & (jz < n)) != (1u << TN_FL) - 1u) {
+            *c = (tn_fu){0};
+            return 0;
+        }
+        *c = tn_fgather(k->tab[o], (tn_fi)((jz << shift) + jx));
+        return 1;
+    }
+}
+
+/* ---- the noise of one lattice cell per lane ---------------------------------------------- */
+
+/* t * t * t * (t * (t * 6 - 15) + 10), in tn_core_fade()'s order */
+INLINE tn_fv fade(tn_fv t)
+{
+    return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f);
+}
+
+INLINE tn_fv lerp(tn_fv a, tn_fv b, tn_fv t)
+{
+    return a + t * (b - a);
+}
+
+/* g_x * dx + g_z * dz for the corner whose code sits in the low three bits of c (higher bits
+ * are ignored). Both components come from one permute of tn__fog_kern.gxz16 (twice the eight
+ * codes, so that the permute may read the fourth bit unmasked). g_x * dx is the multiplier of a
+ * fused multiply-add: it is exact (g_x is -1, 0 or 1), so one rounding gives what rounding the
+ * product and the sum does. */
+INLINE tn_fv dot(const tn__fog_kern *k, tn_fu c, tn_fv dx, tn_fv dz)
+{
+    tn_fu g;
+#if TN_FL == 16 || TN_FL == 8
+    g = __builtin_shuffle(tn_fldu(k->gxz16), (tn_fu)c);
+#elif TN_FOG_PERMUTES
+    g = __builtin_shuffle(tn_fldu(k->gxz16), tn_fldu(k->gxz16 + 4), (tn_fu)c);
+#else
+    int i;
+    for (i = 0; i < TN_FL; i++)
+        g[i] = k->gxz16[c[i] & 15u];
+#endif
+    return tn_fmadd_exact((tn_fv)(g & 0xFFFF0000u), dx, (tn_fv)(g << 16) * dz);
+}
+
+/* tn_core_gradient2_mix() from the corner codes and the offsets. */
+INLINE tn_fv mix(const tn__fog_kern *k, tn_fu c, tn_fv tx, tn_fv tz)
+{
+    tn_fv sx = tx - 1.0f, sz = tz - 1.0f, u = fade(tx), v = fade(tz);
+    tn_fv a = lerp(dot(k, c, tx, tz), dot(k, c >> 3, sx, tz), u);
+    tn_fv b = lerp(dot(k, c >> 6, tx, sz), dot(k, c >> 9, sx, sz), u);
+    return lerp(a, b, v);
+}
+
+/* Octave o's noise times its amplitude for one vector of samples at x, z (cells of octave 0);
+ * 0 when a cell is outside the table. Octave 0's frequency and amplitude are 1
+ * (tn__fog_kern_init checks); x * 1 is x. */
+INLINE int octave(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int32_t offz,
+                  tn_fv x, tn_fv z, tn_fv *n)
+{
+    tn_fv xo = o > 0 ? x * k->freq[o] : x, zo = o > 0 ? z * k->freq[o] : z;
+    tn_fv fx = tn_ffloor(xo), fz = tn_ffloor(zo), m;
+    tn_fu c;
+    if (!codes(k, o, mode, offx, offz, tn_fcvti(fx), tn_fcvti(fz), &c))
+        return 0;
+    m = mix(k, c, xo - fx, zo - fz);
+    *n = o > 0 ? k->amp[o] * m : m;
+    return 1;
+}
+
+/* density * weight from a noise sum */
+INLINE tn_fv density(const tn__fog_kern *k, tn_fv nsum, tn_fv w)
+{
+    tn_fv d = k->bias + k->contrast * (nsum * k->norm);
+    return tn_fself(d > 0.0f, d, tn_fsplat(0.0f)) * w;
+}
+
+/* The noise sum over the octaves of one vector of samples (mode, offx, offz: the segment's plan,
+ * per octave); 0 when a cell is outside a table. */
+INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx,
+                     const int32_t *offz, tn_fv x, tn_fv z, const unsigned octaves, tn_fv *s)
+{
+    tn_fv n = tn_fsplat(0.0f);
+    unsigned o;
+    int ok = 1;
+    *s = n;
+#pragma GCC unroll 16
+    for (o = 0; o < octaves && o < 16; o++) {
+        ok &= octave(k, o, mode[o], offx[o], offz[o], x, z, &n);
+        *s = *s + n;
+    }
+    return ok;
+}
+
+/* ---- one segment -------------------------------------------------------------------------- */
+
+/* A block's samples: x and z in cells of octave 0, the falloff weight w (times the rest's
+ * weight for its sample, 0 for padding and samples above the fog). */
+typedef struct blk {
+    tn_fv x[TN_FNB], z[TN_FNB], w[TN_FNB];
+} blk;
+
+INLINE blk block_pos(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t first,
+                     uint32_t count, uint32_t b)
+{
+    const tn_fi last = tn_fspliti((int32_t)count - 1), nf = tn_fspliti((int32_t)a->nfull);
+    const tn_fv urest = tn_fsplat((float)(int32_t)a->nfull + a->jrest);
+    blk r;
+    int h;
+    for (h = 0; h < TN_FNB; h++) {
+        /* sample q = b + lane, padding repeating the last one, as the portable path does */
+        tn_fi q = tn_fspliti((int32_t)b + h * TN_FL) + tn_fiota();
+        tn_fi g = tn_fseli(q < last, q, last) + (int32_t)first;
+        tn_fi rest = g >= nf;
+        tn_fv u = tn_fself(rest, urest, tn_fcvt(g) + a->jit);
+        tn_fv t = a->ta + u * a->dt;
+        tn_fv y = a->o[1] + t * a->d[1];
+        tn_fv w = 1.0f - y * k->inv_top;
+        tn_fi live = (q < (int32_t)count) & (w > 0.0f);
+        r.x[h] = (a->o[0] + t * a->d[0]) * k->scale;
+        r.z[h] = (a->o[2] + t * a->d[2]) * k->scale;
+        r.w[h] = tn_fself(live, w * tn_fself(rest, tn_fsplat(a->rest), tn_fsplat(1.0f)),
+                          tn_fsplat(0.0f));
+    }
+    return r;
+}
+
+/* The block loop, inlined with a constant octave count for the usual 4 octaves, so that the
+ * octave loop unrolls and its values stay in registers. Each vector of a block goes through the
+ * octaves on its own (its dependent chain is long, and the core overlaps consecutive ones);
+ * with 16 lanes to a vector two blocks go together. A block's sums are added once all its
+ * vectors found their cells in the tables. */
+INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t first,
+                         uint32_t count, uint32_t b, float acc[16], const unsigned octaves)
+{
+    const uint32_t npad = (count + 15u) / 16u * 16u;
+    tn_fv vacc[TN_FNB];
+    int h;
+    for (h = 0; h < TN_FNB; h++)
+        vacc[h] = tn_fldf(acc + h * TN_FL);
+#if TN_FNB == 1
+    for (; b + 16u < npad; b += 32) {
+        blk p0 = block_pos(k, a, first, count, b), p1 = block_pos(k, a, first, count, b + 16u);
+        tn_fv s0, s1;
+        int ok = vec_noise(k, a->mode, a->offx, a->offz, p0.x[0], p0.z[0], octaves, &s0);
+        ok &= vec_noise(k, a->mode, a->offx, a->offz, p1.x[0], p1.z[0], octaves, &s1);
+        if (!ok)
+            break; /* the single-block loop below finds the block to hand back */
+        vacc[0] = vacc[0] + density(k, s0, p0.w[0]);
+        vacc[0] = vacc[0] + density(k, s1, p1.w[0]);
+    }
+#endif
+    for (; b < npad; b += 16) {
+        blk p = block_pos(k, a, first, count, b);
+        tn_fv s[TN_FNB];
+        int ok = 1;
+        for (h = 0; h < TN_FNB; h++)
+            ok &= vec_noise(k, a->mode, a->offx, a->offz, p.x[h], p.z[h], octaves, &s[h]);
+        if (!ok)
+            break;
+        for (h = 0; h < TN_FNB; h++)
+            vacc[h] = vacc[h] + density(k, s[h], p.w[h]);
+    }
+    for (h = 0; h < TN_FNB; h++)
+        tn_fstf(acc + h * TN_FL, vacc[h]);
+    return b < npad ? b : npad;
+}
+
+static uint32_t TN_V(blocks16)(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t first,
+                               uint32_t count, uint32_t b, float acc[16])
+{
+    if (k->octaves == 4)
+        return blocks16(k, a, first, count, b, acc, 4);
+    return blocks16(k, a, first, count, b, acc, k->octaves);
+}
+
+/* ---- sixteen segments as one stream ------------------------------------------------------ */
+
+/* The samples of several segments as one stream, 16 stream samples to a block. A sample's
+ * lane sum is its index within its segment modulo 16, so each segment sums its lanes rotated
+ * by its start and turns them back at the end; every lane of a segment still adds its samples
+ * in their order, and lanes of other segments add nothing (the single-segment kernel adds +0
+ * for its padding, which changes no sum). A block within one segment fetches its corner codes
+ * by the segment's plan, as blocks16 does; cells of a block with two segments do not run in
+ * one direction, so such a block gathers. */
+typedef struct pblk {
+    tn_fv x[TN_FNB], z[TN_FNB], w[TN_FNB];
+    tn_fi sid[TN_FNB]; /* each lane's segment */
+    unsigned sa, sb;   /* the block's first and last segment */
+} pblk;
+
+/* Entries sid[l] of a table of 16. */
+INLINE tn_fv pickf(const float *t, tn_fi sid)
+{
+#if TN_FL == 16
+    return __builtin_shuffle(tn_fldf(t), sid);
+#elif TN_FL == 8
+    return __builtin_shuffle(tn_fldf(t), tn_fldf(t + 8), sid);
+#else
+    tn_fv r;
+    int i;
+    for (i = 0; i < TN_FL; i++)
+        r[i] = t[sid[i]];
+    return r;
+#endif
+}
+
+INLINE tn_fi picki(const int32_t *t, tn_fi sid)
+{
+#if TN_FL == 16
+    return __builtin_shuffle(tn_fldi(t), sid);
+#elif TN_FL == 8
+    return __builtin_shuffle(tn_fldi(t), tn_fldi(t + 8), sid);
+#else
+    tn_fi r;
+    int i;
+    for (i = 0; i < TN_FL; i++)
+        r[i] = t[sid[i]];
+    return r;
+#endif
+}
+
+/* Positions of the stream's block from q0 (block_pos, lane by lane with each lane's segment);
+ * *sa: the first segment not yet done before q0. */
+INLINE pblk pack_pos(const tn__fog_kern *k, const tn__fog_pack *p, uint32_t q0, unsigned *sa)
+{
+    const uint32_t len = p->start[p->nseg];
+    /* stream sample q = q0 + lane; past the end the last sample again, as padding */
+    const uint32_t qe = q0 + 15u < len ? q0 + 15u : len - 1u;
+    const tn_fi vlast = tn_fspliti((int32_t)len - 1);
+    pblk r;
+    unsigned s;
+    int h;
+    while (p->start[*sa + 1] <= q0)
+        ++*sa;
+    r.sa = r.sb = *sa;
+    while (p->start[r.sb + 1] <= qe)
+        r.sb++;
+    for (h = 0; h < TN_FNB; h++) {
+        tn_fi q = tn_fspliti((int32_t)q0 + h * TN_FL) + tn_fiota(), pad = q > vlast;
+        tn_fi g, nf, sid = tn_fspliti((int32_t)r.sa), rest;
+        tn_fv ta, jit, o0, o1, o2, d0, d1, d2, rw, ur, u, t, y, w;
+        q = tn_fseli(pad, vlast, q);
+        if (r.sa == r.sb) {
+            const unsigned a = r.sa;
+            g = q - (int32_t)p->start[a];
+            ta = tn_fsplat(p->ta[a]);
+            jit = tn_fsplat(p->jit[a]);
+            o0 = tn_fsplat(p->o0[a]);
+            o1 = tn_fsplat(p->o1[a]);
+            o2 = tn_fsplat(p->o2[a]);
+            d0 = tn_fsplat(p->d0[a]);
+            d1 = tn_fsplat(p->d1[a]);
+            d2 = tn_fsplat(p->d2[a]);
+            rw = tn_fsplat(p->rest[a]);
+            ur = tn_fsplat(p->urest[a]);
+            nf = tn_fspliti(p->nfull[a]);
+        } else {
+            for (s = r.sa + 1; s <= r.sb; s++)
+                sid -= q >= (int32_t)p->start[s]; /* true is -1 */
+            g = q - picki((const int32_t *)p->start, sid);
+            ta = pickf(p->ta, sid);
+            jit = pickf(p->jit, sid);
+            o0 = pickf(p->o0, sid);
+            o1 = pickf(p->o1, sid);
+            o2 = pickf(p->o2, sid);
+            d0 = pickf(p->d0, sid);
+            d1 = pickf(p->d1, sid);
+            d2 = pickf(p->d2, sid);
+            rw = pickf(p->rest, sid);
+            ur = pickf(p->urest, sid);
+            nf = picki(p->nfull, sid);
+        }
+        rest = g >= nf;
+        u = tn_fself(rest, ur, tn_fcvt(g) + jit);
+        t = ta + u * p->dt;
+        y = o1 + t * d1;
+        w = 1.0f - y * k->inv_top;
+        r.x[h] = (o0 + t * d0) * k->scale;
+        r.z[h] = (o2 + t * d2) * k->scale;
+        r.w[h] = tn_fself(~pad & (w > 0.0f), w * tn_fself(rest, rw, tn_fsplat(1.0f)),
+                          tn_fsplat(0.0f));
+        r.sid[h] = sid;
+    }
+    return r;
+}
+
+/* How each segment's blocks fetch corner codes, octave by octave. */
+typedef struct pack_plan {
+    int mode[16][16]; /* [segment][octave] */
+    int32_t offx[16][16], offz[16][16];
+} pack_plan;
+
+static void pack_prepare(const tn__fog_kern *k, const tn__fog_pack *p, pack_plan *pl)
+{
+    unsigned s;
+    for (s = 0; s < p->nseg; s++) {
+        uint32_t last = p->start[s + 1] - p->start[s] - 1u, nf = (uint32_t)p->nfull[s];
+        plan_segment(k, p->o0[s], p->o2[s], p->d0[s], p->d2[s], p->ta[s], p->dt,
+                     sample_u(0, nf, p->jit[s], p->urest[s]),
+                     sample_u(last, nf, p->jit[s], p->urest[s]), pl->mode[s], pl->offx[s],
+                     pl->offz[s]);
+    }
+}
+
+/* A block's noise sums over the octaves; 0 when a cell is outside a table. A block of two
+ * segments gathers its codes. */
+INLINE int pack_noise(const tn__fog_kern *k, const pack_plan *pl, const pblk *b,
+                      const unsigned octaves, tn_fv *s)
+{
+    static const int gather[16] = {GATHER};
+    const unsigned a = b->sa;
+    const int *mode = b->sa == b->sb ? pl->mode[a] : gather;
+    int h, ok = 1;
+    for (h = 0; h < TN_FNB; h++)
+        ok &= vec_noise(k, mode, pl->offx[a], pl->offz[a], b->x[h], b->z[h], octaves, &s[h]);
+    return ok;
+}
+
+/* A block's density * weight into its segments' rotated lane sums. */
+INLINE void pack_add(tn_fv (*rot)[TN_FNB], const pblk *b, const tn_fv *c)
+{
+    unsigned s;
+    int h;
+    for (h = 0; h < TN_FNB; h++) {
+        if (b->sa == b->sb)
+            rot[b->sa][h] = rot[b->sa][h] + c[h];
+        else
+            for (s = b->sa; s <= b->sb; s++)
+                rot[s][h] = tn_fself(b->sid[h] == (int32_t)s, rot[s][h] + c[h], rot[s][h]);
+    }
+}
+
+INLINE int pack16(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16],
+                  const unsigned octaves)
+{
+    const uint32_t len = p->start[p->nseg];
+    tn_fv rot[16][TN_FNB];
+    pack_plan pl;
+    unsigned s, sa = 0;
+    uint32_t q0;
+    int h, l;
+    pack_prepare(k, p, &pl);
+    for (s = 0; s < p->nseg; s++)
+        for (h = 0; h < TN_FNB; h++)
+            rot[s][h] = tn_fsplat(0.0f);
+    for (q0 = 0; q0 < len; q0 += 16) {
+        pblk b = pack_pos(k, p, q0, &sa);
+        tn_fv sum[TN_FNB], c[TN_FNB];
+        if (!pack_noise(k, &pl, &b, octaves, sum))
+            return 0;
+        for (h = 0; h < TN_FNB; h++)
+            c[h] = density(k, sum[h], b.w[h]);
+        pack_add(rot, &b, c);
+    }
+    for (s = 0; s < p->nseg; s++) {
+        float r[16];
+        for (h = 0; h < TN_FNB; h++)
+            tn_fstf(r + h * TN_FL, rot[s][h]);
+        for (l = 0; l < 16; l++) /* lane l of the segment is stream lane (l + start) % 16 */
+            acc[s][l] = r[(l + (int)p->start[s]) & 15];
+    }
+    return 1;
+}
+
+static int TN_V(pack16)(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16])
+{
+    if (k->octaves == 4)
+        return pack16(k, p, acc, 4);
+    return pack16(k, p, acc, k->octaves);
+}
+
+/* ---- the clip and step counts of 16 rays ------------------------------------------------- */
+
+/* tn__fog_clip over [0, th] and then seg_count and seg_rest (march.c), for 16 rays, with the
+ * same operations lane by lane (the division too), so the same results. */
+static unsigned TN_V(plan16)(const float *o0, const float *o1, const float *o2, const float lo[3],
+                             const float hi[3], const float *d0, const float *d1, const float *d2,
+                             const float *th, unsigned valid, const float *jit, float dt,
+                             float inv_dt, tn__fog_plan16_out *out)
+{
+    const float *dv[3], *ov[3];
+    unsigned hit = 0;
+    int h, a;
+    dv[0] = d0, dv[1] = d1, dv[2] = d2;
+    ov[0] = o0, ov[1] = o1, ov[2] = o2;
+    for (h = 0; h < TN_FNB; h++) {
+        const int at = h * TN_FL;
+        const tn_fi ione = tn_fspliti(1), zero_i = tn_fspliti(0), max = tn_fspliti(16777215);
+        tn_fv t0 = tn_fsplat(0.0f), t1 = tn_fldf(th + at), est, r;
+        tn_fi bit = tn_fspliti(1) << tn_fiota(), n, m;
+        tn_fi on = (tn_fspliti((int32_t)(valid >> at)) & bit) != 0;
+        for (a = 0; a < 3; a++) {
+            const tn_fv d = tn_fldf(dv[a] + at), o = tn_fldf(ov[a] + at);
+            const tn_fi flat = d == 0.0f;
+            tn_fv inv = 1.0f / d;
+            tn_fv nn = (lo[a] - o) * inv, ff = (hi[a] - o) * inv;
+            tn_fi sw = nn > ff;
+            tn_fv lo_t = tn_fself(sw, ff, nn), hi_t = tn_fself(sw, nn, ff);
+            /* parallel to this axis: a miss unless o lies within the slab */
+            on &= ~(flat & ((o < lo[a]) | (o > hi[a])));
+            t0 = tn_fself(~flat & (lo_t > t0), lo_t, t0);
+            t1 = tn_fself(~flat & (hi_t < t1), hi_t, t1);
+        }
+        on &= t0 < t1;
+        /* seg_count: the estimate, settled on the steps' own ends (hit lanes have tb > ta) */
+        est = tn_ffloor((t1 - t0) * inv_dt);
+        est = tn_fself(est > 0.0f, est, tn_fsplat(0.0f));
+        est = tn_fself(est > 16777215.0f, tn_fsplat(16777215.0f), est);
+        n = on & tn_fcvti(est);
+        while (tn_fbits(m = on & (n > zero_i) & ~(t0 + tn_fcvt(n) * dt <= t1)) != 0)
+            n = n + m; /* true is -1 */
+        while (tn_fbits(m = on & (n < max) & (t0 + tn_fcvt(n + ione) * dt <= t1)) != 0)
+            n = n - m;
+        /* seg_rest */
+        r = (t1 - (t0 + tn_fcvt(n) * dt)) * inv_dt;
+        r = tn_fself(on & (r > 0.0f), tn_fself(r < 1.0f, r, tn_fsplat(1.0f)), tn_fsplat(0.0f));
+        tn_fstf(out->ta + at, t0);
+        tn_fstf(out->tb + at, t1);
+        tn_fstf(out->rest + at, r);
+        tn_fstf(out->jrest + at, tn_fldf(jit + at) * r);
+        tn_fsti(out->nfull + at, n);
+        tn_fsti(out->total + at, n - (r > 0.0f));
+        hit |= tn_fbits(on) << at;
+    }
+    return hit;
+}
+
+const tn__march_ops TN_V(tn__march_ops) = {
+    TN_VARIANT_ISA, TN_V(prepare), TN_V(blocks16), TN_V(pack16), TN_V(plan16),
+};
