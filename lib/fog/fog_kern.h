@@ -37,13 +37,15 @@ typedef struct tn__fog_kseg {
 } tn__fog_kseg;
 
 /* Up to 16 segments of one step dt whose samples go through the kernel as one stream, one
- * after another, so that no lanes are padding and the set-up is shared: segment s holds stream
- * samples start[s] .. start[s + 1] - 1 (at most 256 of them, one chunk). The fields are the
- * segments' tn__fog_kseg ones side by side; entries nseg .. 15 are zero (vector loads read
- * them). */
+ * after another, so that few lanes are padding and the set-up is shared: segment s holds stream
+ * samples start[s] .. start[s] + count[s] - 1 (at most 256 of them, one chunk), then padding up
+ * to start[s + 1], a multiple of the kernel's vector (tn__march_ops.lanes), so that no vector
+ * holds two segments. The fields are the segments' tn__fog_kseg ones side by side; entries nseg
+ * .. 15 are zero (vector loads read them). */
 typedef struct tn__fog_pack {
     unsigned nseg;      /* 1 .. 16 */
     uint32_t start[17]; /* start[nseg]: the stream's length */
+    int32_t count[16];
     float dt;
     float ta[16], jit[16], o0[16], o1[16], o2[16], d0[16], d1[16], d2[16], rest[16], jrest[16];
     int32_t nfull[16];
@@ -59,6 +61,7 @@ typedef struct tn__fog_plan16_out {
 /* One variant's marcher kernels. */
 typedef struct tn__march_ops {
     tn__isa isa;
+    unsigned lanes; /* of a vector: where the segments of a tn__fog_pack start */
     /* Plan the block kernel for a segment of `total` samples, once the fields of a above mode
      * are set. */
     void (*prepare)(const tn__fog_kern *k, tn__fog_kseg *a, uint32_t total);

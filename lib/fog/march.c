@@ -608,11 +608,15 @@ float tn__fog_depth(const tn__fog *f, const tn__seg *s, float tau_stop, uint64_t
     return tau;
 }
 
-/* Entry m of a pack: segment s with its plan, at the stream's end *len. */
-static void pack_put(tn__fog_pack *pk, unsigned m, const tn__seg *s, const seg_plan *p,
-                     uint32_t *len)
+/* Entry m of a pack: segment s with its plan, at the stream's end *len moved on to a multiple
+ * of the kernel's vector (so that no vector holds two segments). */
+static void pack_put(const tn__fog *f, tn__fog_pack *pk, unsigned m, const tn__seg *s,
+                     const seg_plan *p, uint32_t *len)
 {
+    const uint32_t a = f->ops->lanes;
+    *len = (*len + a - 1u) / a * a;
     pk->start[m] = *len;
+    pk->count[m] = (int32_t)p->total;
     pk->ta[m] = s->ta;
     pk->jit[m] = s->jit;
     pk->o0[m] = s->o[0];
@@ -634,12 +638,15 @@ static void pack_run(const tn__fog *f, tn__fog_pack *pk, unsigned m, uint32_t le
                      const tn__seg *s, const unsigned *idx, float tau_stop, float *tau,
                      uint64_t *steps)
 {
+    const uint32_t a = f->ops->lanes;
     float acc[16][16];
     unsigned i;
+    uint64_t samples = 0;
+    len = (len + a - 1u) / a * a;
     for (i = m; i < 16; i++) { /* unused entries: the kernel's vector loads read them */
         pk->ta[i] = pk->jit[i] = pk->o0[i] = pk->o1[i] = pk->o2[i] = 0.0f;
         pk->d0[i] = pk->d1[i] = pk->d2[i] = pk->rest[i] = pk->jrest[i] = pk->urest[i] = 0.0f;
-        pk->nfull[i] = 0;
+        pk->nfull[i] = pk->count[i] = 0;
         pk->start[i] = len;
     }
     pk->start[16] = len;
@@ -650,9 +657,11 @@ static void pack_run(const tn__fog *f, tn__fog_pack *pk, unsigned m, uint32_t le
             tau[idx[i]] = tn__fog_depth(f, &s[i], tau_stop, steps);
         return;
     }
-    for (i = 0; i < m; i++)
+    for (i = 0; i < m; i++) {
         tau[idx[i]] = f->sigma * s[i].dt * pairwise(acc[i]);
-    *steps += len;
+        samples += (uint64_t)pk->count[i];
+    }
+    *steps += samples;
 }
 
 void tn__fog_depth16(const tn__fog *f, const tn__seg *s, unsigned n, float tau_stop, float *tau,
@@ -674,7 +683,7 @@ void tn__fog_depth16(const tn__fog *f, const tn__seg *s, unsigned n, float tau_s
         }
         if (p.total == 0)
             continue;
-        pack_put(&pk, m, &s[i], &p, &len);
+        pack_put(f, &pk, m, &s[i], &p, &len);
         ps[m] = s[i];
         idx[m++] = i;
     }
@@ -738,7 +747,7 @@ void tn__fog_rays16(const tn__fog *f, const float *o0, const float *o1, const fl
         p.total = pl.total[i];
         p.rest = pl.rest[i];
         p.jrest = pl.jrest[i];
-        pack_put(&pk, m, q, &p, &len);
+        pack_put(f, &pk, m, q, &p, &len);
         idx[m++] = i;
     }
     if (m > 0)

@@ -175,16 +175,21 @@ INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int3
         int32_t bx = ix[0] - offx, bz = iz[0] - offz;
         const uint32_t *r;
         tn_fi col, row;
+        int32_t bc, br;
         bx = bx > lo ? bx : lo;
         bz = bz > lo ? bz : lo;
         if (!tr) {
             r = k->tab[o] + ((size_t)(uint32_t)(bz - lo) << shift) + (uint32_t)(bx - lo);
-            col = ix - bx, row = iz - bz;
+            col = ix, row = iz, bc = bx, br = bz;
         } else {
             r = k->tabt[o] + ((size_t)(uint32_t)(bx - lo) << shift) + (uint32_t)(bz - lo);
-            col = iz - bz, row = ix - bx;
+            col = iz, row = ix, bc = bz, br = bx;
         }
-#define PICK(lw, lr) *c = window_pick(r, (size_t)1 << shift, lw, lr, col + (row << (lw))); break
+        /* the window index column + (row << lw), relative to the window's corner */
+#define PICK(lw, lr)                                                                          \
+    *c = window_pick(r, (size_t)1 << shift, lw, lr,                                           \
+                     (col + (row << (lw))) - (int32_t)((uint32_t)bc + ((uint32_t)br << (lw)))); \
+    break
         switch (s) {
         case 0: PICK(2, 1);
         case 1: PICK(3, 1);
@@ -279,14 +284,38 @@ INLINE tn_fv density(const tn__fog_kern *k, tn_fv nsum, tn_fv w)
 INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx,
                      const int32_t *offz, tn_fv x, tn_fv z, const unsigned octaves, tn_fv *s)
 {
-    tn_fv n = tn_fsplat(0.0f);
-    unsigned o;
+    unsigned o0, o;
     int ok = 1;
-    *s = n;
-#pragma GCC unroll 16
-    for (o = 0; o < octaves && o < 16; o++) {
-        ok &= octave(k, o, mode[o], offx[o], offz[o], x, z, &n);
-        *s = *s + n;
+    *s = tn_fsplat(0.0f);
+    /* four octaves at a time: first their cells and codes, whose fetch is the longest chain of
+     * dependent operations, then the arithmetic, so that the core overlaps the fetches */
+    for (o0 = 0; o0 < octaves && o0 < 16; o0 += 4) {
+        tn_fv tx[4], tz[4];
+        tn_fu c[4];
+        for (o = 0; o < 4; o++) {
+            tx[o] = tz[o] = tn_fsplat(0.0f);
+            c[o] = (tn_fu){0};
+        }
+#pragma GCC unroll 4
+        for (o = 0; o < 4; o++) {
+            const unsigned oo = o0 + o;
+            tn_fv xo, zo, fx, fz;
+            if (oo >= octaves)
+                break;
+            xo = oo > 0 ? x * k->freq[oo] : x, zo = oo > 0 ? z * k->freq[oo] : z;
+            fx = tn_ffloor(xo), fz = tn_ffloor(zo);
+            ok &= codes(k, oo, mode[oo], offx[oo], offz[oo], tn_fcvti(fx), tn_fcvti(fz), &c[o]);
+            tx[o] = xo - fx;
+            tz[o] = zo - fz;
+        }
+#pragma GCC unroll 4
+        for (o = 0; o < 4; o++) {
+            tn_fv m;
+            if (o0 + o >= octaves)
+                break;
+            m = mix(k, c[o], tx[o], tz[o]);
+            *s = *s + (o0 + o > 0 ? k->amp[o0 + o] * m : m);
+        }
     }
     return ok;
 }
@@ -375,111 +404,45 @@ static uint32_t TN_V(blocks16)(const tn__fog_kern *k, const tn__fog_kseg *a, uin
 
 /* ---- sixteen segments as one stream ------------------------------------------------------ */
 
-/* The samples of several segments as one stream, 16 stream samples to a block. A sample's
- * lane sum is its index within its segment modulo 16, so each segment sums its lanes rotated
- * by its start and turns them back at the end; every lane of a segment still adds its samples
- * in their order, and lanes of other segments add nothing (the single-segment kernel adds +0
- * for its padding, which changes no sum). A block within one segment fetches its corner codes
- * by the segment's plan, as blocks16 does; cells of a block with two segments do not run in
- * one direction, so such a block gathers. */
+/* The samples of several segments as one stream, 16 stream samples to a block. Segments start
+ * at multiples of a vector (tn__fog_pack), so each vector of a block belongs to one segment and
+ * fetches its codes by that segment's plan, as blocks16 does. A sample's lane sum is its index
+ * within its segment modulo 16, so each segment sums its lanes rotated by its start and turns
+ * them back at the end; every lane of a segment still adds its samples in their order, and its
+ * padding adds +0 (the single-segment kernel's padding does the same), which changes no sum. */
 typedef struct pblk {
     tn_fv x[TN_FNB], z[TN_FNB], w[TN_FNB];
-    tn_fi sid[TN_FNB]; /* each lane's segment */
-    unsigned sa, sb;   /* the block's first and last segment */
+    unsigned seg[TN_FNB]; /* each vector's segment */
 } pblk;
 
-/* Entries sid[l] of a table of 16. */
-INLINE tn_fv pickf(const float *t, tn_fi sid)
-{
-#if TN_FL == 16
-    return __builtin_shuffle(tn_fldf(t), sid);
-#elif TN_FL == 8
-    return __builtin_shuffle(tn_fldf(t), tn_fldf(t + 8), sid);
-#else
-    tn_fv r;
-    int i;
-    for (i = 0; i < TN_FL; i++)
-        r[i] = t[sid[i]];
-    return r;
-#endif
-}
-
-INLINE tn_fi picki(const int32_t *t, tn_fi sid)
-{
-#if TN_FL == 16
-    return __builtin_shuffle(tn_fldi(t), sid);
-#elif TN_FL == 8
-    return __builtin_shuffle(tn_fldi(t), tn_fldi(t + 8), sid);
-#else
-    tn_fi r;
-    int i;
-    for (i = 0; i < TN_FL; i++)
-        r[i] = t[sid[i]];
-    return r;
-#endif
-}
-
-/* Positions of the stream's block from q0 (block_pos, lane by lane with each lane's segment);
- * *sa: the first segment not yet done before q0. */
+/* Positions of the stream's block from q0 (block_pos with each vector's segment); *sa: the
+ * segment of the previous vector. */
 INLINE pblk pack_pos(const tn__fog_kern *k, const tn__fog_pack *p, uint32_t q0, unsigned *sa)
 {
-    const uint32_t len = p->start[p->nseg];
-    /* stream sample q = q0 + lane; past the end the last sample again, as padding */
-    const uint32_t qe = q0 + 15u < len ? q0 + 15u : len - 1u;
-    const tn_fi vlast = tn_fspliti((int32_t)len - 1);
     pblk r;
-    unsigned s;
     int h;
-    while (p->start[*sa + 1] <= q0)
-        ++*sa;
-    r.sa = r.sb = *sa;
-    while (p->start[r.sb + 1] <= qe)
-        r.sb++;
     for (h = 0; h < TN_FNB; h++) {
-        tn_fi q = tn_fspliti((int32_t)q0 + h * TN_FL) + tn_fiota(), pad = q > vlast;
-        tn_fi g, nf, sid = tn_fspliti((int32_t)r.sa), rest;
-        tn_fv ta, jit, o0, o1, o2, d0, d1, d2, rw, ur, u, t, y, w;
-        q = tn_fseli(pad, vlast, q);
-        if (r.sa == r.sb) {
-            const unsigned a = r.sa;
-            g = q - (int32_t)p->start[a];
-            ta = tn_fsplat(p->ta[a]);
-            jit = tn_fsplat(p->jit[a]);
-            o0 = tn_fsplat(p->o0[a]);
-            o1 = tn_fsplat(p->o1[a]);
-            o2 = tn_fsplat(p->o2[a]);
-            d0 = tn_fsplat(p->d0[a]);
-            d1 = tn_fsplat(p->d1[a]);
-            d2 = tn_fsplat(p->d2[a]);
-            rw = tn_fsplat(p->rest[a]);
-            ur = tn_fsplat(p->urest[a]);
-            nf = tn_fspliti(p->nfull[a]);
-        } else {
-            for (s = r.sa + 1; s <= r.sb; s++)
-                sid -= q >= (int32_t)p->start[s]; /* true is -1 */
-            g = q - picki((const int32_t *)p->start, sid);
-            ta = pickf(p->ta, sid);
-            jit = pickf(p->jit, sid);
-            o0 = pickf(p->o0, sid);
-            o1 = pickf(p->o1, sid);
-            o2 = pickf(p->o2, sid);
-            d0 = pickf(p->d0, sid);
-            d1 = pickf(p->d1, sid);
-            d2 = pickf(p->d2, sid);
-            rw = pickf(p->rest, sid);
-            ur = pickf(p->urest, sid);
-            nf = picki(p->nfull, sid);
-        }
-        rest = g >= nf;
-        u = tn_fself(rest, ur, tn_fcvt(g) + jit);
-        t = ta + u * p->dt;
-        y = o1 + t * d1;
+        const uint32_t qv = q0 + (uint32_t)h * TN_FL;
+        unsigned a;
+        tn_fi q, g, rest;
+        tn_fv u, t, y, w;
+        while (*sa + 1 < p->nseg && p->start[*sa + 1] <= qv)
+            ++*sa;
+        a = *sa;
+        r.seg[h] = a;
+        /* sample q of the segment; padding repeats its last one, with weight 0 */
+        q = tn_fspliti((int32_t)(qv - p->start[a])) + tn_fiota();
+        g = tn_fseli(q < p->count[a], q, tn_fspliti(p->count[a] - 1));
+        rest = g >= p->nfull[a];
+        u = tn_fself(rest, tn_fsplat(p->urest[a]), tn_fcvt(g) + p->jit[a]);
+        t = p->ta[a] + u * p->dt;
+        y = p->o1[a] + t * p->d1[a];
         w = 1.0f - y * k->inv_top;
-        r.x[h] = (o0 + t * d0) * k->scale;
-        r.z[h] = (o2 + t * d2) * k->scale;
-        r.w[h] = tn_fself(~pad & (w > 0.0f), w * tn_fself(rest, rw, tn_fsplat(1.0f)),
+        r.x[h] = (p->o0[a] + t * p->d0[a]) * k->scale;
+        r.z[h] = (p->o2[a] + t * p->d2[a]) * k->scale;
+        r.w[h] = tn_fself((q < p->count[a]) & (w > 0.0f),
+                          w * tn_fself(rest, tn_fsplat(p->rest[a]), tn_fsplat(1.0f)),
                           tn_fsplat(0.0f));
-        r.sid[h] = sid;
     }
     return r;
 }
@@ -494,39 +457,11 @@ static void pack_prepare(const tn__fog_kern *k, const tn__fog_pack *p, pack_plan
 {
     unsigned s;
     for (s = 0; s < p->nseg; s++) {
-        uint32_t last = p->start[s + 1] - p->start[s] - 1u, nf = (uint32_t)p->nfull[s];
+        uint32_t last = (uint32_t)p->count[s] - 1u, nf = (uint32_t)p->nfull[s];
         plan_segment(k, p->o0[s], p->o2[s], p->d0[s], p->d2[s], p->ta[s], p->dt,
                      sample_u(0, nf, p->jit[s], p->urest[s]),
                      sample_u(last, nf, p->jit[s], p->urest[s]), pl->mode[s], pl->offx[s],
                      pl->offz[s]);
-    }
-}
-
-/* A block's noise sums over the octaves; 0 when a cell is outside a table. A block of two
- * segments gathers its codes. */
-INLINE int pack_noise(const tn__fog_kern *k, const pack_plan *pl, const pblk *b,
-                      const unsigned octaves, tn_fv *s)
-{
-    static const int gather[16] = {GATHER};
-    const unsigned a = b->sa;
-    const int *mode = b->sa == b->sb ? pl->mode[a] : gather;
-    int h, ok = 1;
-    for (h = 0; h < TN_FNB; h++)
-        ok &= vec_noise(k, mode, pl->offx[a], pl->offz[a], b->x[h], b->z[h], octaves, &s[h]);
-    return ok;
-}
-
-/* A block's density * weight into its segments' rotated lane sums. */
-INLINE void pack_add(tn_fv (*rot)[TN_FNB], const pblk *b, const tn_fv *c)
-{
-    unsigned s;
-    int h;
-    for (h = 0; h < TN_FNB; h++) {
-        if (b->sa == b->sb)
-            rot[b->sa][h] = rot[b->sa][h] + c[h];
-        else
-            for (s = b->sa; s <= b->sb; s++)
-                rot[s][h] = tn_fself(b->sid[h] == (int32_t)s, rot[s][h] + c[h], rot[s][h]);
     }
 }
 
@@ -545,12 +480,17 @@ INLINE int pack16(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16
             rot[s][h] = tn_fsplat(0.0f);
     for (q0 = 0; q0 < len; q0 += 16) {
         pblk b = pack_pos(k, p, q0, &sa);
-        tn_fv sum[TN_FNB], c[TN_FNB];
-        if (!pack_noise(k, &pl, &b, octaves, sum))
+        tn_fv sum[TN_FNB];
+        int ok = 1;
+        for (h = 0; h < TN_FNB; h++) {
+            const unsigned a = b.seg[h];
+            ok &= vec_noise(k, pl.mode[a], pl.offx[a], pl.offz[a], b.x[h], b.z[h], octaves,
+                            &sum[h]);
+        }
+        if (!ok)
             return 0;
         for (h = 0; h < TN_FNB; h++)
-            c[h] = density(k, sum[h], b.w[h]);
-        pack_add(rot, &b, c);
+            rot[b.seg[h]][h] = rot[b.seg[h]][h] + density(k, sum[h], b.w[h]);
     }
     for (s = 0; s < p->nseg; s++) {
         float r[16];
@@ -626,5 +566,5 @@ static unsigned TN_V(plan16)(const float *o0, const float *o1, const float *o2, 
 }
 
 const tn__march_ops TN_V(tn__march_ops) = {
-    TN_VARIANT_ISA, TN_V(prepare), TN_V(blocks16), TN_V(pack16), TN_V(plan16),
+    TN_VARIANT_ISA, TN_FL, TN_V(prepare), TN_V(blocks16), TN_V(pack16), TN_V(plan16),
 };
