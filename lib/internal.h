@@ -44,11 +44,4 @@ void tn__prog_init(tn__prog *pr, const tn_progress *p, uint64_t total);
 void tn__prog_add(tn__prog *pr, uint64_t n);
 void tn__prog_end(tn__prog *pr);
 
-/* Hot loops are compiled for AVX-512, AVX2 and baseline x86-64, picked at load time. */
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(TN_NO_CLONES)
-#define TN_HOT __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define TN_HOT
-#endif
-
 #endif

@@ -3,6 +3,7 @@
  * A pixel's result depends only on the parameters and its own index (its samples' positions
  * and fog jitter come from TEA of the pixel index), and the statistics are summed in tile
  * order, so nothing depends on how many threads ran or which tile each one took. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -53,13 +54,7 @@ void tn_render_scene_free(tn_render_scene *s)
     free(s);
 }
 
-/* The camera of a frame: position, orthonormal basis, and the image plane's half extents. */
-typedef struct camera {
-    v3 eye, fwd, right, up;
-    float half_w, half_h;
-} camera;
-
-static void camera_make(camera *c, const tn_render_params *p)
+static void camera_make(tn__camera *c, const tn_render_params *p)
 {
     float e[3];
     v3 at = v3_make(p->at[0], p->at[1], p->at[2]);
@@ -70,85 +65,51 @@ static void camera_make(camera *c, const tn_render_params *p)
     c->up = v3_cross(c->right, c->fwd);
     c->half_h = (float)tan(0.5 * p->vfov * 3.14159265358979323846 / 180.0);
     c->half_w = c->half_h * (float)p->width / (float)p->height;
+    c->width = p->width;
+    c->height = p->height;
+    c->spp = p->spp;
+    c->frame = p->frame;
+    c->jkey = tn__sub_key(&p->key, TN__KEY_JITTER);
+    c->rounds = p->rounds;
 }
 
-typedef struct frame_job {
-    const tn_render_params *p;
-    const struct tn_render_scene *s;
-    camera cam;
-    tn__tracer proto; /* copied per tile */
-    tn__fog_kern kern; /* the marcher kernel's fixed arguments for this frame */
-    tn_core_key jkey;
-    float *rgb;
-    size_t tiles_x, ntiles;
-    uint64_t *rays, *steps; /* per tile */
-    pthread_mutex_t next_lock;
-    size_t next; /* the next tile to take */
-} frame_job;
-
-/* The camera rays of sample k of the 4 x 4 pixels from (bx, by): fog jitter, directions and
- * the packet. Written as loops over the 16 lanes, with TEA's rounds outside, so that the
- * compiler vectorises them; per lane the operations of the scalar code (v3_norm and all). */
-TN_HOT static void camera16(const frame_job *j, uint32_t bx, uint32_t by, uint32_t k,
-                            int need_jit, tn_u32 rounds, float jit[16], v3 dirs[16],
-                            struct RTCRayHit16 *rh)
+void tn__camera_ray(const tn__camera *c, uint32_t x, uint32_t y, uint32_t k, int need_jit,
+                    float *jit, v3 *dir)
 {
-    const tn_render_params *p = j->p;
-    const tn_core_key key = j->jkey;
-    const float sxs = 2.0f / (float)p->width, sys = 2.0f / (float)p->height;
-    const v3 f = j->cam.fwd, r = j->cam.right, up = j->cam.up;
-    tn_u32 a0[16], a1[16], b0[16], b1[16];
-    float sx[16], sy[16], dx[16], dy[16], dz[16];
-    unsigned i, n;
-    for (i = 0; i < 16; i++) {
-        uint64_t pix = (uint64_t)(by + (i >> 2)) * p->width + bx + (i & 3u);
-        /* Two TEA blocks per sample: fog offset, then its place in the pixel. */
-        uint64_t c = ((uint64_t)p->frame << 40) + 2u * (pix * p->spp + k);
-        a0[i] = (tn_u32)c;
-        a1[i] = (tn_u32)(c >> 32);
-        b0[i] = (tn_u32)(c + 1u);
-        b1[i] = (tn_u32)((c + 1u) >> 32);
+    const float sxs = 2.0f / (float)c->width, sys = 2.0f / (float)c->height;
+    /* Two TEA blocks per sample: fog offset, then its place in the pixel. */
+    uint64_t pix = (uint64_t)y * c->width + x, n = ((uint64_t)c->frame << 40) + 2u * (pix * c->spp + k);
+    tn_core_pair a = {0, 0}, b = {0, 0};
+    float sx = 0.5f, sy = 0.5f, u, v;
+    if (need_jit || c->spp > 1)
+        a = tn_core_block(n, c->jkey, c->rounds);
+    if (c->spp > 1) {
+        b = tn_core_block(n + 1u, c->jkey, c->rounds);
+        sx = tn_core_u32_to_f32(a.y);
+        sy = tn_core_u32_to_f32(b.x);
     }
-    if (need_jit || p->spp > 1) {
-        /* tn_core_tea() on 16 blocks (both blocks of a sample when it has a place) */
-        tn_u32 sum = 0u;
-        for (n = 0; n < rounds; n++) {
-            sum += TN_CORE_DELTA;
-            for (i = 0; i < 16; i++) {
-                a0[i] += ((a1[i] << 4) + key.k0) ^ (a1[i] + sum) ^ ((a1[i] >> 5) + key.k1);
-                a1[i] += ((a0[i] << 4) + key.k2) ^ (a0[i] + sum) ^ ((a0[i] >> 5) + key.k3);
-            }
-            if (p->spp > 1)
-                for (i = 0; i < 16; i++) {
-                    b0[i] += ((b1[i] << 4) + key.k0) ^ (b1[i] + sum) ^ ((b1[i] >> 5) + key.k1);
-                    b1[i] += ((b0[i] << 4) + key.k2) ^ (b0[i] + sum) ^ ((b0[i] >> 5) + key.k3);
-                }
-        }
+    *jit = need_jit ? tn_core_u32_to_f32(a.x) : 0.5f;
+    u = (((float)x + sx) * sxs - 1.0f) * c->half_w;
+    v = (1.0f - ((float)y + sy) * sys) * c->half_h;
+    *dir = v3_norm(v3_add(c->fwd, v3_add(v3_scale(c->right, u), v3_scale(c->up, v))));
+}
+
+void tn__camera16(const tn__shade_ops *ops, const tn__camera *c, uint32_t bx, uint32_t by,
+                  uint32_t k, int need_jit, float jit[16], v3 dirs[16], struct RTCRayHit16 *rh)
+{
+    unsigned i;
+    if (ops) {
+        ops->camera16(c, bx, by, k, need_jit, jit, dirs, rh);
+        return;
     }
     for (i = 0; i < 16; i++) {
-        jit[i] = need_jit ? tn_core_u32_to_f32(a0[i]) : 0.5f;
-        sx[i] = p->spp > 1 ? tn_core_u32_to_f32(a1[i]) : 0.5f;
-        sy[i] = p->spp > 1 ? tn_core_u32_to_f32(b0[i]) : 0.5f;
-    }
-    for (i = 0; i < 16; i++) {
-        float u = (((float)(bx + (i & 3u)) + sx[i]) * sxs - 1.0f) * j->cam.half_w;
-        float v = (1.0f - ((float)(by + (i >> 2)) + sy[i]) * sys) * j->cam.half_h;
-        /* v3_norm(fwd + (right u + up v)) */
-        float x = f.x + (r.x * u + up.x * v), y = f.y + (r.y * u + up.y * v);
-        float z = f.z + (r.z * u + up.z * v);
-        float l = sqrtf(x * x + y * y + z * z), s = 1.0f / l;
-        dx[i] = l > 0.0f ? x * s : x;
-        dy[i] = l > 0.0f ? y * s : y;
-        dz[i] = l > 0.0f ? z * s : z;
-    }
-    for (i = 0; i < 16; i++) {
-        dirs[i] = v3_make(dx[i], dy[i], dz[i]);
-        rh->ray.org_x[i] = j->cam.eye.x;
-        rh->ray.org_y[i] = j->cam.eye.y;
-        rh->ray.org_z[i] = j->cam.eye.z;
-        rh->ray.dir_x[i] = dx[i];
-        rh->ray.dir_y[i] = dy[i];
-        rh->ray.dir_z[i] = dz[i];
+        tn__camera_ray(c, bx + (i & 3u), by + (i >> 2), k, need_jit, &jit[i], &dirs[i]);
+        rh->ray.org_x[i] = c->eye.x;
+        rh->ray.org_y[i] = c->eye.y;
+        rh->ray.org_z[i] = c->eye.z;
+        rh->ray.dir_x[i] = dirs[i].x;
+        rh->ray.dir_y[i] = dirs[i].y;
+        rh->ray.dir_z[i] = dirs[i].z;
         rh->ray.tnear[i] = 0.0f;
         rh->ray.tfar[i] = INFINITY;
         rh->ray.time[i] = 0.0f;
@@ -158,6 +119,28 @@ TN_HOT static void camera16(const frame_job *j, uint32_t bx, uint32_t by, uint32
         rh->hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
         rh->hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     }
+}
+
+typedef struct frame_job {
+    const tn_render_params *p;
+    const struct tn_render_scene *s;
+    tn__camera cam;
+    tn__tracer proto; /* copied per tile */
+    tn__fog_kern kern; /* the marcher kernel's fixed arguments for this frame */
+    float *rgb;
+    size_t tiles_x, ntiles;
+    uint64_t *rays, *steps; /* per tile */
+    pthread_mutex_t next_lock;
+    size_t next; /* the next tile to take */
+} frame_job;
+
+/* The camera rays of sample k of the 4 x 4 pixels from (bx, by): fog jitter, directions and
+ * the packet, by the variant's kernel. */
+static void camera16(const frame_job *j, uint32_t bx, uint32_t by, uint32_t k, int need_jit,
+                     tn_u32 rounds, float jit[16], v3 dirs[16], struct RTCRayHit16 *rh)
+{
+    (void)rounds; /* the camera's */
+    tn__camera16(j->proto.shade, &j->cam, bx, by, k, need_jit, jit, dirs, rh);
 }
 
 /* Camera rays go to Embree 16 at a time (4 x 4 pixels, one sample each), which is faster
@@ -245,6 +228,34 @@ static void render_worker(void *ctx, size_t worker)
     }
 }
 
+tn_status tn__frame_setup(struct tn_render_scene *s, const tn_render_params *p, tn__camera *cam,
+                          tn__tracer *proto, tn__fog_kern *kern)
+{
+    if (memcmp(&s->tex_key, &p->key, sizeof p->key) != 0 || s->tex_rounds != p->rounds ||
+        s->tex_res != tn__rust_res(p->height))
+        TN_TRY(tn__rust_bake(s, &p->key, p->rounds, tn__rust_res(p->height), p->threads));
+    memset(proto, 0, sizeof *proto);
+    camera_make(cam, p);
+    proto->sc = s;
+    tn__fog_from_params(&proto->fog, p);
+    if (p->fog) {
+        TN_TRY(tn__fog_lut_update(&s->lut, &proto->fog));
+        proto->fog.lut = &s->lut;
+        if (tn__fog_kern_init(kern, &proto->fog, p->step))
+            proto->fog.kern = kern;
+    }
+    proto->fog_on = p->fog;
+    proto->fog_shadows = p->fog_shadows;
+    proto->step = p->step;
+    proto->inv_step = 1.0f / p->step;
+    proto->pix_angle = 2.0f * cam->half_h / (float)p->height;
+    proto->tile_key = tn__sub_key(&p->key, TN__KEY_TILES);
+    proto->rounds = p->rounds;
+    proto->shade = tn__shade_ops_for(tn__isa_active());
+    tn__tracer_prepare(proto);
+    return TN_OK;
+}
+
 tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *rgb,
                           size_t nfloats, tn_render_stats *stats)
 {
@@ -256,30 +267,10 @@ tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *
         return TN_ERR_INVALID_ARGUMENT;
     if (nfloats / 3u / p->width < p->height)
         return TN_ERR_INVALID_ARGUMENT;
-    if (memcmp(&s->tex_key, &p->key, sizeof p->key) != 0 || s->tex_rounds != p->rounds ||
-        s->tex_res != tn__rust_res(p->height))
-        TN_TRY(tn__rust_bake(s, &p->key, p->rounds, tn__rust_res(p->height), p->threads));
     memset(&j, 0, sizeof j);
     j.p = p;
     j.s = s;
-    camera_make(&j.cam, p);
-    j.proto.sc = s;
-    tn__fog_from_params(&j.proto.fog, p);
-    if (p->fog) {
-        TN_TRY(tn__fog_lut_update(&s->lut, &j.proto.fog));
-        j.proto.fog.lut = &s->lut;
-        if (tn__fog_kern_init(&j.kern, &j.proto.fog, p->step))
-            j.proto.fog.kern = &j.kern;
-    }
-    j.proto.fog_on = p->fog;
-    j.proto.fog_shadows = p->fog_shadows;
-    j.proto.step = p->step;
-    j.proto.inv_step = 1.0f / p->step;
-    j.proto.pix_angle = 2.0f * j.cam.half_h / (float)p->height;
-    j.proto.tile_key = tn__sub_key(&p->key, TN__KEY_TILES);
-    j.proto.rounds = p->rounds;
-    tn__tracer_prepare(&j.proto);
-    j.jkey = tn__sub_key(&p->key, TN__KEY_JITTER);
+    TN_TRY(tn__frame_setup(s, p, &j.cam, &j.proto, &j.kern));
     j.rgb = rgb;
     j.tiles_x = (p->width + TILE - 1) / TILE;
     ntiles = j.tiles_x * ((p->height + TILE - 1) / TILE);

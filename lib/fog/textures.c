@@ -8,10 +8,11 @@
 
 #include "fog/scene.h"
 #include "fog/textures.h"
+#include "fog/trace.h"
 
 #define RUST_OCTAVES 5
 
-/* Face coordinates (u, v) of a point on box face f, and the point back from them. */
+/* Face coordinates (u, v) of a point on box face f (tn__rust_texel maps them back). */
 static void face_uv(int f, v3 p, float *u, float *v)
 {
     switch (f) {
@@ -21,50 +22,38 @@ static void face_uv(int f, v3 p, float *u, float *v)
     }
 }
 
-static v3 face_point(int f, float u, float v)
-{
-    switch (f) {
-    case 0: return v3_make(2.0f, v, u);
-    case 1: return v3_make(-2.0f, v, u);
-    case 2: return v3_make(u, v, 2.0f);
-    case 3: return v3_make(u, v, -2.0f);
-    default: return v3_make(u, 7.0f, v);
-    }
-}
-
-/* The rust field at a box point: streaky (stretched along y) 3D fBm. */
-static float rust_field(v3 p, tn_core_key k, tn_u32 rounds, tn_core_fbm f)
-{
-    return tn_core_fbm_eval(p.x * 1.7f, p.y * 0.5f, p.z * 1.7f, 3u, k, rounds, f);
-}
-
 typedef struct bake_job {
     struct tn_render_scene *s;
     float res;
     tn_core_key key;
     tn_u32 rounds;
     tn_core_fbm fbm;
+    const tn__shade_ops *ops;
 } bake_job;
 
-/* Cloned for AVX2 and AVX-512 like the library's other hot loops: floorf then is one
- * instruction instead of a branchy baseline sequence (the values do not change). */
-TN_HOT static void bake_row(void *ctx, size_t task)
+/* One texel row of a face, by the active variant's kernel (compiled for its instruction set,
+ * floorf is then one instruction) or here. */
+static void bake_row(void *ctx, size_t task)
 {
     const bake_job *j = ctx;
     int f = 0, i;
     size_t row = task;
     tn__tex *t;
+    float v;
     while (row >= (size_t)j->s->rust[f].h) {
         row -= (size_t)j->s->rust[f].h;
         f++;
     }
     t = &j->s->rust[f];
-    for (i = 0; i < t->w; i++) {
-        float u = t->u0 + ((float)i + 0.5f) / j->res;
-        float v = t->v0 + ((float)row + 0.5f) / j->res;
-        t->v[row * (size_t)t->w + (size_t)i] =
-            rust_field(face_point(f, u, v), j->key, j->rounds, j->fbm);
+    v = t->v0 + ((float)row + 0.5f) / j->res;
+    if (j->ops) {
+        j->ops->rust_row(t->v + row * (size_t)t->w, t->w, f, t->u0, v, j->res, j->key, j->rounds,
+                         &j->fbm);
+        return;
     }
+    for (i = 0; i < t->w; i++)
+        t->v[row * (size_t)t->w + (size_t)i] =
+            tn__rust_texel(f, t->u0 + ((float)i + 0.5f) / j->res, v, j->key, j->rounds, &j->fbm);
 }
 
 tn_core_key tn__sub_key(const tn_key *key, tn_u32 purpose)
@@ -103,6 +92,7 @@ tn_status tn__rust_bake(struct tn_render_scene *s, const tn_key *key, unsigned r
     tn_noise_params_default(&np);
     np.octaves = RUST_OCTAVES;
     j.s = s;
+    j.ops = tn__shade_ops_for(tn__isa_active());
     j.res = (float)res;
     j.key = tn__sub_key(key, TN__KEY_RUST);
     j.rounds = rounds;
@@ -177,12 +167,11 @@ static float grout_cover(float x, float w, float inv_w, float g)
     return (grout_integral(x + 0.5f * w, g) - grout_integral(x - 0.5f * w, g)) * inv_w;
 }
 
-TN_HOT v3 tn__tile_albedo(tn_core_key key, tn_u32 rounds, float x, float z, float footprint,
-                          tn__tile_cache *cache)
+v3 tn__tile_albedo(tn_core_key key, tn_u32 rounds, float x, float z, float footprint,
+                   tn__tile_cache *cache)
 {
-    const float tile = 2.0f, g = 0.03f; /* tile size (world units), grout fraction */
-    const v3 grout = v3_make(0.16f, 0.15f, 0.14f);
-    const v3 base = v3_make(0.50f, 0.42f, 0.34f);
+    const float tile = TN__TILE, g = TN__GROUT;
+    const v3 grout = TILE_GROUT, base = TILE_BASE;
     float tx = x / tile + 0.5f * g, tz = z / tile + 0.5f * g, w = footprint / tile;
     float inv_w = w > 0.0f ? 1.0f / w : 0.0f;
     float cx = grout_cover(tx, w, inv_w, g), cz = grout_cover(tz, w, inv_w, g);
@@ -206,43 +195,21 @@ TN_HOT v3 tn__tile_albedo(tn_core_key key, tn_u32 rounds, float x, float z, floa
     return v3_lerp(tilec, grout, cover);
 }
 
-/* tn__tile_albedo at 16 points (|x|, |z| < 2^20) with the same operations lane by lane, as
- * loops over lanes that the compiler vectorises; each lane hashes its own tile (what the cache
- * would hold). */
-TN_HOT void tn__tile_albedo16(tn_core_key key, tn_u32 rounds, const float *x, const float *z,
-                              const float *footprint, float *r, float *g, float *b)
+void tn__tile_albedo16(const tn__shade_ops *ops, tn_core_key key, tn_u32 rounds, const float *x,
+                       const float *z, const float *footprint, float *r, float *g, float *b)
 {
-    const float tile = 2.0f, gr = 0.03f;
-    const v3 grout = v3_make(0.16f, 0.15f, 0.14f);
-    const v3 base = v3_make(0.50f, 0.42f, 0.34f);
-    float cover[16], fade[16];
-    tn_u32 h0[16], h1[16], sum = 0u, n;
     unsigned i;
-    for (i = 0; i < 16; i++) {
-        float tx = x[i] / tile + 0.5f * gr, tz = z[i] / tile + 0.5f * gr, w = footprint[i] / tile;
-        float inv_w = w > 0.0f ? 1.0f / w : 0.0f;
-        float cx = grout_cover(tx, w, inv_w, gr), cz = grout_cover(tz, w, inv_w, gr);
-        cover[i] = 1.0f - (1.0f - cx) * (1.0f - cz);
-        fade[i] = smoothstepf(0.25f, 1.0f, w);
-        /* tn_core_cell of a coordinate this small */
-        h0[i] = (tn_u32)(int32_t)floorf(tx);
-        h1[i] = (tn_u32)(int32_t)floorf(tz);
-    }
-    for (n = 0; n < rounds; n++) { /* tn_core_tea, lane by lane */
-        sum += TN_CORE_DELTA;
-        for (i = 0; i < 16; i++) {
-            h0[i] += ((h1[i] << 4) + key.k0) ^ (h1[i] + sum) ^ ((h1[i] >> 5) + key.k1);
-            h1[i] += ((h0[i] << 4) + key.k2) ^ (h0[i] + sum) ^ ((h0[i] >> 5) + key.k3);
-        }
+    if (ops) {
+        ops->tile_albedo16(key, rounds, x, z, footprint, r, g, b);
+        return;
     }
     for (i = 0; i < 16; i++) {
-        float bright = 0.78f + 0.4f * tn_core_u32_to_f32(h0[i]);
-        float warm = 0.08f * (tn_core_u32_to_f32(h1[i]) - 0.5f);
-        v3 tilec = v3_make(base.x * bright * (1.0f + warm), base.y * bright,
-                           base.z * bright * (1.0f - warm));
-        tilec = v3_lerp(v3_lerp(tilec, v3_scale(base, 0.98f), fade[i]), grout, cover[i]);
-        r[i] = tilec.x;
-        g[i] = tilec.y;
-        b[i] = tilec.z;
+        tn__tile_cache none;
+        v3 c;
+        none.valid = 0;
+        c = tn__tile_albedo(key, rounds, x[i], z[i], footprint[i], &none);
+        r[i] = c.x;
+        g[i] = c.y;
+        b[i] = c.z;
     }
 }

@@ -12,6 +12,23 @@ tn_core_key tn__sub_key(const tn_key *key, tn_u32 purpose);
 /* The baked rust field (about [-1, 1]) at point p of box face `face`, filtered bilinearly. */
 float tn__rust_at(const struct tn_render_scene *s, int face, v3 p);
 
+/* The rust field at face coordinates (u, v) of box face `face` (0 .. 4: +x, -x, +z, -z, top):
+ * streaky (stretched along y) 3D fBm, baked once per texel. Inline, so that the bake's vector
+ * variants compile the same operations. */
+static inline float tn__rust_texel(int face, float u, float v, tn_core_key key, tn_u32 rounds,
+                                   const tn_core_fbm *fbm)
+{
+    v3 p;
+    switch (face) {
+    case 0: p = v3_make(2.0f, v, u); break;
+    case 1: p = v3_make(-2.0f, v, u); break;
+    case 2: p = v3_make(u, v, 2.0f); break;
+    case 3: p = v3_make(u, v, -2.0f); break;
+    default: p = v3_make(u, 7.0f, v); break;
+    }
+    return tn_core_fbm_eval(p.x * 1.7f, p.y * 0.5f, p.z * 1.7f, 3u, key, rounds, *fbm);
+}
+
 /* The hash of the tile last shaded (per tracer: the same key and rounds throughout). */
 typedef struct tn__tile_cache {
     int valid;
@@ -23,8 +40,11 @@ typedef struct tn__tile_cache {
 v3 tn__tile_albedo(tn_core_key key, tn_u32 rounds, float x, float z, float footprint,
                    tn__tile_cache *cache);
 
-/* tn__tile_albedo at 16 points with |x|, |z| < 2^20, bit for bit (channels in r, g, b). */
-void tn__tile_albedo16(tn_core_key key, tn_u32 rounds, const float *x, const float *z,
-                       const float *footprint, float *r, float *g, float *b);
+/* The tiles' filter pieces, shared with the packet kernels: the integral of the grout indicator
+ * (grout on [0, g) of each unit period) from 0 to x, and the tiles' colours. */
+#define TN__TILE 2.0f          /* tile size (world units) */
+#define TN__GROUT 0.03f        /* grout fraction */
+static const v3 TILE_GROUT = {0.16f, 0.15f, 0.14f};
+static const v3 TILE_BASE = {0.50f, 0.42f, 0.34f};
 
 #endif

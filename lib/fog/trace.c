@@ -10,16 +10,12 @@
 #include "fog/trace.h"
 
 #define MAX_DEPTH 8
-#define CUTOFF (1.0f / 256.0f) /* contributions below this weight are not traced */
+#define CUTOFF TN__CUTOFF
 #define TAU_STOP 6.9f          /* transmittance under 1/1000: the rest is hidden */
 #define EPS 1e-3f              /* origin offset off surfaces */
 #define GLASS_IOR 1.4f
 #define GOLDEN 0.618034f
 
-static const v3 LIGHT_POS = {-5.0f, 60.0f, -16.0f};
-static const v3 LIGHT_COL = {1.05f, 1.0f, 0.92f};
-static const v3 AMBIENT = {0.17f, 0.19f, 0.23f};
-static const v3 FOG_COL = {0.80f, 0.82f, 0.86f};
 static const v3 GLASS_ABSORB = {0.30f, 0.06f, 0.14f}; /* Beer: per unit inside the crystal */
 static const v3 GLASS_SHADOW = {0.50f, 0.72f, 0.66f};
 static const v3 STEEL = {0.56f, 0.57f, 0.58f}; /* normal-incidence reflectance of the metal */
@@ -376,118 +372,25 @@ v3 tn__trace_hit(tn__tracer *t, v3 o, v3 d, float jit, unsigned geom, unsigned p
     return c;
 }
 
-/* Rays o[i] + t d[i] that hit the floor at th[i] after a path of dist[i], with weight w[i] and
- * the fog's transmittance trv[i] (1 without fog): shade_ray's fog blend of shade_floor, lane by
- * lane, for the lanes of cand whose light the packet query found (pre) and whose hit is not
- * huge; returns those lanes. */
-static inline __attribute__((always_inline)) unsigned
-floor_lanes(tn__tracer *t, const float *ox, const float *oy, const float *oz, const float *dxv,
-            const float *dyv, const float *dzv, const float *thv, const float *dist,
-            const float *w, unsigned cand, const tn__prelit pre[16], const float *trv,
-            float *out_r, float *out_g, float *out_b)
-{
-    float px[16], pz[16], foot[16], tr[16], ar[16], ag[16], ab[16], vr[16], vg[16], vb[16];
-    float cr[16], cg[16], cb[16];
-    const float pa = t->pix_angle;
-    const int fog = t->fog_on;
-    unsigned i, mask = 0;
-    for (i = 0; i < 16; i++) {
-        const float dy = dyv[i], th = thv[i];
-        float cosv = fabsf(dy) > 0.15f ? fabsf(dy) : 0.15f;
-        /* shade_ray's hit, and shade_floor's footprint at path length dist + th */
-        px[i] = ox[i] + dxv[i] * th;
-        pz[i] = oz[i] + dzv[i] * th;
-        foot[i] = (dist[i] + th) * pa / sqrtf(cosv);
-    }
-    for (i = 0; i < 16; i++) {
-        if (cand >> i & 1u && pre[i].valid && fabsf(px[i]) < 0x1p20f && fabsf(pz[i]) < 0x1p20f)
-            mask |= 1u << i;
-        vr[i] = pre[i].vis.x;
-        vg[i] = pre[i].vis.y;
-        vb[i] = pre[i].vis.z;
-        tr[i] = trv[i];
-    }
-    if (!mask)
-        return 0;
-    tn__tile_albedo16(t->tile_key, t->rounds, px, pz, foot, ar, ag, ab);
-    for (i = 0; i < 16; i++) {
-        /* light_at with the packet's occlusion (normal (0, 1, 0)), shade_floor, shade_ray's
-         * blend: v3_* written out in their order */
-        const float th = thv[i];
-        const float x = ox[i] + dxv[i] * th, y = oy[i] + dyv[i] * th;
-        const float z = oz[i] + dzv[i] * th;
-        const float tx = LIGHT_POS.x - x, ty = LIGHT_POS.y - y, tz = LIGHT_POS.z - z;
-        const float dl = sqrtf(tx * tx + ty * ty + tz * tz), inv = 1.0f / dl;
-        const float ndl = 0.0f * (tx * inv) + 1.0f * (ty * inv) + 0.0f * (tz * inv);
-        const float lr = ndl <= 0.0f ? 0.0f : LIGHT_COL.x * vr[i] * ndl;
-        const float lg = ndl <= 0.0f ? 0.0f : LIGHT_COL.y * vg[i] * ndl;
-        const float lb = ndl <= 0.0f ? 0.0f : LIGHT_COL.z * vb[i] * ndl;
-        const float sr = ar[i] * (AMBIENT.x + lr), sg = ag[i] * (AMBIENT.y + lg);
-        const float sb = ab[i] * (AMBIENT.z + lb), f = 1.0f - tr[i];
-        const int hidden = fog & (tr[i] * w[i] < CUTOFF); /* no branch: the loop vectorises */
-        cr[i] = hidden ? FOG_COL.x * f : sr * tr[i] + FOG_COL.x * f;
-        cg[i] = hidden ? FOG_COL.y * f : sg * tr[i] + FOG_COL.y * f;
-        cb[i] = hidden ? FOG_COL.z * f : sb * tr[i] + FOG_COL.z * f;
-    }
-    for (i = 0; i < 16; i++) /* apart, so that the loop above has no stores to check */
-        if (mask >> i & 1u) {
-            out_r[i] = cr[i];
-            out_g[i] = cg[i];
-            out_b[i] = cb[i];
-        }
-    return mask;
-}
+#ifndef TN_WITH_VECTORS
+#define TN_WITH_VECTORS 0
+#endif
 
-/* floor_lanes for the reflected rays of tn__box16, cloned like tn__floor16; kept apart from
- * tn__box16, whose scalar calls would run slower from a clone that uses 512-bit registers. */
-TN_HOT static unsigned floor_refl16(tn__tracer *t, float o[3][16], float d[3][16],
-                                    const float *th, const float *dist, const float *w,
-                                    unsigned cand, const tn__prelit pre[16], const float *tr,
-                                    float *out_r, float *out_g, float *out_b)
+const tn__shade_ops *tn__shade_ops_for(tn__isa isa)
 {
-    return floor_lanes(t, o[0], o[1], o[2], d[0], d[1], d[2], th, dist, w, cand, pre, tr, out_r,
-                       out_g, out_b);
-}
-
-/* shade_ray of rays that miss (sky, then the fog's blend with transmittance tr[i] and weight
- * w[i]) for the lanes of mask, 16 at a time: sky() and the blend written out lane by lane
- * with both of sky()'s branches made selects, the same operations per lane. */
-TN_HOT static void sky_lanes(const tn__tracer *t, const float *dxv, const float *dyv,
-                             const float *dzv, const float *trv, const float *w, unsigned mask,
-                             float *out_r, float *out_g, float *out_b)
-{
-    const v3 zenith = {0.20f, 0.38f, 0.74f}, horizon = {0.78f, 0.83f, 0.90f};
-    const v3 ground = {0.34f, 0.33f, 0.31f};
-    const v3 l = t->sun;
-    const int fog = t->fog_on;
-    float cr[16], cg[16], cb[16];
-    unsigned i;
-    for (i = 0; i < 16; i++) {
-        const float dx = dxv[i], dy = dyv[i], dz = dzv[i], tr = trv[i], f = 1.0f - tr;
-        const int up = dy >= 0.0f;
-        const float s = sqrtf(up ? dy : -dy);
-        const v3 to = up ? zenith : ground;
-        float x = horizon.x + (to.x - horizon.x) * s, y = horizon.y + (to.y - horizon.y) * s;
-        float z = horizon.z + (to.z - horizon.z) * s;
-        const float cs = dx * l.x + dy * l.y + dz * l.z;
-        const float c2 = cs * cs, c8 = c2 * c2 * c2 * c2;
-        const float c64 = c8 * c8 * c8 * c8 * c8 * c8 * c8 * c8, g = 0.15f * c8 + 0.6f * c64;
-        const int hidden = fog & (tr * w[i] < CUTOFF);
-        if (cs > 0.0f) {
-            x = x + 1.0f * g;
-            y = y + 0.9f * g;
-            z = z + 0.7f * g;
-        }
-        cr[i] = hidden ? FOG_COL.x * f : x * tr + FOG_COL.x * f;
-        cg[i] = hidden ? FOG_COL.y * f : y * tr + FOG_COL.y * f;
-        cb[i] = hidden ? FOG_COL.z * f : z * tr + FOG_COL.z * f;
+    if (!tn__isa_runs(isa))
+        return NULL;
+    switch (isa) {
+#if TN_WITH_VECTORS && defined(__x86_64__)
+    case TN__ISA_BASELINE: return &tn__shade_ops_baseline;
+    case TN__ISA_AVX2: return &tn__shade_ops_avx2;
+    case TN__ISA_AVX512: return &tn__shade_ops_avx512;
+#endif
+#if TN_WITH_VECTORS && defined(__aarch64__)
+    case TN__ISA_NEON: return &tn__shade_ops_neon;
+#endif
+    default: return NULL;
     }
-    for (i = 0; i < 16; i++)
-        if (mask >> i & 1u) {
-            out_r[i] = cr[i];
-            out_g[i] = cg[i];
-            out_b[i] = cb[i];
-        }
 }
 
 unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *valid,
@@ -599,8 +502,8 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
             for (i = 0; i < 16; i++)
                 if (refl >> i & 1u && rgeom[i] == RTC_INVALID_GEOMETRY_ID)
                     miss |= 1u << i;
-            if (miss) {
-                sky_lanes(t, rd[0], rd[1], rd[2], rtr, rw, miss, fr, fg, fb);
+            if (miss && t->shade) {
+                t->shade->sky_lanes(t, rd[0], rd[1], rd[2], rtr, rw, miss, fr, fg, fb);
                 on_sky = miss;
             }
         }
@@ -613,8 +516,9 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
                 if (want >> i & 1u && rgeom[i] == OBJ_FLOOR)
                     cand |= 1u << i;
             }
-            if (cand)
-                on_floor = floor_refl16(t, ro, rd, rth, dist, rw, cand, rpre, rtr, fr, fg, fb);
+            if (cand && t->shade)
+                on_floor = t->shade->floor_lanes(t, ro[0], ro[1], ro[2], rd[0], rd[1], rd[2], rth,
+                                                 dist, rw, cand, rpre, rtr, fr, fg, fb);
         }
     }
     for (i = 0; i < 16; i++) {
@@ -645,6 +549,8 @@ unsigned tn__sky16(tn__tracer *t, const struct RTCRayHit16 *rh, const int *valid
 {
     float tr[16], w[16];
     unsigned i, mask = 0;
+    if (!t->shade)
+        return 0; /* the scalar variant: ray by ray */
     for (i = 0; i < 16; i++) {
         tr[i] = 1.0f;
         w[i] = 1.0f;
@@ -655,8 +561,8 @@ unsigned tn__sky16(tn__tracer *t, const struct RTCRayHit16 *rh, const int *valid
         }
     }
     if (mask)
-        sky_lanes(t, rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z, tr, w, mask, out_r, out_g,
-                  out_b);
+        t->shade->sky_lanes(t, rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z, tr, w, mask, out_r,
+                            out_g, out_b);
     return mask;
 }
 
@@ -676,14 +582,14 @@ void tn__fog16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *v
                    tau, &t->steps);
 }
 
-TN_HOT unsigned tn__floor16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *valid,
+unsigned tn__floor16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *valid,
                      const tn__prelit pre[16], const float *tau, float *out_r, float *out_g,
                      float *out_b)
 {
     float ox[16], oy[16], oz[16], dist[16], w[16], tr[16];
     unsigned i, cand = 0;
-    if (t->fog_on && t->fog_shadows)
-        return 0; /* the shadow rays march the fog: shade_ray does that */
+    if (!t->shade || (t->fog_on && t->fog_shadows))
+        return 0; /* the scalar variant, or shadow rays that march the fog: shade_ray does it */
     for (i = 0; i < 16; i++) {
         ox[i] = eye.x;
         oy[i] = eye.y;
@@ -698,8 +604,8 @@ TN_HOT unsigned tn__floor16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh,
         for (i = 0; i < 16; i++) /* expf stays the scalar libm one */
             if (cand >> i & 1u)
                 tr[i] = expf(-tau[i]);
-    return floor_lanes(t, ox, oy, oz, rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z, rh->ray.tfar,
-                       dist, w, cand, pre, tr, out_r, out_g, out_b);
+    return t->shade->floor_lanes(t, ox, oy, oz, rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z,
+                                 rh->ray.tfar, dist, w, cand, pre, tr, out_r, out_g, out_b);
 }
 
 /* The packet shadow query of tn__prelight16 for hits o[i] + d[i] th[i] of rays from any

@@ -5,6 +5,13 @@
 #include "fog/scene.h"
 #include "fog/textures.h"
 
+/* The scene's light and colours (shared by the ray-by-ray shading and the packet kernels). */
+static const v3 LIGHT_POS = {-5.0f, 60.0f, -16.0f};
+static const v3 LIGHT_COL = {1.05f, 1.0f, 0.92f};
+static const v3 AMBIENT = {0.17f, 0.19f, 0.23f};
+static const v3 FOG_COL = {0.80f, 0.82f, 0.86f};
+#define TN__CUTOFF (1.0f / 256.0f) /* contributions below this weight are not traced */
+
 /* The light's transmission at a camera ray's hit (p, n), found by a packet of shadow rays. */
 typedef struct tn__prelit {
     int valid;
@@ -25,10 +32,79 @@ typedef struct tn__tracer {
     const tn__prelit *pre; /* while shading a camera ray's hit */
     tn__tile_cache tiles;
     v3 sun; /* unit vector to the light, for the sky's glow (tn__tracer_prepare) */
+    const struct tn__shade_ops *shade; /* the variant's packet kernels; NULL: ray by ray */
 } tn__tracer;
+
+/* The camera of a frame: position, orthonormal basis, the image plane's half extents, and what
+ * places a sample in its pixel and its fog samples in their steps. */
+typedef struct tn__camera {
+    v3 eye, fwd, right, up;
+    float half_w, half_h;
+    uint32_t width, height, spp, frame;
+    tn_core_key jkey; /* the jitter's key */
+    tn_u32 rounds;
+} tn__camera;
+
+/* One variant's packet kernels (lib/fog/kern/shade_k.c), each equal lane by lane, bit for bit,
+ * to the ray-by-ray path (the scalar variant, which has none). */
+typedef struct tn__shade_ops {
+    tn__isa isa;
+    /* tn__camera_ray for the 4 x 4 pixels from (bx, by), sample k, as a packet (origins the
+     * eye, tnear 0, tfar infinity, no hit; lane i is pixel (bx + i % 4, by + i / 4)). */
+    void (*camera16)(const tn__camera *c, uint32_t bx, uint32_t by, uint32_t k, int need_jit,
+                     float jit[16], v3 dirs[16], struct RTCRayHit16 *rh);
+    /* Rays o[i] + t d[i] that hit the floor at th[i] after a path of dist[i], with weight w[i]
+     * and the fog's transmittance tr[i] (1 without fog): shade_ray's fog blend of shade_floor,
+     * for the lanes of cand whose light the packet query found (pre) and whose hit is not
+     * huge; returns those lanes, whose colour goes to out_r/g/b (other lanes untouched). */
+    unsigned (*floor_lanes)(const tn__tracer *t, const float *ox, const float *oy,
+                            const float *oz, const float *dx, const float *dy, const float *dz,
+                            const float *th, const float *dist, const float *w, unsigned cand,
+                            const tn__prelit pre[16], const float *tr, float *out_r,
+                            float *out_g, float *out_b);
+    /* shade_ray of rays in directions d[i] that miss (the sky, then the fog's blend with
+     * transmittance tr[i] and weight w[i]), for the lanes of mask (other lanes untouched). */
+    void (*sky_lanes)(const tn__tracer *t, const float *dx, const float *dy, const float *dz,
+                      const float *tr, const float *w, unsigned mask, float *out_r,
+                      float *out_g, float *out_b);
+    /* tn__tile_albedo at 16 points with |x|, |z| < 2^20 (channels in r, g, b). */
+    void (*tile_albedo16)(tn_core_key key, tn_u32 rounds, const float *x, const float *z,
+                          const float *footprint, float *r, float *g, float *b);
+    /* w texels of a rust row: tn__rust_texel(face, u0 + (i + 0.5) / res, v, ...), i < w. */
+    void (*rust_row)(float *out, int w, int face, float u0, float v, float res, tn_core_key key,
+                     tn_u32 rounds, const tn_core_fbm *fbm);
+} tn__shade_ops;
+
+extern const tn__shade_ops tn__shade_ops_baseline, tn__shade_ops_avx2, tn__shade_ops_avx512,
+    tn__shade_ops_neon;
+
+/* A variant's kernels: NULL for scalar, and for variants not built in or that this CPU cannot
+ * run. */
+const tn__shade_ops *tn__shade_ops_for(tn__isa isa);
 
 /* Values every tracer of a frame shares, computed once: call after setting the fields above. */
 void tn__tracer_prepare(tn__tracer *t);
+
+/* What a frame's tiles share, for s and p: the camera, and a tracer to copy per tile, with the
+ * active variant's kernels; its fog's kernel arguments go to *kern (f.kern points there).
+ * Rebakes the rust and rebuilds the fog's tables when p's key or size asks for it. */
+tn_status tn__frame_setup(struct tn_render_scene *s, const struct tn_render_params *p,
+                          tn__camera *cam, tn__tracer *proto, struct tn__fog_kern *kern);
+
+/* Camera sample k of pixel (x, y): the fog jitter in [0, 1) (0.5 unless need_jit) and the
+ * unit direction; the reference the packet set-up (camera16) equals. */
+void tn__camera_ray(const tn__camera *c, uint32_t x, uint32_t y, uint32_t k, int need_jit,
+                    float *jit, v3 *dir);
+
+/* The packet of camera rays of the 4 x 4 pixels from (bx, by), sample k: by the variant's
+ * kernel, or (ops NULL) lane by lane with tn__camera_ray. */
+void tn__camera16(const tn__shade_ops *ops, const tn__camera *c, uint32_t bx, uint32_t by,
+                  uint32_t k, int need_jit, float jit[16], v3 dirs[16], struct RTCRayHit16 *rh);
+
+/* tn__tile_albedo at 16 points with |x|, |z| < 2^20: by the variant's kernel, or (ops NULL)
+ * point by point. */
+void tn__tile_albedo16(const tn__shade_ops *ops, tn_core_key key, tn_u32 rounds, const float *x,
+                       const float *z, const float *footprint, float *r, float *g, float *b);
 
 /* Radiance (linear RGB) arriving at o from direction d (unit length) along a camera ray whose
  * nearest hit a packet query found (geom RTC_INVALID_GEOMETRY_ID: none; th its distance); jit
@@ -44,21 +120,23 @@ void tn__fog16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *v
                const float jit[16], float tau[16]);
 
 /* The camera rays of a packet that hit the floor (with the light's occlusion in pre), shaded
- * 16 at a time: (out_r, out_g, out_b)[i] is what tn__trace_hit gives for lane i, bit for bit,
- * for the lanes of the returned mask (bit i: lane i); tau as for tn__fog16 (unused without
- * fog). Lane loops, which the compiler vectorises. */
+ * 16 at a time by the variant's kernel: (out_r, out_g, out_b)[i] is what tn__trace_hit gives
+ * for lane i, bit for bit, for the lanes of the returned mask (bit i: lane i; none for the
+ * scalar variant); tau as for tn__fog16 (unused without fog). */
 unsigned tn__floor16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *valid,
                      const tn__prelit pre[16], const float *tau, float *out_r, float *out_g,
                      float *out_b);
 
 /* The camera rays of a packet that hit the box: out[i] is what tn__trace_hit gives for lane i,
  * bit for bit, for the lanes of the returned mask; the reflected rays' fog is marched for all
- * of them together (tn__fog_rays16). */
+ * of them together (tn__fog_rays16), and those that hit the floor or miss are shaded by the
+ * variant's kernels. */
 unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *valid,
                    const float *jit, const tn__prelit pre[16], const float *tau, v3 out[16]);
 
 /* The camera rays of a packet that miss: (out_r, out_g, out_b)[i] is what tn__trace_hit gives
- * for lane i, bit for bit, for the lanes of the returned mask; tau as for tn__floor16. */
+ * for lane i, bit for bit, for the lanes of the returned mask (none for the scalar variant);
+ * tau as for tn__floor16. */
 unsigned tn__sky16(tn__tracer *t, const struct RTCRayHit16 *rh, const int *valid,
                    const float *tau, float *out_r, float *out_g, float *out_b);
 
