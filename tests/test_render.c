@@ -11,6 +11,9 @@
 #include "fog/fog_kern.h"
 #include "teanoise.h"
 #include "tn_test.h"
+#if TN_WITH_EMBREE
+#include "fog/trace.h"
+#endif
 
 /* ---- vector variants --------------------------------------------------------------------- */
 
@@ -702,6 +705,295 @@ START_TEST(step_scales_the_work_and_key_changes_the_fog)
 }
 END_TEST
 
+/* ---- every variant against the scalar one --------------------------------------------- */
+
+/* The settings the variant tests run: fog off and on at several steps, samples per pixel, a
+ * camera in the fog and one low over it, fog in the shadow rays, other noise, another key. */
+#define NSETTINGS 9
+static tn_render_params *setting_params(int c, uint32_t w, uint32_t h)
+{
+    const float eye_in[3] = {6.0f, 0.6f, -9.0f}, at_in[3] = {0.0f, 1.5f, 0.0f};
+    const float eye_low[3] = {-20.0f, 3.0f, 12.0f}, at_low[3] = {0.0f, 2.0f, 0.0f};
+    tn_key k2 = tn_device_key(3, 99);
+    tn_render_params *p;
+    ck_assert_int_eq(tn_render_params_create(&p), TN_OK);
+    ck_assert_int_eq(tn_render_set_size(p, w, h), TN_OK);
+    switch (c) {
+    case 0: ck_assert_int_eq(tn_render_set_fog(p, 0, 0.05f), TN_OK); break;
+    case 1: ck_assert_int_eq(tn_render_set_fog(p, 1, 0.1f), TN_OK); break;
+    case 2:
+        ck_assert_int_eq(tn_render_set_fog(p, 1, 0.01f), TN_OK);
+        ck_assert_int_eq(tn_render_set_spp(p, 2), TN_OK);
+        break;
+    case 3:
+        ck_assert_int_eq(tn_render_set_camera(p, eye_in, at_in, 60.0f), TN_OK);
+        break;
+    case 4:
+        ck_assert_int_eq(tn_render_set_camera(p, eye_low, at_low, 75.0f), TN_OK);
+        ck_assert_int_eq(tn_render_set_fog(p, 1, 0.3f), TN_OK);
+        break;
+    case 5: ck_assert_int_eq(tn_render_set_fog_shadows(p, 1), TN_OK); break;
+    case 6: ck_assert_int_eq(tn_render_set_fog_noise(p, TN_NOISE_FBM, 7), TN_OK); break;
+    case 7:
+        ck_assert_int_eq(tn_render_set_fog_noise(p, TN_NOISE_GRADIENT, 1), TN_OK);
+        ck_assert_int_eq(tn_render_set_jitter(p, 0), TN_OK);
+        break;
+    default:
+        ck_assert_int_eq(tn_render_set_key(p, &k2, 8), TN_OK);
+        ck_assert_int_eq(tn_render_set_fog(p, 1, 0.07f), TN_OK);
+        ck_assert_int_eq(tn_render_set_path(p, 17, 24), TN_OK);
+        break;
+    }
+    return p;
+}
+
+static int same_v3(v3 a, v3 b)
+{
+    return memcmp(&a.x, &b.x, sizeof a.x) == 0 && memcmp(&a.y, &b.y, sizeof a.y) == 0 &&
+           memcmp(&a.z, &b.z, sizeof a.z) == 0;
+}
+
+static int same_f(float a, float b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* A tracer of the frame p asks for, with the kernels of variant isa (scalar: none). */
+static void tracer_for(tn_render_scene *s, const tn_render_params *p, tn__isa isa,
+                       tn__camera *cam, tn__tracer *t, tn__fog_kern *kern)
+{
+    ck_assert_int_eq(tn__frame_setup(s, p, cam, t, kern), TN_OK);
+    t->shade = tn__shade_ops_for(isa);
+    t->fog.ops = tn__march_ops_for(isa);
+    t->fog.kern = p->fog && tn__fog_kern_init(kern, &t->fog, p->step) ? kern : NULL;
+    rtcInitIntersectContext(&t->ictx);
+    t->tiles.valid = 0;
+}
+
+/* Lanes shaded by the packet kernels, over all settings and variants (each must be > 0 for a
+ * vector variant, so that the comparisons below compare something). */
+typedef struct lane_counts {
+    unsigned camera, floor, box, sky, lit;
+} lane_counts;
+
+/* The packet paths of one frame's setting for variant isa, packet by packet, lane by lane,
+ * against the ray-by-ray reference: the camera set-up (tn__camera16 against tn__camera_ray),
+ * the light at the hits (tn__prelight16 against light_at's own shadow rays), the fog
+ * (tn__fog16 against the marcher ray by ray) and the floor, box and sky kernels (tn__floor16,
+ * tn__box16, tn__sky16 against tn__trace_hit). */
+static void packets_agree(int c, tn__isa isa, lane_counts *n)
+{
+    const uint32_t w = 40, h = 28;
+    tn_render_params *p = setting_params(c, w, h);
+    tn_render_scene *s;
+    tn__camera cam;
+    tn__tracer t, ref;
+    tn__fog_kern kern, kref;
+    uint32_t bx, by, k, i;
+    ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+    tracer_for(s, p, isa, &cam, &t, &kern);
+    tracer_for(s, p, TN__ISA_SCALAR, &cam, &ref, &kref);
+    for (by = 0; by < h; by += 4)
+        for (bx = 0; bx < w; bx += 4)
+            for (k = 0; k < p->spp; k++) {
+                const int need_jit = p->fog && p->jitter;
+                RTC_ALIGN(64) int valid[16];
+                struct RTCRayHit16 rh;
+                float jit[16], tau[16], fr[16], fg[16], fb[16], sr[16], sg[16], sb[16];
+                v3 dirs[16], box[16];
+                tn__prelit pre[16];
+                unsigned on_floor, on_box, on_sky;
+                tn__camera16(t.shade, &cam, bx, by, k, need_jit, jit, dirs, &rh);
+                for (i = 0; i < 16; i++) {
+                    float j1;
+                    v3 d1;
+                    tn__camera_ray(&cam, bx + (i & 3u), by + (i >> 2), k, need_jit, &j1, &d1);
+                    ck_assert_msg(same_f(j1, jit[i]) && same_v3(d1, dirs[i]) &&
+                                      same_f(d1.x, rh.ray.dir_x[i]) &&
+                                      same_f(d1.y, rh.ray.dir_y[i]) &&
+                                      same_f(d1.z, rh.ray.dir_z[i]) &&
+                                      same_f(cam.eye.x, rh.ray.org_x[i]) &&
+                                      rh.ray.tnear[i] == 0.0f && rh.ray.tfar[i] == INFINITY &&
+                                      rh.ray.mask[i] == 0xFFFFFFFFu &&
+                                      rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID,
+                                  "%s: setting %d: camera ray %u of (%u, %u) differs",
+                                  tn__isa_name(isa), c, i, bx, by);
+                    valid[i] = -1;
+                    n->camera++;
+                }
+                rtcIntersect16(valid, s->all, &t.ictx, &rh);
+                tn__prelight16(&t, cam.eye, dirs, &rh, valid, pre);
+                if (p->fog)
+                    tn__fog16(&t, cam.eye, &rh, valid, jit, tau);
+                on_floor = tn__floor16(&t, cam.eye, &rh, valid, pre, tau, fr, fg, fb);
+                on_box = tn__box16(&t, cam.eye, &rh, valid, jit, pre, tau, box);
+                on_sky = tn__sky16(&t, &rh, valid, tau, sr, sg, sb);
+                for (i = 0; i < 16; i++) {
+                    const unsigned g = rh.hit.geomID[i], pr = rh.hit.primID[i];
+                    const float th = rh.ray.tfar[i];
+                    /* the reference: the marcher, the shadow rays and the shading ray by ray */
+                    v3 want = tn__trace_hit(&ref, cam.eye, dirs[i], jit[i], g, pr, th, NULL, NULL);
+                    v3 with_pre = tn__trace_hit(&ref, cam.eye, dirs[i], jit[i], g, pr, th, &pre[i],
+                                                p->fog ? &tau[i] : NULL);
+                    v3 got = on_floor >> i & 1u ? v3_make(fr[i], fg[i], fb[i])
+                             : on_sky >> i & 1u ? v3_make(sr[i], sg[i], sb[i])
+                             : on_box >> i & 1u ? box[i]
+                                                : with_pre;
+                    ck_assert_msg(same_v3(want, with_pre),
+                                  "%s: setting %d: packet light or fog of ray %u of (%u, %u) "
+                                  "changed it: %.9g %.9g %.9g, ray by ray %.9g %.9g %.9g",
+                                  tn__isa_name(isa), c, i, bx, by, (double)with_pre.x,
+                                  (double)with_pre.y, (double)with_pre.z, (double)want.x,
+                                  (double)want.y, (double)want.z);
+                    ck_assert_msg(same_v3(want, got),
+                                  "%s: setting %d: ray %u of (%u, %u) (floor %u box %u sky %u): "
+                                  "%.9g %.9g %.9g, ray by ray %.9g %.9g %.9g",
+                                  tn__isa_name(isa), c, i, bx, by, on_floor >> i & 1u,
+                                  on_box >> i & 1u, on_sky >> i & 1u, (double)got.x,
+                                  (double)got.y, (double)got.z, (double)want.x, (double)want.y,
+                                  (double)want.z);
+                    n->lit += pre[i].valid != 0;
+                }
+                for (i = 0; i < 16; i++) {
+                    n->floor += on_floor >> i & 1u;
+                    n->box += on_box >> i & 1u;
+                    n->sky += on_sky >> i & 1u;
+                }
+            }
+    tn_render_scene_free(s);
+    tn_render_params_free(p);
+}
+
+START_TEST(packets_equal_ray_by_ray)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v, c;
+    for (v = 0; v < nv; v++) {
+        lane_counts n;
+        memset(&n, 0, sizeof n);
+        for (c = 0; c < NSETTINGS; c++)
+            packets_agree(c, run[v], &n);
+        ck_assert_uint_gt(n.camera, 0);
+        ck_assert_uint_gt(n.lit, 0);
+        if (run[v] == TN__ISA_SCALAR) {
+            /* no packet kernels: every floor and sky ray is shaded ray by ray */
+            ck_assert_uint_eq(n.floor + n.sky, 0);
+        } else {
+            ck_assert_msg(n.floor > 1000 && n.box > 100 && n.sky > 100,
+                          "%s: too few lanes compared: floor %u box %u sky %u",
+                          tn__isa_name(run[v]), n.floor, n.box, n.sky);
+        }
+    }
+    report_variants("packet shading");
+}
+END_TEST
+
+/* tn__tile_albedo16 against tn__tile_albedo point by point: footprints from none (the sharp
+ * grout test) to many tiles, points on and near tile edges and far out. */
+START_TEST(tile_albedo16_equals_points)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
+    tn_key key = TN_KEY_FIXED;
+    tn_core_key k = tn__sub_key(&key, TN__KEY_TILES);
+    unsigned rep, i, rounds;
+    for (v = 0; v < nv; v++) {
+        const tn__shade_ops *ops = tn__shade_ops_for(run[v]);
+        for (rounds = 1; rounds <= 8; rounds *= 2)
+            for (rep = 0; rep < 200; rep++) {
+                float x[16], z[16], foot[16], r[16], g[16], b[16];
+                for (i = 0; i < 16; i++) {
+                    float span = rep % 4 == 0 ? 1e6f : rep % 4 == 1 ? 70.0f : 4.0f;
+                    x[i] = frand(-span, span);
+                    z[i] = frand(-span, span);
+                    if (i % 5 == 2) /* on a tile's edge and its grout */
+                        x[i] = 2.0f * floorf(x[i] / 2.0f) - 0.03f;
+                    foot[i] = i % 4 == 0 ? 0.0f : i % 4 == 1 ? frand(0.0f, 2e-4f)
+                              : i % 4 == 2 ? frand(0.0f, 3.0f) : frand(0.0f, 80.0f);
+                }
+                tn__tile_albedo16(ops, k, rounds, x, z, foot, r, g, b);
+                for (i = 0; i < 16; i++) {
+                    tn__tile_cache none;
+                    v3 want;
+                    none.valid = 0;
+                    want = tn__tile_albedo(k, rounds, x[i], z[i], foot[i], &none);
+                    ck_assert_msg(same_v3(want, v3_make(r[i], g[i], b[i])),
+                                  "%s: tile at (%.9g, %.9g) footprint %.9g: %.9g %.9g %.9g, "
+                                  "want %.9g %.9g %.9g", tn__isa_name(run[v]), (double)x[i],
+                                  (double)z[i], (double)foot[i], (double)r[i], (double)g[i],
+                                  (double)b[i], (double)want.x, (double)want.y, (double)want.z);
+                }
+            }
+    }
+}
+END_TEST
+
+/* The rust each variant bakes (its kernel's rows) equals the scalar bake texel for texel. */
+START_TEST(rust_bake_equal_across_variants)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v, f;
+    tn_render_params *p = small_params();
+    tn_render_scene *ref, *s;
+    ck_assert_int_eq(tn_isa_select("scalar"), TN_OK);
+    ck_assert_int_eq(tn_render_scene_create(&ref, p), TN_OK);
+    for (v = 0; v < nv; v++) {
+        ck_assert_int_eq(tn_isa_select(tn__isa_name(run[v])), TN_OK);
+        ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+        for (f = 0; f < RUST_FACES; f++) {
+            const tn__tex *a = &ref->rust[f], *b = &s->rust[f];
+            ck_assert(a->w == b->w && a->h == b->h);
+            ck_assert_msg(memcmp(a->v, b->v, sizeof(float) * (size_t)a->w * (size_t)a->h) == 0,
+                          "%s: face %d's rust differs", tn__isa_name(run[v]), f);
+        }
+        tn_render_scene_free(s);
+    }
+    ck_assert_int_eq(tn_isa_select(NULL), TN_OK);
+    tn_render_scene_free(ref);
+    tn_render_params_free(p);
+}
+END_TEST
+
+/* Whole frames: every variant, on 1, 2 and 3 threads, renders the scalar variant's frame on one
+ * thread, bit for bit, with the same ray and fog sample counts. */
+START_TEST(frames_equal_across_variants_and_threads)
+{
+    static const unsigned threads[3] = {1, 2, 3};
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v, c, ti;
+    const uint32_t w = 72, h = 44;
+    const size_t n = (size_t)w * h * 3;
+    float *a = malloc(sizeof(float) * n), *b = malloc(sizeof(float) * n);
+    ck_assert(a && b);
+    for (c = 0; c < NSETTINGS; c++) {
+        tn_render_params *p = setting_params(c, w, h);
+        tn_render_scene *s;
+        tn_render_stats sa, sb;
+        ck_assert_int_eq(tn_isa_select("scalar"), TN_OK);
+        ck_assert_int_eq(tn_render_set_threads(p, 1), TN_OK);
+        ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+        ck_assert_int_eq(tn_render_frame(s, p, a, n, &sa), TN_OK);
+        for (v = 0; v < nv; v++)
+            for (ti = 0; ti < 3; ti++) {
+                ck_assert_int_eq(tn_isa_select(tn__isa_name(run[v])), TN_OK);
+                ck_assert_int_eq(tn_render_set_threads(p, threads[ti]), TN_OK);
+                ck_assert_int_eq(tn_render_frame(s, p, b, n, &sb), TN_OK);
+                ck_assert_msg(memcmp(a, b, sizeof(float) * n) == 0,
+                              "%s on %u threads: setting %d's frame differs from scalar's",
+                              tn__isa_name(run[v]), threads[ti], c);
+                ck_assert_uint_eq(sa.rays, sb.rays);
+                ck_assert_uint_eq(sa.fog_steps, sb.fog_steps);
+            }
+        tn_render_scene_free(s);
+        tn_render_params_free(p);
+    }
+    ck_assert_int_eq(tn_isa_select(NULL), TN_OK);
+    free(a);
+    free(b);
+    report_variants("fog");
+}
+END_TEST
+
 #else
 
 START_TEST(render_unsupported_without_embree)
@@ -851,6 +1143,10 @@ static Suite *suite(void)
     tcase_add_test(r, fog_changes_only_what_is_behind_it);
     tcase_add_test(r, camera_inside_the_fog);
     tcase_add_test(r, step_scales_the_work_and_key_changes_the_fog);
+    tcase_add_test(r, packets_equal_ray_by_ray);
+    tcase_add_test(r, tile_albedo16_equals_points);
+    tcase_add_test(r, rust_bake_equal_across_variants);
+    tcase_add_test(r, frames_equal_across_variants_and_threads);
 #else
     tcase_add_test(r, render_unsupported_without_embree);
 #endif
