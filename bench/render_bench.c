@@ -7,7 +7,12 @@
  *
  * FPS counts tn_render_frame() only (the scene is built once, nothing is written). RMSE is over
  * every channel of the sRGB-encoded image, in 8-bit levels (0..255), averaged over K frames
- * spread along the path; the reference marches at --ref-step (default 0.001) without jitter. */
+ * spread along the path; the reference marches at --ref-step (default 0.001) without jitter.
+ *
+ * With the no-fog setting, an Embree probe follows each frame: the same camera rays and the
+ * shadow rays of their hits, in the same packets on the same threads, and nothing else
+ * (tn__render_probe). The no-fog frame's time over the probe's is what the shading, the mirror
+ * and crystal rays cost on top of Embree's share (goal: at most 1.5). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +20,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "fog/trace.h"
 #include "teanoise.h"
 
 typedef struct bench {
@@ -65,11 +71,12 @@ static int setting(bench *b, float step, int jitter, uint32_t frame)
     return 0;
 }
 
-/* Average FPS over the path; also the fog steps of an average frame. */
+/* Average FPS over the path; also the fog steps of an average frame. With probe, the probe
+ * after each frame: its average time to *probe and its rays per frame to *probe_rays. */
 static int fps_of(bench *b, float step, double *fps, double *cpu, double *steps_avg,
-                  double *rays_avg)
+                  double *rays_avg, double *probe, double *probe_rays)
 {
-    double total = 0.0, steps = 0.0, rays = 0.0, c0 = cpu_now();
+    double total = 0.0, steps = 0.0, rays = 0.0, ptotal = 0.0, prays = 0.0, c0 = cpu_now(), pc = 0.0;
     unsigned f;
     for (f = 0; f < b->frames; f++) {
         tn_render_stats st;
@@ -82,6 +89,20 @@ static int fps_of(bench *b, float step, double *fps, double *cpu, double *steps_
         total += now() - t0;
         steps += (double)st.fog_steps;
         rays += (double)st.rays;
+        if (probe) {
+            double p0 = cpu_now();
+            t0 = now();
+            if (check(tn__render_probe(b->sc, b->p, &st), "probe"))
+                return -1;
+            ptotal += now() - t0;
+            pc += cpu_now() - p0;
+            prays += (double)st.rays;
+        }
+    }
+    if (probe) {
+        *probe = ptotal / b->frames;
+        *probe_rays = prays / b->frames;
+        c0 += pc; /* the frames' CPU time alone */
     }
     *fps = (double)b->frames / total;
     *cpu = (cpu_now() - c0) / b->frames;
@@ -105,7 +126,7 @@ int main(int argc, char **argv)
 {
     static const float steps[3] = {0.1f, 0.05f, 0.01f};
     bench b;
-    double fps[4], cpu[4], fsteps[4], frays[4], err[3][2];
+    double fps[4], cpu[4], fsteps[4], frays[4], err[3][2], probe = 0.0, probe_rays = 0.0;
     unsigned i, k;
     int quick = 0, fps_only = 0, only = -1;
     tn_noise_kind noise = TN_NOISE_FBM;
@@ -178,10 +199,14 @@ int main(int argc, char **argv)
     for (i = 0; i < 4; i++) {
         if (only >= 0 && (int)i != only)
             continue;
-        if (fps_of(&b, i == 0 ? 0.0f : steps[i - 1], &fps[i], &cpu[i], &fsteps[i], &frays[i]))
+        if (fps_of(&b, i == 0 ? 0.0f : steps[i - 1], &fps[i], &cpu[i], &fsteps[i], &frays[i],
+                   i == 0 ? &probe : NULL, &probe_rays))
             return 1;
         fprintf(stderr, "render_bench: %s: %.2f FPS, %.3f CPU s/frame\n",
                 i == 0 ? "no fog" : "fog", fps[i], cpu[i]);
+        if (i == 0)
+            fprintf(stderr, "render_bench: Embree probe: %.1f ms/frame; no-fog frame / probe = %.2f\n",
+                    1e3 * probe, 1.0 / fps[0] / probe);
     }
     memset(err, 0, sizeof err);
     for (k = 0; k < (fps_only || only >= 0 ? 0 : b.rmse_frames); k++) {
@@ -221,6 +246,11 @@ int main(int argc, char **argv)
                 printf(" %.3f | %.3f |\n", err[i - 1][1], err[i - 1][0]);
         }
     }
+    if (probe > 0.0)
+        printf("\nEmbree probe (the frame's camera rays and the shadow rays of their hits, %.0f "
+               "rays, same packets and threads): %.1f ms a frame; the no-fog frame takes %.2f "
+               "times that (goal: at most 1.5).\n",
+               probe_rays, 1e3 * probe, 1.0 / fps[0] / probe);
     tn_render_scene_free(b.sc);
     tn_render_params_free(b.p);
     free(b.img);

@@ -302,3 +302,89 @@ tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *
     }
     return tn__scene_status(s);
 }
+
+/* ---- the Embree probe --------------------------------------------------------------------- */
+
+/* One tile of the probe: render_tile's camera rays and the shadow rays of their hits, the same
+ * packets on the same rays, and nothing else. */
+static void probe_tile(void *ctx, size_t task)
+{
+    const frame_job *j = ctx;
+    const tn_render_params *p = j->p;
+    tn__tracer t = j->proto;
+    uint32_t x0 = (uint32_t)(task % j->tiles_x) * TILE, y0 = (uint32_t)(task / j->tiles_x) * TILE;
+    uint32_t x1 = x0 + TILE < p->width ? x0 + TILE : p->width;
+    uint32_t y1 = y0 + TILE < p->height ? y0 + TILE : p->height;
+    uint32_t bx, by, k, i;
+    rtcInitIntersectContext(&t.ictx);
+    t.rays = 0;
+    for (by = y0; by < y1; by += 4)
+        for (bx = x0; bx < x1; bx += 4) {
+            RTC_ALIGN(64) int valid[16];
+            struct RTCRayHit16 rh;
+            tn__prelit pre[16];
+            float jit[16];
+            v3 dirs[16];
+            for (i = 0; i < 16; i++) {
+                valid[i] = bx + (i & 3u) < x1 && by + (i >> 2) < y1 ? -1 : 0;
+                t.rays += valid[i] != 0;
+            }
+            for (k = 0; k < p->spp; k++) {
+                camera16(j, bx, by, k, 0, t.rounds, jit, dirs, &rh);
+                t.ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+                rtcIntersect16(valid, j->s->all, &t.ictx, &rh);
+                tn__prelight16(&t, j->cam.eye, dirs, &rh, valid, pre);
+            }
+        }
+    j->rays[task] = t.rays;
+}
+
+static void probe_worker(void *ctx, size_t worker)
+{
+    frame_job *j = ctx;
+    (void)worker;
+    for (;;) {
+        size_t task;
+        pthread_mutex_lock(&j->next_lock);
+        task = j->next++;
+        pthread_mutex_unlock(&j->next_lock);
+        if (task >= j->ntiles)
+            return;
+        probe_tile(ctx, task);
+    }
+}
+
+tn_status tn__render_probe(tn_render_scene *s, const tn_render_params *p, tn_render_stats *stats)
+{
+    frame_job j;
+    size_t i;
+    unsigned workers;
+    uint64_t rays = 0;
+    if (!s || !p)
+        return TN_ERR_INVALID_ARGUMENT;
+    memset(&j, 0, sizeof j);
+    j.p = p;
+    j.s = s;
+    TN_TRY(tn__frame_setup(s, p, &j.cam, &j.proto, &j.kern));
+    j.tiles_x = (p->width + TILE - 1) / TILE;
+    j.ntiles = j.tiles_x * ((p->height + TILE - 1) / TILE);
+    j.rays = calloc(j.ntiles, sizeof *j.rays);
+    if (!j.rays)
+        return TN_ERR_NOMEM;
+    if (pthread_mutex_init(&j.next_lock, NULL) != 0) {
+        free(j.rays);
+        return TN_ERR_THREAD;
+    }
+    workers = p->threads ? p->threads : tn_default_threads();
+    tn__parallel(workers, (size_t)workers < j.ntiles ? (size_t)workers : j.ntiles, probe_worker,
+                 &j);
+    pthread_mutex_destroy(&j.next_lock);
+    for (i = 0; i < j.ntiles; i++)
+        rays += j.rays[i];
+    free(j.rays);
+    if (stats) {
+        stats->rays = rays;
+        stats->fog_steps = 0;
+    }
+    return tn__scene_status(s);
+}

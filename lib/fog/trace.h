@@ -91,6 +91,12 @@ void tn__tracer_prepare(tn__tracer *t);
 tn_status tn__frame_setup(struct tn_render_scene *s, const struct tn_render_params *p,
                           tn__camera *cam, tn__tracer *proto, struct tn__fog_kern *kern);
 
+/* The Embree work of a frame alone, for the benchmark: the camera rays of p and the shadow rays
+ * of their hits, in the frame's packets, tiles and threads, with no shading (fog or not);
+ * stats->rays counts them. */
+tn_status tn__render_probe(struct tn_render_scene *s, const struct tn_render_params *p,
+                           tn_render_stats *stats);
+
 /* Camera sample k of pixel (x, y): the fog jitter in [0, 1) (0.5 unless need_jit) and the
  * unit direction; the reference the packet set-up (camera16) equals. */
 void tn__camera_ray(const tn__camera *c, uint32_t x, uint32_t y, uint32_t k, int need_jit,
