@@ -33,12 +33,21 @@ static int shape_ok(int s)
     return TN_FOG_PERMUTES && k >= TN_FL && k <= 4 * TN_FL;
 }
 
+/* The shapes in order of cost: with 16 lanes a row of 16 is one load, and two rows one
+ * two-source permute, while narrower rows cost an insert each; with fewer lanes the fewer
+ * vectors a window fills the better. */
+#if TN_FL >= 16
+static const int shape_order[NSHAPES] = {3, 1, 4, 2, 5, 0};
+#else
+static const int shape_order[NSHAPES] = {0, 1, 2, 3, 4, 5};
+#endif
+
 /* The cheapest window that holds cells spanning cols x rows (rows x cols when transposed). */
 static int window_mode(uint32_t sx, uint32_t sz)
 {
-    int s;
-    /* shapes come in order of size */
-    for (s = 0; s < NSHAPES; s++) {
+    int i;
+    for (i = 0; i < NSHAPES; i++) {
+        const int s = shape_order[i];
         uint32_t w = 1u << shape_lw[s], r = 1u << shape_lr[s];
         if (!shape_ok(s))
             continue;
@@ -228,14 +237,20 @@ INLINE tn_fv lerp(tn_fv a, tn_fv b, tn_fv t)
 }
 
 /* g_x * dx + g_z * dz for the corner whose code sits in the low three bits of c (higher bits
- * are ignored). Both components come from one permute of tn__fog_kern.gxz16 (twice the eight
- * codes, so that the permute may read the fourth bit unmasked). g_x * dx is the multiplier of a
+ * are ignored). With 8 lanes both components come from one permute of tn__fog_kern.gxz16 (the
+ * tables hold the eight codes twice, so that a 16-lane permute may read the fourth bit
+ * unmasked). g_x * dx is the multiplier of a
  * fused multiply-add: it is exact (g_x is -1, 0 or 1), so one rounding gives what rounding the
  * product and the sum does. */
 INLINE tn_fv dot(const tn__fog_kern *k, tn_fu c, tn_fv dx, tn_fv dz)
 {
     tn_fu g;
-#if TN_FL == 16 || TN_FL == 8
+#if TN_FL == 16
+    /* one-uop permutes here: two of them beat one and the unpacking */
+    (void)g;
+    return tn_fmadd_exact(__builtin_shuffle(tn_fldf(k->gx16), (tn_fi)c), dx,
+                          __builtin_shuffle(tn_fldf(k->gz16), (tn_fi)c) * dz);
+#elif TN_FL == 8
     g = __builtin_shuffle(tn_fldu(k->gxz16), (tn_fu)c);
 #elif TN_FOG_PERMUTES
     g = __builtin_shuffle(tn_fldu(k->gxz16), tn_fldu(k->gxz16 + 4), (tn_fu)c);
