@@ -21,7 +21,7 @@
 /* How blocks fetch an octave's corner codes (tn__fog_kseg.mode): GATHER, or the window shape s
  * (1 << lw columns by 1 << lr rows) of the table, or of its transpose (a run along z is a row
  * there): mode 1 + 2 s + transposed. */
-enum { GATHER = 0 };
+enum { GATHER = 0, UNIFORM = 0x100 };
 #define NSHAPES 6
 static const int shape_lw[NSHAPES] = {2, 3, 2, 4, 3, 4};
 static const int shape_lr[NSHAPES] = {1, 1, 2, 1, 2, 2};
@@ -79,6 +79,11 @@ static void plan_segment(const tn__fog_kern *k, float o0, float o2, float d0, fl
         float fx = len * fabsf(d0), fz = len * fabsf(d2);
         uint32_t sx = fx < 64.0f ? (uint32_t)fx + 1u : 64u, sz = fz < 64.0f ? (uint32_t)fz + 1u : 64u;
         mode[o] = inside ? window_mode(sx, sz) : GATHER;
+        /* Without permutes, where a vector's samples mostly share one cell, try that first: a
+         * right guess saves the lane-by-lane fetch and decoding, a wrong one costs a
+         * mispredicted branch. (With permutes the guess did not pay, measured.) */
+        if (!TN_FOG_PERMUTES && inside && fx + fz < 1.0f)
+            mode[o] |= UNIFORM;
         /* the first sample has the highest cell along an axis the ray runs down */
         offx[o] = d0 < 0.0f ? (int32_t)sx : 0;
         offz[o] = d2 < 0.0f ? (int32_t)sz : 0;
@@ -178,6 +183,7 @@ INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int3
 {
     const int32_t lo = k->lo[o];
     const int shift = k->shift[o];
+    mode &= 0xFF;
     if (TN_FOG_PERMUTES && mode != GATHER) {
         const int s = (mode - 1) >> 1, tr = (mode - 1) & 1;
         /* lane 0's cell, less the span where the ray runs down, not below the table */
@@ -271,6 +277,20 @@ INLINE tn_fv mix(const tn__fog_kern *k, tn_fu c, tn_fv tx, tn_fv tz)
     return lerp(a, b, v);
 }
 
+/* mix() for lanes that all lie in one cell, of corner codes `code`: the gradients are the same
+ * numbers in every lane, broadcast from the tables instead of permuted. */
+INLINE tn_fv mix_uniform(const tn__fog_kern *k, uint32_t code, tn_fv tx, tn_fv tz)
+{
+    tn_fv sx = tx - 1.0f, sz = tz - 1.0f, u = fade(tx), v = fade(tz);
+#define UDOT(q, dx, dz)                                                                       \
+    tn_fmadd_exact(tn_fsplat(k->gx16[(code >> (3 * (q))) & 7u]), dx,                          \
+                   tn_fsplat(k->gz16[(code >> (3 * (q))) & 7u]) * (dz))
+    tn_fv a = lerp(UDOT(0, tx, tz), UDOT(1, sx, tz), u);
+    tn_fv b = lerp(UDOT(2, tx, sz), UDOT(3, sx, sz), u);
+#undef UDOT
+    return lerp(a, b, v);
+}
+
 /* Octave o's noise times its amplitude for one vector of samples at x, z (cells of octave 0);
  * 0 when a cell is outside the table. Octave 0's frequency and amplitude are 1
  * (tn__fog_kern_init checks); x * 1 is x. */
@@ -307,28 +327,43 @@ INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx
     for (o0 = 0; o0 < octaves && o0 < 16; o0 += 4) {
         tn_fv tx[4], tz[4];
         tn_fu c[4];
+        uint32_t ucode[4];
+        int uni[4];
         for (o = 0; o < 4; o++) {
             tx[o] = tz[o] = tn_fsplat(0.0f);
             c[o] = (tn_fu){0};
+            ucode[o] = 0;
+            uni[o] = 0;
         }
 #pragma GCC unroll 4
         for (o = 0; o < 4; o++) {
             const unsigned oo = o0 + o;
             tn_fv xo, zo, fx, fz;
+            tn_fi ix, iz;
             if (oo >= octaves)
                 break;
             xo = oo > 0 ? x * k->freq[oo] : x, zo = oo > 0 ? z * k->freq[oo] : z;
             fx = tn_ffloor(xo), fz = tn_ffloor(zo);
-            ok &= codes(k, oo, mode[oo], offx[oo], offz[oo], tn_fcvti(fx), tn_fcvti(fz), &c[o]);
+            ix = tn_fcvti(fx), iz = tn_fcvti(fz);
             tx[o] = xo - fx;
             tz[o] = zo - fz;
+            if (!TN_FOG_PERMUTES && (mode[oo] & UNIFORM) && ix[0] == ix[TN_FL - 1] &&
+                iz[0] == iz[TN_FL - 1]) {
+                /* one cell for every lane (cells are monotonic along the ray) */
+                ucode[o] = k->tab[oo][((size_t)(uint32_t)(iz[0] - k->lo[oo]) << k->shift[oo]) +
+                                      (uint32_t)(ix[0] - k->lo[oo])];
+                uni[o] = 1;
+                continue;
+            }
+            ok &= codes(k, oo, mode[oo], offx[oo], offz[oo], ix, iz, &c[o]);
         }
 #pragma GCC unroll 4
         for (o = 0; o < 4; o++) {
             tn_fv m;
             if (o0 + o >= octaves)
                 break;
-            m = mix(k, c[o], tx[o], tz[o]);
+            m = !TN_FOG_PERMUTES && uni[o] ? mix_uniform(k, ucode[o], tx[o], tz[o])
+                                            : mix(k, c[o], tx[o], tz[o]);
             *s = *s + (o0 + o > 0 ? k->amp[o0 + o] * m : m);
         }
     }
