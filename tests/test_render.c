@@ -1001,8 +1001,9 @@ START_TEST(render_unsupported_without_embree)
     tn_render_params *p = small_params();
     tn_render_scene *s = (tn_render_scene *)p;
     fprintf(stderr, "test_render: built without Embree (WITH_EMBREE=0): skipped the render tests "
-                    "(thread-count determinism, fog on/off, camera in the fog, step and key); "
-                    "checked that rendering reports TN_ERR_UNSUPPORTED\n");
+                    "(thread-count determinism, fog on/off, camera in the fog, step and key, packet "
+                    "shading and whole frames across variants); checked that rendering reports "
+                    "TN_ERR_UNSUPPORTED\n");
     ck_assert_int_eq(tn_render_scene_create(&s, p), TN_ERR_UNSUPPORTED);
     ck_assert_ptr_null(s);
     tn_render_params_free(p);
