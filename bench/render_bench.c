@@ -72,7 +72,8 @@ static int setting(bench *b, float step, int jitter, uint32_t frame)
 }
 
 /* Average FPS over the path; also the fog steps of an average frame. With probe, the probe
- * after each frame: its average time to *probe and its rays per frame to *probe_rays. */
+ * after each frame: its average time to probe[0], its CPU time to probe[1] and its rays per
+ * frame to *probe_rays. */
 static int fps_of(bench *b, float step, double *fps, double *cpu, double *steps_avg,
                   double *rays_avg, double *probe, double *probe_rays)
 {
@@ -100,7 +101,8 @@ static int fps_of(bench *b, float step, double *fps, double *cpu, double *steps_
         }
     }
     if (probe) {
-        *probe = ptotal / b->frames;
+        probe[0] = ptotal / b->frames;
+        probe[1] = pc / b->frames;
         *probe_rays = prays / b->frames;
         c0 += pc; /* the frames' CPU time alone */
     }
@@ -126,7 +128,8 @@ int main(int argc, char **argv)
 {
     static const float steps[3] = {0.1f, 0.05f, 0.01f};
     bench b;
-    double fps[4], cpu[4], fsteps[4], frays[4], err[3][2], probe = 0.0, probe_rays = 0.0;
+    double fps[4], cpu[4], fsteps[4], frays[4], err[3][2], probe[2] = {0.0, 0.0};
+    double probe_rays = 0.0;
     unsigned i, k;
     int quick = 0, fps_only = 0, only = -1;
     tn_noise_kind noise = TN_NOISE_FBM;
@@ -200,13 +203,14 @@ int main(int argc, char **argv)
         if (only >= 0 && (int)i != only)
             continue;
         if (fps_of(&b, i == 0 ? 0.0f : steps[i - 1], &fps[i], &cpu[i], &fsteps[i], &frays[i],
-                   i == 0 ? &probe : NULL, &probe_rays))
+                   i == 0 ? probe : NULL, &probe_rays))
             return 1;
         fprintf(stderr, "render_bench: %s: %.2f FPS, %.3f CPU s/frame\n",
                 i == 0 ? "no fog" : "fog", fps[i], cpu[i]);
         if (i == 0)
-            fprintf(stderr, "render_bench: Embree probe: %.1f ms/frame; no-fog frame / probe = %.2f\n",
-                    1e3 * probe, 1.0 / fps[0] / probe);
+            fprintf(stderr, "render_bench: Embree probe: %.1f ms/frame, %.3f CPU s/frame; no-fog "
+                    "frame / probe = %.2f (CPU time: %.2f)\n", 1e3 * probe[0], probe[1],
+                    1.0 / fps[0] / probe[0], cpu[0] / probe[1]);
     }
     memset(err, 0, sizeof err);
     for (k = 0; k < (fps_only || only >= 0 ? 0 : b.rmse_frames); k++) {
@@ -246,11 +250,11 @@ int main(int argc, char **argv)
                 printf(" %.3f | %.3f |\n", err[i - 1][1], err[i - 1][0]);
         }
     }
-    if (probe > 0.0)
+    if (probe[0] > 0.0)
         printf("\nEmbree probe (the frame's camera rays and the shadow rays of their hits, %.0f "
-               "rays, same packets and threads): %.1f ms a frame; the no-fog frame takes %.2f "
-               "times that (goal: at most 1.5).\n",
-               probe_rays, 1e3 * probe, 1.0 / fps[0] / probe);
+               "rays, same packets and threads): %.1f ms a frame (%.3f CPU s); the no-fog frame "
+               "takes %.2f times that (%.2f in CPU time; goal: at most 1.5).\n",
+               probe_rays, 1e3 * probe[0], probe[1], 1.0 / fps[0] / probe[0], cpu[0] / probe[1]);
     tn_render_scene_free(b.sc);
     tn_render_params_free(b.p);
     free(b.img);
