@@ -41,8 +41,10 @@ struct tn_render_params {
  * that an index is a shift away). A cache of exactly what the hash would give, so that
  * marching costs table loads instead of TEA encryptions. codet is the same table transposed
  * (entry (i << shift) + j), so that a run of cells along z is also one row. Both have
- * TN__LUT_PAD_ROWS zeroed rows and 16 entries after the last row: the vector kernels load up to
- * 16 entries from up to four rows at once (what lies past a row's n cells is never used). */
+ * TN__LUT_PAD_ROWS zeroed rows and 16 entries before the first row and after the last: the
+ * vector kernels load windows of up to 16 entries of up to four rows, which may start up to 15
+ * cells and 3 rows before a block's cells and reach as far past them (what lies outside the n
+ * cells is never used). */
 typedef struct tn__fog_lut {
     unsigned octaves; /* octaves 0 .. octaves-1 have a table */
     int32_t lo[TN__LUT_OCTAVES];
@@ -50,6 +52,7 @@ typedef struct tn__fog_lut {
     int shift[TN__LUT_OCTAVES];
     uint32_t *code[TN__LUT_OCTAVES];
     uint32_t *codet[TN__LUT_OCTAVES];
+    uint32_t *code_mem[TN__LUT_OCTAVES], *codet_mem[TN__LUT_OCTAVES]; /* with the padding */
     float gx16[16], gz16[16]; /* gradient of code c & 7 at index c, c < 16 */
     float safe_lo, safe_hi;   /* x and z (cells of octave 0) whose cells every table holds */
     tn_core_key key; /* what it was built for */

@@ -91,8 +91,9 @@ void tn__fog_lut_free(tn__fog_lut *l)
 {
     unsigned o;
     for (o = 0; o < TN__LUT_OCTAVES; o++) {
-        free(l->code[o]);
-        free(l->codet[o]);
+        free(l->code_mem[o]);
+        free(l->codet_mem[o]);
+        l->code_mem[o] = l->codet_mem[o] = NULL;
         l->code[o] = l->codet[o] = NULL;
     }
     l->octaves = 0;
@@ -125,17 +126,19 @@ tn_status tn__fog_lut_update(tn__fog_lut *l, const tn__fog *f)
         uint32_t *c, *ct;
         while ((1u << shift) < n)
             shift++;
-        entries = ((size_t)(n + TN__LUT_PAD_ROWS) << shift) + 16u;
+        /* padding rows before and after, and 16 entries before the first row and after the
+         * last (see tn__fog_lut) */
+        entries = ((size_t)(n + 2 * TN__LUT_PAD_ROWS) << shift) + 32u;
         pt = malloc((size_t)(n + 1) * (n + 1));
-        c = calloc(entries, sizeof *c);
-        ct = calloc(entries, sizeof *ct);
-        if (!pt || !c || !ct) {
+        l->code_mem[o] = calloc(entries, sizeof *c);
+        l->codet_mem[o] = calloc(entries, sizeof *ct);
+        if (!pt || !l->code_mem[o] || !l->codet_mem[o]) {
             free(pt);
-            free(c);
-            free(ct);
             tn__fog_lut_free(l);
             return TN_ERR_NOMEM;
         }
+        c = l->code_mem[o] + ((size_t)TN__LUT_PAD_ROWS << shift) + 16u;
+        ct = l->codet_mem[o] + ((size_t)TN__LUT_PAD_ROWS << shift) + 16u;
         for (j = 0; j <= n; j++)
             for (i = 0; i <= n; i++)
                 pt[(size_t)j * (n + 1) + i] =

@@ -20,7 +20,7 @@
 
 /* How blocks fetch an octave's corner codes (tn__fog_kseg.mode): GATHER, or the window shape s
  * (1 << lw columns by 1 << lr rows) of the table, or of its transpose (a run along z is a row
- * there): mode 1 + 2 s + transposed. */
+ * there): mode 1 + 2 s + transposed; plus UNIFORM where a vector in one cell is tried first. */
 enum { GATHER = 0, UNIFORM = 0x100 };
 #define NSHAPES 6
 static const int shape_lw[NSHAPES] = {2, 3, 2, 4, 3, 4};
@@ -174,44 +174,55 @@ INLINE tn_fu window_pick(const uint32_t *r, size_t row, const int lw, const int 
                            (tn_fi)__builtin_shuffle(v[0], v[1], idx));
 }
 
+/* A block's windows, octave by octave: where each starts (the table entry, and its column and
+ * row), found by the block's first vector and used by the others, whose samples the same
+ * 16-sample bound covers. */
+typedef struct windows {
+    const uint32_t *r[16];
+    int32_t bc[16], br[16];
+} windows;
+
 /* The corner codes of octave o's cells (ix, iz) for one vector of a block's samples; 0 when a
  * cell lies outside the table (GATHER mode only: prepare chose a window only for segments
- * inside the tables). A vector's samples are consecutive, so their cells lie in the window from
- * its first lane's that the segment's 16-sample bound gives. */
+ * inside the tables). The block's first vector (first set) places the window from its first
+ * lane's cell and notes it in w; the others take it from there. The tables have rows and
+ * entries of padding before their first cell too, so a window may start up to 15 cells and 3
+ * rows before it. */
 INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int32_t offz,
-                 tn_fi ix, tn_fi iz, tn_fu *c)
+                 tn_fi ix, tn_fi iz, tn_fu *c, windows *w, int first)
 {
     const int32_t lo = k->lo[o];
     const int shift = k->shift[o];
     mode &= 0xFF;
     if (TN_FOG_PERMUTES && mode != GATHER) {
         const int s = (mode - 1) >> 1, tr = (mode - 1) & 1;
-        /* lane 0's cell, less the span where the ray runs down, not below the table */
-        int32_t bx = ix[0] - offx, bz = iz[0] - offz;
         const uint32_t *r;
-        tn_fi col, row;
+        tn_fi col = tr ? iz : ix, row = tr ? ix : iz;
         int32_t bc, br;
-        bx = bx > lo ? bx : lo;
-        bz = bz > lo ? bz : lo;
-        if (!tr) {
-            r = k->tab[o] + ((size_t)(uint32_t)(bz - lo) << shift) + (uint32_t)(bx - lo);
-            col = ix, row = iz, bc = bx, br = bz;
+        if (first) {
+            /* lane 0's cell, less the span where the ray runs down */
+            int32_t bx = ix[0] - offx, bz = iz[0] - offz;
+            bc = tr ? bz : bx;
+            br = tr ? bx : bz;
+            r = (tr ? k->tabt[o] : k->tab[o]) + (((ptrdiff_t)br - lo) << shift) + (bc - lo);
+            w->r[o] = r, w->bc[o] = bc, w->br[o] = br;
         } else {
-            r = k->tabt[o] + ((size_t)(uint32_t)(bx - lo) << shift) + (uint32_t)(bz - lo);
-            col = iz, row = ix, bc = bz, br = bx;
+            r = w->r[o], bc = w->bc[o], br = w->br[o];
         }
         /* the window index column + (row << lw), relative to the window's corner */
 #define PICK(lw, lr)                                                                          \
     *c = window_pick(r, (size_t)1 << shift, lw, lr,                                           \
-                     (col + (row << (lw))) - (int32_t)((uint32_t)bc + ((uint32_t)br << (lw)))); \
-    break
-        switch (s) {
-        case 0: PICK(2, 1);
-        case 1: PICK(3, 1);
-        case 2: PICK(2, 2);
-        case 3: PICK(4, 1);
-        case 4: PICK(3, 2);
-        default: PICK(4, 2);
+                     (col + (row << (lw))) - (int32_t)((uint32_t)bc + ((uint32_t)br << (lw))))
+        if (s == 0) { /* the usual one at small steps */
+            PICK(2, 1);
+        } else {
+            switch (s) {
+            case 1: PICK(3, 1); break;
+            case 2: PICK(2, 2); break;
+            case 3: PICK(4, 1); break;
+            case 4: PICK(3, 2); break;
+            default: PICK(4, 2); break;
+            }
         }
 #undef PICK
         return 1;
@@ -291,22 +302,6 @@ INLINE tn_fv mix_uniform(const tn__fog_kern *k, uint32_t code, tn_fv tx, tn_fv t
     return lerp(a, b, v);
 }
 
-/* Octave o's noise times its amplitude for one vector of samples at x, z (cells of octave 0);
- * 0 when a cell is outside the table. Octave 0's frequency and amplitude are 1
- * (tn__fog_kern_init checks); x * 1 is x. */
-INLINE int octave(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int32_t offz,
-                  tn_fv x, tn_fv z, tn_fv *n)
-{
-    tn_fv xo = o > 0 ? x * k->freq[o] : x, zo = o > 0 ? z * k->freq[o] : z;
-    tn_fv fx = tn_ffloor(xo), fz = tn_ffloor(zo), m;
-    tn_fu c;
-    if (!codes(k, o, mode, offx, offz, tn_fcvti(fx), tn_fcvti(fz), &c))
-        return 0;
-    m = mix(k, c, xo - fx, zo - fz);
-    *n = o > 0 ? k->amp[o] * m : m;
-    return 1;
-}
-
 /* density * weight from a noise sum */
 INLINE tn_fv density(const tn__fog_kern *k, tn_fv nsum, tn_fv w)
 {
@@ -317,7 +312,8 @@ INLINE tn_fv density(const tn__fog_kern *k, tn_fv nsum, tn_fv w)
 /* The noise sum over the octaves of one vector of samples (mode, offx, offz: the segment's plan,
  * per octave); 0 when a cell is outside a table. */
 INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx,
-                     const int32_t *offz, tn_fv x, tn_fv z, const unsigned octaves, tn_fv *s)
+                     const int32_t *offz, tn_fv x, tn_fv z, const unsigned octaves, tn_fv *s,
+                     windows *w, int first)
 {
     unsigned o0, o;
     int ok = 1;
@@ -355,7 +351,7 @@ INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx
                 uni[o] = 1;
                 continue;
             }
-            ok &= codes(k, oo, mode[oo], offx[oo], offz[oo], ix, iz, &c[o]);
+            ok &= codes(k, oo, mode[oo], offx[oo], offz[oo], ix, iz, &c[o], w, first);
         }
 #pragma GCC unroll 4
         for (o = 0; o < 4; o++) {
@@ -413,15 +409,17 @@ INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t 
 {
     const uint32_t npad = (count + 15u) / 16u * 16u;
     tn_fv vacc[TN_FNB];
+    windows w;
     int h;
+    memset(&w, 0, sizeof w); /* each block's first vector sets it */
     for (h = 0; h < TN_FNB; h++)
         vacc[h] = tn_fldf(acc + h * TN_FL);
 #if TN_FNB == 1
     for (; b + 16u < npad; b += 32) {
         blk p0 = block_pos(k, a, first, count, b), p1 = block_pos(k, a, first, count, b + 16u);
         tn_fv s0, s1;
-        int ok = vec_noise(k, a->mode, a->offx, a->offz, p0.x[0], p0.z[0], octaves, &s0);
-        ok &= vec_noise(k, a->mode, a->offx, a->offz, p1.x[0], p1.z[0], octaves, &s1);
+        int ok = vec_noise(k, a->mode, a->offx, a->offz, p0.x[0], p0.z[0], octaves, &s0, &w, 1);
+        ok &= vec_noise(k, a->mode, a->offx, a->offz, p1.x[0], p1.z[0], octaves, &s1, &w, 1);
         if (!ok)
             break; /* the single-block loop below finds the block to hand back */
         vacc[0] = vacc[0] + density(k, s0, p0.w[0]);
@@ -433,7 +431,8 @@ INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t 
         tn_fv s[TN_FNB];
         int ok = 1;
         for (h = 0; h < TN_FNB; h++)
-            ok &= vec_noise(k, a->mode, a->offx, a->offz, p.x[h], p.z[h], octaves, &s[h]);
+            ok &= vec_noise(k, a->mode, a->offx, a->offz, p.x[h], p.z[h], octaves, &s[h], &w,
+                            h == 0);
         if (!ok)
             break;
         for (h = 0; h < TN_FNB; h++)
@@ -521,9 +520,11 @@ INLINE int pack16(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16
     const uint32_t len = p->start[p->nseg];
     tn_fv rot[16][TN_FNB];
     pack_plan pl;
+    windows w;
     unsigned s, sa = 0;
     uint32_t q0;
     int h, l;
+    memset(&w, 0, sizeof w); /* each segment's first vector sets it */
     pack_prepare(k, p, &pl);
     for (s = 0; s < p->nseg; s++)
         for (h = 0; h < TN_FNB; h++)
@@ -535,7 +536,7 @@ INLINE int pack16(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16
         for (h = 0; h < TN_FNB; h++) {
             const unsigned a = b.seg[h];
             ok &= vec_noise(k, pl.mode[a], pl.offx[a], pl.offz[a], b.x[h], b.z[h], octaves,
-                            &sum[h]);
+                            &sum[h], &w, h == 0 || a != b.seg[h - 1]);
         }
         if (!ok)
             return 0;
