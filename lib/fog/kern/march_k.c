@@ -313,7 +313,7 @@ INLINE tn_fv density(const tn__fog_kern *k, tn_fv nsum, tn_fv w)
  * per octave); 0 when a cell is outside a table. */
 INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx,
                      const int32_t *offz, tn_fv x, tn_fv z, const unsigned octaves, tn_fv *s,
-                     windows *w, int first)
+                     windows *w, int first, const int cmode)
 {
     unsigned o0, o;
     int ok = 1;
@@ -351,7 +351,8 @@ INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx
                 uni[o] = 1;
                 continue;
             }
-            ok &= codes(k, oo, mode[oo], offx[oo], offz[oo], ix, iz, &c[o], w, first);
+            ok &= codes(k, oo, cmode >= 0 ? cmode : mode[oo], offx[oo], offz[oo], ix, iz, &c[o], w,
+                        first);
         }
 #pragma GCC unroll 4
         for (o = 0; o < 4; o++) {
@@ -405,7 +406,8 @@ INLINE blk block_pos(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t firs
  * with 16 lanes to a vector two blocks go together. A block's sums are added once all its
  * vectors found their cells in the tables. */
 INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t first,
-                         uint32_t count, uint32_t b, float acc[16], const unsigned octaves)
+                         uint32_t count, uint32_t b, float acc[16], const unsigned octaves,
+                         const int cmode)
 {
     const uint32_t npad = (count + 15u) / 16u * 16u;
     tn_fv vacc[TN_FNB];
@@ -418,8 +420,10 @@ INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t 
     for (; b + 16u < npad; b += 32) {
         blk p0 = block_pos(k, a, first, count, b), p1 = block_pos(k, a, first, count, b + 16u);
         tn_fv s0, s1;
-        int ok = vec_noise(k, a->mode, a->offx, a->offz, p0.x[0], p0.z[0], octaves, &s0, &w, 1);
-        ok &= vec_noise(k, a->mode, a->offx, a->offz, p1.x[0], p1.z[0], octaves, &s1, &w, 1);
+        int ok = vec_noise(k, a->mode, a->offx, a->offz, p0.x[0], p0.z[0], octaves, &s0, &w, 1,
+                           cmode);
+        ok &= vec_noise(k, a->mode, a->offx, a->offz, p1.x[0], p1.z[0], octaves, &s1, &w, 1,
+                        cmode);
         if (!ok)
             break; /* the single-block loop below finds the block to hand back */
         vacc[0] = vacc[0] + density(k, s0, p0.w[0]);
@@ -432,7 +436,7 @@ INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t 
         int ok = 1;
         for (h = 0; h < TN_FNB; h++)
             ok &= vec_noise(k, a->mode, a->offx, a->offz, p.x[h], p.z[h], octaves, &s[h], &w,
-                            h == 0);
+                            h == 0, cmode);
         if (!ok)
             break;
         for (h = 0; h < TN_FNB; h++)
@@ -446,9 +450,16 @@ INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t 
 static uint32_t TN_V(blocks16)(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t first,
                                uint32_t count, uint32_t b, float acc[16])
 {
+    unsigned o;
+    int same = 1;
+    for (o = 0; o < k->octaves; o++)
+        same &= a->mode[o] == a->mode[0];
+    /* the usual case, 4 octaves that all use the smallest window, with no choice left */
+    if (k->octaves == 4 && same && a->mode[0] == 1)
+        return blocks16(k, a, first, count, b, acc, 4, 1);
     if (k->octaves == 4)
-        return blocks16(k, a, first, count, b, acc, 4);
-    return blocks16(k, a, first, count, b, acc, k->octaves);
+        return blocks16(k, a, first, count, b, acc, 4, -1);
+    return blocks16(k, a, first, count, b, acc, k->octaves, -1);
 }
 
 /* ---- sixteen segments as one stream ------------------------------------------------------ */
@@ -500,17 +511,23 @@ INLINE pblk pack_pos(const tn__fog_kern *k, const tn__fog_pack *p, uint32_t q0, 
 typedef struct pack_plan {
     int mode[16][16]; /* [segment][octave] */
     int32_t offx[16][16], offz[16][16];
+    unsigned small; /* bit s: segment s uses the smallest window at every octave */
 } pack_plan;
 
 static void pack_prepare(const tn__fog_kern *k, const tn__fog_pack *p, pack_plan *pl)
 {
-    unsigned s;
+    unsigned s, o;
+    pl->small = 0;
     for (s = 0; s < p->nseg; s++) {
         uint32_t last = (uint32_t)p->count[s] - 1u, nf = (uint32_t)p->nfull[s];
+        int small = 1;
         plan_segment(k, p->o0[s], p->o2[s], p->d0[s], p->d2[s], p->ta[s], p->dt,
                      sample_u(0, nf, p->jit[s], p->urest[s]),
                      sample_u(last, nf, p->jit[s], p->urest[s]), pl->mode[s], pl->offx[s],
                      pl->offz[s]);
+        for (o = 0; o < k->octaves; o++)
+            small &= pl->mode[s][o] == 1;
+        pl->small |= (unsigned)small << s;
     }
 }
 
@@ -532,12 +549,22 @@ INLINE int pack16(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16
     for (q0 = 0; q0 < len; q0 += 16) {
         pblk b = pack_pos(k, p, q0, &sa);
         tn_fv sum[TN_FNB];
-        int ok = 1;
-        for (h = 0; h < TN_FNB; h++) {
-            const unsigned a = b.seg[h];
-            ok &= vec_noise(k, pl.mode[a], pl.offx[a], pl.offz[a], b.x[h], b.z[h], octaves,
-                            &sum[h], &w, h == 0 || a != b.seg[h - 1]);
-        }
+        int ok = 1, small = octaves == 4;
+        for (h = 0; h < TN_FNB; h++)
+            small &= (int)(pl.small >> b.seg[h]) & 1;
+        /* the usual case at small steps with no choice left, as in blocks16 */
+        if (small)
+            for (h = 0; h < TN_FNB; h++) {
+                const unsigned a = b.seg[h];
+                ok &= vec_noise(k, pl.mode[a], pl.offx[a], pl.offz[a], b.x[h], b.z[h], 4,
+                                &sum[h], &w, h == 0 || a != b.seg[h - 1], 1);
+            }
+        else
+            for (h = 0; h < TN_FNB; h++) {
+                const unsigned a = b.seg[h];
+                ok &= vec_noise(k, pl.mode[a], pl.offx[a], pl.offz[a], b.x[h], b.z[h], octaves,
+                                &sum[h], &w, h == 0 || a != b.seg[h - 1], -1);
+            }
         if (!ok)
             return 0;
         for (h = 0; h < TN_FNB; h++)
