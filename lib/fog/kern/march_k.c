@@ -204,7 +204,8 @@ INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int3
             int32_t bx = ix[0] - offx, bz = iz[0] - offz;
             bc = tr ? bz : bx;
             br = tr ? bx : bz;
-            r = (tr ? k->tabt[o] : k->tab[o]) + (((ptrdiff_t)br - lo) << shift) + (bc - lo);
+            r = (tr ? k->tabt[o] : k->tab[o]) + ((ptrdiff_t)br - lo) * ((ptrdiff_t)1 << shift) +
+                (bc - lo);
             w->r[o] = r, w->bc[o] = bc, w->br[o] = br;
         } else {
             r = w->r[o], bc = w->bc[o], br = w->br[o];
@@ -212,7 +213,8 @@ INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int3
         /* the window index column + (row << lw), relative to the window's corner */
 #define PICK(lw, lr)                                                                          \
     *c = window_pick(r, (size_t)1 << shift, lw, lr,                                           \
-                     (col + (row << (lw))) - (int32_t)((uint32_t)bc + ((uint32_t)br << (lw))))
+                     (tn_fi)(((tn_fu)col + ((tn_fu)row << (lw))) -                            \
+                             ((uint32_t)bc + ((uint32_t)br << (lw)))))
         if (s == 0) { /* the usual one at small steps */
             PICK(2, 1);
         } else {
