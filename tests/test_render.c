@@ -8,9 +8,49 @@
 #include <sys/stat.h>
 
 #include "fog/fog_internal.h"
-#include "fog/march_simd.h"
+#include "fog/fog_kern.h"
 #include "teanoise.h"
 #include "tn_test.h"
+#if TN_WITH_EMBREE
+#include "fog/trace.h"
+#endif
+
+/* ---- vector variants --------------------------------------------------------------------- */
+
+/* The variants this build holds that this CPU runs, scalar first, into run[] (returns their
+ * count); the ones it holds but cannot run into notrun[] (*nnot). */
+static int fog_variants(tn__isa run[TN__ISA_COUNT], tn__isa notrun[TN__ISA_COUNT], int *nnot)
+{
+    int i, n = 0;
+    *nnot = 0;
+    for (i = 0; i < TN__ISA_COUNT; i++) {
+        if (!tn__isa_built((tn__isa)i))
+            continue;
+        if (tn__isa_runs((tn__isa)i))
+            run[n++] = (tn__isa)i;
+        else
+            notrun[(*nnot)++] = (tn__isa)i;
+    }
+    return n;
+}
+
+/* "fog variants compared: scalar baseline avx2 (not run: avx512)" on stdout. */
+static void report_variants(const char *what)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, n = fog_variants(run, notrun, &nnot), i;
+    printf("%s variants compared:", what);
+    for (i = 0; i < n; i++)
+        printf(" %s", tn__isa_name(run[i]));
+    if (nnot > 0) {
+        printf(" (not run:");
+        for (i = 0; i < nnot; i++)
+            printf(" %s", tn__isa_name(notrun[i]));
+        printf(")");
+    }
+    printf("\n");
+    fflush(stdout);
+}
 
 /* ---- the marcher ------------------------------------------------------------------------- */
 
@@ -57,6 +97,8 @@ static void sample_xz(const tn__seg *s, float scale, uint32_t i, float *x, float
     *z = (s->o[2] + t * s->d[2]) * scale;
 }
 
+/* The portable path's noise (tn__fog_noise) against tn_fbm2(): the runs, the lane loop (large
+ * steps, where cells change within a few samples) and hashing without tables. */
 static void check_noise_exact(int use_lut)
 {
     static const float steps[4] = {0.01f, 0.05f, 0.1f, 0.7f};
@@ -72,8 +114,6 @@ static void check_noise_exact(int use_lut)
         tn__fog_from_params(&f, p);
         if (use_lut) {
             ck_assert_int_eq(tn__fog_lut_update(&lut, &f), TN_OK);
-            if (use_lut == 2)
-                lut.simd = 0; /* the portable lane loop, whatever this CPU has */
             f.lut = &lut;
         }
         tn_noise_params_default(&np);
@@ -108,12 +148,6 @@ static void check_noise_exact(int use_lut)
 START_TEST(marcher_noise_equals_point_noise)
 {
     check_noise_exact(1);
-}
-END_TEST
-
-START_TEST(marcher_noise_portable_lanes)
-{
-    check_noise_exact(2);
 }
 END_TEST
 
@@ -163,23 +197,28 @@ START_TEST(marcher_depth_matches_density_sum)
             want += wt * (d > 0.0 ? d : 0.0) * (w > 0.0 ? w : 0.0);
         }
         want *= (double)f.sigma * (double)s.dt;
+        f.ops = NULL;
         got = tn__fog_depth(&f, &s, INFINITY, &steps);
         ck_assert_uint_eq(steps, n + (rest > 0.0f));
         {
-            /* Every path (AVX-512 kernels, portable lanes and runs, hashing) sums the same. */
-            int simd = lut.simd;
-            const tn__fog_lut *keep = f.lut;
-            float portable, hashed;
-            lut.simd = 0;
-            portable = tn__fog_depth(&f, &s, INFINITY, &steps);
-            lut.simd = simd;
+            /* Every path (each variant's kernels, portable lanes and runs, hashing) sums the
+             * same. */
+            tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+            int nnot, nv = fog_variants(run, notrun, &nnot), v;
+            float other;
+            for (v = 0; v < nv; v++) {
+                f.ops = tn__march_ops_for(run[v]);
+                other = tn__fog_depth(&f, &s, INFINITY, &steps);
+                ck_assert_msg(memcmp(&got, &other, sizeof got) == 0,
+                              "%s: segment %u: depth %.9g, scalar %.9g", tn__isa_name(run[v]), k,
+                              (double)other, (double)got);
+            }
+            f.ops = NULL;
             f.lut = NULL;
-            hashed = tn__fog_depth(&f, &s, INFINITY, &steps);
-            f.lut = keep;
-            ck_assert_msg(memcmp(&got, &portable, sizeof got) == 0 &&
-                              memcmp(&got, &hashed, sizeof got) == 0,
-                          "segment %u: depths %.9g, %.9g, %.9g differ", k, (double)got,
-                          (double)portable, (double)hashed);
+            other = tn__fog_depth(&f, &s, INFINITY, &steps);
+            f.lut = &lut;
+            ck_assert_msg(memcmp(&got, &other, sizeof got) == 0,
+                          "segment %u: depth %.9g, hashed %.9g", k, (double)got, (double)other);
         }
         ck_assert_msg(fabs((double)got - want) <= 1e-4 * want + 1e-5,
                       "segment %u: depth %.7g, want %.7g", k, (double)got, want);
@@ -189,14 +228,16 @@ START_TEST(marcher_depth_matches_density_sum)
 }
 END_TEST
 
-/* The AVX-512 kernel fetches corner codes in several ways, chosen per segment and octave from
- * the step and the direction (rows of the table or of its transpose, 2 or 4 of them, or a
- * gather; the portable path near the tables' edges): over many segments, steps and octave
- * counts, every way gives the portable path's depth bit for bit. */
+/* The vector kernels fetch corner codes in several ways, chosen per segment and octave from the
+ * step and the direction (windows of the table or of its transpose, 2 or 4 rows of 4 to 16
+ * cells, or a gather; the portable path near the tables' edges): over many segments, steps and
+ * octave counts, every variant gives the portable path's depth bit for bit. */
 START_TEST(marcher_kernel_paths_agree)
 {
-    static const float steps[6] = {0.01f, 0.03f, 0.05f, 0.1f, 0.25f, 0.7f};
+    static const float steps[7] = {0.01f, 0.03f, 0.05f, 0.1f, 0.25f, 0.7f, 2.0f};
     static const unsigned octaves[4] = {1, 3, 4, 6};
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
     tn_render_params *p;
     tn__fog_lut lut;
     unsigned oi, si, k, bad = 0;
@@ -208,24 +249,30 @@ START_TEST(marcher_kernel_paths_agree)
         tn__fog_from_params(&f, p);
         ck_assert_int_eq(tn__fog_lut_update(&lut, &f), TN_OK);
         f.lut = &lut;
-        for (si = 0; si < 6; si++)
+        for (si = 0; si < 7; si++)
             for (k = 0; k < 60; k++) {
                 tn__seg s = random_seg(steps[si]);
-                int simd = lut.simd;
                 uint64_t steps_a = 0, steps_b = 0;
                 float a, b;
-                if (k % 3 == 0) /* mostly inside the tables, where the row fetches run */
+                if (k % 3 == 0) /* mostly inside the tables, where the windows are used */
                     s.o[0] *= 0.5f, s.o[2] *= 0.5f;
-                a = tn__fog_depth(&f, &s, INFINITY, &steps_a);
-                lut.simd = 0;
+                if (k % 5 == 1) /* long, mostly along one axis: wide windows of few rows */
+                    s.d[k % 2 ? 0 : 2] *= 0.05f, s.tb += 30.0f;
+                f.ops = NULL;
                 b = tn__fog_depth(&f, &s, INFINITY, &steps_b);
-                lut.simd = simd;
-                if ((memcmp(&a, &b, sizeof a) != 0 || steps_a != steps_b) && bad++ < 5)
-                    fprintf(stderr, "octaves %u step %g segment %u: %.9g, portable %.9g\n",
-                            octaves[oi], (double)steps[si], k, (double)a, (double)b);
+                for (v = 0; v < nv; v++) {
+                    f.ops = tn__march_ops_for(run[v]);
+                    steps_a = 0;
+                    a = tn__fog_depth(&f, &s, INFINITY, &steps_a);
+                    if ((memcmp(&a, &b, sizeof a) != 0 || steps_a != steps_b) && bad++ < 5)
+                        fprintf(stderr, "%s: octaves %u step %g segment %u: %.9g, scalar %.9g\n",
+                                tn__isa_name(run[v]), octaves[oi], (double)steps[si], k, (double)a,
+                                (double)b);
+                }
             }
     }
     ck_assert_msg(bad == 0, "%u segments differ", bad);
+    report_variants("marcher");
     tn__fog_lut_free(&lut);
     tn_render_params_free(p);
 }
@@ -237,6 +284,8 @@ END_TEST
 START_TEST(marcher_batches_agree)
 {
     static const float steps[3] = {0.1f, 0.05f, 0.01f};
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
     tn_render_params *p;
     tn__fog f;
     tn__fog_lut lut;
@@ -248,12 +297,11 @@ START_TEST(marcher_batches_agree)
     ck_assert_int_eq(tn__fog_lut_update(&lut, &f), TN_OK);
     f.lut = &lut;
     for (si = 0; si < 3; si++) {
-        f.kern = tn__fog_kern_init(&kern, &f, steps[si]) ? &kern : NULL;
         for (k = 0; k < 40; k++) {
             tn__seg s[16];
-            float got[16];
+            float got[16], one[16];
             unsigned n = 1 + k % 16;
-            uint64_t st_batch = 0, st_one = 0;
+            uint64_t st_batch, st_one = 0;
             for (i = 0; i < n; i++) {
                 s[i] = random_seg(steps[si]);
                 s[i].inv_dt = 1.0f / steps[si];
@@ -262,14 +310,22 @@ START_TEST(marcher_batches_agree)
                 if (i % 7 == 5)
                     s[i].tb = s[i].ta; /* empty */
             }
-            tn__fog_depth16(&f, s, n, 6.9f, got, &st_batch);
-            for (i = 0; i < n; i++) {
-                float one = tn__fog_depth(&f, &s[i], 6.9f, &st_one);
-                if (memcmp(&one, &got[i], sizeof one) != 0 && bad++ < 5)
-                    fprintf(stderr, "step %g batch %u segment %u: %.9g, alone %.9g\n",
-                            (double)steps[si], k, i, (double)got[i], (double)one);
+            f.ops = NULL; /* the scalar reference, one by one */
+            f.kern = NULL;
+            for (i = 0; i < n; i++)
+                one[i] = tn__fog_depth(&f, &s[i], 6.9f, &st_one);
+            for (v = 0; v < nv; v++) {
+                f.ops = tn__march_ops_for(run[v]);
+                f.kern = tn__fog_kern_init(&kern, &f, steps[si]) ? &kern : NULL;
+                st_batch = 0;
+                tn__fog_depth16(&f, s, n, 6.9f, got, &st_batch);
+                for (i = 0; i < n; i++)
+                    if (memcmp(&one[i], &got[i], sizeof one[i]) != 0 && bad++ < 5)
+                        fprintf(stderr, "%s: step %g batch %u segment %u: %.9g, alone %.9g\n",
+                                tn__isa_name(run[v]), (double)steps[si], k, i, (double)got[i],
+                                (double)one[i]);
+                ck_assert_uint_eq(st_batch, st_one);
             }
-            ck_assert_uint_eq(st_batch, st_one);
         }
     }
     ck_assert_msg(bad == 0, "%u depths differ", bad);
@@ -285,6 +341,8 @@ START_TEST(marcher_rays16_agree)
 {
     static const float steps[3] = {0.1f, 0.05f, 0.01f};
     static const float eyes[3][3] = {{7.0f, 9.2f, -6.0f}, {3.0f, 1.2f, 2.0f}, {-70.0f, 1.0f, 0.5f}};
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
     tn_render_params *p;
     tn__fog f;
     tn__fog_lut lut;
@@ -297,12 +355,12 @@ START_TEST(marcher_rays16_agree)
     ck_assert_int_eq(tn__fog_lut_update(&lut, &f), TN_OK);
     f.lut = &lut;
     for (si = 0; si < 3; si++) {
-        f.kern = tn__fog_kern_init(&kern, &f, steps[si]) ? &kern : NULL;
         for (k = 0; k < 30; k++) {
             const float *o = eyes[k % 3];
             float o0[16], o1[16], o2[16], d0[16], d1[16], d2[16], th[16], jit[16], got[16];
+            float one[16];
             unsigned valid = 0xFFFFu & ~(1u << (k % 16));
-            uint64_t st_batch = 0, st_one = 0;
+            uint64_t st_batch, st_one = 0;
             for (i = 0; i < 16; i++) {
                 float x, y, z, l;
                 h = h * 1664525u + 1013904223u;
@@ -329,23 +387,32 @@ START_TEST(marcher_rays16_agree)
             }
             for (i = 0; i < 16; i++) /* one origin, as for camera rays, or one per ray */
                 o0[i] = o[0] + (k % 4 == 1 ? (float)i * 0.25f : 0.0f), o1[i] = o[1], o2[i] = o[2];
-            tn__fog_rays16(&f, o0, o1, o2, d0, d1, d2, th, valid, jit, steps[si],
-                           1.0f / steps[si], 6.9f, got, &st_batch);
+            f.ops = NULL; /* the scalar reference, ray by ray */
+            f.kern = NULL;
             for (i = 0; i < 16; i++) {
                 tn__seg s;
-                float one = 0.0f;
+                one[i] = 0.0f;
                 s.o[0] = o0[i], s.o[1] = o1[i], s.o[2] = o2[i];
                 s.d[0] = d0[i], s.d[1] = d1[i], s.d[2] = d2[i];
                 s.dt = steps[si];
                 s.inv_dt = 1.0f / steps[si];
                 s.jit = jit[i];
                 if ((valid >> i & 1u) && tn__fog_clip(s.o, s.d, 0.0f, th[i], &s.ta, &s.tb))
-                    one = tn__fog_depth(&f, &s, 6.9f, &st_one);
-                if (memcmp(&one, &got[i], sizeof one) != 0 && bad++ < 5)
-                    fprintf(stderr, "step %g batch %u ray %u: %.9g, alone %.9g\n",
-                            (double)steps[si], k, i, (double)got[i], (double)one);
+                    one[i] = tn__fog_depth(&f, &s, 6.9f, &st_one);
             }
-            ck_assert_uint_eq(st_batch, st_one);
+            for (v = 0; v < nv; v++) {
+                f.ops = tn__march_ops_for(run[v]);
+                f.kern = tn__fog_kern_init(&kern, &f, steps[si]) ? &kern : NULL;
+                st_batch = 0;
+                tn__fog_rays16(&f, o0, o1, o2, d0, d1, d2, th, valid, jit, steps[si],
+                               1.0f / steps[si], 6.9f, got, &st_batch);
+                for (i = 0; i < 16; i++)
+                    if (memcmp(&one[i], &got[i], sizeof one[i]) != 0 && bad++ < 5)
+                        fprintf(stderr, "%s: step %g batch %u ray %u: %.9g, alone %.9g\n",
+                                tn__isa_name(run[v]), (double)steps[si], k, i, (double)got[i],
+                                (double)one[i]);
+                ck_assert_uint_eq(st_batch, st_one);
+            }
         }
     }
     ck_assert_msg(bad == 0, "%u depths differ", bad);
@@ -688,6 +755,295 @@ START_TEST(step_scales_the_work_and_key_changes_the_fog)
 }
 END_TEST
 
+/* ---- every variant against the scalar one --------------------------------------------- */
+
+/* The settings the variant tests run: fog off and on at several steps, samples per pixel, a
+ * camera in the fog and one low over it, fog in the shadow rays, other noise, another key. */
+#define NSETTINGS 9
+static tn_render_params *setting_params(int c, uint32_t w, uint32_t h)
+{
+    const float eye_in[3] = {6.0f, 0.6f, -9.0f}, at_in[3] = {0.0f, 1.5f, 0.0f};
+    const float eye_low[3] = {-20.0f, 3.0f, 12.0f}, at_low[3] = {0.0f, 2.0f, 0.0f};
+    tn_key k2 = tn_device_key(3, 99);
+    tn_render_params *p;
+    ck_assert_int_eq(tn_render_params_create(&p), TN_OK);
+    ck_assert_int_eq(tn_render_set_size(p, w, h), TN_OK);
+    switch (c) {
+    case 0: ck_assert_int_eq(tn_render_set_fog(p, 0, 0.05f), TN_OK); break;
+    case 1: ck_assert_int_eq(tn_render_set_fog(p, 1, 0.1f), TN_OK); break;
+    case 2:
+        ck_assert_int_eq(tn_render_set_fog(p, 1, 0.01f), TN_OK);
+        ck_assert_int_eq(tn_render_set_spp(p, 2), TN_OK);
+        break;
+    case 3:
+        ck_assert_int_eq(tn_render_set_camera(p, eye_in, at_in, 60.0f), TN_OK);
+        break;
+    case 4:
+        ck_assert_int_eq(tn_render_set_camera(p, eye_low, at_low, 75.0f), TN_OK);
+        ck_assert_int_eq(tn_render_set_fog(p, 1, 0.3f), TN_OK);
+        break;
+    case 5: ck_assert_int_eq(tn_render_set_fog_shadows(p, 1), TN_OK); break;
+    case 6: ck_assert_int_eq(tn_render_set_fog_noise(p, TN_NOISE_FBM, 7), TN_OK); break;
+    case 7:
+        ck_assert_int_eq(tn_render_set_fog_noise(p, TN_NOISE_GRADIENT, 1), TN_OK);
+        ck_assert_int_eq(tn_render_set_jitter(p, 0), TN_OK);
+        break;
+    default:
+        ck_assert_int_eq(tn_render_set_key(p, &k2, 8), TN_OK);
+        ck_assert_int_eq(tn_render_set_fog(p, 1, 0.07f), TN_OK);
+        ck_assert_int_eq(tn_render_set_path(p, 17, 24), TN_OK);
+        break;
+    }
+    return p;
+}
+
+static int same_v3(v3 a, v3 b)
+{
+    return memcmp(&a.x, &b.x, sizeof a.x) == 0 && memcmp(&a.y, &b.y, sizeof a.y) == 0 &&
+           memcmp(&a.z, &b.z, sizeof a.z) == 0;
+}
+
+static int same_f(float a, float b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* A tracer of the frame p asks for, with the kernels of variant isa (scalar: none). */
+static void tracer_for(tn_render_scene *s, const tn_render_params *p, tn__isa isa,
+                       tn__camera *cam, tn__tracer *t, tn__fog_kern *kern)
+{
+    ck_assert_int_eq(tn__frame_setup(s, p, cam, t, kern), TN_OK);
+    t->shade = tn__shade_ops_for(isa);
+    t->fog.ops = tn__march_ops_for(isa);
+    t->fog.kern = p->fog && tn__fog_kern_init(kern, &t->fog, p->step) ? kern : NULL;
+    rtcInitIntersectContext(&t->ictx);
+    t->tiles.valid = 0;
+}
+
+/* Lanes shaded by the packet kernels, over all settings and variants (each must be > 0 for a
+ * vector variant, so that the comparisons below compare something). */
+typedef struct lane_counts {
+    unsigned camera, floor, box, sky, lit;
+} lane_counts;
+
+/* The packet paths of one frame's setting for variant isa, packet by packet, lane by lane,
+ * against the ray-by-ray reference: the camera set-up (tn__camera16 against tn__camera_ray),
+ * the light at the hits (tn__prelight16 against light_at's own shadow rays), the fog
+ * (tn__fog16 against the marcher ray by ray) and the floor, box and sky kernels (tn__floor16,
+ * tn__box16, tn__sky16 against tn__trace_hit). */
+static void packets_agree(int c, tn__isa isa, lane_counts *n)
+{
+    const uint32_t w = 40, h = 28;
+    tn_render_params *p = setting_params(c, w, h);
+    tn_render_scene *s;
+    tn__camera cam;
+    tn__tracer t, ref;
+    tn__fog_kern kern, kref;
+    uint32_t bx, by, k, i;
+    ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+    tracer_for(s, p, isa, &cam, &t, &kern);
+    tracer_for(s, p, TN__ISA_SCALAR, &cam, &ref, &kref);
+    for (by = 0; by < h; by += 4)
+        for (bx = 0; bx < w; bx += 4)
+            for (k = 0; k < p->spp; k++) {
+                const int need_jit = p->fog && p->jitter;
+                RTC_ALIGN(64) int valid[16];
+                struct RTCRayHit16 rh;
+                float jit[16], tau[16], fr[16], fg[16], fb[16], sr[16], sg[16], sb[16];
+                v3 dirs[16], box[16];
+                tn__prelit pre[16];
+                unsigned on_floor, on_box, on_sky;
+                tn__camera16(t.shade, &cam, bx, by, k, need_jit, jit, dirs, &rh);
+                for (i = 0; i < 16; i++) {
+                    float j1;
+                    v3 d1;
+                    tn__camera_ray(&cam, bx + (i & 3u), by + (i >> 2), k, need_jit, &j1, &d1);
+                    ck_assert_msg(same_f(j1, jit[i]) && same_v3(d1, dirs[i]) &&
+                                      same_f(d1.x, rh.ray.dir_x[i]) &&
+                                      same_f(d1.y, rh.ray.dir_y[i]) &&
+                                      same_f(d1.z, rh.ray.dir_z[i]) &&
+                                      same_f(cam.eye.x, rh.ray.org_x[i]) &&
+                                      rh.ray.tnear[i] == 0.0f && rh.ray.tfar[i] == INFINITY &&
+                                      rh.ray.mask[i] == 0xFFFFFFFFu &&
+                                      rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID,
+                                  "%s: setting %d: camera ray %u of (%u, %u) differs",
+                                  tn__isa_name(isa), c, i, bx, by);
+                    valid[i] = -1;
+                    n->camera++;
+                }
+                rtcIntersect16(valid, s->all, &t.ictx, &rh);
+                tn__prelight16(&t, cam.eye, dirs, &rh, valid, pre);
+                if (p->fog)
+                    tn__fog16(&t, cam.eye, &rh, valid, jit, tau);
+                on_floor = tn__floor16(&t, cam.eye, &rh, valid, pre, tau, fr, fg, fb);
+                on_box = tn__box16(&t, cam.eye, &rh, valid, jit, pre, tau, box);
+                on_sky = tn__sky16(&t, &rh, valid, tau, sr, sg, sb);
+                for (i = 0; i < 16; i++) {
+                    const unsigned g = rh.hit.geomID[i], pr = rh.hit.primID[i];
+                    const float th = rh.ray.tfar[i];
+                    /* the reference: the marcher, the shadow rays and the shading ray by ray */
+                    v3 want = tn__trace_hit(&ref, cam.eye, dirs[i], jit[i], g, pr, th, NULL, NULL);
+                    v3 with_pre = tn__trace_hit(&ref, cam.eye, dirs[i], jit[i], g, pr, th, &pre[i],
+                                                p->fog ? &tau[i] : NULL);
+                    v3 got = on_floor >> i & 1u ? v3_make(fr[i], fg[i], fb[i])
+                             : on_sky >> i & 1u ? v3_make(sr[i], sg[i], sb[i])
+                             : on_box >> i & 1u ? box[i]
+                                                : with_pre;
+                    ck_assert_msg(same_v3(want, with_pre),
+                                  "%s: setting %d: packet light or fog of ray %u of (%u, %u) "
+                                  "changed it: %.9g %.9g %.9g, ray by ray %.9g %.9g %.9g",
+                                  tn__isa_name(isa), c, i, bx, by, (double)with_pre.x,
+                                  (double)with_pre.y, (double)with_pre.z, (double)want.x,
+                                  (double)want.y, (double)want.z);
+                    ck_assert_msg(same_v3(want, got),
+                                  "%s: setting %d: ray %u of (%u, %u) (floor %u box %u sky %u): "
+                                  "%.9g %.9g %.9g, ray by ray %.9g %.9g %.9g",
+                                  tn__isa_name(isa), c, i, bx, by, on_floor >> i & 1u,
+                                  on_box >> i & 1u, on_sky >> i & 1u, (double)got.x,
+                                  (double)got.y, (double)got.z, (double)want.x, (double)want.y,
+                                  (double)want.z);
+                    n->lit += pre[i].valid != 0;
+                }
+                for (i = 0; i < 16; i++) {
+                    n->floor += on_floor >> i & 1u;
+                    n->box += on_box >> i & 1u;
+                    n->sky += on_sky >> i & 1u;
+                }
+            }
+    tn_render_scene_free(s);
+    tn_render_params_free(p);
+}
+
+START_TEST(packets_equal_ray_by_ray)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v, c;
+    for (v = 0; v < nv; v++) {
+        lane_counts n;
+        memset(&n, 0, sizeof n);
+        for (c = 0; c < NSETTINGS; c++)
+            packets_agree(c, run[v], &n);
+        ck_assert_uint_gt(n.camera, 0);
+        ck_assert_uint_gt(n.lit, 0);
+        if (run[v] == TN__ISA_SCALAR) {
+            /* no packet kernels: every floor and sky ray is shaded ray by ray */
+            ck_assert_uint_eq(n.floor + n.sky, 0);
+        } else {
+            ck_assert_msg(n.floor > 1000 && n.box > 100 && n.sky > 100,
+                          "%s: too few lanes compared: floor %u box %u sky %u",
+                          tn__isa_name(run[v]), n.floor, n.box, n.sky);
+        }
+    }
+    report_variants("packet shading");
+}
+END_TEST
+
+/* tn__tile_albedo16 against tn__tile_albedo point by point: footprints from none (the sharp
+ * grout test) to many tiles, points on and near tile edges and far out. */
+START_TEST(tile_albedo16_equals_points)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
+    tn_key key = TN_KEY_FIXED;
+    tn_core_key k = tn__sub_key(&key, TN__KEY_TILES);
+    unsigned rep, i, rounds;
+    for (v = 0; v < nv; v++) {
+        const tn__shade_ops *ops = tn__shade_ops_for(run[v]);
+        for (rounds = 1; rounds <= 8; rounds *= 2)
+            for (rep = 0; rep < 200; rep++) {
+                float x[16], z[16], foot[16], r[16], g[16], b[16];
+                for (i = 0; i < 16; i++) {
+                    float span = rep % 4 == 0 ? 1e6f : rep % 4 == 1 ? 70.0f : 4.0f;
+                    x[i] = frand(-span, span);
+                    z[i] = frand(-span, span);
+                    if (i % 5 == 2) /* on a tile's edge and its grout */
+                        x[i] = 2.0f * floorf(x[i] / 2.0f) - 0.03f;
+                    foot[i] = i % 4 == 0 ? 0.0f : i % 4 == 1 ? frand(0.0f, 2e-4f)
+                              : i % 4 == 2 ? frand(0.0f, 3.0f) : frand(0.0f, 80.0f);
+                }
+                tn__tile_albedo16(ops, k, rounds, x, z, foot, r, g, b);
+                for (i = 0; i < 16; i++) {
+                    tn__tile_cache none;
+                    v3 want;
+                    none.valid = 0;
+                    want = tn__tile_albedo(k, rounds, x[i], z[i], foot[i], &none);
+                    ck_assert_msg(same_v3(want, v3_make(r[i], g[i], b[i])),
+                                  "%s: tile at (%.9g, %.9g) footprint %.9g: %.9g %.9g %.9g, "
+                                  "want %.9g %.9g %.9g", tn__isa_name(run[v]), (double)x[i],
+                                  (double)z[i], (double)foot[i], (double)r[i], (double)g[i],
+                                  (double)b[i], (double)want.x, (double)want.y, (double)want.z);
+                }
+            }
+    }
+}
+END_TEST
+
+/* The rust each variant bakes (its kernel's rows) equals the scalar bake texel for texel. */
+START_TEST(rust_bake_equal_across_variants)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v, f;
+    tn_render_params *p = small_params();
+    tn_render_scene *ref, *s;
+    ck_assert_int_eq(tn_isa_select("scalar"), TN_OK);
+    ck_assert_int_eq(tn_render_scene_create(&ref, p), TN_OK);
+    for (v = 0; v < nv; v++) {
+        ck_assert_int_eq(tn_isa_select(tn__isa_name(run[v])), TN_OK);
+        ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+        for (f = 0; f < RUST_FACES; f++) {
+            const tn__tex *a = &ref->rust[f], *b = &s->rust[f];
+            ck_assert(a->w == b->w && a->h == b->h);
+            ck_assert_msg(memcmp(a->v, b->v, sizeof(float) * (size_t)a->w * (size_t)a->h) == 0,
+                          "%s: face %d's rust differs", tn__isa_name(run[v]), f);
+        }
+        tn_render_scene_free(s);
+    }
+    ck_assert_int_eq(tn_isa_select(NULL), TN_OK);
+    tn_render_scene_free(ref);
+    tn_render_params_free(p);
+}
+END_TEST
+
+/* Whole frames: every variant, on 1, 2 and 3 threads, renders the scalar variant's frame on one
+ * thread, bit for bit, with the same ray and fog sample counts. */
+START_TEST(frames_equal_across_variants_and_threads)
+{
+    static const unsigned threads[3] = {1, 2, 3};
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v, c, ti;
+    const uint32_t w = 72, h = 44;
+    const size_t n = (size_t)w * h * 3;
+    float *a = malloc(sizeof(float) * n), *b = malloc(sizeof(float) * n);
+    ck_assert(a && b);
+    for (c = 0; c < NSETTINGS; c++) {
+        tn_render_params *p = setting_params(c, w, h);
+        tn_render_scene *s;
+        tn_render_stats sa, sb;
+        ck_assert_int_eq(tn_isa_select("scalar"), TN_OK);
+        ck_assert_int_eq(tn_render_set_threads(p, 1), TN_OK);
+        ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+        ck_assert_int_eq(tn_render_frame(s, p, a, n, &sa), TN_OK);
+        for (v = 0; v < nv; v++)
+            for (ti = 0; ti < 3; ti++) {
+                ck_assert_int_eq(tn_isa_select(tn__isa_name(run[v])), TN_OK);
+                ck_assert_int_eq(tn_render_set_threads(p, threads[ti]), TN_OK);
+                ck_assert_int_eq(tn_render_frame(s, p, b, n, &sb), TN_OK);
+                ck_assert_msg(memcmp(a, b, sizeof(float) * n) == 0,
+                              "%s on %u threads: setting %d's frame differs from scalar's",
+                              tn__isa_name(run[v]), threads[ti], c);
+                ck_assert_uint_eq(sa.rays, sb.rays);
+                ck_assert_uint_eq(sa.fog_steps, sb.fog_steps);
+            }
+        tn_render_scene_free(s);
+        tn_render_params_free(p);
+    }
+    ck_assert_int_eq(tn_isa_select(NULL), TN_OK);
+    free(a);
+    free(b);
+    report_variants("fog");
+}
+END_TEST
+
 #else
 
 START_TEST(render_unsupported_without_embree)
@@ -695,8 +1051,9 @@ START_TEST(render_unsupported_without_embree)
     tn_render_params *p = small_params();
     tn_render_scene *s = (tn_render_scene *)p;
     fprintf(stderr, "test_render: built without Embree (WITH_EMBREE=0): skipped the render tests "
-                    "(thread-count determinism, fog on/off, camera in the fog, step and key); "
-                    "checked that rendering reports TN_ERR_UNSUPPORTED\n");
+                    "(thread-count determinism, fog on/off, camera in the fog, step and key, packet "
+                    "shading and whole frames across variants); checked that rendering reports "
+                    "TN_ERR_UNSUPPORTED\n");
     ck_assert_int_eq(tn_render_scene_create(&s, p), TN_ERR_UNSUPPORTED);
     ck_assert_ptr_null(s);
     tn_render_params_free(p);
@@ -838,7 +1195,6 @@ static Suite *suite(void)
     tcase_set_timeout(r, 300);
     tcase_set_timeout(c, 300);
     tcase_add_test(m, marcher_noise_equals_point_noise);
-    tcase_add_test(m, marcher_noise_portable_lanes);
     tcase_add_test(m, marcher_noise_without_table);
     tcase_add_test(m, marcher_depth_matches_density_sum);
     tcase_add_test(m, marcher_kernel_paths_agree);
@@ -854,6 +1210,10 @@ static Suite *suite(void)
     tcase_add_test(r, camera_inside_the_fog);
     tcase_add_test(r, step_scales_the_work_and_key_changes_the_fog);
     tcase_add_test(r, render_reports_progress);
+    tcase_add_test(r, packets_equal_ray_by_ray);
+    tcase_add_test(r, tile_albedo16_equals_points);
+    tcase_add_test(r, rust_bake_equal_across_variants);
+    tcase_add_test(r, frames_equal_across_variants_and_threads);
 #else
     tcase_add_test(r, render_unsupported_without_embree);
 #endif
