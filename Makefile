@@ -194,7 +194,7 @@ install: all
 	install -d $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGCONFIGDIR)
 	install -d $(DESTDIR)$(CMAKEDIR)
 	install -m 644 include/teanoise.h include/teanoise_core.h $(DESTDIR)$(INCLUDEDIR)/
-	$(if $(filter 1,$(WITH_OPENCL)),install -m 644 include/teanoise_cl.h $(DESTDIR)$(INCLUDEDIR)/)
+	install -m 644 include/teanoise_cl.h $(DESTDIR)$(INCLUDEDIR)/
 	install -m 644 $(STATIC_LIB) $(DESTDIR)$(LIBDIR)/
 	install -m 755 $(SHARED_LIB) $(DESTDIR)$(LIBDIR)/
 	ln -sf $(notdir $(SHARED_LIB)) $(DESTDIR)$(LIBDIR)/$(SONAME)

@@ -66,7 +66,9 @@ c++ -std=c++11 -Wall -Wextra -pedantic -Werror -ffp-contract=off ${TN_CC_FLAGS:-
   { cat core_cxx.log >&2; fail "C++11 build of the device header"; }
 ./core_cxx > core_cxx.out || { cat core_cxx.out >&2; fail "C++11 device header differs from the library"; }
 passed=$((passed + 1))
-if [ -f "$stage/opt/teanoise/include/teanoise_cl.h" ]; then
+# teanoise_cl.h is installed either way (its functions are stubs without OpenCL, exported alike).
+[ -f "$stage/opt/teanoise/include/teanoise_cl.h" ] || fail "teanoise_cl.h not installed"
+if [ "${TN_WITH_OPENCL:-1}" = 1 ]; then
   # A user's own OpenCL kernel including the installed header (on the first device, PoCL in CI),
   # and the cl_mem example through pkg-config.
   CK_RUN_CASE=core_header TN_CORE_INCLUDE="$stage/opt/teanoise/include" TN_SRCDIR="$src" \

@@ -20,8 +20,9 @@ $(PY_VENV)/.ready:
 	$(PY_PIP) install pytest numpy cffi
 	touch $@
 
-$(PY_VENV)/.installed: $(PY_VENV)/.ready $(PY_DEPS)
-	$(PY_PIP) install ./python
+# The package follows this build's WITH_OPENCL, so its tests and teagen agree on OpenCL.
+$(PY_VENV)/.installed: $(PY_VENV)/.ready $(PY_DEPS) $(FLAGS_STAMP)
+	TEANOISE_WITH_OPENCL=$(WITH_OPENCL) $(PY_PIP) install ./python
 	touch $@
 
 check-python: $(TEAGEN) $(PY_VENV)/.installed

@@ -23,7 +23,7 @@ check: all $(TEST_PROGS)
 	echo "== tests/man_test.sh"; \
 	bash tests/man_test.sh $(CURDIR) $(CURDIR)/$(TEAGEN) || fail=1; \
 	echo "== tests/install_test.sh"; \
-	MAKEFLAGS= TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
+	MAKEFLAGS= TN_WITH_OPENCL=$(WITH_OPENCL) TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
 	echo "== python (tests/python.mk)"; \
 	$(MAKE) --no-print-directory check-python-if-available || fail=1; \
 	if [ $$fail = 0 ]; then echo "make check: all test programs passed"; \
