@@ -71,12 +71,11 @@ passed=$((passed + 1))
 if [ "${TN_WITH_OPENCL:-1}" = 1 ]; then
   # A user's own OpenCL kernel including the installed header (on the first device, PoCL in CI),
   # and the cl_mem example through pkg-config.
-  # Under the sanitizers, LeakSanitizer reports what PoCL's LLVM keeps at exit (not ours).
-  CK_RUN_CASE=core_header ASAN_OPTIONS=detect_leaks=0 TN_CORE_INCLUDE="$stage/opt/teanoise/include" TN_SRCDIR="$src" \
+  CK_RUN_CASE=core_header TN_CORE_INCLUDE="$stage/opt/teanoise/include" TN_SRCDIR="$src" \
       "$src/tests/test_cl_user" > cl_user.log 2>&1 || { cat cl_user.log >&2; fail "installed device header in a user's OpenCL kernel"; }
   cc -std=c99 -Wall -Wextra -Wpedantic -Werror ${TN_CC_FLAGS:-} "$src/examples/cl_buffer.c" $(pc --cflags teanoise) \
       $(pc --libs teanoise) -lOpenCL -Wl,-rpath,"$lib" -o cl_buffer || fail "teanoise_cl.h example build"
-  ASAN_OPTIONS=detect_leaks=0 ./cl_buffer > cl_buffer.out || { cat cl_buffer.out >&2; fail "teanoise_cl.h example run"; }
+  ./cl_buffer > cl_buffer.out || { cat cl_buffer.out >&2; fail "teanoise_cl.h example run"; }
   passed=$((passed + 1))
 fi
 make -s -C "$src" uninstall DESTDIR="$stage" PREFIX=/opt/teanoise >/dev/null

@@ -20,8 +20,10 @@ $(PY_VENV)/.ready:
 	$(PY_PIP) install pytest numpy cffi
 	touch $@
 
-# The package follows this build's WITH_OPENCL, so its tests and teagen agree on OpenCL.
+# The package follows this build's WITH_OPENCL, so its tests and teagen agree on OpenCL; its
+# build folder goes first, since setuptools would keep an extension built with other options.
 $(PY_VENV)/.installed: $(PY_VENV)/.ready $(PY_DEPS) $(FLAGS_STAMP)
+	rm -rf python/build
 	TEANOISE_WITH_OPENCL=$(WITH_OPENCL) $(PY_PIP) install ./python
 	touch $@
 

@@ -14,7 +14,8 @@ $(OBJDIR)/tests/%.o: ALL_CFLAGS += $(CHECK_CFLAGS)
 
 # Each program runs in turn; the run fails if any of them fails, after all have run.
 check: all $(TEST_PROGS)
-	@fail=0; for t in $(TEST_PROGS); do \
+	@export LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp; \
+	fail=0; for t in $(TEST_PROGS); do \
 	    echo "== $$t"; TN_TEAGEN=$(CURDIR)/$(TEAGEN) TN_SRCDIR=$(CURDIR) ./$$t || fail=1; \
 	done; \
 	echo "== tests/public_api_test.sh"; \
