@@ -22,7 +22,7 @@ $(PY_VENV)/.ready:
 
 # The package follows this build's WITH_OPENCL, so its tests and teagen agree on OpenCL; its
 # build folder goes first, since setuptools would keep an extension built with other options.
-$(PY_VENV)/.installed: $(PY_VENV)/.ready $(PY_DEPS) $(FLAGS_STAMP)
+$(PY_VENV)/.installed: $(PY_VENV)/.ready $(PY_DEPS) $(BUILD)/flags.stamp
 	rm -rf python/build
 	TEANOISE_WITH_OPENCL=$(WITH_OPENCL) $(PY_PIP) install ./python
 	touch $@
