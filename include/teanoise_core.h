@@ -308,6 +308,11 @@ TN_CORE float tn_core_gradient3(float x, float y, float z, tn_core_key k, tn_u32
         tn_core_fade(tx), tn_core_fade(ty), tn_core_fade(tz));
 }
 
+/* A noise value with its analytic partial derivatives (2D noise leaves dz 0). */
+typedef struct tn_core_deriv {
+    float v, dx, dy, dz;
+} tn_core_deriv;
+
 /* fBm parameters shared by host and devices. norm is 1 / (sum of octave amplitudes), computed
  * once on the host (tn_core_fbm_make) and passed in, because devices may divide inexactly. */
 typedef struct tn_core_fbm {
