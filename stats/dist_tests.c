@@ -12,7 +12,7 @@
 
 /* ---- sorting --------------------------------------------------------------------------------
  * The bits of a float, flipped so that unsigned order is numeric order (negative: all bits,
- * positive: the sign bit), sorted 11 or 16 bits a pass. */
+ * positive: the sign bit), sorted 16 bits a pass. */
 
 static uint32_t key32(uint32_t b)
 {
@@ -34,75 +34,72 @@ static uint64_t unkey64(uint64_t k)
     return (k >> 63) ? k & ~((uint64_t)1 << 63) : ~k;
 }
 
-int st_sort_f32(float *x, size_t n)
+/* LSD radix sort of n keys of `width` bytes (4 or 8) in x, 16 bits a pass; an even number of
+ * passes leaves the result in x. */
+static int radix_sort(void *x, size_t n, size_t width)
 {
-    uint32_t *a = (uint32_t *)(void *)x, *b = malloc((n ? n : 1) * sizeof *b), *t;
-    size_t i, pass, *count = calloc(65536, sizeof *count);
+    unsigned char *a = x, *b = malloc((n ? n : 1) * width), *t;
+    size_t i, pass, passes = width / 2u, *count = calloc(65536, sizeof *count);
     if (!b || !count) {
         free(b);
         free(count);
         return -1;
     }
-    for (i = 0; i < n; i++)
-        a[i] = key32(a[i]);
-    for (pass = 0; pass < 2; pass++) {
+    for (pass = 0; pass < passes; pass++) {
         unsigned sh = (unsigned)(16 * pass);
         size_t sum = 0, c;
         memset(count, 0, 65536 * sizeof *count);
-        for (i = 0; i < n; i++)
-            count[(a[i] >> sh) & 0xFFFFu]++;
+        for (i = 0; i < n; i++) {
+            uint64_t k = width == 4u ? ((uint32_t *)(void *)a)[i] : ((uint64_t *)(void *)a)[i];
+            count[(k >> sh) & 0xFFFFu]++;
+        }
         for (c = 0; c < 65536; c++) {
             size_t k = count[c];
             count[c] = sum;
             sum += k;
         }
-        for (i = 0; i < n; i++)
-            b[count[(a[i] >> sh) & 0xFFFFu]++] = a[i];
+        for (i = 0; i < n; i++) {
+            if (width == 4u) {
+                uint32_t k = ((uint32_t *)(void *)a)[i];
+                ((uint32_t *)(void *)b)[count[(k >> sh) & 0xFFFFu]++] = k;
+            } else {
+                uint64_t k = ((uint64_t *)(void *)a)[i];
+                ((uint64_t *)(void *)b)[count[(k >> sh) & 0xFFFFu]++] = k;
+            }
+        }
         t = a;
         a = b;
         b = t;
     }
-    /* two passes: the result is back in x */
-    for (i = 0; i < n; i++)
-        a[i] = unkey32(a[i]);
     free(b);
     free(count);
     return 0;
 }
 
+int st_sort_f32(float *x, size_t n)
+{
+    uint32_t *a = (uint32_t *)(void *)x;
+    size_t i;
+    int rc;
+    for (i = 0; i < n; i++)
+        a[i] = key32(a[i]);
+    rc = radix_sort(x, n, 4u);
+    for (i = 0; i < n; i++)
+        a[i] = unkey32(a[i]);
+    return rc;
+}
+
 int st_sort_f64(double *x, size_t n)
 {
-    uint64_t *a = (uint64_t *)(void *)x, *b = malloc((n ? n : 1) * sizeof *b), *t;
-    size_t i, pass, *count = calloc(65536, sizeof *count);
-    if (!b || !count) {
-        free(b);
-        free(count);
-        return -1;
-    }
+    uint64_t *a = (uint64_t *)(void *)x;
+    size_t i;
+    int rc;
     for (i = 0; i < n; i++)
         a[i] = key64(a[i]);
-    for (pass = 0; pass < 4; pass++) {
-        unsigned sh = (unsigned)(16 * pass);
-        size_t sum = 0, c;
-        memset(count, 0, 65536 * sizeof *count);
-        for (i = 0; i < n; i++)
-            count[(a[i] >> sh) & 0xFFFFu]++;
-        for (c = 0; c < 65536; c++) {
-            size_t k = count[c];
-            count[c] = sum;
-            sum += k;
-        }
-        for (i = 0; i < n; i++)
-            b[count[(a[i] >> sh) & 0xFFFFu]++] = a[i];
-        t = a;
-        a = b;
-        b = t;
-    }
+    rc = radix_sort(x, n, 8u);
     for (i = 0; i < n; i++)
         a[i] = unkey64(a[i]);
-    free(b);
-    free(count);
-    return 0;
+    return rc;
 }
 
 /* ---- the laws ------------------------------------------------------------------------------ */

@@ -554,6 +554,43 @@ END_TEST
  * 10^6 values under a fixed key: deterministic, so this either always passes or never does
  * (tn_dist_stats runs 10^8 values for rounds 4 to 8 and derived keys). */
 
+/* The stats' radix sorts put every value, signs, zeros and infinities included, in numeric
+ * order, and keep the multiset (checked against qsort). */
+static int cmp_f64(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+START_TEST(radix_sorts)
+{
+    enum { N = 5003 };
+    static float f[N];
+    static double d[N], fq[N], dq[N];
+    uint32_t r = 7u;
+    size_t i;
+    for (i = 0; i < N; i++) {
+        r = r * 1664525u + 1013904223u;
+        d[i] = ((double)(r >> 4) - 134217728.0) * (i % 7u == 0u ? 1e-30 : 1e3);
+        if (i % 101u == 0u)
+            d[i] = (i % 2u) ? INFINITY : -INFINITY;
+        if (i % 211u == 0u)
+            d[i] = (i % 2u) ? 0.0 : -0.0;
+        f[i] = (float)d[i];
+        fq[i] = (double)f[i];
+        dq[i] = d[i];
+    }
+    ck_assert_int_eq(st_sort_f32(f, N), 0);
+    ck_assert_int_eq(st_sort_f64(d, N), 0);
+    qsort(fq, N, sizeof *fq, cmp_f64);
+    qsort(dq, N, sizeof *dq, cmp_f64);
+    for (i = 0; i < N; i++) {
+        ck_assert_msg((double)f[i] == fq[i], "f32 %zu: %g, qsort %g", i, (double)f[i], fq[i]);
+        ck_assert_msg(d[i] == dq[i], "f64 %zu: %g, qsort %g", i, d[i], dq[i]);
+    }
+}
+END_TEST
+
 START_TEST(quick_fit)
 {
     const size_t n = 1000000;
@@ -805,6 +842,7 @@ int main(void)
     tcase_add_test(tc, bad_arguments);
     tcase_add_test(tc, accuracy_against_libm);
     tcase_add_test(tc, quick_fit);
+    tcase_add_test(tc, radix_sorts);
     suite_add_tcase(s, tc);
     tcase_set_timeout(cli, 120);
     tcase_add_checked_fixture(cli, cli_setup, cli_teardown);
