@@ -51,25 +51,6 @@ typedef struct row {
     tn_dist d;
 } row;
 
-static tn_dist real(tn_dist_kind kind, tn_dist_type type, double p0, double p1)
-{
-    tn_dist d;
-    memset(&d, 0, sizeof d);
-    d.kind = kind;
-    d.type = type;
-    d.p0 = p0;
-    d.p1 = p1;
-    return d;
-}
-
-static tn_dist ints(tn_dist_type type, int64_t lo, int64_t hi)
-{
-    tn_dist d = real(TN_DIST_INTEGER, type, 0.0, 0.0);
-    d.low = lo;
-    d.high = hi;
-    return d;
-}
-
 /* Time one distribution kernel (best of reps) over n values into buf, then check buf against
  * the C core; *same is 1 when every byte agrees. */
 static tn_status bench_dist(tn_cl_context *ctx, const tn_dist *pub, const tn_stream *s,
@@ -132,14 +113,14 @@ int main(int argc, char **argv)
     cl_mem buf;
     cl_int e;
     row rows[] = {
-        {"normal f32", real(TN_DIST_NORMAL, TN_TYPE_F32, 0.0, 1.0)},
-        {"exponential f32", real(TN_DIST_EXPONENTIAL, TN_TYPE_F32, 1.0, 0.0)},
-        {"uniform f32", real(TN_DIST_UNIFORM, TN_TYPE_F32, 0.0, 1.0)},
-        {"integers [0, 6) i32", ints(TN_TYPE_I32, 0, 6)},
-        {"normal f64", real(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0)},
-        {"exponential f64", real(TN_DIST_EXPONENTIAL, TN_TYPE_F64, 1.0, 0.0)},
-        {"uniform f64", real(TN_DIST_UNIFORM, TN_TYPE_F64, 0.0, 1.0)},
-        {"integers [0, 6) i64", ints(TN_TYPE_I64, 0, 6)},
+        {"normal f32", tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F32, 0.0, 1.0)},
+        {"exponential f32", tn_dist_make(TN_DIST_EXPONENTIAL, TN_TYPE_F32, 1.0, 0.0)},
+        {"uniform f32", tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F32, 0.0, 1.0)},
+        {"integers [0, 6) i32", tn_dist_make_integer(TN_TYPE_I32, 0, 6)},
+        {"normal f64", tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0)},
+        {"exponential f64", tn_dist_make(TN_DIST_EXPONENTIAL, TN_TYPE_F64, 1.0, 0.0)},
+        {"uniform f64", tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F64, 0.0, 1.0)},
+        {"integers [0, 6) i64", tn_dist_make_integer(TN_TYPE_I64, 0, 6)},
     };
     for (i = 1; i + 1 < (unsigned)argc; i += 2) {
         if (strcmp(argv[i], "--device") == 0)

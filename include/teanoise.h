@@ -715,6 +715,12 @@ typedef struct tn_dist {
  * unknown kind or type, a type the kind does not take, parameters out of range). */
 TN_API tn_status tn_dist_check(const tn_dist *d);
 
+/* A descriptor of kind (uniform, normal, exponential) and type with parameters p0, p1; and one
+ * of integers low <= v < high of type (TN_TYPE_I32 or TN_TYPE_I64). Neither checks its
+ * arguments: tn_dist_check and the fills do. */
+TN_API tn_dist tn_dist_make(tn_dist_kind kind, tn_dist_type type, double p0, double p1);
+TN_API tn_dist tn_dist_make_integer(tn_dist_type type, int64_t low, int64_t high);
+
 /* Bytes per value of a type (4 or 8), 0 for an unknown type. */
 TN_API size_t tn_dist_type_size(tn_dist_type type);
 

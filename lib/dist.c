@@ -12,6 +12,25 @@
 /* Each thread task covers this many values: big enough to amortise, small enough to balance. */
 #define TN_DIST_TASK ((size_t)1 << 16)
 
+tn_dist tn_dist_make(tn_dist_kind kind, tn_dist_type type, double p0, double p1)
+{
+    tn_dist d;
+    memset(&d, 0, sizeof d);
+    d.kind = kind;
+    d.type = type;
+    d.p0 = p0;
+    d.p1 = p1;
+    return d;
+}
+
+tn_dist tn_dist_make_integer(tn_dist_type type, int64_t low, int64_t high)
+{
+    tn_dist d = tn_dist_make(TN_DIST_INTEGER, type, 0.0, 0.0);
+    d.low = low;
+    d.high = high;
+    return d;
+}
+
 size_t tn_dist_type_size(tn_dist_type type)
 {
     switch (type) {

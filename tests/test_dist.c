@@ -32,28 +32,6 @@ static tn_stream make(unsigned rounds, uint64_t counter, int derived)
     return s;
 }
 
-static tn_dist real(tn_dist_kind kind, tn_dist_type type, double p0, double p1)
-{
-    tn_dist d;
-    memset(&d, 0, sizeof d);
-    d.kind = kind;
-    d.type = type;
-    d.p0 = p0;
-    d.p1 = p1;
-    return d;
-}
-
-static tn_dist ints(tn_dist_type type, int64_t low, int64_t high)
-{
-    tn_dist d;
-    memset(&d, 0, sizeof d);
-    d.kind = TN_DIST_INTEGER;
-    d.type = type;
-    d.low = low;
-    d.high = high;
-    return d;
-}
-
 static float f32_of(uint32_t u)
 {
     float f;
@@ -93,7 +71,7 @@ static int parse_kat(const char *tag, const char *rest, kat *k)
     if (strncmp(tag, "integer_", 8) == 0) {
         if (sscanf(rest, "%lld %lld %lld", &lo, &hi, &v) != 3)
             return 0;
-        k->d = ints(strcmp(tag, "integer_i32") == 0 ? TN_TYPE_I32 : TN_TYPE_I64, lo, hi);
+        k->d = tn_dist_make_integer(strcmp(tag, "integer_i32") == 0 ? TN_TYPE_I32 : TN_TYPE_I64, lo, hi);
         k->want = (uint64_t)v;
         return 1;
     }
@@ -109,9 +87,9 @@ static int parse_kat(const char *tag, const char *rest, kat *k)
                             : tag[0] == 'u' ? TN_DIST_UNIFORM
                                             : TN_DIST_EXPONENTIAL;
         if (strstr(tag, "_f32"))
-            k->d = real(kind, TN_TYPE_F32, f32_of((uint32_t)a), f32_of((uint32_t)b));
+            k->d = tn_dist_make(kind, TN_TYPE_F32, f32_of((uint32_t)a), f32_of((uint32_t)b));
         else
-            k->d = real(kind, TN_TYPE_F64, f64_of(a), f64_of(b));
+            k->d = tn_dist_make(kind, TN_TYPE_F64, f64_of(a), f64_of(b));
     }
     return 1;
 }
@@ -200,15 +178,15 @@ static const vcase vcases[] = {
 static tn_dist vdists(int i)
 {
     switch (i) {
-    case 0: return real(TN_DIST_NORMAL, TN_TYPE_F32, 0.0, 1.0);
-    case 1: return real(TN_DIST_NORMAL, TN_TYPE_F64, -2.0, 0.5);
-    case 2: return real(TN_DIST_EXPONENTIAL, TN_TYPE_F32, 2.5, 0.0);
-    case 3: return real(TN_DIST_EXPONENTIAL, TN_TYPE_F64, 0.75, 0.0);
-    case 4: return real(TN_DIST_UNIFORM, TN_TYPE_F32, -1.0, 3.0);
-    case 5: return real(TN_DIST_UNIFORM, TN_TYPE_F64, 10.0, 10.5);
-    case 6: return ints(TN_TYPE_I32, -7, 1000000);
-    case 7: return ints(TN_TYPE_I64, 0, 6);
-    default: return ints(TN_TYPE_I64, INT64_MIN, INT64_MAX);
+    case 0: return tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F32, 0.0, 1.0);
+    case 1: return tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F64, -2.0, 0.5);
+    case 2: return tn_dist_make(TN_DIST_EXPONENTIAL, TN_TYPE_F32, 2.5, 0.0);
+    case 3: return tn_dist_make(TN_DIST_EXPONENTIAL, TN_TYPE_F64, 0.75, 0.0);
+    case 4: return tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F32, -1.0, 3.0);
+    case 5: return tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F64, 10.0, 10.5);
+    case 6: return tn_dist_make_integer(TN_TYPE_I32, -7, 1000000);
+    case 7: return tn_dist_make_integer(TN_TYPE_I64, 0, 6);
+    default: return tn_dist_make_integer(TN_TYPE_I64, INT64_MIN, INT64_MAX);
     }
 }
 
@@ -472,7 +450,7 @@ START_TEST(bad_arguments)
 {
     tn_stream s = make(8, 0, 0);
     double buf[4] = {7, 7, 7, 7};
-    tn_dist d = real(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0);
+    tn_dist d = tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0);
     static const double bad_sd[] = {0.0, -1.0, NAN, INFINITY};
     size_t i;
     for (i = 0; i < sizeof bad_sd / sizeof bad_sd[0]; i++) {
@@ -500,21 +478,21 @@ START_TEST(bad_arguments)
     ck_assert_int_eq(tn_fill_integers_i32(&s, 0, (int32_t *)(void *)buf, 4, 6, -6, 1),
                      TN_ERR_INVALID_ARGUMENT);
     /* the descriptor: kinds and types that do not go together, out-of-range values */
-    d = real(TN_DIST_NORMAL, TN_TYPE_I32, 0.0, 1.0);
+    d = tn_dist_make(TN_DIST_NORMAL, TN_TYPE_I32, 0.0, 1.0);
     ck_assert_int_eq(tn_dist_check(&d), TN_ERR_INVALID_ARGUMENT);
-    d = real((tn_dist_kind)9, TN_TYPE_F64, 0.0, 1.0);
+    d = tn_dist_make((tn_dist_kind)9, TN_TYPE_F64, 0.0, 1.0);
     ck_assert_int_eq(tn_dist_check(&d), TN_ERR_INVALID_ARGUMENT);
-    d = real(TN_DIST_UNIFORM, TN_TYPE_F32, 0.0, 1e300); /* does not fit a float */
+    d = tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F32, 0.0, 1e300); /* does not fit a float */
     ck_assert_int_eq(tn_dist_check(&d), TN_ERR_INVALID_ARGUMENT);
-    d = ints(TN_TYPE_F64, 0, 6);
+    d = tn_dist_make_integer(TN_TYPE_F64, 0, 6);
     ck_assert_int_eq(tn_dist_check(&d), TN_ERR_INVALID_ARGUMENT);
-    d = ints(TN_TYPE_I32, 0, (int64_t)INT32_MAX + 1);
+    d = tn_dist_make_integer(TN_TYPE_I32, 0, (int64_t)INT32_MAX + 1);
     ck_assert_int_eq(tn_dist_check(&d), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_dist_check(NULL), TN_ERR_INVALID_ARGUMENT);
     ck_assert_uint_eq(tn_dist_type_size(TN_TYPE_I32), 4);
     ck_assert_uint_eq(tn_dist_type_size((tn_dist_type)7), 0);
     /* the order: stream, rounds, distribution, range, output */
-    d = real(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0);
+    d = tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0);
     ck_assert_int_eq(tn_fill_dist(NULL, &d, 0, buf, 4, 1), TN_ERR_INVALID_ARGUMENT);
     s.rounds = 0;
     ck_assert_int_eq(tn_fill_dist(&s, NULL, UINT64_MAX, NULL, 4, 1), TN_ERR_ROUNDS);
@@ -737,31 +715,31 @@ static void check_npy(const char *name, const char *descr, const tn_dist *d, con
 START_TEST(cli_sample_files)
 {
     tn_stream s = make(8, 0, 0);
-    tn_dist d = real(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0);
+    tn_dist d = tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0);
     size_t n;
     unsigned char *a, *b;
     ck_assert_int_eq(teagen("sample normal --count 1000 -o n.npy"), 0);
     check_npy("n.npy", "'descr': '<f8'", &d, &s, 0, 1000);
-    d = real(TN_DIST_NORMAL, TN_TYPE_F32, 3.0, 0.5);
+    d = tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F32, 3.0, 0.5);
     s.rounds = 6;
     ck_assert_int_eq(teagen("sample normal --type f32 --mean 3 --sd 0.5 --rounds 6 --offset 7 "
                             "--count 333 -o m.npy"),
                      0);
     check_npy("m.npy", "'descr': '<f4'", &d, &s, 7, 333);
     s.rounds = 8;
-    d = real(TN_DIST_EXPONENTIAL, TN_TYPE_F64, 2.5, 0.0);
+    d = tn_dist_make(TN_DIST_EXPONENTIAL, TN_TYPE_F64, 2.5, 0.0);
     ck_assert_int_eq(teagen("sample exponential --lambda 2.5 --count 65537 -o e.npy"), 0);
     check_npy("e.npy", "'descr': '<f8'", &d, &s, 0, 65537);
-    d = real(TN_DIST_UNIFORM, TN_TYPE_F32, -1.0, 1.0);
+    d = tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F32, -1.0, 1.0);
     ck_assert_int_eq(teagen("sample uniform --type f32 --low -1 --high 1 --count 10 -o u.npy"),
                      0);
     check_npy("u.npy", "'descr': '<f4'", &d, &s, 0, 10);
-    d = ints(TN_TYPE_I64, 0, 6);
+    d = tn_dist_make_integer(TN_TYPE_I64, 0, 6);
     ck_assert_int_eq(teagen("sample integer --low 0 --high 6 --count 5000 -o i.npy"), 0);
     check_npy("i.npy", "'descr': '<i8'", &d, &s, 0, 5000);
     s.key = tn_device_key(2, 77);
     s.counter = 1000;
-    d = ints(TN_TYPE_I32, -5, 5);
+    d = tn_dist_make_integer(TN_TYPE_I32, -5, 5);
     ck_assert_int_eq(teagen("sample integer --type i32 --low -5 --high 5 --seed 77 --device 2 "
                             "--counter 1000 --count 100 -o j.npy"),
                      0);
@@ -785,7 +763,7 @@ START_TEST(cli_sample_files)
     free(b);
     /* more than one write chunk */
     s = make(8, 0, 0);
-    d = real(TN_DIST_UNIFORM, TN_TYPE_F64, 0.0, 1.0);
+    d = tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F64, 0.0, 1.0);
     ck_assert_int_eq(teagen("sample uniform --count 5000001 -o big.npy --backend cpu"), 0);
     check_npy("big.npy", "'descr': '<f8'", &d, &s, 0, 5000001);
     ck_assert_int_eq(teagen("sample normal --help > /dev/null"), 0);

@@ -26,40 +26,18 @@ static void *xmalloc(size_t n)
     return p;
 }
 
-static tn_dist real(tn_dist_kind kind, tn_dist_type type, double p0, double p1)
-{
-    tn_dist d;
-    memset(&d, 0, sizeof d);
-    d.kind = kind;
-    d.type = type;
-    d.p0 = p0;
-    d.p1 = p1;
-    return d;
-}
-
-static tn_dist ints(tn_dist_type type, int64_t low, int64_t high)
-{
-    tn_dist d;
-    memset(&d, 0, sizeof d);
-    d.kind = TN_DIST_INTEGER;
-    d.type = type;
-    d.low = low;
-    d.high = high;
-    return d;
-}
-
 static tn_dist dists(int i)
 {
     switch (i) {
-    case 0: return real(TN_DIST_NORMAL, TN_TYPE_F32, 1.0, 2.0);
-    case 1: return real(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0);
-    case 2: return real(TN_DIST_EXPONENTIAL, TN_TYPE_F32, 1.0, 0.0);
-    case 3: return real(TN_DIST_EXPONENTIAL, TN_TYPE_F64, 3.5, 0.0);
-    case 4: return real(TN_DIST_UNIFORM, TN_TYPE_F32, 0.0, 1.0);
-    case 5: return real(TN_DIST_UNIFORM, TN_TYPE_F64, -1e10, 1e10);
-    case 6: return ints(TN_TYPE_I32, INT32_MIN, INT32_MAX);
-    case 7: return ints(TN_TYPE_I64, -3, 3);
-    default: return ints(TN_TYPE_I64, INT64_MIN + 5, INT64_MAX);
+    case 0: return tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F32, 1.0, 2.0);
+    case 1: return tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 1.0);
+    case 2: return tn_dist_make(TN_DIST_EXPONENTIAL, TN_TYPE_F32, 1.0, 0.0);
+    case 3: return tn_dist_make(TN_DIST_EXPONENTIAL, TN_TYPE_F64, 3.5, 0.0);
+    case 4: return tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F32, 0.0, 1.0);
+    case 5: return tn_dist_make(TN_DIST_UNIFORM, TN_TYPE_F64, -1e10, 1e10);
+    case 6: return tn_dist_make_integer(TN_TYPE_I32, INT32_MIN, INT32_MAX);
+    case 7: return tn_dist_make_integer(TN_TYPE_I64, -3, 3);
+    default: return tn_dist_make_integer(TN_TYPE_I64, INT64_MIN + 5, INT64_MAX);
     }
 }
 
@@ -181,7 +159,7 @@ START_TEST(into_callers_buffer)
             ck_assert_uint_eq(got[i], 0xA5);
     }
     {
-        tn_dist d = dists(1), bad = real(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, -1.0);
+        tn_dist d = dists(1), bad = tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, -1.0);
         ck_assert_int_eq(tn_cl_enqueue_dist(NULL, q, buf, 0, &s, &d, 0, 4, 0, NULL, NULL),
                          TN_ERR_INVALID_ARGUMENT);
         ck_assert_int_eq(tn_cl_enqueue_dist(tp, q, buf, 0, &s, &bad, 0, 4, 0, NULL, NULL),
@@ -234,7 +212,7 @@ START_TEST(frozen_values)
             s.counter = c;
             if (t >= 6) {
                 ck_assert_int_eq(sscanf(rest + off, "%lld %lld %lld", &lo, &hi, &v), 3);
-                d = ints(t == 6 ? TN_TYPE_I32 : TN_TYPE_I64, lo, hi);
+                d = tn_dist_make_integer(t == 6 ? TN_TYPE_I32 : TN_TYPE_I64, lo, hi);
                 want = (uint64_t)v;
             } else {
                 float fa, fb;
@@ -250,7 +228,7 @@ START_TEST(frozen_values)
                 memcpy(&fb, &ub, 4);
                 memcpy(&da, &a, 8);
                 memcpy(&db, &b, 8);
-                d = real(t < 2 ? TN_DIST_NORMAL : t < 4 ? TN_DIST_EXPONENTIAL : TN_DIST_UNIFORM,
+                d = tn_dist_make(t < 2 ? TN_DIST_NORMAL : t < 4 ? TN_DIST_EXPONENTIAL : TN_DIST_UNIFORM,
                          t % 2 ? TN_TYPE_F64 : TN_TYPE_F32, t % 2 ? da : fa, t % 2 ? db : fb);
                 want = w;
             }
@@ -278,7 +256,7 @@ END_TEST
 START_TEST(bad_arguments)
 {
     tn_stream s = {TN_KEY_FIXED_INIT, 8, 0};
-    tn_dist d = dists(1), bad = real(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 0.0);
+    tn_dist d = dists(1), bad = tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F64, 0.0, 0.0);
     double out[4];
     ck_assert_int_eq(tn_cl_fill_dist(NULL, TN_CL_ALL, &s, &d, 0, out, 4), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_cl_fill_dist(ctx, TN_CL_ALL, NULL, &d, 0, out, 4), TN_ERR_INVALID_ARGUMENT);
