@@ -2,7 +2,8 @@
 # (lib/lib.mk, cl/cl.mk, lib/fog/fog.mk, cli/cli.mk, tests/tests.mk, stats/stats.mk,
 # bench/bench.mk); this file holds the flags and the rules they share.
 #
-#   make                    library (static + shared), teanoise.pc, cli/teagen
+#   make                    library (static + shared), teanoise.pc, cli/teagen; with Embree also
+#                           the render library libteanoise_render and teanoise_render.pc
 #   make check              build and run the test suite (SANITIZE=1: under ASan + UBSan)
 #   make bench [QUICK=1]    benchmarks (results/ is not committed)
 #   make stats | figures    statistics and the paper's figures
@@ -81,9 +82,6 @@ LIB_DEPLIBS := $(PNG_LIBS) $(EXR_LIBS) -lm -pthread
 ifeq ($(WITH_OPENCL),1)
 LIB_DEPLIBS += -lOpenCL
 endif
-ifeq ($(WITH_EMBREE),1)
-LIB_DEPLIBS += -lembree3
-endif
 
 ALL_CFLAGS = $(WARNFLAGS) $(OPTFLAGS) $(BASEFLAGS) $(SANFLAGS) $(FEATURE_DEFS) $(PNG_CFLAGS) $(CFLAGS)
 ALL_LDFLAGS = $(SANFLAGS) -pthread $(LDFLAGS)
@@ -107,6 +105,9 @@ CLI_SRCS :=
 TEST_PROGS :=
 GEN_SRCS :=
 EXTRA_CLEAN :=
+# Libraries teagen links before the core (the render library), and what they need.
+TEAGEN_LIBS :=
+TEAGEN_DEPLIBS :=
 
 include lib/lib.mk
 -include cl/cl.mk
@@ -184,8 +185,8 @@ space := $(subst ,, )
 MAN_SED = sed -e '/^\.TH /s/"teanoise"/"teanoise $(VERSION)"/'
 
 # Programs link the static library so they run from the build tree without installing.
-$(TEAGEN): $(CLI_OBJS) $(STATIC_LIB)
-	$(CC) $(ALL_LDFLAGS) -o $@ $(CLI_OBJS) $(STATIC_LIB) $(LIB_DEPLIBS)
+$(TEAGEN): $(CLI_OBJS) $(TEAGEN_LIBS) $(STATIC_LIB)
+	$(CC) $(ALL_LDFLAGS) -o $@ $(CLI_OBJS) $(TEAGEN_LIBS) $(STATIC_LIB) $(TEAGEN_DEPLIBS) $(LIB_DEPLIBS)
 
 deps:
 	bash .ci/deps.sh

@@ -5,9 +5,9 @@
 ifeq ($(WITH_EMBREE),1)
 RENDER_BENCH := $(BUILD)/bench/render_bench
 
-$(RENDER_BENCH): $(OBJDIR)/bench/render_bench.o $(STATIC_LIB)
+$(RENDER_BENCH): $(OBJDIR)/bench/render_bench.o $(RENDER_STATIC_LIB) $(STATIC_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_LDFLAGS) -o $@ $< $(STATIC_LIB) $(LIB_DEPLIBS)
+	$(CC) $(ALL_LDFLAGS) -o $@ $< $(RENDER_STATIC_LIB) $(STATIC_LIB) $(RENDER_DEPLIBS) $(LIB_DEPLIBS)
 
 bench-render: $(RENDER_BENCH)
 	@mkdir -p results

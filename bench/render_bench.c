@@ -21,12 +21,12 @@
 #include <time.h>
 
 #include "fog/trace.h"
-#include "teanoise.h"
+#include "teanoise_render.h"
 
 typedef struct bench {
     uint32_t w, h;
     unsigned frames, rmse_frames, threads;
-    float ref_step;
+    float ref_step, step0; /* step0: the default step, kept when the fog is off */
     tn_render_scene *sc;
     tn_render_params *p;
     float *img, *ref;
@@ -64,7 +64,7 @@ static int check(tn_status st, const char *what)
 /* Configure the parameters for one setting: step 0 means no fog. */
 static int setting(bench *b, float step, int jitter, uint32_t frame)
 {
-    if (check(tn_render_set_fog(b->p, step > 0.0f, step > 0.0f ? step : 0.05f), "fog") ||
+    if (check(tn_render_set_fog(b->p, step > 0.0f, step > 0.0f ? step : b->step0), "fog") ||
         check(tn_render_set_jitter(b->p, jitter), "jitter") ||
         check(tn_render_set_path(b->p, frame, b->frames), "path"))
         return -1;
@@ -132,10 +132,17 @@ int main(int argc, char **argv)
     double probe_rays = 0.0;
     unsigned i, k;
     int quick = 0, fps_only = 0, only = -1;
-    tn_noise_kind noise = TN_NOISE_FBM;
+    tn_noise_kind noise;
+    unsigned octaves;
+    char fog[32];
     memset(&b, 0, sizeof b);
-    b.w = 1080;
-    b.h = 720;
+    /* The library's defaults, but for what the table varies. */
+    if (check(tn_render_params_create(&b.p), "params"))
+        return 1;
+    tn_render_get_size(b.p, &b.w, &b.h);
+    tn_render_get_fog(b.p, NULL, &b.step0);
+    tn_render_get_fog_noise(b.p, &noise, &octaves);
+    b.threads = tn_render_get_threads(b.p);
     b.frames = 24;
     b.rmse_frames = 3;
     b.ref_step = 0.001f;
@@ -182,10 +189,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "render_bench: need 1 <= --rmse-frames <= --frames\n");
         return 2;
     }
-    if (check(tn_render_params_create(&b.p), "params") ||
-        check(tn_render_set_size(b.p, b.w, b.h), "size") ||
+    if (check(tn_render_set_size(b.p, b.w, b.h), "size") ||
         check(tn_render_set_threads(b.p, b.threads), "threads") ||
-        check(tn_render_set_fog_noise(b.p, noise, 4), "noise") ||
+        check(tn_render_set_fog_noise(b.p, noise, octaves), "noise") ||
         check(tn_render_scene_create(&b.sc, b.p), "scene"))
         return 1;
     b.n = (size_t)b.w * b.h * 3u;
@@ -230,11 +236,14 @@ int main(int argc, char **argv)
             }
         }
     }
+    if (noise == TN_NOISE_FBM)
+        snprintf(fog, sizeof fog, "%u-octave fBm", octaves);
+    else
+        snprintf(fog, sizeof fog, "gradient noise");
     printf("Fog renderer, %ux%u, %u threads (0 = all cores), fog of %s, camera orbit of %u "
            "frames;\nRMSE in 8-bit sRGB levels against step %g without jitter, over %u "
            "frame(s).\n\n",
-           (unsigned)b.w, (unsigned)b.h, b.threads,
-           noise == TN_NOISE_FBM ? "4-octave fBm" : "gradient noise", b.frames,
+           (unsigned)b.w, (unsigned)b.h, b.threads, fog, b.frames,
            (double)b.ref_step, b.rmse_frames);
     printf("| setting | FPS | paper FPS | goal (2x) | CPU s/frame | fog samples/frame | rays/frame |"
            " RMSE jitter | RMSE no jitter |\n|---|---|---|---|---|---|---|---|---|\n");

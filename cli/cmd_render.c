@@ -6,9 +6,20 @@
 #include <time.h>
 
 #include "cli.h"
+#include "teanoise_render.h"
 
-static void help(void)
+/* The defaults shown are the library's (tn_render_params_default), read from p. */
+static void help(const tn_render_params *p)
 {
+    uint32_t w, h;
+    float step, eye[3], at[3], fov;
+    tn_noise_kind noise;
+    unsigned octaves, rounds;
+    tn_render_get_size(p, &w, &h);
+    tn_render_get_fog(p, NULL, &step);
+    tn_render_get_fog_noise(p, &noise, &octaves);
+    tn_render_get_key(p, NULL, &rounds);
+    tn_render_get_camera(p, eye, at, &fov);
     printf("usage: teagen render [--width W --height H] [--step S | --no-fog] [--rounds N]\n"
            "                   [--seed S] [--eye X,Y,Z --at X,Y,Z] [--fov DEG] [--frames N]\n"
            "                   [--spp N] [--noise gradient|fbm] [--octaves N] [--density D]\n"
@@ -17,31 +28,36 @@ static void help(void)
            "Ray traces Sebald's scene (floor, rusty mirror box, glass crystal, point light, sky)\n"
            "with Embree 3 and ray-marches TEA-noise fog over the floor. PNG is sRGB; EXR, NPY and\n"
            "RAW (float32 LE, RGB interleaved) are linear.\n\n"
-           "  --width W, --height H  image size (default 1080x720; at most 16384 a side and\n"
+           "  --width W, --height H  image size (default %ux%u; at most %u a side and\n"
            "                  2^26 pixels)\n"
-           "  --step S        fog march step in world units, 0.0001..100 (default 0.05; the\n"
+           "  --step S        fog march step in world units, %g..%g (default %g; the\n"
            "                  paper used 0.1, 0.05 and 0.01)\n"
            "  --no-fog        render without fog\n"
-           "  --noise K       fog density noise: fbm (default) or gradient\n"
-           "  --octaves N     fBm octaves 1..16 (default 4)\n"
-           "  --density D     fog extinction per unit at density 1 (default 0.6)\n"
+           "  --noise K       fog density noise: fbm or gradient (default %s)\n"
+           "  --octaves N     fBm octaves 1..16 (default %u)\n"
+           "  --density D     fog extinction per unit at density 1 (default %g)\n"
            "  --no-jitter     sample fog mid-step instead of at TEA-jittered offsets\n"
            "  --fog-shadows   let shadow rays through the fog dim the light\n"
-           "  --rounds N      TEA rounds of every hash, 1..64 (default 4)\n"
+           "  --rounds N      TEA rounds of every hash, 1..64 (default %u)\n"
            "  --key K         fixed (default), derived, or 32 hex digits; --seed S and\n"
            "                  --device D derive a key (as for teagen noise)\n"
-           "  --eye X,Y,Z     camera position (default 7,9.2,-6); --at X,Y,Z target (0,4,0);\n"
-           "                  each coordinate within +-1000000\n"
-           "  --fov DEG       vertical field of view, 1..170 (default 60)\n"
+           "  --eye X,Y,Z     camera position (default %g,%g,%g); --at X,Y,Z target (%g,%g,%g);\n"
+           "                  each coordinate within +-%.0f\n"
+           "  --fov DEG       vertical field of view, 1..170 (default %g)\n"
            "  --frames N      N frames of a camera orbit about the target, written as\n"
            "                  FILE_0000.png, FILE_0001.png, ... (with -o -, one after another)\n"
-           "  --spp N         samples per pixel, 1..256 (default 1)\n"
+           "  --spp N         samples per pixel, 1..%u (default %u)\n"
            "  --threads T     threads, 1..256 (default: every core)\n"
            "  --stats         print rays and fog steps per frame on stderr\n"
            "  --format F      png, exr, npy or raw, whatever the extension; needed for -o -\n"
            "  -o FILE|-       the image: written whole, then renamed (links followed); devices,\n"
            "                  FIFOs and /dev/stdout written in place; - is stdout\n"
-           "  --force         write to stdout even when it is a terminal\n");
+           "  --force         write to stdout even when it is a terminal\n",
+           (unsigned)w, (unsigned)h, TN_RENDER_MAX_SIDE, (double)TN_RENDER_STEP_MIN,
+           (double)TN_RENDER_STEP_MAX, (double)step, noise == TN_NOISE_FBM ? "fbm" : "gradient",
+           octaves, (double)tn_render_get_fog_density(p), rounds, (double)eye[0],
+           (double)eye[1], (double)eye[2], (double)at[0], (double)at[1], (double)at[2],
+           (double)TN_RENDER_COORD_MAX, (double)fov, TN_RENDER_MAX_SPP, tn_render_get_spp(p));
 }
 
 /* The file name of frame i: FILE_%04u with the extension kept. */
@@ -65,7 +81,7 @@ static double now(void)
 
 typedef struct opts {
     uint32_t w, h;
-    int have_step, no_fog, jitter, fog_shadows, have_eye, have_at, stats, force;
+    int have_step, no_fog, jitter, fog_shadows, stats, force;
     tn_format format;
     float step, fov, density, eye[3], at[3];
     unsigned rounds, frames, spp, threads, octaves;
@@ -74,7 +90,7 @@ typedef struct opts {
     const char *out;
 } opts;
 
-static int parse(int argc, char **argv, opts *o)
+static int parse(int argc, char **argv, opts *o, const tn_render_params *p)
 {
     enum { O_W = 256, O_H, O_STEP, O_NOFOG, O_ROUNDS, O_KEY, O_SEED, O_DEVICE, O_EYE, O_AT,
            O_FOV, O_FRAMES, O_SPP, O_NOISE, O_OCT, O_DENS, O_NOJIT, O_FSH, O_THREADS, O_STATS,
@@ -136,7 +152,6 @@ static int parse(int argc, char **argv, opts *o)
                     return cli_usage("--%s: each coordinate must lie within +-%.0f, got '%s'",
                                      c == O_EYE ? "eye" : "at", (double)TN_RENDER_COORD_MAX,
                                      optarg);
-            *(c == O_EYE ? &o->have_eye : &o->have_at) = 1;
             break;
         case O_FOV:
             if (cli_parse_float(optarg, &o->fov) || !(o->fov >= 1.0f && o->fov <= 170.0f))
@@ -180,7 +195,7 @@ static int parse(int argc, char **argv, opts *o)
             break;
         case O_FORCE: o->force = 1; break;
         case 'o': o->out = optarg; break;
-        case 'h': help(); return -1;
+        case 'h': help(p); return -1;
         default: return CLI_USAGE;
         }
     }
@@ -205,20 +220,13 @@ static int to_params(const opts *o, tn_render_params *p)
 {
     tn_key key;
     tn_status st;
-    float eye[3] = {7.0f, 9.2f, -6.0f}, at[3] = {0.0f, 4.0f, 0.0f};
-    int rc, i;
+    int rc;
     if ((rc = cli_resolve_key(&o->ko, &key)) != CLI_OK)
         return rc;
     if ((st = tn_render_set_size(p, o->w, o->h)) != TN_OK)
         return cli_usage("render: %ux%u is too large (at most %u pixels in all)",
                          (unsigned)o->w, (unsigned)o->h, TN_RENDER_MAX_PIXELS);
-    for (i = 0; i < 3; i++) {
-        if (o->have_eye)
-            eye[i] = o->eye[i];
-        if (o->have_at)
-            at[i] = o->at[i];
-    }
-    if (tn_render_set_camera(p, eye, at, o->fov) != TN_OK) /* coordinates were checked */
+    if (tn_render_set_camera(p, o->eye, o->at, o->fov) != TN_OK) /* coordinates were checked */
         return cli_usage("render: --eye and --at must differ horizontally (the camera's up is +y)");
     if ((st = tn_render_set_fog(p, !o->no_fog, o->step)) != TN_OK ||
         (st = tn_render_set_fog_noise(p, o->noise, o->octaves)) != TN_OK ||
@@ -264,25 +272,29 @@ int cmd_render(int argc, char **argv)
     cli_progress prog;
     tn_progress pr;
 
-    memset(&o, 0, sizeof o);
-    o.w = 1080;
-    o.h = 720;
-    o.step = 0.05f;
-    o.fov = 60.0f;
-    o.density = 0.6f;
-    o.jitter = 1;
-    o.rounds = TN_ROUNDS_NOISE_DEFAULT;
-    o.spp = 1;
-    o.octaves = 4;
-    o.noise = TN_NOISE_FBM;
-    rc = parse(argc, argv, &o);
-    if (rc != CLI_OK)
-        return rc < 0 ? CLI_OK : rc;
-    to_stdout = strcmp(o.out, "-") == 0;
-    if (to_stdout && (rc = cli_refuse_terminal(o.force)) != CLI_OK)
-        return rc;
+    /* The options start from the library's defaults. */
     if ((st = tn_render_params_create(&p)) != TN_OK)
         return cli_status(st, "render");
+    memset(&o, 0, sizeof o);
+    tn_render_get_size(p, &o.w, &o.h);
+    tn_render_get_fog(p, &rc, &o.step);
+    o.no_fog = !rc;
+    tn_render_get_camera(p, o.eye, o.at, &o.fov);
+    tn_render_get_fog_noise(p, &o.noise, &o.octaves);
+    o.density = tn_render_get_fog_density(p);
+    o.jitter = tn_render_get_jitter(p);
+    o.fog_shadows = tn_render_get_fog_shadows(p);
+    tn_render_get_key(p, NULL, &o.rounds);
+    o.spp = tn_render_get_spp(p);
+    o.threads = tn_render_get_threads(p);
+    rc = parse(argc, argv, &o, p);
+    if (rc != CLI_OK) {
+        rc = rc < 0 ? CLI_OK : rc;
+        goto done;
+    }
+    to_stdout = strcmp(o.out, "-") == 0;
+    if (to_stdout && (rc = cli_refuse_terminal(o.force)) != CLI_OK)
+        goto done;
     if ((rc = to_params(&o, p)) != CLI_OK)
         goto done;
     n = (size_t)o.w * o.h * 3u;
@@ -314,9 +326,7 @@ int cmd_render(int argc, char **argv)
             goto done;
         }
         if (!sc && (st = tn_render_scene_create(&sc, p)) != TN_OK) {
-            rc = st == TN_ERR_UNSUPPORTED
-                     ? cli_fail("render: this teagen was built without Embree (WITH_EMBREE=0)")
-                     : cli_status(st, "render: building the scene");
+            rc = cli_status(st, "render: building the scene");
             goto done;
         }
         if (f == 0)

@@ -16,7 +16,9 @@ static const command commands[] = {
     {"noise", cmd_noise, "write a noise image (png, exr, pgm, npy, raw)"},
     {"devices", cmd_devices, "list OpenCL devices with their identities and derived keys"},
     {"bench", cmd_bench, "run the speed tables (make bench)"},
+#if TN_WITH_EMBREE
     {"render", cmd_render, "ray trace the paper's fog scene (png, exr)"},
+#endif
     {"sample", cmd_sample, "write normal, exponential, uniform or integer variates (npy, raw)"},
 };
 
@@ -51,6 +53,13 @@ static int run(int argc, char **argv)
             cli_command = commands[i].name;
             return commands[i].run(argc - 1, argv + 1);
         }
+#if !TN_WITH_EMBREE
+    /* The renderer is a library of its own that needs Embree: not in this build, so not in the
+     * list either, but named rather than unknown. */
+    if (strcmp(argv[1], "render") == 0)
+        return cli_usage("render is not available: this teagen was built without Embree "
+                         "(WITH_EMBREE=0)");
+#endif
     if (argv[1][0] == '-')
         return cli_usage("unknown option '%s'", argv[1]);
     return cli_usage("unknown command '%s'", argv[1]);

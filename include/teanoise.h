@@ -79,7 +79,7 @@ typedef enum tn_status {
     TN_ERR_OPENCL = 9,           /* an OpenCL call failed (see tn_cl_last_error) */
     TN_ERR_CL_BUILD = 10,        /* an OpenCL program failed to build (log available) */
     TN_ERR_NO_DEVICE = 11,       /* no OpenCL platform or device matched */
-    TN_ERR_EMBREE = 12,          /* an Embree call failed */
+    TN_ERR_EMBREE = 12,          /* an Embree call failed (teanoise_render.h) */
     TN_ERR_LIBPNG = 13,          /* libpng reported an error */
     TN_ERR_OPENEXR = 14,         /* OpenEXR reported an error */
     TN_ERR_DISK_FULL = 15,       /* the device holding an output file is full */
@@ -581,85 +581,6 @@ typedef struct tn_cl_bench_result {
 TN_API tn_status tn_cl_bench(tn_cl_context *ctx, unsigned device, const tn_cl_bench_params *p,
                              tn_cl_bench_result *r);
 /* TN_SECTION_OPENCL_END */
-
-/* ---- fog renderer ------------------------------------------------------------------------ */
-/* TN_SECTION_RENDER_BEGIN (owned by lib/fog/) */
-/* The paper's scene (Sebald, after the OptiX SDK tutorial), ray traced on CPUs with Embree 3: a
- * tiled floor, a reflective rusty box, a glass crystal, a point light with shadows and a
- * procedural sky. Fog fills the floor's extent from y = 0 to 2; its density is 2D TEA gradient
- * noise or fBm in XZ times a linear falloff in y, ray marched (emission-absorption) with a given
- * step. Output is linear RGB; the same parameters give the same bits for any thread count.
- * Without Embree (TN_WITH_EMBREE=0) the parameter functions work and tn_render_scene_create()
- * returns TN_ERR_UNSUPPORTED. docs/RENDER.md has the details. */
-
-#define TN_RENDER_MAX_SIDE 16384u       /* pixels per side */
-#define TN_RENDER_MAX_PIXELS 67108864u  /* width * height, 2^26 */
-#define TN_RENDER_MAX_SPP 256u
-#define TN_RENDER_STEP_MIN 1e-4f        /* fog step limits, world units */
-#define TN_RENDER_STEP_MAX 100.0f
-#define TN_RENDER_COORD_MAX 1e6f        /* |eye|, |at| per coordinate, world units */
-
-typedef struct tn_render_params tn_render_params; /* what to render (opaque) */
-typedef struct tn_render_scene tn_render_scene;   /* the built scene (opaque) */
-
-/* Parameters, created with the defaults: 1080x720, the paper's camera (eye (7, 9.2, -6), at
- * (0, 4, 0), 60 degrees vertical), fog on with fBm of 4 octaves, step 0.05, density 0.6, jitter on,
- * fog-free shadow rays, key TN_KEY_FIXED, 4 rounds, 1 sample per pixel, every core. */
-TN_API tn_status tn_render_params_create(tn_render_params **out);
-TN_API void tn_render_params_free(tn_render_params *p);
-TN_API void tn_render_params_default(tn_render_params *p);
-
-/* Setters check their values and leave p unchanged when they fail. Sizes 1..TN_RENDER_MAX_SIDE
- * per side and at most TN_RENDER_MAX_PIXELS (TN_ERR_INVALID_ARGUMENT for 0, TN_ERR_OVERFLOW
- * beyond). */
-TN_API tn_status tn_render_set_size(tn_render_params *p, uint32_t width, uint32_t height);
-TN_API void tn_render_get_size(const tn_render_params *p, uint32_t *width, uint32_t *height);
-/* Finite eye and target, each coordinate within +-TN_RENDER_COORD_MAX, not equal and not
- * straight above one another; vfov in [1, 170]. */
-TN_API tn_status tn_render_set_camera(tn_render_params *p, const float eye[3], const float at[3],
-                                      float vfov_degrees);
-/* Fog on or off; step in [TN_RENDER_STEP_MIN, TN_RENDER_STEP_MAX] world units (checked either
- * way). */
-TN_API tn_status tn_render_set_fog(tn_render_params *p, int enabled, float step);
-/* TN_NOISE_GRADIENT or TN_NOISE_FBM with 1..16 octaves (ignored for gradient). */
-TN_API tn_status tn_render_set_fog_noise(tn_render_params *p, tn_noise_kind kind, unsigned octaves);
-/* Extinction per world unit where the noise density is 1, in (0, 1000]. */
-TN_API tn_status tn_render_set_fog_density(tn_render_params *p, float density);
-/* Jittered march start per pixel (from TEA) instead of mid-step samples. */
-TN_API tn_status tn_render_set_jitter(tn_render_params *p, int enabled);
-/* Let shadow rays through the fog attenuate the light (the paper's shadows ignore the fog). */
-TN_API tn_status tn_render_set_fog_shadows(tn_render_params *p, int enabled);
-/* Key and TEA rounds (1..64) of every hash: fog, textures and jitter. */
-TN_API tn_status tn_render_set_key(tn_render_params *p, const tn_key *key, unsigned rounds);
-/* Samples per pixel, 1..TN_RENDER_MAX_SPP; beyond 1 they are TEA-jittered in the pixel. */
-TN_API tn_status tn_render_set_spp(tn_render_params *p, unsigned spp);
-/* A moving camera: frame `frame` of `frames` orbits the eye about the vertical axis through the
- * target, a full turn over `frames` (0 = the camera as set); the frame also picks the jitter. */
-TN_API tn_status tn_render_set_path(tn_render_params *p, uint32_t frame, uint32_t frames);
-/* Threads, 0 (every core) .. 256. */
-TN_API tn_status tn_render_set_threads(tn_render_params *p, unsigned threads);
-/* Report the progress of each tn_render_frame() in pixels (done of width * height) as its
- * tiles finish; the callback and its context are copied. NULL (the default) reports nothing. */
-TN_API tn_status tn_render_set_progress(tn_render_params *p, const tn_progress *progress);
-
-/* Build the scene (Embree device, geometry, textures from the parameters' key and rounds). */
-TN_API tn_status tn_render_scene_create(tn_render_scene **out, const tn_render_params *p);
-TN_API void tn_render_scene_free(tn_render_scene *s);
-
-typedef struct tn_render_stats {
-    uint64_t rays;      /* Embree queries: camera, reflected, refracted and shadow rays */
-    uint64_t fog_steps; /* fog samples marched */
-} tn_render_stats;
-
-/* Render into rgb: width * height pixels, row 0 at the top, 3 linear floats each; nfloats is
- * the buffer's length and must be at least width * height * 3. stats may be NULL. A scene is
- * used by one call at a time (a key or rounds unlike the scene's rebuild its textures). */
-TN_API tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *rgb,
-                                 size_t nfloats, tn_render_stats *stats);
-
-/* Clamp linear values to [0, 1] and apply the sRGB transfer curve, in place (for PNG). */
-TN_API void tn_render_encode_srgb(float *rgb, size_t nfloats);
-/* TN_SECTION_RENDER_END */
 
 /* ---- distributions ----------------------------------------------------------------------- */
 /* TN_SECTION_DIST_BEGIN (owned by lib/dist.c) */

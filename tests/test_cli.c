@@ -63,6 +63,22 @@ START_TEST(top_level)
 }
 END_TEST
 
+/* teagen render is listed exactly when this build has the renderer (Embree); without, the
+ * command is named as unavailable (a usage error), not unknown. */
+START_TEST(render_only_with_embree)
+{
+    char cmd[4200];
+    int listed;
+    snprintf(cmd, sizeof cmd, "%s --help | grep -q '^  render '", tn_test_teagen());
+    listed = tn_test_sh(cmd, NULL, 0) == 0;
+    ck_assert_int_eq(listed, TN_WITH_EMBREE);
+#if !TN_WITH_EMBREE
+    expect_error("render -o a.png", 2, "render is not available: this teagen was built without "
+                                       "Embree (WITH_EMBREE=0)");
+#endif
+}
+END_TEST
+
 START_TEST(raw_bad_input)
 {
     char a[4200];
@@ -486,6 +502,13 @@ START_TEST(reject_table)
         ck_assert_msg(end != sep + 4 && *end == ' ' && (status == 1 || status == 2),
                       "cli_reject.txt:%d: expected '=> STATUS MESSAGE'", lineno);
         msg = end + 1;
+#if !TN_WITH_EMBREE
+        /* Without the renderer every render line is the one usage error that says so. */
+        if (strncmp(line, "render ", 7) == 0) {
+            status = 2;
+            msg = "teagen: render is not available";
+        }
+#endif
         /* stdin and stdout /dev/null unless the line says otherwise: not the terminal */
         snprintf(cmd, sizeof cmd, "cd '%s' && exec </dev/null >/dev/null && %s %s", dir,
                  tn_test_teagen(), line);
@@ -515,6 +538,7 @@ int main(void)
     tcase_set_timeout(tc, 120);
     tcase_add_checked_fixture(tc, setup, teardown);
     tcase_add_test(tc, top_level);
+    tcase_add_test(tc, render_only_with_embree);
     tcase_add_test(tc, raw_bad_input);
     tcase_add_test(tc, raw_bytes_match_library);
     tcase_add_test(tc, raw_into_head_is_quiet);

@@ -11,6 +11,7 @@
 
 #include "internal.h"
 #include "isa.h"
+#include "teanoise_render.h"
 
 #define TN__FOG_TOP 2.0f
 #define TN__FLOOR_HALF 64.0f /* the floor and the fog span x, z in [-64, 64] */
@@ -74,7 +75,13 @@ typedef struct tn__fog {
     const struct tn__march_ops *ops; /* the variant's kernels; NULL: the portable path alone */
 } tn__fog;
 
-/* f for p, with the active variant's kernels (tn__isa_active()). */
+/* The variant the core library runs (tn_isa_name()) as an isa.h value, and whether a variant is
+ * built into the core and runnable here (tn_isa_available()); the render library's kernels of
+ * that variant then run, where it holds them. */
+tn__isa tn__fog_isa(void);
+int tn__fog_isa_runs(tn__isa isa);
+
+/* f for p, with the active variant's kernels (tn__fog_isa()). */
 void tn__fog_from_params(tn__fog *f, const struct tn_render_params *p);
 
 /* Build (or keep, when it already matches f) the lattice table for f; l starts zeroed. */

@@ -38,22 +38,12 @@
 void tn__fog_from_params(tn__fog *f, const struct tn_render_params *p)
 {
     tn_noise_params np;
-    float total = 0.0f, amp = 1.0f;
-    unsigned o, octaves = p->noise == TN_NOISE_FBM ? p->octaves : 1u;
+    unsigned octaves = p->noise == TN_NOISE_FBM ? p->octaves : 1u;
     tn_noise_params_default(&np);
     f->key = tn__ckey(&p->key);
     f->rounds = p->rounds;
-    /* As tn__fbm_of() does it, so that the sum matches tn_fbm2() with these octaves. */
-    f->fbm.octaves = octaves;
-    f->fbm.lacunarity = np.lacunarity;
-    f->fbm.gain = np.gain;
-    for (o = 0; o < octaves; o++) {
-        total += amp;
-        amp *= np.gain;
-    }
-    f->fbm.norm = 1.0f / total;
-    f->fbm.period = 0;
-    f->fbm.period_mul = 0;
+    /* As the core makes it, so that the sum matches tn_fbm2() with these octaves. */
+    f->fbm = tn_core_fbm_make(octaves, np.lacunarity, np.gain, 0u);
     f->scale = 0.25f;
     f->sigma = p->density;
     /* Patchy fog: clear where the noise is low, thick where it is high. */
@@ -61,7 +51,7 @@ void tn__fog_from_params(tn__fog *f, const struct tn_render_params *p)
     f->contrast = 1.6f;
     f->lut = NULL;
     f->kern = NULL;
-    f->ops = tn__march_ops_for(tn__isa_active());
+    f->ops = tn__march_ops_for(tn__fog_isa());
 }
 
 #ifndef TN_WITH_VECTORS
@@ -70,7 +60,7 @@ void tn__fog_from_params(tn__fog *f, const struct tn_render_params *p)
 
 const tn__march_ops *tn__march_ops_for(tn__isa isa)
 {
-    if (!tn__isa_runs(isa))
+    if (!tn__fog_isa_runs(isa))
         return NULL;
     switch (isa) {
 #if TN_WITH_VECTORS && defined(__x86_64__)

@@ -1,4 +1,5 @@
-/* params.c - render parameters: defaults and checked setters (built with or without Embree). */
+/* params.c - render parameters: the defaults (the one place that holds them), checked setters
+ * and their getters. Needs no Embree (the marcher's tests and check-arm64 build it alone). */
 #include <math.h>
 #include <stdlib.h>
 
@@ -185,6 +186,81 @@ tn_status tn_render_set_progress(tn_render_params *p, const tn_progress *progres
     p->progress.fn = progress ? progress->fn : NULL;
     p->progress.ctx = progress ? progress->ctx : NULL;
     return TN_OK;
+}
+
+/* ---- getters ------------------------------------------------------------------------------ */
+
+void tn_render_get_camera(const tn_render_params *p, float eye[3], float at[3],
+                          float *vfov_degrees)
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        if (eye)
+            eye[i] = p ? p->eye[i] : 0.0f;
+        if (at)
+            at[i] = p ? p->at[i] : 0.0f;
+    }
+    if (vfov_degrees)
+        *vfov_degrees = p ? p->vfov : 0.0f;
+}
+
+void tn_render_get_fog(const tn_render_params *p, int *enabled, float *step)
+{
+    if (enabled)
+        *enabled = p ? p->fog : 0;
+    if (step)
+        *step = p ? p->step : 0.0f;
+}
+
+void tn_render_get_fog_noise(const tn_render_params *p, tn_noise_kind *kind, unsigned *octaves)
+{
+    if (kind)
+        *kind = p ? p->noise : TN_NOISE_WHITE;
+    if (octaves)
+        *octaves = p ? p->octaves : 0;
+}
+
+float tn_render_get_fog_density(const tn_render_params *p)
+{
+    return p ? p->density : 0.0f;
+}
+
+int tn_render_get_jitter(const tn_render_params *p)
+{
+    return p ? p->jitter : 0;
+}
+
+int tn_render_get_fog_shadows(const tn_render_params *p)
+{
+    return p ? p->fog_shadows : 0;
+}
+
+void tn_render_get_key(const tn_render_params *p, tn_key *key, unsigned *rounds)
+{
+    int i;
+    if (key)
+        for (i = 0; i < 4; i++)
+            key->k[i] = p ? p->key.k[i] : 0;
+    if (rounds)
+        *rounds = p ? p->rounds : 0;
+}
+
+unsigned tn_render_get_spp(const tn_render_params *p)
+{
+    return p ? p->spp : 0;
+}
+
+void tn_render_get_path(const tn_render_params *p, uint32_t *frame, uint32_t *frames)
+{
+    if (frame)
+        *frame = p ? p->frame : 0;
+    if (frames)
+        *frames = p ? p->frames : 0;
+}
+
+unsigned tn_render_get_threads(const tn_render_params *p)
+{
+    return p ? p->threads : 0;
 }
 
 void tn__path_eye(const float eye[3], const float at[3], uint32_t frame, uint32_t frames,

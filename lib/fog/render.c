@@ -253,7 +253,7 @@ tn_status tn__frame_setup(struct tn_render_scene *s, const tn_render_params *p, 
     proto->pix_angle = 2.0f * cam->half_h / (float)p->height;
     proto->tile_key = tn__sub_key(&p->key, TN__KEY_TILES);
     proto->rounds = p->rounds;
-    proto->shade = tn__shade_ops_for(tn__isa_active());
+    proto->shade = tn__shade_ops_for(tn__fog_isa());
     tn__tracer_prepare(proto);
     return TN_OK;
 }

@@ -92,24 +92,11 @@ tn_status tn__rust_bake(struct tn_render_scene *s, const tn_key *key, unsigned r
     tn_noise_params_default(&np);
     np.octaves = RUST_OCTAVES;
     j.s = s;
-    j.ops = tn__shade_ops_for(tn__isa_active());
+    j.ops = tn__shade_ops_for(tn__fog_isa());
     j.res = (float)res;
     j.key = tn__sub_key(key, TN__KEY_RUST);
     j.rounds = rounds;
-    {
-        float total = 0.0f, amp = 1.0f;
-        int o;
-        for (o = 0; o < RUST_OCTAVES; o++) {
-            total += amp;
-            amp *= np.gain;
-        }
-        j.fbm.octaves = RUST_OCTAVES;
-        j.fbm.lacunarity = np.lacunarity;
-        j.fbm.gain = np.gain;
-        j.fbm.norm = 1.0f / total;
-        j.fbm.period = 0;
-        j.fbm.period_mul = 0;
-    }
+    j.fbm = tn_core_fbm_make(RUST_OCTAVES, np.lacunarity, np.gain, 0u);
     tn__parallel(threads, rows, bake_row, &j);
     s->tex_key = *key;
     s->tex_rounds = rounds;

@@ -378,7 +378,7 @@ v3 tn__trace_hit(tn__tracer *t, v3 o, v3 d, float jit, unsigned geom, unsigned p
 
 const tn__shade_ops *tn__shade_ops_for(tn__isa isa)
 {
-    if (!tn__isa_runs(isa))
+    if (!tn__fog_isa_runs(isa))
         return NULL;
     switch (isa) {
 #if TN_WITH_VECTORS && defined(__x86_64__)
