@@ -17,6 +17,7 @@ set -euo pipefail
 pairs=(
   "teanoise.h libteanoise.so"
   "teanoise_cl.h libteanoise.so"
+  "teanoise_render.h libteanoise_render.so"
 )
 
 passed=0

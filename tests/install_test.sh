@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Install into a staging folder, then check the exported symbols (exports_test.sh) and the
-# manual pages, build and run the README's example against it through pkg-config, static and
-# shared, and through CMake, and uninstall. Prints "install: N passed, 0 failed" or fails.
+# Install into a staging folder, then check the exported symbols (exports_test.sh), what the
+# libraries load (deps_test.sh) and the manual pages, build and run the README's example against
+# it through pkg-config, static and shared, and through CMake, the same for the render library's
+# example where it is built (TN_WITH_EMBREE=1), and uninstall. Prints "install: N passed, 0
+# failed" or fails.
 set -euo pipefail
 src=$(cd "${TN_SRCDIR:-.}" && pwd)
 stage=$(mktemp -d)
@@ -19,11 +21,23 @@ objdump -p "$lib/libteanoise.so" | grep -q 'SONAME *libteanoise.so.0' || fail "s
 passed=$((passed + 1))
 # The installed libraries export exactly what the installed headers declare TN_API.
 bash "$src/tests/exports_test.sh" "$stage/opt/teanoise" || fail "exported symbols (above)"
+bash "$src/tests/deps_test.sh" "$stage/opt/teanoise" || fail "needed libraries (above)"
 passed=$((passed + 1))
+render=${TN_WITH_EMBREE:-1}
+if [ "$render" = 1 ]; then
+  [ -f "$stage/opt/teanoise/include/teanoise_render.h" ] && [ -e "$lib/libteanoise_render.so" ] ||
+    fail "the render library or its header is not installed"
+  objdump -p "$lib/libteanoise_render.so" | grep -q 'SONAME *libteanoise_render.so.0' || fail "render soname"
+else
+  [ -z "$(find "$stage/opt/teanoise" -name '*render*')" ] ||
+    fail "a build without Embree installed: $(find "$stage/opt/teanoise" -name '*render*')"
+fi
 # The manual pages, with the version in their footer, render without a warning.
 command -v groff >/dev/null || fail "groff not found (bash .ci/deps.sh installs groff-base)"
 version=$("$stage/opt/teanoise/bin/teagen" --version | awk '{print $2}')
-for page in man1/teagen.1 man3/teanoise.3; do
+pages="man1/teagen.1 man3/teanoise.3"
+[ "$render" = 0 ] || pages="$pages man3/teanoise_render.3"
+for page in $pages; do
   f=$stage/opt/teanoise/share/man/$page
   [ -f "$f" ] || fail "$page not installed"
   grep -q "^\.TH .*\"teanoise $version\"" "$f" || fail "$page: .TH does not name teanoise $version"
@@ -52,6 +66,7 @@ passed=$((passed + 1))
 for kind in shared static; do
   cmake -S "$src/tests/cmake" -B "cmake_$kind" -DCMAKE_PREFIX_PATH="$stage/opt/teanoise" \
         -DEXAMPLE_SRC="$src/docs/example.c" -DTEANOISE_STATIC=$([ $kind = static ] && echo ON || echo OFF) \
+        -DRENDER_SRC="$([ "$render" = 1 ] && echo "$src/examples/render_frame.c")" \
         -DCMAKE_C_FLAGS="${TN_CC_FLAGS:-}" -DCMAKE_EXE_LINKER_FLAGS="${TN_CC_FLAGS:-}" \
         >"cmake_$kind.log" 2>&1 || { cat "cmake_$kind.log" >&2; fail "cmake configure ($kind)"; }
   cmake --build "cmake_$kind" >>"cmake_$kind.log" 2>&1 || { cat "cmake_$kind.log" >&2; fail "cmake build ($kind)"; }
@@ -59,6 +74,27 @@ for kind in shared static; do
   cmp -s out_shared.txt "cmake_$kind/out.txt" || fail "cmake example ($kind) output differs"
 done
 passed=$((passed + 1))
+if [ "$render" = 1 ]; then
+  # The render library's example through pkg-config (shared, static) and CMake (teanoise::render):
+  # its frame is teagen render's, bit for bit.
+  "$stage/opt/teanoise/bin/teagen" render --width 64 --height 48 -o render_teagen.raw ||
+    fail "teagen render"
+  cc ${TN_CC_FLAGS:-} -std=c99 -Wall -Wextra -Wpedantic -Werror "$src/examples/render_frame.c" \
+     $(pc --cflags teanoise_render) $(pc --libs teanoise_render) -Wl,-rpath,"$lib" -o render_shared ||
+    fail "render example: shared build"
+  cc ${TN_CC_FLAGS:-} -std=c99 "$src/examples/render_frame.c" $(pc --cflags teanoise_render) \
+     "$lib/libteanoise_render.a" "$lib/libteanoise.a" \
+     $(pc --static --libs teanoise_render | sed 's/-lteanoise_render//; s/-lteanoise//') \
+     -o render_static || fail "render example: static build"
+  for prog in ./render_shared ./render_static cmake_shared/render_frame cmake_static/render_frame; do
+    out=render_$(echo "$prog" | tr -c 'a-z0-9\n' _).raw
+    "$prog" "$out" > /dev/null || fail "render example: $prog failed"
+    cmp -s "$out" render_teagen.raw || fail "render example: $prog's frame differs from teagen render's"
+  done
+  # The shared build loads the render library, which loads the core.
+  ldd ./render_shared | grep -q 'libteanoise_render\.so\.0 => '"$lib" || fail "render_shared: not the staged library"
+  passed=$((passed + 1))
+fi
 [ -f "$stage/opt/teanoise/include/teanoise_core.h" ] || fail "device header not installed"
 # The device header as a user's C++11 code includes it: its words and floats are the library's.
 c++ -std=c++11 -Wall -Wextra -pedantic -Werror -ffp-contract=off ${TN_CC_FLAGS:-} "$src/examples/core_cxx.cpp" \

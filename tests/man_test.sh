@@ -4,16 +4,16 @@
 #     man/teagen.1, and every long option that `teagen CMD --help` prints, or that CMD's getopt
 #     table in cli/cmd_CMD.c takes (--help aside), appears in that subsection; the options of
 #     `teagen --help` itself appear in the page;
-#   - every function and data object that the headers below declare TN_API is named in
-#     man/teanoise.3.
+#   - every function and data object that the headers below declare TN_API is named in their
+#     page: man/teanoise.3, and man/teanoise_render.3 for the renderer's header.
 #   bash tests/man_test.sh SRCDIR TEAGEN
 # Prints "man: N passed, 0 failed" or fails, naming what the pages lack. (install_test.sh checks
 # that the installed pages render without warnings.)
 set -euo pipefail
 src=${1:?usage: man_test.sh SRCDIR TEAGEN}
 teagen=${2:?usage: man_test.sh SRCDIR TEAGEN}
-# Public headers whose API teanoise.3 documents.
-man3_headers=(teanoise.h teanoise_cl.h)
+# Public headers and the page (man/, section 3) that documents their API.
+man3_pages=("teanoise.h teanoise.3" "teanoise_cl.h teanoise.3" "teanoise_render.h teanoise_render.3")
 
 passed=0
 fail() { echo "man: $*" >&2; echo "man: $passed passed, 1 failed"; exit 1; }
@@ -27,8 +27,7 @@ long_opts() { grep -oE -- '--[a-z0-9][a-z0-9-]*' | sort -u; }
 has_opt() { grep -qE -- "(^|[^A-Za-z0-9-])$1([^A-Za-z0-9-]|\$)"; }
 
 page1=$src/man/teagen.1
-page3=$src/man/teanoise.3
-[ -f "$page1" ] && [ -f "$page3" ] || fail "man/teagen.1 or man/teanoise.3 missing"
+[ -f "$page1" ] || fail "man/teagen.1 missing"
 text1=$(plain "$page1")
 
 help=$("$teagen" --help)
@@ -61,14 +60,16 @@ done
 [ -z "$missing" ] || fail "teagen.1 lacks the general options:$missing"
 passed=$((passed + 1))
 
-text3=$(plain "$page3")
-for h in "${man3_headers[@]}"; do
-  names=$(bash "$src/tests/exports_test.sh" --names "$src/include/$h")
-  [ -n "$names" ] || fail "no TN_API names found in include/$h"
+for pair in "${man3_pages[@]}"; do
+  set -- $pair
+  [ -f "$src/man/$2" ] || fail "man/$2 missing"
+  text3=$(plain "$src/man/$2")
+  names=$(bash "$src/tests/exports_test.sh" --names "$src/include/$1")
+  [ -n "$names" ] || fail "no TN_API names found in include/$1"
   for n in $names; do
-    grep -qw -- "$n" <<< "$text3" || missing="$missing $n"
+    grep -qw -- "$n" <<< "$text3" || missing="$missing $2:$n"
   done
 done
-[ -z "$missing" ] || fail "teanoise.3 does not name:$missing"
+[ -z "$missing" ] || fail "the section 3 pages do not name:$missing"
 passed=$((passed + 1))
 echo "man: $passed passed, 0 failed"

@@ -21,10 +21,12 @@ check: all $(TEST_PROGS)
 	echo "== tests/public_api_test.sh"; \
 	bash tests/public_api_test.sh $(CURDIR) $(CLI_OBJS) $(STATS_OBJS) \
 	    $(patsubst %,$(OBJDIR)/%.o,$(STATS_PROGS)) || fail=1; \
+	echo "== tests/deps_test.sh"; \
+	bash tests/deps_test.sh $(CURDIR) || fail=1; \
 	echo "== tests/man_test.sh"; \
 	bash tests/man_test.sh $(CURDIR) $(CURDIR)/$(TEAGEN) || fail=1; \
 	echo "== tests/install_test.sh"; \
-	MAKEFLAGS= TN_WITH_OPENCL=$(WITH_OPENCL) TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
+	MAKEFLAGS= TN_WITH_OPENCL=$(WITH_OPENCL) TN_WITH_EMBREE=$(WITH_EMBREE) TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
 	echo "== python (tests/python.mk)"; \
 	$(MAKE) --no-print-directory check-python-if-available || fail=1; \
 	if [ $$fail = 0 ]; then echo "make check: all test programs passed"; \
