@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # make check-arm64: cross-build the core library (streams, keys, noise, distributions and their
-# NEON kernels) and its TEA, stream, noise and distribution suites for AArch64, and run them
-# under qemu's user mode. The
-# suites check the frozen known-answer vectors, which were made on x86-64, and compare every
-# variant with the scalar reference, so passing means the same bits on both architectures.
+# NEON kernels) and its TEA, stream, noise and distribution suites for AArch64, and the fog
+# marcher of the render library (the part that needs no Embree: parameters, the portable marcher
+# and its NEON kernels) with test_march, and run them under qemu's user mode. The suites check
+# the frozen known-answer vectors, which were made on x86-64, and compare every variant with the
+# scalar reference (test_march: the marcher's NEON kernels with its portable path, and its noise
+# with tn_fbm2()), so passing means the same bits on both architectures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cc=${ARM64_CC:-aarch64-linux-gnu-gcc}
@@ -35,6 +37,20 @@ for src in stats/dist_tests.c stats/dist_accuracy.c stats/pvalue.c; do
   "$cc" "${flags[@]}" -Istats -c "$src" -o "$o"
   dist_objs+=("$o")
 done
+# The marcher as lib/fog/fog.mk builds it: the render library's objects see its private names
+# (its own copies of the thread pool and progress helpers).
+march_objs=()
+rflags=("${flags[@]}" -fvisibility=hidden -include lib/fog/private_names.h)
+for src in lib/fog/params.c lib/fog/march.c lib/fog/variant.c lib/threads.c lib/progress.c; do
+  o=$out/render_$(basename "${src%.c}").o
+  extra=()
+  [ "$src" = lib/fog/march.c ] && extra=(-fno-trapping-math)
+  "$cc" "${rflags[@]}" "${extra[@]}" -c "$src" -o "$o"
+  march_objs+=("$o")
+done
+"$cc" "${rflags[@]}" -DTN_VARIANT=neon -DTN_VARIANT_ISA=TN__ISA_NEON -c lib/fog/kern/march_k.c \
+    -o "$out/march_k.neon.o"
+march_objs+=("$out/march_k.neon.o")
 fail=0
 for t in test_tea test_stream test_noise; do
   # Static, so qemu needs no arm64 root; Check's own libraries come from the multiarch packages.
@@ -47,5 +63,13 @@ done
     "${dist_objs[@]}" "${objs[@]}" -lcheck -lsubunit -lm -lrt -pthread
 echo "== arm64 test_dist (core)"
 CK_RUN_CASE=core TN_SRCDIR=$PWD "$qemu" "$out/test_dist" || fail=1
+"$cc" "${flags[@]}" -static -o "$out/test_march" tests/test_march.c "$out/tn_test.o" \
+    "${march_objs[@]}" "${objs[@]}" -lcheck -lsubunit -lm -lrt -pthread
+echo "== arm64 test_march"
+out_march=$(TN_SRCDIR=$PWD "$qemu" "$out/test_march") || fail=1
+echo "$out_march"
+# The NEON kernels must have been compared, not skipped.
+grep -q '^marcher variants compared: scalar neon' <<< "$out_march" ||
+  { echo "check-arm64: test_march did not compare the NEON marcher"; fail=1; }
 [ $fail = 0 ] && echo "check-arm64: all suites passed under $("$qemu" --version | head -n 1)" ||
   { echo "check-arm64: FAILED"; exit 1; }
