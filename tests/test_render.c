@@ -938,6 +938,109 @@ START_TEST(packets_equal_ray_by_ray)
 }
 END_TEST
 
+/* The box kernels (box_front_lanes, box_back_lanes) against the scalar halves lane by lane:
+ * camera rays from all around the box at every face, weights from the cutoff up, the light
+ * from the packet query, reflections of any radiance and fog of any transmittance. */
+START_TEST(box_lanes_equal_scalar)
+{
+    tn__isa run[TN__ISA_COUNT], notrun[TN__ISA_COUNT];
+    int nnot, nv = fog_variants(run, notrun, &nnot), v;
+    tn_render_params *p = small_params();
+    tn_render_scene *s;
+    unsigned compared = 0, traced = 0, done = 0, rep, i;
+    ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+    for (v = 0; v < nv; v++) {
+        tn__camera cam;
+        tn__tracer t;
+        tn__fog_kern kern;
+        if (run[v] == TN__ISA_SCALAR)
+            continue;
+        tracer_for(s, p, run[v], &cam, &t, &kern);
+        for (rep = 0; rep < 400; rep++) {
+            RTC_ALIGN(64) int valid[16];
+            struct RTCRayHit16 rh;
+            tn__prelit pre[16];
+            tn__box_lanes bl;
+            v3 eye, dirs[16];
+            float w[16], tr[16], rr[16], rg[16], rb[16], cr[16], cg[16], cb[16];
+            unsigned cand = 0, got;
+            /* an eye outside the box (sometimes below its top, sometimes high above) */
+            do
+                eye = v3_make(frand(-14.0f, 14.0f), frand(0.2f, 16.0f), frand(-14.0f, 14.0f));
+            while (fabsf(eye.x) < 2.5f && fabsf(eye.z) < 2.5f);
+            for (i = 0; i < 16; i++) {
+                v3 at = v3_make(frand(-2.2f, 2.2f), frand(-0.2f, 7.2f), frand(-2.2f, 2.2f));
+                dirs[i] = v3_norm(v3_sub(at, eye));
+                valid[i] = -1;
+                rh.ray.org_x[i] = eye.x;
+                rh.ray.org_y[i] = eye.y;
+                rh.ray.org_z[i] = eye.z;
+                rh.ray.dir_x[i] = dirs[i].x;
+                rh.ray.dir_y[i] = dirs[i].y;
+                rh.ray.dir_z[i] = dirs[i].z;
+                rh.ray.tnear[i] = 0.0f;
+                rh.ray.tfar[i] = INFINITY;
+                rh.ray.time[i] = 0.0f;
+                rh.ray.mask[i] = 0xFFFFFFFFu;
+                rh.ray.id[i] = i;
+                rh.ray.flags[i] = 0;
+                rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+                w[i] = i % 4 == 0 ? 1.0f : frand(0.0f, 1.0f);
+                tr[i] = i % 3 == 0 ? 1.0f : frand(0.004f, 1.0f);
+                rr[i] = frand(0.0f, 2.0f);
+                rg[i] = frand(0.0f, 2.0f);
+                rb[i] = frand(0.0f, 2.0f);
+            }
+            rtcIntersect16(valid, s->all, &t.ictx, &rh);
+            tn__prelight16(&t, eye, dirs, &rh, valid, pre);
+            for (i = 0; i < 16; i++)
+                if (rh.hit.geomID[i] == OBJ_BOX)
+                    cand |= 1u << i;
+            got = t.shade->box_front_lanes(&t, eye, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z,
+                                           rh.ray.tfar, rh.hit.primID, w, cand, pre, &bl);
+            /* every box lane is the kernel's: lit ones have the packet's light */
+            ck_assert_uint_eq(got, cand);
+            t.shade->box_back_lanes(&bl, got, rr, rg, rb, tr, cr, cg, cb);
+            for (i = 0; i < 16; i++) {
+                tn__box_lane_out want;
+                v3 ph;
+                if (!(got >> i & 1u))
+                    continue;
+                ph = v3_madd(eye, dirs[i], rh.ray.tfar[i]);
+                tn__box_lane(&t, ph, dirs[i], rh.hit.primID[i], w[i], &pre[i],
+                             v3_make(rr[i], rg[i], rb[i]), tr[i], &want);
+                ck_assert_msg(want.trace == (int)(bl.trace >> i & 1u),
+                              "%s: box lane %u: traced %u, scalar %d", tn__isa_name(run[v]), i,
+                              bl.trace >> i & 1u, want.trace);
+                if (want.trace) {
+                    ck_assert_msg(same_v3(want.o, v3_make(bl.o[0][i], bl.o[1][i], bl.o[2][i])) &&
+                                      same_v3(want.r, v3_make(bl.r[0][i], bl.r[1][i], bl.r[2][i])) &&
+                                      same_f(want.w, bl.w[i]),
+                                  "%s: box lane %u: the reflected ray differs",
+                                  tn__isa_name(run[v]), i);
+                    traced++;
+                }
+                done += bl.done >> i & 1u;
+                ck_assert_msg(same_v3(want.c, v3_make(cr[i], cg[i], cb[i])),
+                              "%s: box lane %u (face %u): %.9g %.9g %.9g, scalar %.9g %.9g %.9g",
+                              tn__isa_name(run[v]), i, rh.hit.primID[i] / 2u, (double)cr[i],
+                              (double)cg[i], (double)cb[i], (double)want.c.x, (double)want.c.y,
+                              (double)want.c.z);
+                compared++;
+            }
+        }
+    }
+    if (nv > 1)
+        ck_assert_msg(compared > 1000 && traced > 100 && done > 10,
+                      "too few box lanes compared: %u (traced %u, all rust %u)", compared, traced,
+                      done);
+    tn_render_scene_free(s);
+    tn_render_params_free(p);
+    report_variants("box kernels");
+}
+END_TEST
+
 /* tn__tile_albedo16 against tn__tile_albedo point by point: footprints from none (the sharp
  * grout test) to many tiles, points on and near tile edges and far out. */
 START_TEST(tile_albedo16_equals_points)
@@ -1211,6 +1314,7 @@ static Suite *suite(void)
     tcase_add_test(r, step_scales_the_work_and_key_changes_the_fog);
     tcase_add_test(r, render_reports_progress);
     tcase_add_test(r, packets_equal_ray_by_ray);
+    tcase_add_test(r, box_lanes_equal_scalar);
     tcase_add_test(r, tile_albedo16_equals_points);
     tcase_add_test(r, rust_bake_equal_across_variants);
     tcase_add_test(r, frames_equal_across_variants_and_threads);

@@ -12,16 +12,13 @@
 #define MAX_DEPTH 8
 #define CUTOFF TN__CUTOFF
 #define TAU_STOP 6.9f          /* transmittance under 1/1000: the rest is hidden */
-#define EPS 1e-3f              /* origin offset off surfaces */
+#define EPS TN__EPS
 #define GLASS_IOR 1.4f
 #define GOLDEN 0.618034f
 
 static const v3 GLASS_ABSORB = {0.30f, 0.06f, 0.14f}; /* Beer: per unit inside the crystal */
 static const v3 GLASS_SHADOW = {0.50f, 0.72f, 0.66f};
-static const v3 STEEL = {0.56f, 0.57f, 0.58f}; /* normal-incidence reflectance of the metal */
-
-static const float BOX_N[BOX_FACES][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 0, 1},
-                                          {0, 0, -1}, {0, 1, 0},  {0, -1, 0}};
+#define BOX_N TN__BOX_N
 
 static void to3(v3 a, float f[3])
 {
@@ -211,7 +208,7 @@ typedef struct box_hit {
 static void box_front(tn__tracer *t, v3 p, v3 d, int face, int depth, float weight, float jit,
                       box_hit *b)
 {
-    const v3 rust_dark = {0.17f, 0.06f, 0.025f}, rust_bright = {0.52f, 0.23f, 0.07f};
+    const v3 rust_dark = RUST_DARK, rust_bright = RUST_BRIGHT;
     float field, cosi, m, m5;
     b->n = hit_normal(t->sc, OBJ_BOX, 2u * (unsigned)face, d);
     field = tn__rust_at(t->sc, face, p);
@@ -393,44 +390,81 @@ const tn__shade_ops *tn__shade_ops_for(tn__isa isa)
     }
 }
 
+void tn__box_lane(tn__tracer *t, v3 p, v3 d, unsigned prim, float w, const tn__prelit *pre,
+                  v3 refl, float tr, tn__box_lane_out *out)
+{
+    box_hit b;
+    v3 surf;
+    t->pre = pre && pre->valid ? pre : NULL;
+    box_front(t, p, d, (int)(prim / 2u), 0, w, 0.5f, &b);
+    t->pre = NULL;
+    out->trace = b.trace;
+    out->o = v3_madd(p, b.n, EPS);
+    out->r = b.r;
+    out->w = b.w;
+    surf = box_back(t, &b, 0, refl);
+    out->c = v3_add(v3_scale(surf, tr), v3_scale(FOG_COL, 1.0f - tr));
+}
+
 unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *valid,
                    const float *jit, const tn__prelit pre[16], const float *tau, v3 out[16])
 {
     box_hit b[16];
+    tn__box_lanes bl; /* the lanes of `fast`: the halves by the variant's kernels */
     tn__prelit rpre[16];
-    float rw[16], fr[16], fg[16], fb[16];
-    unsigned on_floor = 0, on_sky = 0;
+    float rw[16], fr[16], fg[16], fb[16], cr[16], cg[16], cb[16], wt[16];
+    unsigned on_floor = 0, on_sky = 0, fast = 0, hidden = 0;
     float tr[16], j2[16], ro[3][16], rd[3][16], rth[16], rtau[16];
     unsigned rgeom[16], rprim[16], i, mask = 0, refl = 0;
     for (i = 0; i < 16; i++) {
         /* shade_ray of the camera ray up to the box's reflected ray, as tn__trace_hit runs it */
-        const v3 d = v3_make(rh->ray.dir_x[i], rh->ray.dir_y[i], rh->ray.dir_z[i]);
-        const float th = rh->ray.tfar[i];
-        v3 p;
+        tr[i] = 1.0f;
+        wt[i] = 1.0f;
+        j2[i] = 0.0f;
         if (!valid[i] || rh->hit.geomID[i] != OBJ_BOX)
             continue;
         mask |= 1u << i;
-        b[i].trace = 0;
-        tr[i] = 1.0f;
         if (t->fog_on) {
             tr[i] = expf(-tau[i]);
             if (tr[i] * 1.0f < CUTOFF) {
-                b[i].done = -1; /* hidden by the fog */
+                hidden |= 1u << i; /* hidden by the fog */
                 continue;
             }
         }
-        p = v3_madd(eye, d, th);
+        wt[i] = 1.0f * tr[i];
         j2[i] = jit[i] + GOLDEN;
         if (j2[i] >= 1.0f)
             j2[i] -= 1.0f;
-        t->pre = pre[i].valid ? &pre[i] : NULL;
-        box_front(t, p, d, (int)(rh->hit.primID[i] / 2u), 0, 1.0f * tr[i], j2[i], &b[i]);
-        t->pre = NULL;
-        if (b[i].trace) { /* trace_ray's ray, queried below with the packet's others */
-            v3 o = v3_madd(p, b[i].n, EPS);
-            ro[0][i] = o.x, ro[1][i] = o.y, ro[2][i] = o.z;
-            rd[0][i] = b[i].r.x, rd[1][i] = b[i].r.y, rd[2][i] = b[i].r.z;
-            refl |= 1u << i;
+    }
+    if (!mask)
+        return 0;
+    if (t->shade && !(t->fog_on && t->fog_shadows) && mask & ~hidden)
+        fast = t->shade->box_front_lanes(t, eye, rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z,
+                                         rh->ray.tfar, rh->hit.primID, wt, mask & ~hidden, pre,
+                                         &bl);
+    for (i = 0; i < 16; i++) {
+        if (!((mask & ~hidden) >> i & 1u))
+            continue;
+        if (fast >> i & 1u) {
+            if (bl.trace >> i & 1u) { /* trace_ray's ray, queried below with the packet's others */
+                ro[0][i] = bl.o[0][i], ro[1][i] = bl.o[1][i], ro[2][i] = bl.o[2][i];
+                rd[0][i] = bl.r[0][i], rd[1][i] = bl.r[1][i], rd[2][i] = bl.r[2][i];
+                rw[i] = bl.w[i];
+                refl |= 1u << i;
+            }
+        } else {
+            const v3 d = v3_make(rh->ray.dir_x[i], rh->ray.dir_y[i], rh->ray.dir_z[i]);
+            const v3 p = v3_madd(eye, d, rh->ray.tfar[i]);
+            t->pre = pre[i].valid ? &pre[i] : NULL;
+            box_front(t, p, d, (int)(rh->hit.primID[i] / 2u), 0, wt[i], j2[i], &b[i]);
+            t->pre = NULL;
+            if (b[i].trace) {
+                v3 o = v3_madd(p, b[i].n, EPS);
+                ro[0][i] = o.x, ro[1][i] = o.y, ro[2][i] = o.z;
+                rd[0][i] = b[i].r.x, rd[1][i] = b[i].r.y, rd[2][i] = b[i].r.z;
+                rw[i] = b[i].w;
+                refl |= 1u << i;
+            }
         }
     }
     if (refl) {
@@ -464,9 +498,12 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
             }
     }
     for (i = 0; i < 16; i++) /* what the unused lanes hold does not matter, but is defined */
-        if (!(refl >> i & 1u))
-            ro[0][i] = ro[1][i] = ro[2][i] = rd[0][i] = rd[1][i] = rth[i] = j2[i] = 0.0f,
-            rd[2][i] = 1.0f;
+        if (!(refl >> i & 1u)) {
+            ro[0][i] = ro[1][i] = ro[2][i] = rd[0][i] = rd[1][i] = rth[i] = 0.0f;
+            rd[2][i] = rw[i] = 1.0f;
+            rgeom[i] = RTC_INVALID_GEOMETRY_ID;
+            rprim[i] = 0;
+        }
     if (refl && t->fog_on) {
         /* the reflections' fog segments, as their shade_ray's fog_tau() would march them */
         float th[16];
@@ -480,14 +517,17 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
          * shade_ray reaches a light_at() there (not hidden by the fog; glass when entering). */
         v3 rdir[16];
         float rtr[16]; /* shade_ray's transmittance (expf stays the scalar libm one) */
-        unsigned want = 0;
+        unsigned want = 0, miss = 0;
         for (i = 0; i < 16; i++) {
             rdir[i] = v3_make(rd[0][i], rd[1][i], rd[2][i]);
-            rw[i] = refl >> i & 1u ? b[i].w : 1.0f;
             rtr[i] = refl >> i & 1u && t->fog_on ? expf(-rtau[i]) : 1.0f;
-            if (!(refl >> i & 1u) || rgeom[i] == RTC_INVALID_GEOMETRY_ID)
+            if (!(refl >> i & 1u))
                 continue;
-            if (t->fog_on && rtr[i] * b[i].w < CUTOFF)
+            if (rgeom[i] == RTC_INVALID_GEOMETRY_ID) {
+                miss |= 1u << i;
+                continue;
+            }
+            if (t->fog_on && rtr[i] * rw[i] < CUTOFF)
                 continue;
             if (rgeom[i] == OBJ_GLASS &&
                 !(v3_dot(rdir[i], v3_make(t->sc->glass_n[rprim[i]][0], t->sc->glass_n[rprim[i]][1],
@@ -496,16 +536,10 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
             want |= 1u << i;
         }
         prelight(t, ro[0], ro[1], ro[2], rdir, rgeom, rprim, rth, want, rpre);
-        {
+        if (miss && t->shade) {
             /* the reflections that miss: their shade_ray 16 at a time */
-            unsigned miss = 0;
-            for (i = 0; i < 16; i++)
-                if (refl >> i & 1u && rgeom[i] == RTC_INVALID_GEOMETRY_ID)
-                    miss |= 1u << i;
-            if (miss && t->shade) {
-                t->shade->sky_lanes(t, rd[0], rd[1], rd[2], rtr, rw, miss, fr, fg, fb);
-                on_sky = miss;
-            }
+            t->shade->sky_lanes(t, rd[0], rd[1], rd[2], rtr, rw, miss, fr, fg, fb);
+            on_sky = miss;
         }
         if (!(t->fog_on && t->fog_shadows)) {
             /* the reflections that hit the floor: their shade_ray 16 at a time */
@@ -525,21 +559,35 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
         v3 c = v3_make(0.0f, 0.0f, 0.0f), surf;
         if (!(mask >> i & 1u))
             continue;
-        if (b[i].done < 0) {
+        if (hidden >> i & 1u) {
             out[i] = v3_scale(FOG_COL, 1.0f - tr[i]);
             continue;
         }
-        t->pre = refl >> i & 1u && rpre[i].valid ? &rpre[i] : pre[i].valid ? &pre[i] : NULL;
         if ((on_floor | on_sky) >> i & 1u)
             c = v3_make(fr[i], fg[i], fb[i]);
-        else if (refl >> i & 1u)
+        else if (refl >> i & 1u) {
+            t->pre = rpre[i].valid ? &rpre[i] : NULL;
             c = shade_ray(t, v3_make(ro[0][i], ro[1][i], ro[2][i]),
-                          v3_make(rd[0][i], rd[1][i], rd[2][i]), 1, b[i].w, 0, j2[i],
+                          v3_make(rd[0][i], rd[1][i], rd[2][i]), 1, rw[i], 0, j2[i],
                           0.0f + rh->ray.tfar[i], rgeom[i], rprim[i], rth[i],
                           t->fog_on ? &rtau[i] : NULL);
+            t->pre = NULL;
+        }
+        if (fast >> i & 1u) {
+            cr[i] = c.x, cg[i] = c.y, cb[i] = c.z;
+            continue;
+        }
         surf = box_back(t, &b[i], 0, c);
-        t->pre = NULL;
         out[i] = v3_add(v3_scale(surf, tr[i]), v3_scale(FOG_COL, 1.0f - tr[i]));
+    }
+    if (fast) {
+        for (i = 0; i < 16; i++)
+            if (!(fast >> i & 1u))
+                cr[i] = cg[i] = cb[i] = 0.0f;
+        t->shade->box_back_lanes(&bl, fast, cr, cg, cb, tr, fr, fg, fb);
+        for (i = 0; i < 16; i++)
+            if (fast >> i & 1u)
+                out[i] = v3_make(fr[i], fg[i], fb[i]);
     }
     return mask;
 }

@@ -11,6 +11,12 @@ static const v3 LIGHT_COL = {1.05f, 1.0f, 0.92f};
 static const v3 AMBIENT = {0.17f, 0.19f, 0.23f};
 static const v3 FOG_COL = {0.80f, 0.82f, 0.86f};
 #define TN__CUTOFF (1.0f / 256.0f) /* contributions below this weight are not traced */
+#define TN__EPS 1e-3f              /* origin offset off surfaces */
+/* The box's outward face normals by face (primID / 2). */
+static const float TN__BOX_N[BOX_FACES][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 0, 1},
+                                              {0, 0, -1}, {0, 1, 0},  {0, -1, 0}};
+static const v3 RUST_DARK = {0.17f, 0.06f, 0.025f}, RUST_BRIGHT = {0.52f, 0.23f, 0.07f};
+static const v3 STEEL = {0.56f, 0.57f, 0.58f}; /* normal-incidence reflectance of the metal */
 
 /* The light's transmission at a camera ray's hit (p, n), found by a packet of shadow rays. */
 typedef struct tn__prelit {
@@ -45,6 +51,20 @@ typedef struct tn__camera {
     tn_u32 rounds;
 } tn__camera;
 
+/* The rusty mirror's two halves (trace.c's box_front and box_back) for 16 camera rays that hit
+ * the box, side by side: what the front half leaves for the back half, per lane. */
+typedef struct tn__box_lanes {
+    float c[3][16];    /* the rust's lit colour */
+    float fres[3][16]; /* the metal's Fresnel reflectance */
+    float r[3][16];    /* the reflected direction */
+    float l[3][16];    /* the unit vector to the light */
+    float o[3][16];    /* the reflected ray's origin */
+    float rust[16], w[16]; /* w: the reflected ray's weight */
+    unsigned done;  /* lanes whose colour is c (all rust) */
+    unsigned trace; /* lanes whose reflection is traced */
+    unsigned lit;   /* lanes whose light is not black */
+} tn__box_lanes;
+
 /* One variant's packet kernels (lib/fog/kern/shade_k.c), each equal lane by lane, bit for bit,
  * to the ray-by-ray path (the scalar variant, which has none). */
 typedef struct tn__shade_ops {
@@ -67,6 +87,20 @@ typedef struct tn__shade_ops {
     void (*sky_lanes)(const tn__tracer *t, const float *dx, const float *dy, const float *dz,
                       const float *tr, const float *w, unsigned mask, float *out_r,
                       float *out_g, float *out_b);
+    /* box_front at depth 0 of camera rays from eye in directions d[i] that hit box primitive
+     * prim[i] at th[i], with weight w[i], for the lanes of cand whose light the packet query
+     * (pre) found or that face away from it: returns those lanes, whose halves go to b (the
+     * masks hold only returned lanes). Not for shadow rays that march the fog. */
+    unsigned (*box_front_lanes)(const tn__tracer *t, v3 eye, const float *dx, const float *dy,
+                                const float *dz, const float *th, const unsigned *prim,
+                                const float *w, unsigned cand, const tn__prelit pre[16],
+                                tn__box_lanes *b);
+    /* box_back at depth 0 with the reflections' radiance refl_r/g/b[i] (used where traced),
+     * then shade_ray's fog blend with transmittance tr[i], for the lanes of mask (others of
+     * out untouched). */
+    void (*box_back_lanes)(const tn__box_lanes *b, unsigned mask, const float *refl_r,
+                           const float *refl_g, const float *refl_b, const float *tr,
+                           float *out_r, float *out_g, float *out_b);
     /* tn__tile_albedo at 16 points with |x|, |z| < 2^20 (channels in r, g, b). */
     void (*tile_albedo16)(tn_core_key key, tn_u32 rounds, const float *x, const float *z,
                           const float *footprint, float *r, float *g, float *b);
@@ -139,6 +173,18 @@ unsigned tn__floor16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const 
  * variant's kernels. */
 unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const int *valid,
                    const float *jit, const tn__prelit pre[16], const float *tau, v3 out[16]);
+
+/* The scalar halves that box_front_lanes and box_back_lanes equal, for one camera ray's box hit
+ * p (primitive prim, direction d, weight w, light pre as for tn__trace_hit): whether its
+ * reflection is traced, its origin, direction and weight, and the colour with the reflection's
+ * radiance refl, blended with the fog's transmittance tr. For the tests. */
+typedef struct tn__box_lane_out {
+    int trace;
+    v3 o, r, c;
+    float w;
+} tn__box_lane_out;
+void tn__box_lane(tn__tracer *t, v3 p, v3 d, unsigned prim, float w, const tn__prelit *pre,
+                  v3 refl, float tr, tn__box_lane_out *out);
 
 /* The camera rays of a packet that miss: (out_r, out_g, out_b)[i] is what tn__trace_hit gives
  * for lane i, bit for bit, for the lanes of the returned mask (none for the scalar variant);

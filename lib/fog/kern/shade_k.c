@@ -274,6 +274,186 @@ static void TN_V(sky_lanes)(const tn__tracer *t, const float *dxv, const float *
     put_lanes(mask, cr, cg, cb, out_r, out_g, out_b);
 }
 
+/* ---- the rusty mirror --------------------------------------------------------------------- */
+
+/* tn__rust_at for the lanes' points p on faces face[i] (the hidden bottom: 1): the texel
+ * coordinates as vectors, the four texels lane by lane. */
+INLINE tn_fv rust_at(const struct tn_render_scene *sc, const int32_t *face, int h, tn_fv px,
+                     tn_fv py, tn_fv pz)
+{
+    float u0[TN_FL], v0[TN_FL], wm1[TN_FL], hm1[TN_FL], t00[TN_FL], t01[TN_FL], t10[TN_FL];
+    float t11[TN_FL];
+    int32_t wi[TN_FL], hi[TN_FL], fa[TN_FL], i0a[TN_FL], i1a[TN_FL], j0a[TN_FL], j1a[TN_FL];
+    const float res = (float)sc->tex_res;
+    tn_fv u, v, fi, fj, a, b, top, bot;
+    tn_fi f, i0, j0, i1, j1;
+    int i;
+    for (i = 0; i < TN_FL; i++) {
+        const int fc = face[h * TN_FL + i] < RUST_FACES ? face[h * TN_FL + i] : 0;
+        const tn__tex *tx = &sc->rust[fc];
+        fa[i] = face[h * TN_FL + i];
+        u0[i] = tx->u0;
+        v0[i] = tx->v0;
+        wi[i] = tx->w;
+        hi[i] = tx->h;
+        wm1[i] = (float)(tx->w - 1);
+        hm1[i] = (float)(tx->h - 1);
+    }
+    f = tn_fldi(fa);
+    /* face_uv */
+    u = tn_fself(f < 2, pz, px);
+    v = tn_fself(f < 4, py, pz);
+    fi = (u - tn_fldf(u0)) * res - 0.5f;
+    fj = (v - tn_fldf(v0)) * res - 0.5f;
+    /* lanes without a hit (NaN) read texel 0; their value is of no use */
+    fi = tn_fself(fi != fi, tn_fsplat(0.0f), fi);
+    fj = tn_fself(fj != fj, tn_fsplat(0.0f), fj);
+    fi = tn_fself(fi < 0.0f, tn_fsplat(0.0f), tn_fself(fi > tn_fldf(wm1), tn_fldf(wm1), fi));
+    fj = tn_fself(fj < 0.0f, tn_fsplat(0.0f), tn_fself(fj > tn_fldf(hm1), tn_fldf(hm1), fj));
+    i0 = tn_fcvti(fi);
+    j0 = tn_fcvti(fj);
+    i1 = tn_fseli(i0 + 1 < tn_fldi(wi), i0 + 1, i0);
+    j1 = tn_fseli(j0 + 1 < tn_fldi(hi), j0 + 1, j0);
+    a = fi - tn_fcvt(i0);
+    b = fj - tn_fcvt(j0);
+    tn_fsti(i0a, i0);
+    tn_fsti(i1a, i1);
+    tn_fsti(j0a, j0);
+    tn_fsti(j1a, j1);
+    for (i = 0; i < TN_FL; i++) {
+        const int fc = fa[i] < RUST_FACES ? fa[i] : 0;
+        const tn__tex *tx = &sc->rust[fc];
+        const float *r0 = tx->v + (size_t)j0a[i] * (size_t)tx->w;
+        const float *r1 = tx->v + (size_t)j1a[i] * (size_t)tx->w;
+        t00[i] = r0[i0a[i]];
+        t01[i] = r0[i1a[i]];
+        t10[i] = r1[i0a[i]];
+        t11[i] = r1[i1a[i]];
+    }
+    top = tn_fldf(t00) + a * (tn_fldf(t01) - tn_fldf(t00));
+    bot = tn_fldf(t10) + a * (tn_fldf(t11) - tn_fldf(t10));
+    return tn_fself(f >= RUST_FACES, tn_fsplat(1.0f), top + b * (bot - top));
+}
+
+static unsigned TN_V(box_front_lanes)(const tn__tracer *t, v3 eye, const float *dxv,
+                                      const float *dyv, const float *dzv, const float *thv,
+                                      const unsigned *prim, const float *wv, unsigned cand,
+                                      const tn__prelit pre[16], tn__box_lanes *bl)
+{
+    float nxa[16], nya[16], nza[16], vr[16], vg[16], vb[16];
+    int32_t face[16];
+    unsigned i, mask = 0, pok = 0;
+    int h;
+    bl->done = bl->trace = bl->lit = 0;
+    for (i = 0; i < 16; i++) {
+        const unsigned fc = cand >> i & 1u ? prim[i] / 2u : 0u;
+        face[i] = (int32_t)fc;
+        nxa[i] = TN__BOX_N[fc][0];
+        nya[i] = TN__BOX_N[fc][1];
+        nza[i] = TN__BOX_N[fc][2];
+        pok |= (unsigned)(pre[i].valid != 0) << i;
+        vr[i] = pre[i].vis.x;
+        vg[i] = pre[i].vis.y;
+        vb[i] = pre[i].vis.z;
+    }
+    for (h = 0; h < TN_FNB; h++) {
+        const tn_fv dx = vload(dxv, h), dy = vload(dyv, h), dz = vload(dzv, h);
+        const tn_fv th = vload(thv, h), nx = vload(nxa, h), ny = vload(nya, h);
+        const tn_fv nz = vload(nza, h), zero = tn_fsplat(0.0f);
+        /* shade_ray's hit */
+        const tn_fv px = eye.x + dx * th, py = eye.y + dy * th, pz = eye.z + dz * th;
+        const tn_fv field = rust_at(t->sc, face, h, px, py, pz);
+        const tn_fv rust = smoothstepv(0.03f, 0.11f,
+                                       field + 0.22f * (1.0f - py * (1.0f / 7.0f)) - 0.12f);
+        const tn_fv dn = dx * nx + dy * ny + dz * nz, cosi = -dn, s = -2.0f * dn;
+        const tn_fv rx = dx + nx * s, ry = dy + ny * s, rz = dz + nz * s;
+        /* light_at: shadow_ray, then the packet's occlusion */
+        const tn_fv tx = LIGHT_POS.x - px, ty = LIGHT_POS.y - py, tz = LIGHT_POS.z - pz;
+        const tn_fv dl = tn_fsqrt(tx * tx + ty * ty + tz * tz), inv = 1.0f / dl;
+        const tn_fv lx = tx * inv, ly = ty * inv, lz = tz * inv;
+        const tn_fv ndl = nx * lx + ny * ly + nz * lz;
+        const tn_fi dark = ndl <= 0.0f;
+        const tn_fv lr = tn_fself(dark, zero, LIGHT_COL.x * vload(vr, h) * ndl);
+        const tn_fv lg = tn_fself(dark, zero, LIGHT_COL.y * vload(vg, h) * ndl);
+        const tn_fv lb = tn_fself(dark, zero, LIGHT_COL.z * vload(vb, h) * ndl);
+        const tn_fv k = clampv(0.5f + 2.0f * (field - 0.1f), 0.0f, 1.0f);
+        const tn_fv m = 1.0f - clampv(cosi, 0.0f, 1.0f), m5 = m * m * m * m * m;
+        const tn_fv dull = 1.0f - 0.35f * smoothstepv(-0.1f, 0.1f, field);
+        const tn_fv fr = (STEEL.x + (1.0f - STEEL.x) * m5) * dull;
+        const tn_fv fg = (STEEL.y + (1.0f - STEEL.y) * m5) * dull;
+        const tn_fv fb = (STEEL.z + (1.0f - STEEL.z) * m5) * dull;
+        const tn_fv w = vload(wv, h) * (1.0f - rust) * fr;
+        const int o = h * TN_FL;
+        /* the lanes light_at would query the light for itself are not these kernel's */
+        mask |= tn_fbits(dark) << o;
+        tn_fstf(bl->c[0] + o, (RUST_DARK.x + (RUST_BRIGHT.x - RUST_DARK.x) * k) * (AMBIENT.x + lr));
+        tn_fstf(bl->c[1] + o, (RUST_DARK.y + (RUST_BRIGHT.y - RUST_DARK.y) * k) * (AMBIENT.y + lg));
+        tn_fstf(bl->c[2] + o, (RUST_DARK.z + (RUST_BRIGHT.z - RUST_DARK.z) * k) * (AMBIENT.z + lb));
+        tn_fstf(bl->fres[0] + o, fr);
+        tn_fstf(bl->fres[1] + o, fg);
+        tn_fstf(bl->fres[2] + o, fb);
+        tn_fstf(bl->r[0] + o, rx);
+        tn_fstf(bl->r[1] + o, ry);
+        tn_fstf(bl->r[2] + o, rz);
+        tn_fstf(bl->l[0] + o, lx);
+        tn_fstf(bl->l[1] + o, ly);
+        tn_fstf(bl->l[2] + o, lz);
+        tn_fstf(bl->o[0] + o, px + nx * TN__EPS);
+        tn_fstf(bl->o[1] + o, py + ny * TN__EPS);
+        tn_fstf(bl->o[2] + o, pz + nz * TN__EPS);
+        tn_fstf(bl->rust + o, rust);
+        tn_fstf(bl->w + o, w);
+        bl->done |= tn_fbits(rust >= 1.0f) << o;
+        bl->trace |= tn_fbits(w > TN__CUTOFF) << o;
+        bl->lit |= tn_fbits(lr + lg + lb > 0.0f) << o;
+    }
+    mask = (mask | pok) & cand;
+    bl->done &= mask;
+    bl->trace &= mask & ~bl->done;
+    bl->lit &= mask;
+    return mask;
+}
+
+static void TN_V(box_back_lanes)(const tn__box_lanes *bl, unsigned mask, const float *refl_r,
+                                 const float *refl_g, const float *refl_b, const float *trv,
+                                 float *out_r, float *out_g, float *out_b)
+{
+    float cr[16], cg[16], cb[16];
+    int h;
+    for (h = 0; h < TN_FNB; h++) {
+        const int o = h * TN_FL;
+        const tn_fv zero = tn_fsplat(0.0f), tr = vload(trv, h), f = 1.0f - tr;
+        const tn_fv fr = vload(bl->fres[0], h), fg = vload(bl->fres[1], h);
+        const tn_fv fb = vload(bl->fres[2], h), rust = vload(bl->rust, h);
+        const tn_fv spec = vload(bl->r[0], h) * vload(bl->l[0], h) +
+                           vload(bl->r[1], h) * vload(bl->l[1], h) +
+                           vload(bl->r[2], h) * vload(bl->l[2], h);
+        const tn_fv s2 = spec * spec, s8 = s2 * s2 * s2 * s2;
+        const tn_fv s64 = s8 * s8 * s8 * s8 * s8 * s8 * s8 * s8, g = 3.0f * s64;
+        const tn_fi trace = tn_fspliti((int32_t)(bl->trace >> o)) & (tn_fspliti(1) << tn_fiota());
+        const tn_fi lit = tn_fspliti((int32_t)(bl->lit >> o)) & (tn_fspliti(1) << tn_fiota());
+        const tn_fi done = tn_fspliti((int32_t)(bl->done >> o)) & (tn_fspliti(1) << tn_fiota());
+        const tn_fi glint = (spec > 0.0f) & (lit != 0);
+        tn_fv mr = tn_fself(trace != 0, fr * vload(refl_r, h), zero);
+        tn_fv mg = tn_fself(trace != 0, fg * vload(refl_g, h), zero);
+        tn_fv mb = tn_fself(trace != 0, fb * vload(refl_b, h), zero);
+        tn_fv sr, sg, sb;
+        mr = tn_fself(glint, mr + fr * LIGHT_COL.x * g, mr);
+        mg = tn_fself(glint, mg + fg * LIGHT_COL.y * g, mg);
+        mb = tn_fself(glint, mb + fb * LIGHT_COL.z * g, mb);
+        sr = vload(bl->c[0], h);
+        sg = vload(bl->c[1], h);
+        sb = vload(bl->c[2], h);
+        sr = tn_fself(done != 0, sr, mr + (sr - mr) * rust);
+        sg = tn_fself(done != 0, sg, mg + (sg - mg) * rust);
+        sb = tn_fself(done != 0, sb, mb + (sb - mb) * rust);
+        tn_fstf(cr + o, sr * tr + FOG_COL.x * f);
+        tn_fstf(cg + o, sg * tr + FOG_COL.y * f);
+        tn_fstf(cb + o, sb * tr + FOG_COL.z * f);
+    }
+    put_lanes(mask, cr, cg, cb, out_r, out_g, out_b);
+}
+
 /* ---- the rust ----------------------------------------------------------------------------- */
 
 /* Scalar code, compiled for the variant's instruction set (floorf becomes one instruction
@@ -287,6 +467,7 @@ static void TN_V(rust_row)(float *out, int w, int face, float u0, float v, float
 }
 
 const tn__shade_ops TN_V(tn__shade_ops) = {
-    TN_VARIANT_ISA,         TN_V(camera16),  TN_V(floor_lanes),
-    TN_V(sky_lanes),        TN_V(tile_albedo16), TN_V(rust_row),
+    TN_VARIANT_ISA,        TN_V(camera16),        TN_V(floor_lanes),
+    TN_V(sky_lanes),       TN_V(box_front_lanes), TN_V(box_back_lanes),
+    TN_V(tile_albedo16),   TN_V(rust_row),
 };
