@@ -157,6 +157,7 @@ static void render_tile(void *ctx, size_t task)
     const float inv_spp = 1.0f / (float)p->spp;
     const int need_jit = p->fog && p->jitter;
     uint32_t bx, by, k, i;
+    float tile[TILE][TILE][3]; /* the tile's pixels */
     rtcInitIntersectContext(&t.ictx);
     t.rays = t.steps = 0;
     t.tiles.valid = 0;
@@ -199,7 +200,7 @@ static void render_tile(void *ctx, size_t task)
             }
             for (i = 0; i < 16; i++) {
                 if (valid[i]) {
-                    float *o = j->rgb + 3u * ((uint64_t)(by + (i >> 2)) * p->width + bx + (i & 3u));
+                    float *o = tile[by - y0 + (i >> 2)][bx - x0 + (i & 3u)];
                     o[0] = acc[i].x * inv_spp;
                     o[1] = acc[i].y * inv_spp;
                     o[2] = acc[i].z * inv_spp;
@@ -207,6 +208,9 @@ static void render_tile(void *ctx, size_t task)
             }
         }
     }
+    for (by = y0; by < y1; by++) /* whole rows at once: the image is far larger than a cache */
+        memcpy(j->rgb + 3u * ((uint64_t)by * p->width + x0), tile[by - y0],
+               sizeof(float) * 3u * (x1 - x0));
     j->rays[task] = t.rays;
     j->steps[task] = t.steps;
     tn__prog_add(j->prog, (uint64_t)(x1 - x0) * (y1 - y0));

@@ -648,6 +648,8 @@ unsigned tn__floor16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const 
         if (valid[i] && rh->hit.geomID[i] == OBJ_FLOOR)
             cand |= 1u << i;
     }
+    if (!cand)
+        return 0;
     if (t->fog_on)
         for (i = 0; i < 16; i++) /* expf stays the scalar libm one */
             if (cand >> i & 1u)
