@@ -146,25 +146,50 @@ static v3 occlusion(tn__tracer *t, v3 o, v3 l, float dist)
     return v3_make(1.0f, 1.0f, 1.0f);
 }
 
+/* light_at in two halves, so that the shadow rays of many points can go in packets: what is
+ * asked of the light at p (normal n), then, with vis found, the light. */
+typedef struct light_q {
+    v3 o, l, vis; /* the shadow ray; vis: the occlusion, when asked or known */
+    float dist, ndl;
+    int ask; /* the occlusion is to be queried */
+    int dark; /* p faces away: black */
+} light_q;
+
+static void light_ask(const tn__tracer *t, v3 p, v3 n, light_q *q)
+{
+    shadow_ray(p, n, &q->o, &q->l, &q->dist);
+    q->ndl = v3_dot(n, q->l);
+    q->dark = q->ndl <= 0.0f;
+    q->ask = 0;
+    if (q->dark)
+        return;
+    if (t->pre && t->pre->p.x == p.x && t->pre->p.y == p.y && t->pre->p.z == p.z &&
+        t->pre->n.x == n.x && t->pre->n.y == n.y && t->pre->n.z == n.z)
+        q->vis = t->pre->vis;
+    else
+        q->ask = 1;
+}
+
+static v3 light_value(tn__tracer *t, const light_q *q, float jit)
+{
+    v3 vis = q->vis;
+    if (q->dark)
+        return v3_make(0.0f, 0.0f, 0.0f);
+    if (vis.x + vis.y + vis.z > 0.0f && t->fog_on && t->fog_shadows)
+        vis = v3_scale(vis, expf(-fog_tau(t, q->o, q->l, 0.0f, q->dist, jit)));
+    return v3_scale(v3_mul(LIGHT_COL, vis), q->ndl);
+}
+
 /* Light reaching p (normal n): shadow rays ignore the fog unless fog_shadows. The occlusion of
  * a camera ray's hit comes from the packet query when it was made for this very point. */
 static v3 light_at(tn__tracer *t, v3 p, v3 n, v3 *l_out, float jit)
 {
-    v3 l, o, vis;
-    float dist, ndl;
-    shadow_ray(p, n, &o, &l, &dist);
-    *l_out = l;
-    ndl = v3_dot(n, l);
-    if (ndl <= 0.0f)
-        return v3_make(0.0f, 0.0f, 0.0f);
-    if (t->pre && t->pre->p.x == p.x && t->pre->p.y == p.y && t->pre->p.z == p.z &&
-        t->pre->n.x == n.x && t->pre->n.y == n.y && t->pre->n.z == n.z)
-        vis = t->pre->vis;
-    else
-        vis = occlusion(t, o, l, dist);
-    if (vis.x + vis.y + vis.z > 0.0f && t->fog_on && t->fog_shadows)
-        vis = v3_scale(vis, expf(-fog_tau(t, o, l, 0.0f, dist, jit)));
-    return v3_scale(v3_mul(LIGHT_COL, vis), ndl);
+    light_q q;
+    light_ask(t, p, n, &q);
+    *l_out = q.l;
+    if (q.ask)
+        q.vis = occlusion(t, q.o, q.l, q.dist);
+    return light_value(t, &q, jit);
 }
 
 static v3 trace_ray(tn__tracer *t, v3 o, v3 d, int depth, float weight, int inside, float jit,
@@ -188,12 +213,18 @@ static v3 hit_normal(const struct tn_render_scene *sc, unsigned geom, unsigned p
     return v3_dot(d, n) < 0.0f ? n : v3_scale(n, -1.0f);
 }
 
+/* The floor's albedo at p, seen from direction d after a path of dist. */
+static v3 floor_albedo(tn__tracer *t, v3 p, v3 d, float dist)
+{
+    float cosv = fabsf(d.y) > 0.15f ? fabsf(d.y) : 0.15f;
+    float foot = dist * t->pix_angle / sqrtf(cosv);
+    return tn__tile_albedo(t->tile_key, t->rounds, p.x, p.z, foot, &t->tiles);
+}
+
 static v3 shade_floor(tn__tracer *t, v3 p, v3 d, float dist, float jit)
 {
     v3 n = hit_normal(t->sc, OBJ_FLOOR, 0, d), l;
-    float cosv = fabsf(d.y) > 0.15f ? fabsf(d.y) : 0.15f;
-    float foot = dist * t->pix_angle / sqrtf(cosv);
-    v3 alb = tn__tile_albedo(t->tile_key, t->rounds, p.x, p.z, foot, &t->tiles);
+    v3 alb = floor_albedo(t, p, d, dist);
     return v3_mul(alb, v3_add(AMBIENT, light_at(t, p, n, &l, jit)));
 }
 
@@ -205,7 +236,8 @@ typedef struct box_hit {
     int done, trace; /* done: c is the colour (all rust); trace: the reflection is traced */
 } box_hit;
 
-static void box_front(tn__tracer *t, v3 p, v3 d, int face, int depth, float weight, float jit,
+/* box_front without the light: b->c is the rust's colour, unlit (box_lit lights it). */
+static void box_unlit(const tn__tracer *t, v3 p, v3 d, int face, int depth, float weight,
                       box_hit *b)
 {
     const v3 rust_dark = RUST_DARK, rust_bright = RUST_BRIGHT;
@@ -215,9 +247,7 @@ static void box_front(tn__tracer *t, v3 p, v3 d, int face, int depth, float weig
     b->rust = smoothstepf(0.03f, 0.11f, field + 0.22f * (1.0f - p.y * (1.0f / 7.0f)) - 0.12f);
     cosi = -v3_dot(d, b->n);
     b->r = reflect(d, b->n);
-    b->lit = light_at(t, p, b->n, &b->l, jit);
     b->c = v3_lerp(rust_dark, rust_bright, clampf(0.5f + 2.0f * (field - 0.1f), 0.0f, 1.0f));
-    b->c = v3_mul(b->c, v3_add(AMBIENT, b->lit));
     b->done = b->rust >= 1.0f;
     b->trace = 0;
     if (b->done)
@@ -229,6 +259,23 @@ static void box_front(tn__tracer *t, v3 p, v3 d, int face, int depth, float weig
     b->fres = v3_scale(b->fres, 1.0f - 0.35f * smoothstepf(-0.1f, 0.1f, field));
     b->w = weight * (1.0f - b->rust) * b->fres.x;
     b->trace = depth + 1 < MAX_DEPTH && b->w > CUTOFF;
+}
+
+/* The light lit (direction l) at the box hit of b. */
+static void box_lit(box_hit *b, v3 lit, v3 l)
+{
+    b->lit = lit;
+    b->l = l;
+    b->c = v3_mul(b->c, v3_add(AMBIENT, b->lit));
+}
+
+static void box_front(tn__tracer *t, v3 p, v3 d, int face, int depth, float weight, float jit,
+                      box_hit *b)
+{
+    v3 l, lit;
+    box_unlit(t, p, d, face, depth, weight, b);
+    lit = light_at(t, p, b->n, &l, jit);
+    box_lit(b, lit, l);
 }
 
 /* refl: the reflected ray's radiance, when b->trace. */
@@ -260,15 +307,22 @@ static v3 shade_box(tn__tracer *t, v3 p, v3 d, int face, int depth, float weight
     return box_back(t, &b, depth, refl);
 }
 
-static v3 shade_glass(tn__tracer *t, v3 p, v3 d, unsigned prim, int depth, float weight,
-                      float jit, float dist)
+/* The crystal at a hit: its shading normal, the Fresnel reflectance f and the reflected and
+ * refracted directions (both the reflection under total internal reflection). */
+typedef struct glass_hit {
+    v3 n, refl, refr;
+    float f;
+    int entering;
+} glass_hit;
+
+static void glass_front(const tn__tracer *t, v3 d, unsigned prim, glass_hit *g)
 {
     v3 no = v3_make(t->sc->glass_n[prim][0], t->sc->glass_n[prim][1], t->sc->glass_n[prim][2]);
     int entering = v3_dot(d, no) < 0.0f;
     v3 n = hit_normal(t->sc, OBJ_GLASS, prim, d);
     float n1 = entering ? 1.0f : GLASS_IOR, n2 = entering ? GLASS_IOR : 1.0f, eta = n1 / n2;
     float cosi = -v3_dot(d, n), k = 1.0f - eta * eta * (1.0f - cosi * cosi), f = 1.0f;
-    v3 c = v3_make(0.0f, 0.0f, 0.0f), refl = reflect(d, n), refr = refl;
+    v3 refl = reflect(d, n), refr = refl;
     if (k > 0.0f) { /* exact dielectric Fresnel; otherwise total internal reflection */
         float cost = sqrtf(k);
         float rs = (n1 * cosi - n2 * cost) / (n1 * cosi + n2 * cost);
@@ -276,26 +330,85 @@ static v3 shade_glass(tn__tracer *t, v3 p, v3 d, unsigned prim, int depth, float
         f = 0.5f * (rs * rs + rp * rp);
         refr = v3_norm(v3_add(v3_scale(d, eta), v3_scale(n, eta * cosi - cost)));
     }
-    if (depth + 1 >= MAX_DEPTH) /* out of bounces (light caught by internal reflection) */
-        return sky(t, d);
-    if (weight * f > CUTOFF)
-        c = v3_scale(trace_ray(t, v3_madd(p, n, EPS), refl, depth + 1, weight * f, !entering,
-                               jit, dist),
-                     f);
-    if (f < 1.0f && weight * (1.0f - f) > CUTOFF)
-        c = v3_madd(c,
-                    trace_ray(t, v3_madd(p, n, -EPS), refr, depth + 1, weight * (1.0f - f),
-                              entering, jit, dist),
-                    1.0f - f);
-    if (entering) { /* the light's glint */
-        v3 l, lit = light_at(t, p, n, &l, jit);
-        float s = v3_dot(refl, l);
-        if (s > 0.0f) {
-            float s2 = s * s, s8 = s2 * s2 * s2 * s2, s64 = s8 * s8 * s8 * s8 * s8 * s8 * s8 * s8;
-            c = v3_madd(c, lit, 4.0f * f * s64 * s64);
-        }
+    g->n = n;
+    g->refl = refl;
+    g->refr = refr;
+    g->f = f;
+    g->entering = entering;
+}
+
+/* The light's glint (light lit from direction l) added to c, for a ray entering the crystal. */
+static v3 glass_glint(const glass_hit *g, v3 c, v3 lit, v3 l)
+{
+    float s = v3_dot(g->refl, l);
+    if (s > 0.0f) {
+        float s2 = s * s, s8 = s2 * s2 * s2 * s2, s64 = s8 * s8 * s8 * s8 * s8 * s8 * s8 * s8;
+        c = v3_madd(c, lit, 4.0f * g->f * s64 * s64);
     }
     return c;
+}
+
+static v3 shade_glass(tn__tracer *t, v3 p, v3 d, unsigned prim, int depth, float weight,
+                      float jit, float dist)
+{
+    glass_hit g;
+    v3 c = v3_make(0.0f, 0.0f, 0.0f);
+    glass_front(t, d, prim, &g);
+    if (depth + 1 >= MAX_DEPTH) /* out of bounces (light caught by internal reflection) */
+        return sky(t, d);
+    if (weight * g.f > CUTOFF)
+        c = v3_scale(trace_ray(t, v3_madd(p, g.n, EPS), g.refl, depth + 1, weight * g.f,
+                               !g.entering, jit, dist),
+                     g.f);
+    if (g.f < 1.0f && weight * (1.0f - g.f) > CUTOFF)
+        c = v3_madd(c,
+                    trace_ray(t, v3_madd(p, g.n, -EPS), g.refr, depth + 1, weight * (1.0f - g.f),
+                              g.entering, jit, dist),
+                    1.0f - g.f);
+    if (g.entering) {
+        v3 l, lit = light_at(t, p, g.n, &l, jit);
+        c = glass_glint(&g, c, lit, l);
+    }
+    return c;
+}
+
+/* shade_ray up to its surface: the fog's transmittance *tr over the segment (th made infinite
+ * for a miss), then 1 with the radiance in *res when the fog hides the rest or the ray misses;
+ * else 0 with the hit *p and *jit moved on for the path's later segments. */
+static int ray_start(tn__tracer *t, v3 o, v3 d, float weight, int inside, float *jit,
+                     unsigned geom, float *th, const float *tau, float *tr, v3 *p, v3 *res)
+{
+    *tr = 1.0f;
+    if (geom == RTC_INVALID_GEOMETRY_ID)
+        *th = INFINITY;
+    if (t->fog_on && !inside) {
+        *tr = expf(-(tau ? *tau : fog_tau(t, o, d, 0.0f, *th, *jit)));
+        if (*tr * weight < CUTOFF) {
+            *res = v3_scale(FOG_COL, 1.0f - *tr);
+            return 1;
+        }
+    }
+    if (geom == RTC_INVALID_GEOMETRY_ID) {
+        *res = v3_add(v3_scale(sky(t, d), *tr), v3_scale(FOG_COL, 1.0f - *tr));
+        return 1;
+    }
+    *p = v3_madd(o, d, *th);
+    /* Later segments of this path place their fog samples differently. */
+    *jit += GOLDEN;
+    if (*jit >= 1.0f)
+        *jit -= 1.0f;
+    return 0;
+}
+
+/* shade_ray from the surface's radiance surf on: the crystal's absorption, the fog's blend. */
+static v3 ray_end(v3 surf, int inside, float th, float tr)
+{
+    if (inside) { /* Beer-Lambert absorption over the path inside the crystal */
+        surf.x *= expf(-GLASS_ABSORB.x * th);
+        surf.y *= expf(-GLASS_ABSORB.y * th);
+        surf.z *= expf(-GLASS_ABSORB.z * th);
+    }
+    return v3_add(v3_scale(surf, tr), v3_scale(FOG_COL, 1.0f - tr));
 }
 
 /* A ray whose nearest hit is known (geom RTC_INVALID_GEOMETRY_ID: none): fog over the
@@ -305,21 +418,9 @@ static v3 shade_ray(tn__tracer *t, v3 o, v3 d, int depth, float weight, int insi
                     float dist, unsigned geom, unsigned prim, float th, const float *tau)
 {
     v3 p, surf;
-    float tr = 1.0f;
-    if (geom == RTC_INVALID_GEOMETRY_ID)
-        th = INFINITY;
-    if (t->fog_on && !inside) {
-        tr = expf(-(tau ? *tau : fog_tau(t, o, d, 0.0f, th, jit)));
-        if (tr * weight < CUTOFF)
-            return v3_scale(FOG_COL, 1.0f - tr);
-    }
-    if (geom == RTC_INVALID_GEOMETRY_ID)
-        return v3_add(v3_scale(sky(t, d), tr), v3_scale(FOG_COL, 1.0f - tr));
-    p = v3_madd(o, d, th);
-    /* Later segments of this path place their fog samples differently. */
-    jit += GOLDEN;
-    if (jit >= 1.0f)
-        jit -= 1.0f;
+    float tr;
+    if (ray_start(t, o, d, weight, inside, &jit, geom, &th, tau, &tr, &p, &surf))
+        return surf;
     switch (geom) {
     case OBJ_FLOOR: surf = shade_floor(t, p, d, dist + th, jit); break;
     case OBJ_BOX:
@@ -327,12 +428,7 @@ static v3 shade_ray(tn__tracer *t, v3 o, v3 d, int depth, float weight, int insi
         break;
     default: surf = shade_glass(t, p, d, prim, depth, weight * tr, jit, dist + th); break;
     }
-    if (inside) { /* Beer-Lambert absorption over the path inside the crystal */
-        surf.x *= expf(-GLASS_ABSORB.x * th);
-        surf.y *= expf(-GLASS_ABSORB.y * th);
-        surf.z *= expf(-GLASS_ABSORB.z * th);
-    }
-    return v3_add(v3_scale(surf, tr), v3_scale(FOG_COL, 1.0f - tr));
+    return ray_end(surf, inside, th, tr);
 }
 
 static v3 trace_ray(tn__tracer *t, v3 o, v3 d, int depth, float weight, int inside, float jit,
