@@ -818,19 +818,23 @@ static void tracer_for(tn_render_scene *s, const tn_render_params *p, tn__isa is
     t->fog.kern = p->fog && tn__fog_kern_init(kern, &t->fog, p->step) ? kern : NULL;
     rtcInitIntersectContext(&t->ictx);
     t->tiles.valid = 0;
+    t->wave = NULL;
+    tn__tracer_lend(t, t); /* the ray trees' pool (release it) */
+    ck_assert_ptr_nonnull(t->wave);
 }
 
 /* Lanes shaded by the packet kernels, over all settings and variants (each must be > 0 for a
  * vector variant, so that the comparisons below compare something). */
 typedef struct lane_counts {
-    unsigned camera, floor, box, sky, lit;
+    unsigned camera, floor, box, sky, lit, glass;
 } lane_counts;
 
 /* The packet paths of one frame's setting for variant isa, packet by packet, lane by lane,
  * against the ray-by-ray reference: the camera set-up (tn__camera16 against tn__camera_ray),
  * the light at the hits (tn__prelight16 against light_at's own shadow rays), the fog
- * (tn__fog16 against the marcher ray by ray) and the floor, box and sky kernels (tn__floor16,
- * tn__box16, tn__sky16 against tn__trace_hit). */
+ * (tn__fog16 against the marcher ray by ray), the floor, box and sky kernels (tn__floor16,
+ * tn__box16, tn__sky16) and the other rays' trees traced in packets (tn__trace16), against
+ * tn__trace_hit. */
 static void packets_agree(int c, tn__isa isa, lane_counts *n)
 {
     const uint32_t w = 40, h = 28;
@@ -850,7 +854,7 @@ static void packets_agree(int c, tn__isa isa, lane_counts *n)
                 RTC_ALIGN(64) int valid[16];
                 struct RTCRayHit16 rh;
                 float jit[16], tau[16], fr[16], fg[16], fb[16], sr[16], sg[16], sb[16];
-                v3 dirs[16], box[16];
+                v3 dirs[16], box[16], other[16];
                 tn__prelit pre[16];
                 unsigned on_floor, on_box, on_sky;
                 tn__camera16(t.shade, &cam, bx, by, k, need_jit, jit, dirs, &rh);
@@ -878,6 +882,8 @@ static void packets_agree(int c, tn__isa isa, lane_counts *n)
                 on_floor = tn__floor16(&t, cam.eye, &rh, valid, pre, tau, fr, fg, fb);
                 on_box = tn__box16(&t, cam.eye, &rh, valid, jit, pre, tau, box);
                 on_sky = tn__sky16(&t, &rh, valid, tau, sr, sg, sb);
+                tn__trace16(&t, cam.eye, dirs, jit, &rh, 0xFFFFu & ~(on_floor | on_box | on_sky),
+                            pre, p->fog ? tau : NULL, other);
                 for (i = 0; i < 16; i++) {
                     const unsigned g = rh.hit.geomID[i], pr = rh.hit.primID[i];
                     const float th = rh.ray.tfar[i];
@@ -888,7 +894,7 @@ static void packets_agree(int c, tn__isa isa, lane_counts *n)
                     v3 got = on_floor >> i & 1u ? v3_make(fr[i], fg[i], fb[i])
                              : on_sky >> i & 1u ? v3_make(sr[i], sg[i], sb[i])
                              : on_box >> i & 1u ? box[i]
-                                                : with_pre;
+                                                : other[i];
                     ck_assert_msg(same_v3(want, with_pre),
                                   "%s: setting %d: packet light or fog of ray %u of (%u, %u) "
                                   "changed it: %.9g %.9g %.9g, ray by ray %.9g %.9g %.9g",
@@ -908,8 +914,11 @@ static void packets_agree(int c, tn__isa isa, lane_counts *n)
                     n->floor += on_floor >> i & 1u;
                     n->box += on_box >> i & 1u;
                     n->sky += on_sky >> i & 1u;
+                    n->glass += rh.hit.geomID[i] == OBJ_GLASS;
                 }
             }
+    tn__tracer_release(&t);
+    tn__tracer_release(&ref);
     tn_render_scene_free(s);
     tn_render_params_free(p);
 }
@@ -925,6 +934,7 @@ START_TEST(packets_equal_ray_by_ray)
             packets_agree(c, run[v], &n);
         ck_assert_uint_gt(n.camera, 0);
         ck_assert_uint_gt(n.lit, 0);
+        ck_assert_uint_gt(n.glass, 100); /* the crystal's trees (tn__trace16) */
         if (run[v] == TN__ISA_SCALAR) {
             /* no packet kernels: every floor and sky ray is shaded ray by ray */
             ck_assert_uint_eq(n.floor + n.sky, 0);
@@ -1030,6 +1040,7 @@ START_TEST(box_lanes_equal_scalar)
                 compared++;
             }
         }
+        tn__tracer_release(&t);
     }
     if (nv > 1)
         ck_assert_msg(compared > 1000 && traced > 100 && done > 10,

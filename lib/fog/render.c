@@ -146,7 +146,7 @@ static void camera16(const frame_job *j, uint32_t bx, uint32_t by, uint32_t k, i
 
 /* Camera rays go to Embree 16 at a time (4 x 4 pixels, one sample each), which is faster
  * for coherent rays than one by one; each hit is then shaded on its own. */
-static void render_tile(void *ctx, size_t task)
+static void render_tile(void *ctx, size_t task, tn__tracer *pool)
 {
     const frame_job *j = ctx;
     const tn_render_params *p = j->p;
@@ -161,12 +161,13 @@ static void render_tile(void *ctx, size_t task)
     rtcInitIntersectContext(&t.ictx);
     t.rays = t.steps = 0;
     t.tiles.valid = 0;
+    tn__tracer_lend(&t, pool);
     for (by = y0; by < y1; by += 4) {
         for (bx = x0; bx < x1; bx += 4) {
             v3 acc[16], dirs[16];
             float jit[16], tau[16], fr[16], fg[16], fb[16], sr[16], sg[16], sb[16];
-            v3 box[16];
-            unsigned on_floor, on_box, on_sky;
+            v3 box[16], other[16];
+            unsigned on_floor, on_box, on_sky, rest;
             RTC_ALIGN(64) int valid[16]; /* Embree wants the mask aligned like the packet */
             struct RTCRayHit16 rh;
             tn__prelit pre[16];
@@ -185,6 +186,13 @@ static void render_tile(void *ctx, size_t task)
                 on_floor = tn__floor16(&t, j->cam.eye, &rh, valid, pre, tau, fr, fg, fb);
                 on_box = tn__box16(&t, j->cam.eye, &rh, valid, jit, pre, tau, box);
                 on_sky = tn__sky16(&t, &rh, valid, tau, sr, sg, sb);
+                rest = 0;
+                for (i = 0; i < 16; i++)
+                    rest |= (unsigned)(valid[i] != 0) << i;
+                rest &= ~(on_floor | on_box | on_sky);
+                if (rest) /* the crystal, and all rays of the scalar variant */
+                    tn__trace16(&t, j->cam.eye, dirs, jit, &rh, rest, pre, p->fog ? tau : NULL,
+                                other);
                 for (i = 0; i < 16; i++) {
                     if (!valid[i])
                         continue;
@@ -192,10 +200,7 @@ static void render_tile(void *ctx, size_t task)
                     acc[i] = v3_add(acc[i], on_floor >> i & 1u ? v3_make(fr[i], fg[i], fb[i])
                                             : on_sky >> i & 1u ? v3_make(sr[i], sg[i], sb[i])
                                             : on_box >> i & 1u ? box[i]
-                                                : tn__trace_hit(&t, j->cam.eye, dirs[i], jit[i],
-                                                                rh.hit.geomID[i], rh.hit.primID[i],
-                                                                rh.ray.tfar[i], &pre[i],
-                                                                p->fog ? &tau[i] : NULL));
+                                                               : other[i]);
                 }
             }
             for (i = 0; i < 16; i++) {
@@ -222,16 +227,19 @@ static void render_tile(void *ctx, size_t task)
 static void render_worker(void *ctx, size_t worker)
 {
     frame_job *j = ctx;
+    tn__tracer pool; /* the ray trees' pool of this thread's tiles */
     (void)worker;
+    pool.wave = NULL;
     for (;;) {
         size_t task;
         pthread_mutex_lock(&j->next_lock);
         task = j->next++;
         pthread_mutex_unlock(&j->next_lock);
         if (task >= j->ntiles)
-            return;
-        render_tile(ctx, task);
+            break;
+        render_tile(ctx, task, &pool);
     }
+    tn__tracer_release(&pool);
 }
 
 tn_status tn__frame_setup(struct tn_render_scene *s, const tn_render_params *p, tn__camera *cam,

@@ -6,6 +6,8 @@
  * taken once per segment. Every segment is clipped to the fog box analytically, so rays that
  * start inside the fog (a camera in it, rays reflected off the box's foot) march from their
  * origin, and rays inside the glass do not march at all. */
+#include <stdlib.h>
+
 #include "fog/textures.h"
 #include "fog/trace.h"
 
@@ -465,6 +467,341 @@ v3 tn__trace_hit(tn__tracer *t, v3 o, v3 d, float jit, unsigned geom, unsigned p
     return c;
 }
 
+/* ---- ray trees in packets --------------------------------------------------------------- */
+
+/* The rays that shade_ray's recursion would trace one by one, traced level by level instead:
+ * each node is one shade_ray call; its surface's first half (ray_start and the surface's front)
+ * makes its children and its light query; the children of all the trees go to Embree 16 at a
+ * time, then all the shadow rays; then every node's second half runs, children before parents
+ * (a child comes after its parent in the pool), with exactly the operations of the recursion,
+ * so that the radiance is the same bit for bit. */
+enum { W_DONE, W_FLOOR, W_BOX, W_GLASS, W_SKY };
+
+typedef struct wnode {
+    v3 o, d, p, res, alb;
+    float weight, jit, dist, th, tr;
+    int depth, inside, kind, child[2];
+    unsigned geom, prim;
+    const tn__prelit *pre; /* the tree's packet light (tn__trace_hit's pre) */
+    light_q q;
+    int lit; /* q is used */
+    union {
+        box_hit b;
+        glass_hit g;
+    } u;
+} wnode;
+
+#define WAVE_NODES 4096
+
+typedef struct tn__wave {
+    wnode n[WAVE_NODES];
+    unsigned queue[WAVE_NODES];  /* nodes whose ray is yet to be traced, in order */
+    unsigned shadow[WAVE_NODES]; /* nodes whose light is to be queried */
+    unsigned count, head, tail, nshadow;
+    int full;
+} tn__wave;
+
+void tn__tracer_release(tn__tracer *t)
+{
+    free(t->wave);
+    t->wave = NULL;
+}
+
+void tn__tracer_lend(tn__tracer *t, tn__tracer *from)
+{
+    if (!from->wave)
+        from->wave = malloc(sizeof *from->wave);
+    t->wave = from->wave;
+}
+
+/* A child ray of node `parent` (trace_ray's arguments), queued; -1 when the pool is full. */
+static int wave_child(tn__wave *w, const wnode *parent, v3 o, v3 d, int depth, float weight,
+                      int inside, float jit, float dist)
+{
+    wnode *c;
+    if (w->count >= WAVE_NODES) {
+        w->full = 1;
+        return -1;
+    }
+    c = &w->n[w->count];
+    c->o = o;
+    c->d = d;
+    c->depth = depth;
+    c->weight = weight;
+    c->inside = inside;
+    c->jit = jit;
+    c->dist = dist;
+    c->pre = parent->pre;
+    w->queue[w->tail++] = w->count;
+    return (int)w->count++;
+}
+
+static void wave_light(tn__tracer *t, tn__wave *w, unsigned i, v3 p, v3 n)
+{
+    wnode *x = &w->n[i];
+    t->pre = x->pre;
+    light_ask(t, p, n, &x->q);
+    t->pre = NULL;
+    x->lit = 1;
+    if (x->q.ask)
+        w->shadow[w->nshadow++] = i;
+}
+
+/* Node i's first half, once its hit is known (tau: the fog's depth, or NULL). */
+static void wave_front(tn__tracer *t, tn__wave *w, unsigned i, const float *tau)
+{
+    wnode *x = &w->n[i];
+    float jit = x->jit, th = x->th;
+    x->lit = 0;
+    x->child[0] = x->child[1] = -1;
+    if (ray_start(t, x->o, x->d, x->weight, x->inside, &jit, x->geom, &th, tau, &x->tr, &x->p,
+                  &x->res)) {
+        x->kind = W_DONE;
+        return;
+    }
+    x->th = th;
+    switch (x->geom) {
+    case OBJ_FLOOR:
+        x->kind = W_FLOOR;
+        x->alb = floor_albedo(t, x->p, x->d, x->dist + th);
+        wave_light(t, w, i, x->p, hit_normal(t->sc, OBJ_FLOOR, 0, x->d));
+        break;
+    case OBJ_BOX:
+        x->kind = W_BOX;
+        box_unlit(t, x->p, x->d, (int)(x->prim / 2u), x->depth, x->weight * x->tr, &x->u.b);
+        wave_light(t, w, i, x->p, x->u.b.n);
+        x = &w->n[i];
+        if (x->u.b.trace)
+            x->child[0] = wave_child(w, x, v3_madd(x->p, x->u.b.n, EPS), x->u.b.r, x->depth + 1,
+                                     x->u.b.w, 0, jit, x->dist + th);
+        break;
+    default: {
+        const float wt = x->weight * x->tr;
+        glass_front(t, x->d, x->prim, &x->u.g);
+        if (x->depth + 1 >= MAX_DEPTH) { /* shade_glass's sky */
+            x->kind = W_SKY;
+            x->res = sky(t, x->d);
+            break;
+        }
+        x->kind = W_GLASS;
+        if (wt * x->u.g.f > CUTOFF)
+            x->child[0] = wave_child(w, x, v3_madd(x->p, x->u.g.n, EPS), x->u.g.refl, x->depth + 1,
+                                     wt * x->u.g.f, !x->u.g.entering, jit, x->dist + th);
+        if (x->u.g.f < 1.0f && wt * (1.0f - x->u.g.f) > CUTOFF)
+            x->child[1] = wave_child(w, x, v3_madd(x->p, x->u.g.n, -EPS), x->u.g.refr,
+                                     x->depth + 1, wt * (1.0f - x->u.g.f), x->u.g.entering, jit,
+                                     x->dist + th);
+        if (x->u.g.entering)
+            wave_light(t, w, i, x->p, x->u.g.n);
+        break;
+    }
+    }
+    w->n[i].jit = jit; /* the light's fog and the children's segments use the moved jitter */
+}
+
+/* Node i's second half: its radiance, its children's known. */
+static void wave_back(tn__tracer *t, tn__wave *w, unsigned i)
+{
+    wnode *x = &w->n[i];
+    v3 surf, lit = v3_make(0.0f, 0.0f, 0.0f);
+    if (x->kind == W_DONE)
+        return;
+    if (x->lit)
+        lit = light_value(t, &x->q, x->jit);
+    switch (x->kind) {
+    case W_FLOOR: surf = v3_mul(x->alb, v3_add(AMBIENT, lit)); break;
+    case W_BOX:
+        box_lit(&x->u.b, lit, x->q.l);
+        surf = box_back(t, &x->u.b, x->depth,
+                        x->child[0] >= 0 ? w->n[x->child[0]].res : v3_make(0.0f, 0.0f, 0.0f));
+        break;
+    case W_SKY: surf = x->res; break;
+    default:
+        surf = v3_make(0.0f, 0.0f, 0.0f);
+        if (x->child[0] >= 0)
+            surf = v3_scale(w->n[x->child[0]].res, x->u.g.f);
+        if (x->child[1] >= 0)
+            surf = v3_madd(surf, w->n[x->child[1]].res, 1.0f - x->u.g.f);
+        if (x->u.g.entering)
+            surf = glass_glint(&x->u.g, surf, lit, x->q.l);
+        break;
+    }
+    x->res = ray_end(surf, x->inside, x->th, x->tr);
+}
+
+/* The queued rays, 16 at a time, until no node makes more. */
+static void wave_trace(tn__tracer *t, tn__wave *w)
+{
+    while (w->head < w->tail) {
+        RTC_ALIGN(64) int rv[16];
+        struct RTCRayHit16 r;
+        unsigned n = w->tail - w->head < 16u ? w->tail - w->head : 16u, i;
+        for (i = 0; i < 16; i++) {
+            const wnode *x = &w->n[w->queue[w->head + (i < n ? i : 0)]];
+            rv[i] = i < n ? -1 : 0;
+            r.ray.org_x[i] = x->o.x;
+            r.ray.org_y[i] = x->o.y;
+            r.ray.org_z[i] = x->o.z;
+            r.ray.dir_x[i] = x->d.x;
+            r.ray.dir_y[i] = x->d.y;
+            r.ray.dir_z[i] = x->d.z;
+            r.ray.tnear[i] = 0.0f;
+            r.ray.tfar[i] = INFINITY;
+            r.ray.time[i] = 0.0f;
+            r.ray.mask[i] = 0xFFFFFFFFu;
+            r.ray.id[i] = i;
+            r.ray.flags[i] = 0;
+            r.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            r.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(rv, t->sc->all, &t->ictx, &r);
+        for (i = 0; i < n; i++) {
+            const unsigned k = w->queue[w->head + i];
+            w->n[k].geom = r.hit.geomID[i];
+            w->n[k].prim = r.hit.primID[i];
+            w->n[k].th = r.ray.tfar[i];
+            t->rays++;
+        }
+        /* the fronts may queue more: the next level's rays come after this one's */
+        for (i = 0; i < n; i++)
+            wave_front(t, w, w->queue[w->head + i], NULL);
+        w->head += n;
+    }
+}
+
+/* The queued light queries as occlusion() makes them, 16 at a time: the box, then the crystal
+ * for the rays that pass near it. */
+static void wave_shadows(tn__tracer *t, tn__wave *w)
+{
+    unsigned s0;
+    for (s0 = 0; s0 < w->nshadow; s0 += 16) {
+        RTC_ALIGN(64) int sv[16];
+        struct RTCRay16 sh;
+        unsigned n = w->nshadow - s0 < 16u ? w->nshadow - s0 : 16u, i;
+        int any = 0;
+        for (i = 0; i < 16; i++) {
+            const light_q *q = &w->n[w->shadow[s0 + (i < n ? i : 0)]].q;
+            sv[i] = i < n ? -1 : 0;
+            sh.org_x[i] = q->o.x;
+            sh.org_y[i] = q->o.y;
+            sh.org_z[i] = q->o.z;
+            sh.dir_x[i] = q->l.x;
+            sh.dir_y[i] = q->l.y;
+            sh.dir_z[i] = q->l.z;
+            sh.tnear[i] = 0.0f;
+            sh.tfar[i] = q->dist;
+            sh.time[i] = 0.0f;
+            sh.mask[i] = 0xFFFFFFFFu;
+            sh.id[i] = i;
+            sh.flags[i] = 0;
+        }
+        rtcOccluded16(sv, t->sc->opaque, &t->ictx, &sh);
+        for (i = 0; i < n; i++) {
+            light_q *q = &w->n[w->shadow[s0 + i]].q;
+            t->rays++;
+            q->vis = v3_make(1.0f, 1.0f, 1.0f);
+            if (sh.tfar[i] < 0.0f) {
+                q->vis = v3_make(0.0f, 0.0f, 0.0f);
+                sv[i] = 0;
+                continue;
+            }
+            sv[i] = near_glass(t->sc, q->o, q->l, q->dist) ? -1 : 0;
+            any |= sv[i];
+        }
+        if (!any)
+            continue;
+        for (i = 0; i < n; i++)
+            sh.tfar[i] = w->n[w->shadow[s0 + i]].q.dist;
+        rtcOccluded16(sv, t->sc->glass, &t->ictx, &sh);
+        for (i = 0; i < n; i++)
+            if (sv[i]) {
+                t->rays++;
+                if (sh.tfar[i] < 0.0f)
+                    w->n[w->shadow[s0 + i]].q.vis = GLASS_SHADOW;
+            }
+    }
+}
+
+/* shade_ray of n <= 16 rays whose nearest hits are known, their trees traced together: root i
+ * is ray (o[i], d[i]) at depth, weight w[i], jitter jit[i], path length dist[i] before o[i],
+ * hit geom[i] prim[i] th[i], fog depth tau[i] (tau NULL: marched here), light pre[i] (NULL:
+ * none). Returns 0, having changed nothing, when the trees outgrow the pool. */
+static int wave_shade(tn__tracer *t, unsigned n, const v3 *o, const v3 *d, int depth,
+                      const float *w, const float *jit, const float *dist, const unsigned *geom,
+                      const unsigned *prim, const float *th, const float *tau,
+                      const tn__prelit *const *pre, v3 *out)
+{
+    tn__wave *wv = t->wave;
+    const uint64_t rays = t->rays, steps = t->steps;
+    unsigned i;
+    if (!wv)
+        return 0;
+    wv->count = wv->head = wv->tail = wv->nshadow = 0;
+    wv->full = 0;
+    for (i = 0; i < n; i++) {
+        wnode *x = &wv->n[wv->count++];
+        x->o = o[i];
+        x->d = d[i];
+        x->depth = depth;
+        x->weight = w[i];
+        x->inside = 0;
+        x->jit = jit[i];
+        x->dist = dist[i];
+        x->geom = geom[i];
+        x->prim = prim[i];
+        x->th = th[i];
+        x->pre = pre[i];
+    }
+    for (i = 0; i < n; i++) /* the roots first: their children come after them all */
+        wave_front(t, wv, i, tau ? &tau[i] : NULL);
+    wave_trace(t, wv);
+    if (wv->full) {
+        t->rays = rays;
+        t->steps = steps;
+        return 0;
+    }
+    wave_shadows(t, wv);
+    for (i = wv->count; i-- > 0;)
+        wave_back(t, wv, i);
+    for (i = 0; i < n; i++)
+        out[i] = wv->n[i].res;
+    return 1;
+}
+
+void tn__trace16(tn__tracer *t, v3 eye, const v3 dirs[16], const float jit[16],
+                 const struct RTCRayHit16 *rh, unsigned lanes, const tn__prelit pre[16],
+                 const float *tau, v3 out[16])
+{
+    v3 o[16], d[16], c[16];
+    float w[16], j[16], dist[16], th[16], ta[16];
+    unsigned geom[16], prim[16], lane[16], n = 0, i;
+    const tn__prelit *pr[16];
+    for (i = 0; i < 16; i++) {
+        if (!(lanes >> i & 1u))
+            continue;
+        lane[n] = i;
+        o[n] = eye;
+        d[n] = dirs[i];
+        w[n] = 1.0f;
+        j[n] = jit[i];
+        dist[n] = 0.0f;
+        geom[n] = rh->hit.geomID[i];
+        prim[n] = rh->hit.primID[i];
+        th[n] = rh->ray.tfar[i];
+        ta[n] = tau ? tau[i] : 0.0f;
+        pr[n] = pre[i].valid ? &pre[i] : NULL;
+        n++;
+    }
+    if (n && wave_shade(t, n, o, d, 0, w, j, dist, geom, prim, th, tau ? ta : NULL, pr, c)) {
+        for (i = 0; i < n; i++)
+            out[lane[i]] = c[i];
+        return;
+    }
+    for (i = 0; i < n; i++) /* too large a tree: ray by ray */
+        out[lane[i]] = tn__trace_hit(t, eye, dirs[lane[i]], jit[lane[i]], geom[i], prim[i], th[i],
+                                     &pre[lane[i]], tau ? &tau[lane[i]] : NULL);
+}
+
 #ifndef TN_WITH_VECTORS
 #define TN_WITH_VECTORS 0
 #endif
@@ -509,8 +846,9 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
     tn__box_lanes bl; /* the lanes of `fast`: the halves by the variant's kernels */
     tn__prelit rpre[16];
     float rw[16], fr[16], fg[16], fb[16], cr[16], cg[16], cb[16], wt[16];
-    unsigned on_floor = 0, on_sky = 0, fast = 0, hidden = 0;
+    unsigned on_floor = 0, on_sky = 0, fast = 0, hidden = 0, waved = 0;
     float tr[16], j2[16], ro[3][16], rd[3][16], rth[16], rtau[16];
+    v3 rc[16];
     unsigned rgeom[16], rprim[16], i, mask = 0, refl = 0;
     for (i = 0; i < 16; i++) {
         /* shade_ray of the camera ray up to the box's reflected ray, as tn__trace_hit runs it */
@@ -651,6 +989,36 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
                                                  dist, rw, cand, rpre, rtr, fr, fg, fb);
         }
     }
+    {
+        /* the other reflections' shade_ray (the crystal's trees), traced together */
+        v3 o[16], d[16];
+        float w[16], j[16], dist[16], th[16], ta[16];
+        unsigned geom[16], prim[16], lane[16], n = 0;
+        const tn__prelit *pr[16];
+        for (i = 0; i < 16; i++) {
+            if (!(refl >> i & 1u) || (on_floor | on_sky) >> i & 1u)
+                continue;
+            lane[n] = i;
+            o[n] = v3_make(ro[0][i], ro[1][i], ro[2][i]);
+            d[n] = v3_make(rd[0][i], rd[1][i], rd[2][i]);
+            w[n] = rw[i];
+            j[n] = j2[i];
+            dist[n] = 0.0f + rh->ray.tfar[i];
+            geom[n] = rgeom[i];
+            prim[n] = rprim[i];
+            th[n] = rth[i];
+            ta[n] = t->fog_on ? rtau[i] : 0.0f;
+            pr[n] = rpre[i].valid ? &rpre[i] : NULL;
+            n++;
+        }
+        if (n && wave_shade(t, n, o, d, 1, w, j, dist, geom, prim, th, t->fog_on ? ta : NULL, pr,
+                            rc))
+            for (i = 0; i < n; i++) {
+                const unsigned l = lane[i];
+                fr[l] = rc[i].x, fg[l] = rc[i].y, fb[l] = rc[i].z;
+                waved |= 1u << l;
+            }
+    }
     for (i = 0; i < 16; i++) {
         v3 c = v3_make(0.0f, 0.0f, 0.0f), surf;
         if (!(mask >> i & 1u))
@@ -659,7 +1027,7 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
             out[i] = v3_scale(FOG_COL, 1.0f - tr[i]);
             continue;
         }
-        if ((on_floor | on_sky) >> i & 1u)
+        if ((on_floor | on_sky | waved) >> i & 1u)
             c = v3_make(fr[i], fg[i], fb[i]);
         else if (refl >> i & 1u) {
             t->pre = rpre[i].valid ? &rpre[i] : NULL;

@@ -39,6 +39,7 @@ typedef struct tn__tracer {
     tn__tile_cache tiles;
     v3 sun; /* unit vector to the light, for the sky's glow (tn__tracer_prepare) */
     const struct tn__shade_ops *shade; /* the variant's packet kernels; NULL: ray by ray */
+    struct tn__wave *wave; /* the ray trees' pool (tn__trace16), made when first needed */
 } tn__tracer;
 
 /* The camera of a frame: position, orthonormal basis, the image plane's half extents, and what
@@ -116,6 +117,12 @@ extern const tn__shade_ops tn__shade_ops_baseline, tn__shade_ops_avx2, tn__shade
  * run. */
 const tn__shade_ops *tn__shade_ops_for(tn__isa isa);
 
+/* What a tracer made for itself (a copy of one without: wave NULL); t stays usable. */
+void tn__tracer_release(tn__tracer *t);
+/* t uses from's pool of ray trees (made now if from has none; none if that fails), so that
+ * the tracers of one thread's tiles share one: release from, not t. */
+void tn__tracer_lend(tn__tracer *t, tn__tracer *from);
+
 /* Values every tracer of a frame shares, computed once: call after setting the fields above. */
 void tn__tracer_prepare(tn__tracer *t);
 
@@ -152,6 +159,14 @@ void tn__tile_albedo16(const tn__shade_ops *ops, tn_core_key key, tn_u32 rounds,
  * tau (may be NULL) the fog's optical depth up to it, from tn__fog16. */
 v3 tn__trace_hit(tn__tracer *t, v3 o, v3 d, float jit, unsigned geom, unsigned prim, float th,
                  const tn__prelit *pre, const float *tau);
+
+/* tn__trace_hit for the camera rays of a packet's lanes (bit i: lane i), bit for bit, with the
+ * rays of all their trees (the crystal's, the mirror's, their shadow rays) traced 16 at a time,
+ * level by level, instead of one by one; out[i] for those lanes. tau: as for tn__trace_hit
+ * (NULL: no fog), per lane. */
+void tn__trace16(tn__tracer *t, v3 eye, const v3 dirs[16], const float jit[16],
+                 const struct RTCRayHit16 *rh, unsigned lanes, const tn__prelit pre[16],
+                 const float *tau, v3 out[16]);
 
 /* The fog's optical depth along a packet of 16 camera rays (0 for invalid lanes), marched
  * together: tau[i] is what tn__trace_hit would find, for its tau argument. The rays are the
