@@ -854,9 +854,9 @@ static void packets_agree(int c, tn__isa isa, lane_counts *n)
                 RTC_ALIGN(64) int valid[16];
                 struct RTCRayHit16 rh;
                 float jit[16], tau[16], fr[16], fg[16], fb[16], sr[16], sg[16], sb[16];
-                v3 dirs[16], box[16], other[16];
+                v3 dirs[16], box[16], other[16], late[16];
                 tn__prelit pre[16];
-                unsigned on_floor, on_box, on_sky;
+                unsigned on_floor, on_box, on_sky, rest, slot[16];
                 tn__camera16(t.shade, &cam, bx, by, k, need_jit, jit, dirs, &rh);
                 for (i = 0; i < 16; i++) {
                     float j1;
@@ -882,8 +882,15 @@ static void packets_agree(int c, tn__isa isa, lane_counts *n)
                 on_floor = tn__floor16(&t, cam.eye, &rh, valid, pre, tau, fr, fg, fb);
                 on_box = tn__box16(&t, cam.eye, &rh, valid, jit, pre, tau, box);
                 on_sky = tn__sky16(&t, &rh, valid, tau, sr, sg, sb);
-                tn__trace16(&t, cam.eye, dirs, jit, &rh, 0xFFFFu & ~(on_floor | on_box | on_sky),
-                            pre, p->fog ? tau : NULL, other);
+                rest = 0xFFFFu & ~(on_floor | on_box | on_sky);
+                tn__trace16(&t, cam.eye, dirs, jit, &rh, rest, pre, p->fog ? tau : NULL, other);
+                /* and as a frame's tile gathers them: deferred, then flushed */
+                for (i = 0; i < 16; i++)
+                    slot[i] = 15u - i;
+                ck_assert_uint_eq(tn__trace_defer(&t, cam.eye, dirs, jit, &rh, rest, pre,
+                                                  p->fog ? tau : NULL, slot),
+                                  rest);
+                tn__trace_flush(&t, late);
                 for (i = 0; i < 16; i++) {
                     const unsigned g = rh.hit.geomID[i], pr = rh.hit.primID[i];
                     const float th = rh.ray.tfar[i];
@@ -908,6 +915,13 @@ static void packets_agree(int c, tn__isa isa, lane_counts *n)
                                   on_box >> i & 1u, on_sky >> i & 1u, (double)got.x,
                                   (double)got.y, (double)got.z, (double)want.x, (double)want.y,
                                   (double)want.z);
+                    if (rest >> i & 1u)
+                        ck_assert_msg(same_v3(want, late[15u - i]),
+                                      "%s: setting %d: deferred ray %u of (%u, %u): %.9g %.9g "
+                                      "%.9g, ray by ray %.9g %.9g %.9g", tn__isa_name(isa), c, i,
+                                      bx, by, (double)late[15u - i].x, (double)late[15u - i].y,
+                                      (double)late[15u - i].z, (double)want.x, (double)want.y,
+                                      (double)want.z);
                     n->lit += pre[i].valid != 0;
                 }
                 for (i = 0; i < 16; i++) {

@@ -158,24 +158,32 @@ static void render_tile(void *ctx, size_t task, tn__tracer *pool)
     const int need_jit = p->fog && p->jitter;
     uint32_t bx, by, k, i;
     float tile[TILE][TILE][3]; /* the tile's pixels */
+    v3 acc[TILE * TILE], late[TILE * TILE];
+    unsigned char deferred[TILE * TILE];
     rtcInitIntersectContext(&t.ictx);
     t.rays = t.steps = 0;
     t.tiles.valid = 0;
     tn__tracer_lend(&t, pool);
-    for (by = y0; by < y1; by += 4) {
-        for (bx = x0; bx < x1; bx += 4) {
-            v3 acc[16], dirs[16];
-            float jit[16], tau[16], fr[16], fg[16], fb[16], sr[16], sg[16], sb[16];
-            v3 box[16], other[16];
-            unsigned on_floor, on_box, on_sky, rest;
-            RTC_ALIGN(64) int valid[16]; /* Embree wants the mask aligned like the packet */
-            struct RTCRayHit16 rh;
-            tn__prelit pre[16];
-            for (i = 0; i < 16; i++) {
-                acc[i] = v3_make(0.0f, 0.0f, 0.0f);
-                valid[i] = bx + (i & 3u) < x1 && by + (i >> 2) < y1 ? -1 : 0;
-            }
-            for (k = 0; k < p->spp; k++) {
+    for (i = 0; i < TILE * TILE; i++) {
+        acc[i] = v3_make(0.0f, 0.0f, 0.0f);
+        deferred[i] = 0;
+    }
+    /* Sample after sample over the whole tile, so that the crystal's trees of all its packets
+     * are traced together (each pixel still adds its samples in order). */
+    for (k = 0; k < p->spp; k++) {
+        for (by = y0; by < y1; by += 4) {
+            for (bx = x0; bx < x1; bx += 4) {
+                v3 dirs[16];
+                float jit[16], tau[16], fr[16], fg[16], fb[16], sr[16], sg[16], sb[16];
+                v3 box[16], other[16];
+                unsigned on_floor, on_box, on_sky, rest, later = 0, slot[16];
+                RTC_ALIGN(64) int valid[16]; /* Embree wants the mask aligned like the packet */
+                struct RTCRayHit16 rh;
+                tn__prelit pre[16];
+                for (i = 0; i < 16; i++) {
+                    valid[i] = bx + (i & 3u) < x1 && by + (i >> 2) < y1 ? -1 : 0;
+                    slot[i] = (by - y0 + (i >> 2)) * TILE + bx - x0 + (i & 3u);
+                }
                 camera16(j, bx, by, k, need_jit, t.rounds, jit, dirs, &rh);
                 t.ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
                 rtcIntersect16(valid, j->s->all, &t.ictx, &rh);
@@ -190,32 +198,46 @@ static void render_tile(void *ctx, size_t task, tn__tracer *pool)
                 for (i = 0; i < 16; i++)
                     rest |= (unsigned)(valid[i] != 0) << i;
                 rest &= ~(on_floor | on_box | on_sky);
-                if (rest) /* the crystal, and all rays of the scalar variant */
-                    tn__trace16(&t, j->cam.eye, dirs, jit, &rh, rest, pre, p->fog ? tau : NULL,
-                                other);
+                if (rest) { /* the crystal, and all rays of the scalar variant */
+                    later = tn__trace_defer(&t, j->cam.eye, dirs, jit, &rh, rest, pre,
+                                            p->fog ? tau : NULL, slot);
+                    if (rest & ~later)
+                        tn__trace16(&t, j->cam.eye, dirs, jit, &rh, rest & ~later, pre,
+                                    p->fog ? tau : NULL, other);
+                }
                 for (i = 0; i < 16; i++) {
                     if (!valid[i])
                         continue;
                     t.rays++;
-                    acc[i] = v3_add(acc[i], on_floor >> i & 1u ? v3_make(fr[i], fg[i], fb[i])
-                                            : on_sky >> i & 1u ? v3_make(sr[i], sg[i], sb[i])
-                                            : on_box >> i & 1u ? box[i]
-                                                               : other[i]);
-                }
-            }
-            for (i = 0; i < 16; i++) {
-                if (valid[i]) {
-                    float *o = tile[by - y0 + (i >> 2)][bx - x0 + (i & 3u)];
-                    o[0] = acc[i].x * inv_spp;
-                    o[1] = acc[i].y * inv_spp;
-                    o[2] = acc[i].z * inv_spp;
+                    if (later >> i & 1u) {
+                        deferred[slot[i]] = 1;
+                        continue;
+                    }
+                    acc[slot[i]] = v3_add(acc[slot[i]],
+                                          on_floor >> i & 1u ? v3_make(fr[i], fg[i], fb[i])
+                                          : on_sky >> i & 1u ? v3_make(sr[i], sg[i], sb[i])
+                                          : on_box >> i & 1u ? box[i]
+                                                             : other[i]);
                 }
             }
         }
+        tn__trace_flush(&t, late);
+        for (i = 0; i < TILE * TILE; i++)
+            if (deferred[i]) {
+                acc[i] = v3_add(acc[i], late[i]);
+                deferred[i] = 0;
+            }
     }
-    for (by = y0; by < y1; by++) /* whole rows at once: the image is far larger than a cache */
+    for (by = y0; by < y1; by++) { /* whole rows at once: the image is far larger than a cache */
+        for (bx = x0; bx < x1; bx++) {
+            const v3 a = acc[(by - y0) * TILE + bx - x0];
+            tile[by - y0][bx - x0][0] = a.x * inv_spp;
+            tile[by - y0][bx - x0][1] = a.y * inv_spp;
+            tile[by - y0][bx - x0][2] = a.z * inv_spp;
+        }
         memcpy(j->rgb + 3u * ((uint64_t)by * p->width + x0), tile[by - y0],
                sizeof(float) * 3u * (x1 - x0));
+    }
     j->rays[task] = t.rays;
     j->steps[task] = t.steps;
     tn__prog_add(j->prog, (uint64_t)(x1 - x0) * (y1 - y0));

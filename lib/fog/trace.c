@@ -493,7 +493,16 @@ typedef struct wnode {
 
 #define WAVE_NODES 4096
 
+#define WAVE_ROOTS 256
+
 typedef struct tn__wave {
+    /* the roots gathered by tn__trace_defer: camera rays, output slot rslot[i] */
+    v3 rd[WAVE_ROOTS];
+    float rj[WAVE_ROOTS], rth[WAVE_ROOTS], rtau[WAVE_ROOTS];
+    unsigned rgeom[WAVE_ROOTS], rprim[WAVE_ROOTS], rslot[WAVE_ROOTS], nroots;
+    tn__prelit rpre[WAVE_ROOTS];
+    v3 eye;
+    int fog;
     wnode n[WAVE_NODES];
     unsigned queue[WAVE_NODES];  /* nodes whose ray is yet to be traced, in order */
     unsigned shadow[WAVE_NODES]; /* nodes whose light is to be queried */
@@ -509,8 +518,11 @@ void tn__tracer_release(tn__tracer *t)
 
 void tn__tracer_lend(tn__tracer *t, tn__tracer *from)
 {
-    if (!from->wave)
+    if (!from->wave) {
         from->wave = malloc(sizeof *from->wave);
+        if (from->wave)
+            from->wave->nroots = 0;
+    }
     t->wave = from->wave;
 }
 
@@ -722,6 +734,29 @@ static void wave_shadows(tn__tracer *t, tn__wave *w)
     }
 }
 
+/* Roots 0 .. n-1 of the pool set (their shade_ray arguments): their trees, traced together;
+ * 0, having changed nothing of t, when they outgrow the pool. */
+static int wave_run(tn__tracer *t, tn__wave *w, unsigned n, const float *tau)
+{
+    const uint64_t rays = t->rays, steps = t->steps;
+    unsigned i;
+    w->count = n;
+    w->head = w->tail = w->nshadow = 0;
+    w->full = 0;
+    for (i = 0; i < n; i++) /* the roots first: their children come after them all */
+        wave_front(t, w, i, tau ? &tau[i] : NULL);
+    wave_trace(t, w);
+    if (w->full) {
+        t->rays = rays;
+        t->steps = steps;
+        return 0;
+    }
+    wave_shadows(t, w);
+    for (i = w->count; i-- > 0;)
+        wave_back(t, w, i);
+    return 1;
+}
+
 /* shade_ray of n <= 16 rays whose nearest hits are known, their trees traced together: root i
  * is ray (o[i], d[i]) at depth, weight w[i], jitter jit[i], path length dist[i] before o[i],
  * hit geom[i] prim[i] th[i], fog depth tau[i] (tau NULL: marched here), light pre[i] (NULL:
@@ -732,14 +767,11 @@ static int wave_shade(tn__tracer *t, unsigned n, const v3 *o, const v3 *d, int d
                       const tn__prelit *const *pre, v3 *out)
 {
     tn__wave *wv = t->wave;
-    const uint64_t rays = t->rays, steps = t->steps;
     unsigned i;
     if (!wv)
         return 0;
-    wv->count = wv->head = wv->tail = wv->nshadow = 0;
-    wv->full = 0;
     for (i = 0; i < n; i++) {
-        wnode *x = &wv->n[wv->count++];
+        wnode *x = &wv->n[i];
         x->o = o[i];
         x->d = d[i];
         x->depth = depth;
@@ -752,19 +784,36 @@ static int wave_shade(tn__tracer *t, unsigned n, const v3 *o, const v3 *d, int d
         x->th = th[i];
         x->pre = pre[i];
     }
-    for (i = 0; i < n; i++) /* the roots first: their children come after them all */
-        wave_front(t, wv, i, tau ? &tau[i] : NULL);
-    wave_trace(t, wv);
-    if (wv->full) {
-        t->rays = rays;
-        t->steps = steps;
+    if (!wave_run(t, wv, n, tau))
         return 0;
-    }
-    wave_shadows(t, wv);
-    for (i = wv->count; i-- > 0;)
-        wave_back(t, wv, i);
     for (i = 0; i < n; i++)
         out[i] = wv->n[i].res;
+    return 1;
+}
+
+/* The deferred camera roots r0 .. r0 + n - 1, as tn__trace_hit would shade them, to out[slot]. */
+static int wave_roots(tn__tracer *t, tn__wave *w, unsigned r0, unsigned n, v3 *out)
+{
+    unsigned i;
+    for (i = 0; i < n; i++) {
+        wnode *x = &w->n[i];
+        const unsigned r = r0 + i;
+        x->o = w->eye;
+        x->d = w->rd[r];
+        x->depth = 0;
+        x->weight = 1.0f;
+        x->inside = 0;
+        x->jit = w->rj[r];
+        x->dist = 0.0f;
+        x->geom = w->rgeom[r];
+        x->prim = w->rprim[r];
+        x->th = w->rth[r];
+        x->pre = w->rpre[r].valid ? &w->rpre[r] : NULL;
+    }
+    if (!wave_run(t, w, n, w->fog ? &w->rtau[r0] : NULL))
+        return 0;
+    for (i = 0; i < n; i++)
+        out[w->rslot[r0 + i]] = w->n[i].res;
     return 1;
 }
 
@@ -800,6 +849,55 @@ void tn__trace16(tn__tracer *t, v3 eye, const v3 dirs[16], const float jit[16],
     for (i = 0; i < n; i++) /* too large a tree: ray by ray */
         out[lane[i]] = tn__trace_hit(t, eye, dirs[lane[i]], jit[lane[i]], geom[i], prim[i], th[i],
                                      &pre[lane[i]], tau ? &tau[lane[i]] : NULL);
+}
+
+unsigned tn__trace_defer(tn__tracer *t, v3 eye, const v3 dirs[16], const float jit[16],
+                         const struct RTCRayHit16 *rh, unsigned lanes, const tn__prelit pre[16],
+                         const float *tau, const unsigned slot[16])
+{
+    tn__wave *w = t->wave;
+    unsigned i;
+    if (!w || w->nroots + 16u > WAVE_ROOTS)
+        return 0;
+    w->eye = eye;
+    w->fog = tau != NULL;
+    for (i = 0; i < 16; i++) {
+        const unsigned r = w->nroots;
+        if (!(lanes >> i & 1u))
+            continue;
+        w->rd[r] = dirs[i];
+        w->rj[r] = jit[i];
+        w->rgeom[r] = rh->hit.geomID[i];
+        w->rprim[r] = rh->hit.primID[i];
+        w->rth[r] = rh->ray.tfar[i];
+        w->rtau[r] = tau ? tau[i] : 0.0f;
+        w->rpre[r] = pre[i];
+        w->rslot[r] = slot[i];
+        w->nroots++;
+    }
+    return lanes;
+}
+
+void tn__trace_flush(tn__tracer *t, v3 *out)
+{
+    tn__wave *w = t->wave;
+    unsigned n, r0, k;
+    if (!w || !w->nroots)
+        return;
+    n = w->nroots;
+    w->nroots = 0;
+    /* all the trees at once, else 16 at a time, else ray by ray */
+    if (wave_roots(t, w, 0, n, out))
+        return;
+    for (r0 = 0; r0 < n; r0 += 16) {
+        const unsigned m = n - r0 < 16u ? n - r0 : 16u;
+        if (wave_roots(t, w, r0, m, out))
+            continue;
+        for (k = r0; k < r0 + m; k++)
+            out[w->rslot[k]] = tn__trace_hit(t, w->eye, w->rd[k], w->rj[k], w->rgeom[k],
+                                             w->rprim[k], w->rth[k], &w->rpre[k],
+                                             w->fog ? &w->rtau[k] : NULL);
+    }
 }
 
 #ifndef TN_WITH_VECTORS

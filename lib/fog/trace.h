@@ -168,6 +168,14 @@ void tn__trace16(tn__tracer *t, v3 eye, const v3 dirs[16], const float jit[16],
                  const struct RTCRayHit16 *rh, unsigned lanes, const tn__prelit pre[16],
                  const float *tau, v3 out[16]);
 
+/* tn__trace16 for many packets together: the lanes' rays join the trees gathered since the last
+ * tn__trace_flush, which shades them all at once (lane i's radiance to out[slot[i]]). Returns
+ * the lanes taken: none when t has no pool or it holds too many (then tn__trace16 them). */
+unsigned tn__trace_defer(tn__tracer *t, v3 eye, const v3 dirs[16], const float jit[16],
+                         const struct RTCRayHit16 *rh, unsigned lanes, const tn__prelit pre[16],
+                         const float *tau, const unsigned slot[16]);
+void tn__trace_flush(tn__tracer *t, v3 *out);
+
 /* The fog's optical depth along a packet of 16 camera rays (0 for invalid lanes), marched
  * together: tau[i] is what tn__trace_hit would find, for its tau argument. The rays are the
  * packet's (Embree leaves their origins and directions as they were). */
