@@ -582,7 +582,6 @@ static void wave_front(tn__tracer *t, tn__wave *w, unsigned i, const float *tau)
         x->kind = W_BOX;
         box_unlit(t, x->p, x->d, (int)(x->prim / 2u), x->depth, x->weight * x->tr, &x->u.b);
         wave_light(t, w, i, x->p, x->u.b.n);
-        x = &w->n[i];
         if (x->u.b.trace)
             x->child[0] = wave_child(w, x, v3_madd(x->p, x->u.b.n, EPS), x->u.b.r, x->depth + 1,
                                      x->u.b.w, 0, jit, x->dist + th);
