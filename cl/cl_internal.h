@@ -113,9 +113,6 @@ tn_status tn__cl_enumerate(tn__cl_ref **refs, unsigned *n, cl_int *err, const ch
 tn_status tn__cl_describe(const tn__cl_ref *r, unsigned index, tn_cl_id_mode mode,
                           tn_cl_device_info *info, cl_int *err, const char **call);
 
-/* FNV-1a, 32 bits, over a NUL-terminated string. */
-uint32_t tn__cl_fnv1a(const char *s);
-
 /* Build every device's program on first use (or return the first build's failure). */
 tn_status tn__cl_ready(tn_cl_context *ctx);
 

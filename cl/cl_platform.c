@@ -11,16 +11,6 @@
 #define TN_CL_PCI_SLOT_ID_NV 0x4009
 #define TN_CL_PCI_DOMAIN_ID_NV 0x400A
 
-uint32_t tn__cl_fnv1a(const char *s)
-{
-    uint32_t h = 2166136261u;
-    for (; *s; s++) {
-        h ^= (unsigned char)*s;
-        h *= 16777619u;
-    }
-    return h;
-}
-
 tn_status tn__cl_enumerate(tn__cl_ref **refs, unsigned *n, cl_int *err, const char **call)
 {
     cl_uint np = 0, p, total = 0;
@@ -217,7 +207,7 @@ static void identity(tn_cl_device_info *info, tn_cl_id_mode mode)
         info->id_source = TN_CL_ID_NAME;
         snprintf(s, cap, "name:%04x:%s:#%u", (unsigned)info->vendor_id, info->name, info->index);
     }
-    info->d0 = tn__cl_fnv1a(s);
+    info->d0 = tn_device_id(s);
 }
 
 tn_status tn__cl_describe(const tn__cl_ref *r, unsigned index, tn_cl_id_mode mode,

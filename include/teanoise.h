@@ -139,6 +139,12 @@ TN_API tn_key tn_generate_key(tn_key ik, uint32_t d0, uint32_t d1);
  * own entropy instead (tn_key_parse, teagen --key HEX). */
 TN_API tn_key tn_device_key(uint32_t device, uint32_t seed);
 
+/* The device identifier d0 of an identity text such as tn_cl_device_info's "uuid:...",
+ * "pci:..." or "name:..." (FNV-1a-32 of its bytes: offset basis 2166136261, prime 16777619):
+ * tn_device_key(tn_device_id(identity), seed) is the key `teagen devices --seed S` shows for a
+ * device of that identity, on any machine. identity must not be NULL. */
+TN_API uint32_t tn_device_id(const char *identity);
+
 /* Parse 32 hex digits (optionally "0x"-prefixed, optionally separated into four words of 8
  * digits by one ',' or ':' between each pair of words, the same character each time) into a
  * key; word 0 comes first. Returns TN_ERR_INVALID_ARGUMENT on anything else (white space,
@@ -287,9 +293,14 @@ typedef struct tn_grid {
 /* A grid of width x height samples, dx = dy = scale, from (0, 0); dims 2. */
 TN_API tn_grid tn_grid_make(uint32_t width, uint32_t height, float scale);
 
+/* The largest grids a noise fill takes (every backend): width and height at most
+ * TN_GRID_SIDE_MAX, width * height at most TN_GRID_SAMPLES_MAX. */
+#define TN_GRID_SIDE_MAX ((uint32_t)1 << 24)    /* 2^24 */
+#define TN_GRID_SAMPLES_MAX ((uint64_t)1 << 34) /* 2^34 */
+
 /* Fill out[j * width + i] with noise of `kind` at grid sample (i, j). Equal, bit for bit, to
- * the point functions at the same coordinates; threads = 0 uses every core. Sizes are limited
- * to 2^24 per side and 2^34 samples in all (TN_ERR_OVERFLOW). */
+ * the point functions at the same coordinates; threads = 0 uses every core. Larger grids than
+ * TN_GRID_SIDE_MAX per side or TN_GRID_SAMPLES_MAX in all give TN_ERR_OVERFLOW. */
 TN_API tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
                                float *out, unsigned threads);
 
@@ -422,7 +433,7 @@ typedef enum tn_cl_id_source {
 
 /* How device identifiers are made. */
 typedef enum tn_cl_id_mode {
-    TN_CL_IDS_AUTO = 0, /* d0 = FNV-1a-32 of the identity text (see tn_cl_device_info) */
+    TN_CL_IDS_AUTO = 0, /* d0 = tn_device_id of the identity text (see tn_cl_device_info) */
     TN_CL_IDS_INDEX = 1 /* d0 = the list index, as in the paper */
 } tn_cl_id_mode;
 
@@ -450,8 +461,8 @@ typedef struct tn_cl_device_info {
      * "pci:DDDD:BB:DD.F" (hex); "name:VVVV:NAME:#I" (vendor id in hex, name, list index); or
      * "index:I". The first source the device offers wins. */
     char identity[TN_CL_TEXT_MAX + 32];
-    /* The device identifier fed to tn_generate_key: FNV-1a-32 (offset basis 2166136261, prime
-     * 16777619, over the bytes of `identity`), or the index itself in index mode. */
+    /* The device identifier fed to tn_generate_key: tn_device_id(identity), or the index
+     * itself in index mode. */
     uint32_t d0;
 } tn_cl_device_info;
 

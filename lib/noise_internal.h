@@ -7,10 +7,6 @@
 /* The fBm block of teanoise_core.h for these parameters (norm computed here, once, on the host). */
 tn_core_fbm tn__fbm_of(const tn_noise_params *p);
 
-/* Grid limits of tn_noise_fill (and of every backend's noise fill). */
-#define TN_GRID_SIDE_MAX ((uint32_t)1 << 24)
-#define TN_GRID_SAMPLES_MAX ((uint64_t)1 << 34)
-
 /* The checks of a noise fill request, in order, with their statuses; shared by every backend so
  * that all of them reject the same requests the same way. */
 tn_status tn__noise_request_check(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,

@@ -55,3 +55,13 @@ tn_key tn_device_key(uint32_t device, uint32_t seed)
 {
     return tn_generate_key(tn_key_fixed, device, seed);
 }
+
+uint32_t tn_device_id(const char *identity)
+{
+    uint32_t h = 2166136261u;
+    for (; *identity; identity++) {
+        h ^= (unsigned char)*identity;
+        h *= 16777619u;
+    }
+    return h;
+}

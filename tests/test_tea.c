@@ -163,6 +163,17 @@ START_TEST(derived_keys_differ)
 }
 END_TEST
 
+START_TEST(device_id_fnv1a)
+{
+    /* FNV-1a-32's published values; a byte above 0x7F counts as unsigned. */
+    ck_assert_uint_eq(tn_device_id(""), 0x811C9DC5u);
+    ck_assert_uint_eq(tn_device_id("a"), 0xE40C292Cu);
+    ck_assert_uint_eq(tn_device_id("foobar"), 0xBF9CF968u);
+    ck_assert_uint_eq(tn_device_id("\xff"), 0x7A0B824Eu);
+    ck_assert_uint_eq(tn_device_id("uuid:00112233-4455-6677-8899-aabbccddeeff"), 0xCD4AD1F4u);
+}
+END_TEST
+
 START_TEST(key_text)
 {
     tn_key k;
@@ -271,6 +282,7 @@ int main(void)
     tcase_add_test(tc, fixed_key_value);
     tcase_add_test(tc, key_derivation_frozen);
     tcase_add_test(tc, derived_keys_differ);
+    tcase_add_test(tc, device_id_fnv1a);
     tcase_add_test(tc, key_text);
     tcase_add_test(tc, equivalent_keys);
     tcase_add_test(tc, status_and_version);

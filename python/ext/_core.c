@@ -512,6 +512,15 @@ static PyObject *py_generate_key(PyObject *self, PyObject *args)
     return key_tuple(&k);
 }
 
+static PyObject *py_device_id(PyObject *self, PyObject *args)
+{
+    const char *identity;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "s", &identity))
+        return NULL;
+    return PyLong_FromUnsignedLong((unsigned long)tn_device_id(identity));
+}
+
 static PyObject *py_key_parse(PyObject *self, PyObject *args)
 {
     const char *text;
@@ -546,10 +555,7 @@ static PyObject *py_fixed_key(PyObject *self, PyObject *unused)
 
 /* ---- noise ------------------------------------------------------------------------------- */
 
-/* The library's documented limits (tn_noise_fill), checked before allocating the image. */
-#define GRID_SIDE_MAX ((uint32_t)1 << 24)
-#define GRID_SAMPLES_MAX ((uint64_t)1 << 34)
-
+/* tn_noise_fill's limits are checked before the image is allocated. */
 static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn_grid *g,
                      unsigned *threads, PyObject **out)
 {
@@ -565,8 +571,8 @@ static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn
         raise_status(TN_ERR_INVALID_ARGUMENT, "noise_grid: width and height must be positive");
         return 0;
     }
-    if (g->width > GRID_SIDE_MAX || g->height > GRID_SIDE_MAX ||
-        (uint64_t)g->width * g->height > GRID_SAMPLES_MAX) {
+    if (g->width > TN_GRID_SIDE_MAX || g->height > TN_GRID_SIDE_MAX ||
+        (uint64_t)g->width * g->height > TN_GRID_SAMPLES_MAX) {
         raise_status(TN_ERR_OVERFLOW, "noise_grid: at most 2**24 a side, 2**34 samples");
         return 0;
     }
@@ -1232,6 +1238,7 @@ static PyMethodDef module_methods[] = {
     {"fill_bytes", py_fill_bytes, METH_VARARGS,
      "fill_bytes(key, rounds, counter, offset, n, threads) -> bytes"},
     {"generate_key", py_generate_key, METH_VARARGS, "generate_key(ik, d0, d1) -> key words"},
+    {"device_id", py_device_id, METH_VARARGS, "device_id(identity) -> d0 (tn_device_id)"},
     {"key_parse", py_key_parse, METH_VARARGS, "key_parse(text) -> key words"},
     {"key_format", py_key_format, METH_VARARGS, "key_format(words) -> 32 hex digits"},
     {"fixed_key", py_fixed_key, METH_NOARGS, "TN_KEY_FIXED as words"},
@@ -1281,7 +1288,10 @@ PyMODINIT_FUNC PyInit__core(void)
         PyModule_AddIntConstant(m, "ROUNDS_MIN", TN_ROUNDS_MIN) < 0 ||
         PyModule_AddIntConstant(m, "ROUNDS_MAX", TN_ROUNDS_MAX) < 0 ||
         PyModule_AddIntConstant(m, "ROUNDS_NOISE_DEFAULT", TN_ROUNDS_NOISE_DEFAULT) < 0 ||
-        PyModule_AddIntConstant(m, "ROUNDS_WHITE_DEFAULT", TN_ROUNDS_WHITE_DEFAULT) < 0) {
+        PyModule_AddIntConstant(m, "ROUNDS_WHITE_DEFAULT", TN_ROUNDS_WHITE_DEFAULT) < 0 ||
+        PyModule_AddObject(m, "GRID_SIDE_MAX", PyLong_FromUnsignedLong(TN_GRID_SIDE_MAX)) < 0 ||
+        PyModule_AddObject(m, "GRID_SAMPLES_MAX",
+                           PyLong_FromUnsignedLongLong(TN_GRID_SAMPLES_MAX)) < 0) {
         Py_DECREF(m);
         return NULL;
     }

@@ -124,6 +124,9 @@ def test_bad_noise_arguments():
         teanoise.noise_grid("white", 0, 4)
     with pytest.raises(ValueError, match="size too large"):  # refused before allocating
         teanoise.noise_grid("white", 1 << 24, 1 << 24)
+    with pytest.raises(ValueError, match="size too large"):  # the library's own limits
+        teanoise.noise_grid("white", teanoise._core.GRID_SIDE_MAX + 1, 1)
+    assert (teanoise._core.GRID_SIDE_MAX, teanoise._core.GRID_SAMPLES_MAX) == (2**24, 2**34)
     with pytest.raises(ValueError, match="size too large"):
         teanoise.noise_grid("fbm", 4, 4, period=1 << 30, octaves=4)
     with pytest.raises(ValueError):

@@ -25,17 +25,26 @@ def test_stream_bytes_offsets_and_threads():
         teanoise.stream_bytes(2, offset=(1 << 64) - 1)
 
 
+def _fnv(text):
+    """FNV-1a-32 of the UTF-8 bytes, written again here to check the library's."""
+    h = 2166136261
+    for b in text.encode():
+        h = ((h ^ b) * 16777619) % 2**32
+    return h
+
+
 def test_keys():
     assert teanoise.generate_key(1, 2010) == teanoise.generate_key(1, 2010, key="fixed")
     assert teanoise.generate_key(0, 0) != teanoise.generate_key(0, 1)
     ident = "pci:0000:17:00.0"
-    h = 2166136261
-    for b in ident.encode():
-        h = ((h ^ b) * 16777619) % 2**32
+    h = _fnv(ident)
     assert teanoise.identity_d0(ident) == h
     assert teanoise.device_key(ident, 7) == teanoise.generate_key(h, 7)
+    assert teanoise.identity_d0("name:10de:GPU \u00e9:#0") == _fnv("name:10de:GPU \u00e9:#0")
     with pytest.raises(TypeError):
         teanoise.device_key(5, 7)
+    with pytest.raises(ValueError):
+        teanoise.identity_d0("uuid:\0")
     with pytest.raises(ValueError):
         teanoise.generate_key(2**32, 0)
 

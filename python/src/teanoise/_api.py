@@ -46,14 +46,13 @@ def generate_key(device, seed, key="fixed"):
 
 
 def identity_d0(identity):
-    """The device identifier of an identity text: FNV-1a-32 over its UTF-8 bytes (offset basis
-    2166136261, prime 16777619), as the library computes it for OpenCL devices."""
+    """The device identifier of an identity text, the library's ``tn_device_id`` (FNV-1a-32
+    over its UTF-8 bytes), as OpenCL devices get it."""
     if not isinstance(identity, str):
         raise TypeError("identity: expected a str, got %r" % (identity,))
-    h = 2166136261
-    for b in identity.encode("utf-8"):
-        h = ((h ^ b) * 16777619) & 0xFFFFFFFF
-    return h
+    if "\0" in identity:
+        raise ValueError("identity: must not contain NUL characters")
+    return _core.device_id(identity)
 
 
 def device_key(identity, seed):
