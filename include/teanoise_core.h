@@ -577,23 +577,41 @@ TN_CORE double tn_core_u64_to_f64(tn_u32 x, tn_u32 y)
            tn_core_u52_to_f64(x >> 11) * 1.1102230246251565404236316680908203125e-16 /* 2^-53 */;
 }
 
+/* The double functions come in two forms: over the block's words (x, y), and over the block
+ * as one 64-bit number b = (y << 32) | x (the _b forms, the same operations on the same
+ * values), which vector code reads straight from memory with no word shuffles. */
+
 /* (b + 1/2) * 2^-64 rounded once: in (0, 1], full resolution near 0. */
+TN_CORE double tn_core_open01_f64_b(tn_u64 b)
+{
+    return tn_core_u52_to_f64(b >> 32) * 2.3283064365386962890625e-10 /* 2^-32 */ +
+           tn_core_u52_to_f64(((b & 0xFFFFFFFFu) << 1) | 1u) *
+               2.7105054312137610850186e-20 /* 2^-65 */;
+}
+
 TN_CORE double tn_core_open01_f64(tn_u32 x, tn_u32 y)
 {
-    return tn_core_u52_to_f64(y) * 2.3283064365386962890625e-10 /* 2^-32 */ +
-           tn_core_u52_to_f64(((tn_u64)x << 1) | 1u) * 2.7105054312137610850186e-20 /* 2^-65 */;
+    return tn_core_open01_f64_b(((tn_u64)y << 32) | x);
 }
 
 /* Natural log of a positive normal double, as tn_core_log_f32 with Q of degree 20 (Estrin's
- * scheme up to t^16). */
-TN_CORE double tn_core_log_f64(double x)
+ * scheme up to t^16), in three steps that vector code may run as separate passes (shorter
+ * dependency chains): the reduction x = 2^k (1 + t) (.x = k, .y = t), the series in t and the
+ * join. tn_core_log_f64 is their composition. */
+TN_CORE tn_core_f64x2 tn_core_log_reduce_f64(double x)
 {
     tn_u64 ix = tn_core_f64_bits(x) +
                 ((((tn_u64)0x3FF00000u << 32)) - (((tn_u64)0x3FE6A09Eu << 32) | 0x667F3BCDu));
-    double k = tn_core_u52_to_f64(ix >> 52) - 1023.0;
-    double t = tn_core_f64_of((ix & ((((tn_u64)0x000FFFFFu) << 32) | 0xFFFFFFFFu)) +
-                              ((((tn_u64)0x3FE6A09Eu) << 32) | 0x667F3BCDu)) -
-               1.0;
+    tn_core_f64x2 kt;
+    kt.x = tn_core_u52_to_f64(ix >> 52) - 1023.0;
+    kt.y = tn_core_f64_of((ix & ((((tn_u64)0x000FFFFFu) << 32) | 0xFFFFFFFFu)) +
+                          ((((tn_u64)0x3FE6A09Eu) << 32) | 0x667F3BCDu)) -
+           1.0;
+    return kt;
+}
+
+TN_CORE double tn_core_log_series_f64(double t)
+{
     double t2 = t * t, t4 = t2 * t2, t8 = t4 * t4, t16 = t8 * t8;
     double p0 = 0.3333333333333337 + -0.24999999999999434 * t;
     double p1 = 0.19999999999975535 + -0.16666666666809152 * t;
@@ -608,8 +626,21 @@ TN_CORE double tn_core_log_f64(double x)
     double r0 = (p0 + p1 * t2) + (p2 + p3 * t2) * t4;
     double r1 = (p4 + p5 * t2) + (p6 + p7 * t2) * t4;
     double r2 = p8 + p9 * t2;
-    double q = -0.5 + t * ((r0 + r1 * t8) + r2 * t16);
+    return (r0 + r1 * t8) + r2 * t16;
+}
+
+/* k log 2 + log(1 + t) from the series s = tn_core_log_series_f64(t). */
+TN_CORE double tn_core_log_join_f64(double k, double t, double s)
+{
+    double t2 = t * t;
+    double q = -0.5 + t * s;
     return k * 6.93147180369123816490e-01 + (t + (t2 * q + k * 1.90821492927058770002e-10));
+}
+
+TN_CORE double tn_core_log_f64(double x)
+{
+    tn_core_f64x2 kt = tn_core_log_reduce_f64(x);
+    return tn_core_log_join_f64(kt.x, kt.y, tn_core_log_series_f64(kt.y));
 }
 
 /* Square root of a finite a >= 0: seed 0x5FE6EB50C7B537A9, three Newton steps (below 3e-11),
@@ -626,14 +657,15 @@ TN_CORE double tn_core_sqrt_f64(double a)
     return s + 0.5 * y * (a - s * s);
 }
 
-/* cos and sin of 2 pi (b >> 8) / 2^56 for the 64-bit b = (y << 32) | x: octant y >> 29, a
+/* cos and sin of 2 pi (b >> 8) / 2^56 for the 64-bit b = (y << 32) | x: octant b >> 61, a
  * 53-bit fraction, S and C of degree 6 (Estrin's scheme, as in the float version). */
-TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
+TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64_b(tn_u64 b)
 {
-    tn_u32 o = y >> 29;
-    double g = tn_core_u52_to_f64(y & 0x1FFFFFFFu) * 1.862645149230957031250e-09 /* 2^-29 */ +
-               tn_core_u52_to_f64(x >> 8) * 1.1102230246251565404236316680908203125e-16;
-    tn_u64 odd = 0u - (tn_u64)(o & 1u), sw = 0u - (tn_u64)(((o + 1u) >> 1) & 1u), sb, cb;
+    tn_u64 o = b >> 61;
+    double g =
+        tn_core_u52_to_f64((b >> 32) & 0x1FFFFFFFu) * 1.862645149230957031250e-09 /* 2^-29 */ +
+        tn_core_u52_to_f64((b & 0xFFFFFFFFu) >> 8) * 1.1102230246251565404236316680908203125e-16;
+    tn_u64 odd = 0u - (o & 1u), sw = 0u - (((o + 1u) >> 1) & 1u), sb, cb;
     double h = tn_core_f64_of((tn_core_f64_bits(1.0 - g) & odd) | (tn_core_f64_bits(g) & ~odd));
     double v = h * h;
     double hh = tn_core_f64_of(tn_core_f64_bits(h) & ~(tn_u64)0x7FFFFFFu), hl = h - hh;
@@ -653,9 +685,14 @@ TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
     c = 1.0 + v * c;
     sb = tn_core_f64_bits(s);
     cb = tn_core_f64_bits(c);
-    r.x = tn_core_f64_of(((sb & sw) | (cb & ~sw)) ^ ((tn_u64)((o + 2u) & 4u) << 61));
-    r.y = tn_core_f64_of(((cb & sw) | (sb & ~sw)) ^ ((tn_u64)(o & 4u) << 61));
+    r.x = tn_core_f64_of(((sb & sw) | (cb & ~sw)) ^ (((o + 2u) & 4u) << 61));
+    r.y = tn_core_f64_of(((cb & sw) | (sb & ~sw)) ^ ((o & 4u) << 61));
     return r;
+}
+
+TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
+{
+    return tn_core_sincos_turn_f64_b(((tn_u64)y << 32) | x);
 }
 
 /* Uniform in [lo, lo + scale) from block (x, y): lo + u * scale, u = tn_core_u64_to_f64,

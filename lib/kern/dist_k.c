@@ -119,25 +119,58 @@ static void uniform_f64(double *restrict o, const uint32_t *restrict w, size_t n
         o[i] = tn_core_uniform_f64(w[2 * i], w[2 * i + 1], lo, scale, top);
 }
 
-static void exp_f64(double *restrict o, const uint32_t *restrict w, size_t n, double inv)
+/* Block j of the tile as the 64-bit number (y << 32) | x: on little-endian hosts the bytes of
+ * its two words as they lie, one 64-bit load (the vectoriser then needs no 32-bit shuffles). */
+static inline uint64_t block(const uint32_t *w, size_t j)
 {
-    size_t i;
-    for (i = 0; i < n; i++)
-        o[i] = tn_core_exponential_f64(w[2 * i], w[2 * i + 1], inv);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    uint64_t b;
+    memcpy(&b, w + 2 * j, sizeof b);
+    return b;
+#else
+    return (uint64_t)w[2 * j + 1] << 32 | w[2 * j];
+#endif
 }
 
+/* l[i] = tn_core_neglog01_f64 of block step * i, i < n, in the three steps of tn_core_log_f64,
+ * one pass each (k and t kept in k[], t[]). */
+static inline void neglog01_f64(double *restrict l, double *restrict k, double *restrict t,
+                                const uint32_t *restrict w, size_t n, size_t step)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        tn_core_f64x2 kt = tn_core_log_reduce_f64(tn_core_open01_f64_b(block(w, step * i)));
+        k[i] = kt.x;
+        t[i] = kt.y;
+    }
+    for (i = 0; i < n; i++)
+        l[i] = tn_core_log_series_f64(t[i]);
+    for (i = 0; i < n; i++)
+        l[i] = 0.0 - tn_core_log_join_f64(k[i], t[i], l[i]);
+}
+
+static void exp_f64(double *restrict o, const uint32_t *restrict w, size_t n, double inv)
+{
+    double k[TILE], t[TILE];
+    size_t i;
+    neglog01_f64(o, k, t, w, n, 1);
+    for (i = 0; i < n; i++)
+        o[i] = o[i] * inv;
+}
+
+/* tn_core_normal_f64 in passes with short dependency chains (the log's three steps, the square
+ * root, then the angle and the products): the processor overlaps many iterations of each. */
 static void normal_f64(double *restrict o, const uint32_t *restrict w, size_t np, double mean,
                        double sd)
 {
-    double r[TILE / 2];
+    double r[TILE / 2], k[TILE / 2], t[TILE / 2];
     size_t i;
+    neglog01_f64(r, k, t, w, np, 2);
     for (i = 0; i < np; i++)
-        r[i] = tn_core_neglog01_f64(w[4 * i], w[4 * i + 1]) * 2.0;
-    for (i = 0; i < np; i++)
-        r[i] = tn_core_sqrt_f64(r[i]);
+        r[i] = tn_core_sqrt_f64(r[i] * 2.0);
     for (i = 0; i < np; i++) {
         tn_core_f64x2 z =
-            tn_core_polar_f64(r[i], tn_core_sincos_turn_f64(w[4 * i + 2], w[4 * i + 3]), mean, sd);
+            tn_core_polar_f64(r[i], tn_core_sincos_turn_f64_b(block(w, 2 * i + 1)), mean, sd);
         o[2 * i] = z.x;
         o[2 * i + 1] = z.y;
     }
