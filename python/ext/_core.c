@@ -221,15 +221,17 @@ static void words_to_blocks(uint64_t *b, size_t n)
 /* Blocks per refill: 8 KiB, in L1, many vector steps per call of the fill. */
 #define TEA_BUF 1024
 
-/* buf holds blocks s.counter .. s.counter + len - 1 (len is 0 or TEA_BUF); the last `left` of
- * them are unused, so the next 64-bit value is block s.counter + len - left (mod 2^64); counting
- * down keeps the per-value path to one load and one store of state. has_uint32 / uinteger
- * follow numpy's own bit generators: a 32-bit draw takes word x of a fresh block and keeps y
- * for the next one. */
+/* buf holds blocks s.counter .. s.counter + len - 1 (len is 0 or TEA_BUF) and next points at
+ * the first unused one, so the next 64-bit value is block s.counter + (next - buf) (mod 2^64).
+ * A pointer that runs up to end keeps the per-value path to a load, a compare and a store of
+ * state, with no stack frame (the refill is a tail call): numpy calls it once per value.
+ * has_uint32 / uinteger follow numpy's own bit generators: a 32-bit draw takes word x of a
+ * fresh block and keeps y for the next one. */
 typedef struct TeaCore {
     PyObject_HEAD
+    const uint64_t *next, *end;
     tn_stream s;
-    size_t left, len;
+    size_t len;
     int has_uint32;
     uint32_t uinteger;
     bitgen_t bitgen;
@@ -239,16 +241,7 @@ typedef struct TeaCore {
 
 static uint64_t tea_counter(const TeaCore *t)
 {
-    return t->s.counter + (uint64_t)(t->len - t->left);
-}
-
-/* Rounds are checked whenever they are set and buf is never NULL, so the fill cannot fail. */
-static void tea_refill(TeaCore *t)
-{
-    t->s.counter += (uint64_t)t->len;
-    (void)tn_fill_u32(&t->s, 0, (uint32_t *)(void *)t->buf, 2 * TEA_BUF, 1);
-    words_to_blocks(t->buf, TEA_BUF);
-    t->len = t->left = TEA_BUF;
+    return t->s.counter + (uint64_t)(t->next - t->buf);
 }
 
 #if defined(__GNUC__)
@@ -259,23 +252,52 @@ static void tea_refill(TeaCore *t)
 #define TN_LIKELY(x) (x)
 #endif
 
-/* Out of line, so that the per-value path below is a leaf with no frame to set up. */
-static TN_COLD uint64_t tea_next64_refill(TeaCore *t)
+/* The next TEA_BUF blocks into buf; the first of them is returned and consumed. Rounds are
+ * checked whenever they are set and buf is never NULL, so the fill cannot fail. Out of line,
+ * so that the per-value paths below stay leaves. */
+static TN_COLD uint64_t tea_refill(TeaCore *t)
 {
-    tea_refill(t);
-    t->left = TEA_BUF - 1;
+    t->s.counter += (uint64_t)t->len;
+    (void)tn_fill_u32(&t->s, 0, (uint32_t *)(void *)t->buf, 2 * TEA_BUF, 1);
+    words_to_blocks(t->buf, TEA_BUF);
+    t->len = TEA_BUF;
+    t->end = t->buf + TEA_BUF;
+    t->next = t->buf + 1;
     return t->buf[0];
+}
+
+/* The same 53 bits as tn_fill_double (tn_u64_to_double, written out here so that the
+ * per-value call inlines it). */
+static double block_double(uint64_t v)
+{
+    return (double)(v >> 11) * 0x1p-53;
+}
+
+static TN_COLD double tea_refill_double(TeaCore *t)
+{
+    return block_double(tea_refill(t));
 }
 
 static uint64_t tea_next64(void *st)
 {
     TeaCore *t = st;
-    size_t i = t->left;
-    if (TN_LIKELY(i != 0)) {
-        t->left = i - 1;
-        return t->buf[TEA_BUF - i];
+    const uint64_t *p = t->next;
+    if (TN_LIKELY(p != t->end)) {
+        t->next = p + 1;
+        return *p;
     }
-    return tea_next64_refill(t);
+    return tea_refill(t);
+}
+
+static double tea_next_double(void *st)
+{
+    TeaCore *t = st;
+    const uint64_t *p = t->next;
+    if (TN_LIKELY(p != t->end)) {
+        t->next = p + 1;
+        return block_double(*p);
+    }
+    return tea_refill_double(t);
 }
 
 static uint32_t tea_next32(void *st)
@@ -292,19 +314,13 @@ static uint32_t tea_next32(void *st)
     return (uint32_t)v;
 }
 
-/* The same 53 bits as tn_fill_double (tn_u64_to_double, written out here so that this
- * per-value call inlines). */
-static double tea_next_double(void *st)
-{
-    return (double)(tea_next64(st) >> 11) * 0x1p-53;
-}
-
 static void tea_set(TeaCore *t, const tn_key *key, unsigned rounds, uint64_t counter)
 {
     t->s.key = *key;
     t->s.rounds = rounds;
     t->s.counter = counter;
-    t->left = t->len = 0;
+    t->len = 0;
+    t->next = t->end = t->buf;
 }
 
 static int TeaCore_init(TeaCore *t, PyObject *args, PyObject *kw)
@@ -335,6 +351,7 @@ static PyObject *TeaCore_new(PyTypeObject *type, PyObject *args, PyObject *kw)
         return NULL;
     t->s.key = TN_KEY_FIXED;
     t->s.rounds = TN_ROUNDS_STREAM_DEFAULT;
+    t->next = t->end = t->buf;
     t->bitgen.state = t;
     t->bitgen.next_uint64 = tea_next64;
     t->bitgen.next_uint32 = tea_next32;
@@ -415,9 +432,11 @@ static PyObject *TeaCore_fill_raw(TeaCore *t, PyObject *args)
     o = PyArray_DATA(out);
     n = (size_t)PyArray_SIZE(out);
     Py_BEGIN_ALLOW_THREADS
-    take = t->left < n ? t->left : n;
-    memcpy(o, t->buf + (TEA_BUF - t->left), take * sizeof *o);
-    t->left -= take;
+    take = (size_t)(t->end - t->next);
+    if (take > n)
+        take = n;
+    memcpy(o, t->next, take * sizeof *o);
+    t->next += take;
     if (n > take) {
         tn_stream s = t->s;
         s.counter = tea_counter(t);
