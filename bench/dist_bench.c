@@ -1,6 +1,8 @@
 /* dist_bench - the distributions per core (one thread) against numpy's Generator(PCG64) in the
  * same run: repetitions interleave ours and numpy's, so both see the same machine (it is
  * shared); each rate is the best of its repetitions, the ratio's spread is over repetitions.
+ * Both sides are timed by their process's CPU time (CLOCK_PROCESS_CPUTIME_ID here,
+ * time.process_time there), so time the scheduler gives to other programs is not counted.
  * numpy runs as a python3 child that prints its rates; without numpy the row says so. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
@@ -30,7 +32,7 @@ static const double goal[NDIST] = {3.0, 2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0};
 static double now(void)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return (double)t.tv_sec + (double)t.tv_nsec * 1e-9;
 }
 
@@ -86,8 +88,8 @@ static int numpy_rates(size_t n, double *rate)
     if (len >= sizeof cmd - 200)
         return -1;
     snprintf(cmd + len, sizeof cmd - len,
-             "]:\n b=1e9\n for r in range(3):\n  t=time.perf_counter(); eval(c); "
-             "b=min(b,time.perf_counter()-t)\n print(n/b)' 2>/dev/null");
+             "]:\n b=1e9\n for r in range(3):\n  t=time.process_time(); eval(c); "
+             "b=min(b,time.process_time()-t)\n print(n/b)' 2>/dev/null");
     p = popen(cmd, "r");
     if (!p)
         return -1;
@@ -129,7 +131,8 @@ int main(int argc, char **argv)
             have_numpy = 0;
     }
     printf("Distributions, one thread, TEA-8, %zu values a call, vector variant %s; best of %d "
-           "interleaved repetitions (3 calls each) against numpy %s in the same run.\n\n",
+           "interleaved repetitions (3 calls each, process CPU time) against numpy %s in the "
+           "same run.\n\n",
            n, tn_isa_name(), reps, have_numpy ? "Generator(PCG64)" : "(not installed)");
     printf("| distribution | teanoise M/s | numpy M/s | ratio (best / best) | ratio per repetition "
            "(min .. max) | goal | numpy call |\n|---|---|---|---|---|---|---|\n");

@@ -644,29 +644,49 @@ TN_CORE double tn_core_log_f64(double x)
 }
 
 /* Square root of a finite a >= 0: seed 0x5FE6EB50C7B537A9, three Newton steps (below 3e-11),
- * a correction. */
-TN_CORE double tn_core_sqrt_f64(double a)
+ * a correction; in two steps, as the log: the seed and two Newton steps (1/sqrt(a)), then the
+ * rest. */
+TN_CORE double tn_core_sqrt_seed_f64(double a)
 {
     double y = tn_core_f64_of((((tn_u64)0x5FE6EB50u << 32) | 0xC7B537A9u) -
                               (tn_core_f64_bits(a) >> 1));
+    double h = 0.5 * a;
+    y = y * (1.5 - h * y * y);
+    y = y * (1.5 - h * y * y);
+    return y;
+}
+
+/* The third Newton step from y = tn_core_sqrt_seed_f64(a), and the correction. */
+TN_CORE double tn_core_sqrt_finish_f64(double a, double y)
+{
     double h = 0.5 * a, s;
-    y = y * (1.5 - h * y * y);
-    y = y * (1.5 - h * y * y);
     y = y * (1.5 - h * y * y);
     s = a * y;
     return s + 0.5 * y * (a - s * s);
 }
 
+TN_CORE double tn_core_sqrt_f64(double a)
+{
+    return tn_core_sqrt_finish_f64(a, tn_core_sqrt_seed_f64(a));
+}
+
 /* cos and sin of 2 pi (b >> 8) / 2^56 for the 64-bit b = (y << 32) | x: octant b >> 61, a
- * 53-bit fraction, S and C of degree 6 (Estrin's scheme, as in the float version). */
-TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64_b(tn_u64 b)
+ * 53-bit fraction, S and C of degree 6 (Estrin's scheme, as in the float version). In three
+ * steps, as the log: the fraction folded into the octant (h in [0, 1]), sin and cos of pi h / 4
+ * (.x sin, .y cos), and their placement by the octant (.x cos, .y sin of the whole angle);
+ * tn_core_sincos_turn_f64_b is their composition. */
+TN_CORE double tn_core_turn_fold_f64_b(tn_u64 b)
 {
     tn_u64 o = b >> 61;
     double g =
         tn_core_u52_to_f64((b >> 32) & 0x1FFFFFFFu) * 1.862645149230957031250e-09 /* 2^-29 */ +
         tn_core_u52_to_f64((b & 0xFFFFFFFFu) >> 8) * 1.1102230246251565404236316680908203125e-16;
-    tn_u64 odd = 0u - (o & 1u), sw = 0u - (((o + 1u) >> 1) & 1u), sb, cb;
-    double h = tn_core_f64_of((tn_core_f64_bits(1.0 - g) & odd) | (tn_core_f64_bits(g) & ~odd));
+    tn_u64 odd = 0u - (o & 1u);
+    return tn_core_f64_of((tn_core_f64_bits(1.0 - g) & odd) | (tn_core_f64_bits(g) & ~odd));
+}
+
+TN_CORE tn_core_f64x2 tn_core_sincos_fold_f64(double h)
+{
     double v = h * h;
     double hh = tn_core_f64_of(tn_core_f64_bits(h) & ~(tn_u64)0x7FFFFFFu), hl = h - hh;
     double v2 = v * v, v4 = v2 * v2;
@@ -677,17 +697,28 @@ TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64_b(tn_u64 b)
                v * (((0.015854344243815488 + -0.00032599188692719957 * v) +
                      (3.5908604474486119e-06 + -2.4611366238309744e-08 * v) * v2) +
                     (1.1500679700940496e-10 + -3.8631569488326561e-13 * v) * v4);
-    tn_core_f64x2 r;
+    tn_core_f64x2 sc;
     /* the split of tn_core_sincos_turn_f32 (26 bits each) */
-    s = hh * 0.7853981554508209 +
-        ((hh * 7.9466273561479284e-09 + hl * 0.78539816339744828) +
-         h * (3.061616997868383e-17 + v * s));
-    c = 1.0 + v * c;
-    sb = tn_core_f64_bits(s);
-    cb = tn_core_f64_bits(c);
+    sc.x = hh * 0.7853981554508209 +
+           ((hh * 7.9466273561479284e-09 + hl * 0.78539816339744828) +
+            h * (3.061616997868383e-17 + v * s));
+    sc.y = 1.0 + v * c;
+    return sc;
+}
+
+TN_CORE tn_core_f64x2 tn_core_sincos_place_f64_b(tn_u64 b, tn_core_f64x2 sc)
+{
+    tn_u64 o = b >> 61, sw = 0u - (((o + 1u) >> 1) & 1u);
+    tn_u64 sb = tn_core_f64_bits(sc.x), cb = tn_core_f64_bits(sc.y);
+    tn_core_f64x2 r;
     r.x = tn_core_f64_of(((sb & sw) | (cb & ~sw)) ^ (((o + 2u) & 4u) << 61));
     r.y = tn_core_f64_of(((cb & sw) | (sb & ~sw)) ^ ((o & 4u) << 61));
     return r;
+}
+
+TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64_b(tn_u64 b)
+{
+    return tn_core_sincos_place_f64_b(b, tn_core_sincos_fold_f64(tn_core_turn_fold_f64_b(b)));
 }
 
 TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)

@@ -158,19 +158,32 @@ static void exp_f64(double *restrict o, const uint32_t *restrict w, size_t n, do
         o[i] = o[i] * inv;
 }
 
-/* tn_core_normal_f64 in passes with short dependency chains (the log's three steps, the square
- * root, then the angle and the products): the processor overlaps many iterations of each. */
+/* tn_core_normal_f64 in passes with short dependency chains, the header's steps of its log,
+ * sqrt, sin and cos: the processor overlaps many iterations of each. */
 static void normal_f64(double *restrict o, const uint32_t *restrict w, size_t np, double mean,
                        double sd)
 {
-    double r[TILE / 2], k[TILE / 2], t[TILE / 2];
+    double r[TILE / 2], k[TILE / 2], t[TILE / 2], u[TILE / 2];
     size_t i;
     neglog01_f64(r, k, t, w, np, 2);
-    for (i = 0; i < np; i++)
-        r[i] = tn_core_sqrt_f64(r[i] * 2.0);
     for (i = 0; i < np; i++) {
-        tn_core_f64x2 z =
-            tn_core_polar_f64(r[i], tn_core_sincos_turn_f64_b(block(w, 2 * i + 1)), mean, sd);
+        r[i] = r[i] * 2.0;
+        k[i] = tn_core_sqrt_seed_f64(r[i]);
+    }
+    for (i = 0; i < np; i++)
+        r[i] = tn_core_sqrt_finish_f64(r[i], k[i]);
+    for (i = 0; i < np; i++)
+        t[i] = tn_core_turn_fold_f64_b(block(w, 2 * i + 1));
+    for (i = 0; i < np; i++) {
+        tn_core_f64x2 sc = tn_core_sincos_fold_f64(t[i]);
+        k[i] = sc.x;
+        u[i] = sc.y;
+    }
+    for (i = 0; i < np; i++) {
+        tn_core_f64x2 sc, z;
+        sc.x = k[i];
+        sc.y = u[i];
+        z = tn_core_polar_f64(r[i], tn_core_sincos_place_f64_b(block(w, 2 * i + 1), sc), mean, sd);
         o[2 * i] = z.x;
         o[2 * i + 1] = z.y;
     }
