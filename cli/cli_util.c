@@ -239,7 +239,7 @@ int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h)
     buf[x - s] = '\0';
     if (cli_parse_u64(buf, &a) || cli_parse_u64(x + 1, &b))
         return -1;
-    if (a == 0 || b == 0 || a > (1u << 24) || b > (1u << 24))
+    if (a == 0 || b == 0 || a > TN_GRID_SIDE_MAX || b > TN_GRID_SIDE_MAX)
         return -1;
     *w = (uint32_t)a;
     *h = (uint32_t)b;

@@ -1,5 +1,6 @@
 /* dist_k.c - the distributions' kernel: a tile of blocks from this variant's stream kernel into
- * a buffer that stays in L1, then one loop of teanoise_core.h's scalar transform over it.
+ * a buffer that stays in L1, then loops of teanoise_core.h's scalar transform over it (for the
+ * double log, sqrt, sin and cos, one loop per step of the header's function).
  *
  * The loops are plain C over the header's own functions, so every lane computes what the scalar
  * reference does, operation for operation; the compiler vectorises them for the variant's
