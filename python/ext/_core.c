@@ -221,15 +221,17 @@ static void words_to_blocks(uint64_t *b, size_t n)
 /* Blocks per refill: 8 KiB, in L1, many vector steps per call of the fill. */
 #define TEA_BUF 1024
 
-/* buf holds blocks s.counter .. s.counter + len - 1 (len is 0 or TEA_BUF); the last `left` of
- * them are unused, so the next 64-bit value is block s.counter + len - left (mod 2^64); counting
- * down keeps the per-value path to one load and one store of state. has_uint32 / uinteger
- * follow numpy's own bit generators: a 32-bit draw takes word x of a fresh block and keeps y
- * for the next one. */
+/* buf holds blocks s.counter .. s.counter + len - 1 (len is 0 or TEA_BUF) and next points at
+ * the first unused one, so the next 64-bit value is block s.counter + (next - buf) (mod 2^64).
+ * A pointer that runs up to end keeps the per-value path to a load, a compare and a store of
+ * state, with no stack frame (the refill is a tail call): numpy calls it once per value.
+ * has_uint32 / uinteger follow numpy's own bit generators: a 32-bit draw takes word x of a
+ * fresh block and keeps y for the next one. */
 typedef struct TeaCore {
     PyObject_HEAD
+    const uint64_t *next, *end;
     tn_stream s;
-    size_t left, len;
+    size_t len;
     int has_uint32;
     uint32_t uinteger;
     bitgen_t bitgen;
@@ -239,16 +241,7 @@ typedef struct TeaCore {
 
 static uint64_t tea_counter(const TeaCore *t)
 {
-    return t->s.counter + (uint64_t)(t->len - t->left);
-}
-
-/* Rounds are checked whenever they are set and buf is never NULL, so the fill cannot fail. */
-static void tea_refill(TeaCore *t)
-{
-    t->s.counter += (uint64_t)t->len;
-    (void)tn_fill_u32(&t->s, 0, (uint32_t *)(void *)t->buf, 2 * TEA_BUF, 1);
-    words_to_blocks(t->buf, TEA_BUF);
-    t->len = t->left = TEA_BUF;
+    return t->s.counter + (uint64_t)(t->next - t->buf);
 }
 
 #if defined(__GNUC__)
@@ -259,23 +252,52 @@ static void tea_refill(TeaCore *t)
 #define TN_LIKELY(x) (x)
 #endif
 
-/* Out of line, so that the per-value path below is a leaf with no frame to set up. */
-static TN_COLD uint64_t tea_next64_refill(TeaCore *t)
+/* The next TEA_BUF blocks into buf; the first of them is returned and consumed. Rounds are
+ * checked whenever they are set and buf is never NULL, so the fill cannot fail. Out of line,
+ * so that the per-value paths below stay leaves. */
+static TN_COLD uint64_t tea_refill(TeaCore *t)
 {
-    tea_refill(t);
-    t->left = TEA_BUF - 1;
+    t->s.counter += (uint64_t)t->len;
+    (void)tn_fill_u32(&t->s, 0, (uint32_t *)(void *)t->buf, 2 * TEA_BUF, 1);
+    words_to_blocks(t->buf, TEA_BUF);
+    t->len = TEA_BUF;
+    t->end = t->buf + TEA_BUF;
+    t->next = t->buf + 1;
     return t->buf[0];
+}
+
+/* The same 53 bits as tn_fill_double (tn_u64_to_double, written out here so that the
+ * per-value call inlines it). */
+static double block_double(uint64_t v)
+{
+    return (double)(v >> 11) * 0x1p-53;
+}
+
+static TN_COLD double tea_refill_double(TeaCore *t)
+{
+    return block_double(tea_refill(t));
 }
 
 static uint64_t tea_next64(void *st)
 {
     TeaCore *t = st;
-    size_t i = t->left;
-    if (TN_LIKELY(i != 0)) {
-        t->left = i - 1;
-        return t->buf[TEA_BUF - i];
+    const uint64_t *p = t->next;
+    if (TN_LIKELY(p != t->end)) {
+        t->next = p + 1;
+        return *p;
     }
-    return tea_next64_refill(t);
+    return tea_refill(t);
+}
+
+static double tea_next_double(void *st)
+{
+    TeaCore *t = st;
+    const uint64_t *p = t->next;
+    if (TN_LIKELY(p != t->end)) {
+        t->next = p + 1;
+        return block_double(*p);
+    }
+    return tea_refill_double(t);
 }
 
 static uint32_t tea_next32(void *st)
@@ -292,19 +314,13 @@ static uint32_t tea_next32(void *st)
     return (uint32_t)v;
 }
 
-/* The same 53 bits as tn_fill_double (tn_u64_to_double, written out here so that this
- * per-value call inlines). */
-static double tea_next_double(void *st)
-{
-    return (double)(tea_next64(st) >> 11) * 0x1p-53;
-}
-
 static void tea_set(TeaCore *t, const tn_key *key, unsigned rounds, uint64_t counter)
 {
     t->s.key = *key;
     t->s.rounds = rounds;
     t->s.counter = counter;
-    t->left = t->len = 0;
+    t->len = 0;
+    t->next = t->end = t->buf;
 }
 
 static int TeaCore_init(TeaCore *t, PyObject *args, PyObject *kw)
@@ -335,6 +351,7 @@ static PyObject *TeaCore_new(PyTypeObject *type, PyObject *args, PyObject *kw)
         return NULL;
     t->s.key = TN_KEY_FIXED;
     t->s.rounds = TN_ROUNDS_STREAM_DEFAULT;
+    t->next = t->end = t->buf;
     t->bitgen.state = t;
     t->bitgen.next_uint64 = tea_next64;
     t->bitgen.next_uint32 = tea_next32;
@@ -415,9 +432,11 @@ static PyObject *TeaCore_fill_raw(TeaCore *t, PyObject *args)
     o = PyArray_DATA(out);
     n = (size_t)PyArray_SIZE(out);
     Py_BEGIN_ALLOW_THREADS
-    take = t->left < n ? t->left : n;
-    memcpy(o, t->buf + (TEA_BUF - t->left), take * sizeof *o);
-    t->left -= take;
+    take = (size_t)(t->end - t->next);
+    if (take > n)
+        take = n;
+    memcpy(o, t->next, take * sizeof *o);
+    t->next += take;
     if (n > take) {
         tn_stream s = t->s;
         s.counter = tea_counter(t);
@@ -512,6 +531,15 @@ static PyObject *py_generate_key(PyObject *self, PyObject *args)
     return key_tuple(&k);
 }
 
+static PyObject *py_device_id(PyObject *self, PyObject *args)
+{
+    const char *identity;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "s", &identity))
+        return NULL;
+    return PyLong_FromUnsignedLong((unsigned long)tn_device_id(identity));
+}
+
 static PyObject *py_key_parse(PyObject *self, PyObject *args)
 {
     const char *text;
@@ -546,10 +574,7 @@ static PyObject *py_fixed_key(PyObject *self, PyObject *unused)
 
 /* ---- noise ------------------------------------------------------------------------------- */
 
-/* The library's documented limits (tn_noise_fill), checked before allocating the image. */
-#define GRID_SIDE_MAX ((uint32_t)1 << 24)
-#define GRID_SAMPLES_MAX ((uint64_t)1 << 34)
-
+/* tn_noise_fill's limits are checked before the image is allocated. */
 static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn_grid *g,
                      unsigned *threads, PyObject **out)
 {
@@ -565,8 +590,8 @@ static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn
         raise_status(TN_ERR_INVALID_ARGUMENT, "noise_grid: width and height must be positive");
         return 0;
     }
-    if (g->width > GRID_SIDE_MAX || g->height > GRID_SIDE_MAX ||
-        (uint64_t)g->width * g->height > GRID_SAMPLES_MAX) {
+    if (g->width > TN_GRID_SIDE_MAX || g->height > TN_GRID_SIDE_MAX ||
+        (uint64_t)g->width * g->height > TN_GRID_SAMPLES_MAX) {
         raise_status(TN_ERR_OVERFLOW, "noise_grid: at most 2**24 a side, 2**34 samples");
         return 0;
     }
@@ -1232,6 +1257,7 @@ static PyMethodDef module_methods[] = {
     {"fill_bytes", py_fill_bytes, METH_VARARGS,
      "fill_bytes(key, rounds, counter, offset, n, threads) -> bytes"},
     {"generate_key", py_generate_key, METH_VARARGS, "generate_key(ik, d0, d1) -> key words"},
+    {"device_id", py_device_id, METH_VARARGS, "device_id(identity) -> d0 (tn_device_id)"},
     {"key_parse", py_key_parse, METH_VARARGS, "key_parse(text) -> key words"},
     {"key_format", py_key_format, METH_VARARGS, "key_format(words) -> 32 hex digits"},
     {"fixed_key", py_fixed_key, METH_NOARGS, "TN_KEY_FIXED as words"},
@@ -1281,7 +1307,10 @@ PyMODINIT_FUNC PyInit__core(void)
         PyModule_AddIntConstant(m, "ROUNDS_MIN", TN_ROUNDS_MIN) < 0 ||
         PyModule_AddIntConstant(m, "ROUNDS_MAX", TN_ROUNDS_MAX) < 0 ||
         PyModule_AddIntConstant(m, "ROUNDS_NOISE_DEFAULT", TN_ROUNDS_NOISE_DEFAULT) < 0 ||
-        PyModule_AddIntConstant(m, "ROUNDS_WHITE_DEFAULT", TN_ROUNDS_WHITE_DEFAULT) < 0) {
+        PyModule_AddIntConstant(m, "ROUNDS_WHITE_DEFAULT", TN_ROUNDS_WHITE_DEFAULT) < 0 ||
+        PyModule_AddObject(m, "GRID_SIDE_MAX", PyLong_FromUnsignedLong(TN_GRID_SIDE_MAX)) < 0 ||
+        PyModule_AddObject(m, "GRID_SAMPLES_MAX",
+                           PyLong_FromUnsignedLongLong(TN_GRID_SAMPLES_MAX)) < 0) {
         Py_DECREF(m);
         return NULL;
     }
