@@ -7,7 +7,8 @@ set -euo pipefail
 # and Python.h for the extension); g++ (build-essential) builds the C++11 header check.
 packages=(build-essential pkg-config libpng-dev libopenexr-dev check libfftw3-dev
           ocl-icd-opencl-dev opencl-headers pocl-opencl-icd libembree-dev dieharder python3
-          groff-base clang libclang-rt-14-dev python3-venv python3-dev)
+          groff-base clang libclang-rt-14-dev python3-venv python3-dev
+          openmpi-bin libopenmpi-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -17,6 +17,15 @@
 /* The subcommand being run ("raw", ...), or NULL before one is chosen: usage errors end with a
  * pointer to its --help. */
 extern const char *cli_command;
+/* The program that messages name: "teagen" unless the program (teagen-mpi) says otherwise. */
+extern const char *cli_program;
+
+/* Where message lines go: stderr ("PROGRAM: LINE") unless a program sets this hook, which then
+ * gets each line, already one line and escaped, without the program's name (teagen-mpi keeps
+ * them for rank 0 to print). kind says what made it. */
+enum { CLI_MSG_NOTE, CLI_MSG_FAIL, CLI_MSG_USAGE };
+typedef void (*cli_msg_fn)(int kind, const char *line);
+extern cli_msg_fn cli_msg_hook;
 
 /* One line on stderr each. cli_usage: "teagen: MESSAGE; see 'teagen CMD --help'", returning 2;
  * cli_fail: "teagen: MESSAGE", returning 1; for `return cli_usage(...)`. */
@@ -58,6 +67,8 @@ typedef struct cli_keyopt {
     uint32_t device;
 } cli_keyopt;
 int cli_resolve_key(const cli_keyopt *o, tn_key *out); /* 0 or an exit code */
+/* Whether cli_resolve_key would derive the key (so take a seed from the OS without --seed). */
+int cli_key_derives(const cli_keyopt *o);
 /* --seed S and --device D into o: 0, or the usage error's exit code after its message. */
 int cli_keyopt_seed(cli_keyopt *o, const char *arg);
 int cli_keyopt_device(cli_keyopt *o, const char *arg);
@@ -87,6 +98,9 @@ int cli_exit(int rc);
 tn_status cli_output_open(tn_output **o, const char *path);
 tn_status cli_output_commit(tn_output *o);
 void cli_output_abort(tn_output *o); /* accepts NULL */
+/* The temporary file the signal handler removes, for outputs written by other means (MPI-IO
+ * into an output's temporary file); NULL: none. */
+void cli_guard_temp(const char *path);
 /* "teagen: PATH: reason" (PATH "-" is "standard output"), returning 1. */
 int cli_output_fail(const char *path, tn_status st);
 

@@ -54,6 +54,8 @@ static void on_fatal(int sig)
     raise(sig);
 }
 
+static void block_fatal(sigset_t *old);
+
 static void guard_set(const char *tmp)
 {
     size_t i, n = tmp ? strlen(tmp) : 0;
@@ -63,6 +65,14 @@ static void guard_set(const char *tmp)
     for (i = 0; i <= n; i++)
         guard_path[i] = tmp[i];
     guard_on = 1;
+}
+
+void cli_guard_temp(const char *path)
+{
+    sigset_t old;
+    block_fatal(&old);
+    guard_set(path);
+    sigprocmask(SIG_SETMASK, &old, NULL);
 }
 
 static void block_fatal(sigset_t *old)

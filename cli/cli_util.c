@@ -16,20 +16,22 @@
 #include "cli.h"
 
 const char *cli_command;
+const char *cli_program = "teagen";
+cli_msg_fn cli_msg_hook;
 
 /* The whole line is formatted first and written at once: stderr is unbuffered, and a line in
  * pieces could interleave with another process's. Control characters (from arguments and file
  * names quoted in it) are escaped, so that a message stays one line and cannot drive the
  * terminal. */
-static void vmsg(int hint, const char *fmt, va_list ap)
+static void vmsg(int kind, int hint, const char *fmt, va_list ap)
 {
     char line[2048], out[4 * sizeof line + 16];
     size_t n, i, o = 0;
     int k = vsnprintf(line, sizeof line, fmt, ap);
     n = k < 0 ? 0 : (size_t)k < sizeof line ? (size_t)k : sizeof line - 1;
     if (hint)
-        snprintf(line + n, sizeof line - n, "; see 'teagen%s%s --help'", cli_command ? " " : "",
-                 cli_command ? cli_command : "");
+        snprintf(line + n, sizeof line - n, "; see '%s%s%s --help'", cli_program,
+                 cli_command ? " " : "", cli_command ? cli_command : "");
     for (i = 0; line[i]; i++) {
         unsigned char c = (unsigned char)line[i];
         char e = c == '\t' ? 't' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '\v' ? 'v'
@@ -44,14 +46,17 @@ static void vmsg(int hint, const char *fmt, va_list ap)
         }
     }
     out[o] = '\0';
-    fprintf(stderr, "teagen: %s\n", out);
+    if (cli_msg_hook)
+        cli_msg_hook(kind, out);
+    else
+        fprintf(stderr, "%s: %s\n", cli_program, out);
 }
 
 int cli_usage(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vmsg(1, fmt, ap);
+    vmsg(CLI_MSG_USAGE, 1, fmt, ap);
     va_end(ap);
     return CLI_USAGE;
 }
@@ -60,7 +65,7 @@ int cli_fail(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vmsg(0, fmt, ap);
+    vmsg(CLI_MSG_FAIL, 0, fmt, ap);
     va_end(ap);
     return CLI_FAIL;
 }
@@ -69,7 +74,7 @@ void cli_note(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vmsg(0, fmt, ap);
+    vmsg(CLI_MSG_NOTE, 0, fmt, ap);
     va_end(ap);
 }
 
@@ -99,7 +104,7 @@ static const struct option *long_named(const char *arg, const struct option *lon
 int cli_getopt(int argc, char **argv, const char *shortopts, const struct option *longopts)
 {
     char spec[64], name[3] = {'-', 0, 0};
-    const char *arg, *who = cli_command ? cli_command : "teagen";
+    const char *arg, *who = cli_command ? cli_command : cli_program;
     const struct option *lo;
     int c;
     /* A leading ':' makes getopt tell a missing value (':') from an unknown option ('?'). */
@@ -318,6 +323,22 @@ int cli_os_seed(uint32_t *seed)
     return CLI_OK;
 }
 
+int cli_parse_format(const char *s, tn_format *f)
+{
+    static const struct {
+        const char *name;
+        tn_format f;
+    } names[] = {{"png", TN_FORMAT_PNG}, {"exr", TN_FORMAT_EXR}, {"pgm", TN_FORMAT_PGM},
+                 {"npy", TN_FORMAT_NPY}, {"raw", TN_FORMAT_RAW}};
+    size_t i;
+    for (i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (strcmp(s, names[i].name) == 0) {
+            *f = names[i].f;
+            return 0;
+        }
+    return -1;
+}
+
 int cli_parse_rounds(const char *arg, unsigned *out)
 {
     if (cli_parse_uint(arg, TN_ROUNDS_MIN, TN_ROUNDS_MAX, out))
@@ -341,9 +362,20 @@ int cli_keyopt_device(cli_keyopt *o, const char *arg)
     return CLI_OK;
 }
 
+/* What --key means once defaults apply. */
+static const char *key_kind(const cli_keyopt *o)
+{
+    return o->key ? o->key : (o->have_seed || o->have_device) ? "derived" : "fixed";
+}
+
+int cli_key_derives(const cli_keyopt *o)
+{
+    return strcmp(key_kind(o), "derived") == 0;
+}
+
 int cli_resolve_key(const cli_keyopt *o, tn_key *out)
 {
-    const char *k = o->key ? o->key : (o->have_seed || o->have_device) ? "derived" : "fixed";
+    const char *k = key_kind(o);
     if (strcmp(k, "derived") != 0 && (o->have_seed || o->have_device))
         return cli_usage("--seed and --device need --key derived");
     if (strcmp(k, "fixed") == 0) {

@@ -1,14 +1,13 @@
 /* cmd_raw.c - teagen raw: a counter-mode stream as raw little-endian bytes. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
-#include <getopt.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "backend.h"
-#include "cli.h"
+#include "cli_opts.h"
 
 static void help(void)
 {
@@ -86,22 +85,11 @@ static int write_all(int fd, const unsigned char *buf, size_t n)
 
 int cmd_raw(int argc, char **argv)
 {
-    enum { O_ROUNDS = 256, O_KEY, O_SEED, O_DEVICE, O_COUNTER, O_BYTES, O_THREADS, O_BACKEND,
-           O_DEVICES, O_PER_DEVICE, O_FORCE };
-    static const struct option opts[] = {
-        {"rounds", required_argument, 0, O_ROUNDS},   {"key", required_argument, 0, O_KEY},
-        {"seed", required_argument, 0, O_SEED},       {"device", required_argument, 0, O_DEVICE},
-        {"counter", required_argument, 0, O_COUNTER}, {"bytes", required_argument, 0, O_BYTES},
-        {"threads", required_argument, 0, O_THREADS}, {"backend", required_argument, 0, O_BACKEND},
-        {"devices", required_argument, 0, O_DEVICES}, {"output", required_argument, 0, 'o'},
-        {"per-device", required_argument, 0, O_PER_DEVICE}, {"force", no_argument, 0, O_FORCE},
-        {"help", no_argument, 0, 'h'},                {0, 0, 0, 0}};
-    cli_keyopt ko = {0};
+    cli_raw_opts ro;
     tn_stream s;
-    uint64_t bytes = 0;
-    int have_bytes = 0, force = 0, c, rc = CLI_OK;
-    unsigned threads = 0;
-    const char *out = NULL, *backend = "auto", *devices = "all", *per_device = NULL;
+    uint64_t bytes;
+    int have_bytes, rc = CLI_OK;
+    const char *out;
     cli_gen *gen = NULL;
     tn_output *file = NULL;
     raw_sink sink = {NULL, TN_OK, 0, 0, NULL, 0, 0};
@@ -109,56 +97,21 @@ int cmd_raw(int argc, char **argv)
     tn_status st;
     int to_file;
 
-    s.rounds = TN_ROUNDS_STREAM_DEFAULT;
-    s.counter = 0;
-    optind = 1;
-    while ((c = cli_getopt(argc, argv, "o:h", opts)) != -1) {
-        switch (c) {
-        case O_ROUNDS:
-            if (cli_parse_rounds(optarg, &s.rounds) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_KEY: ko.key = optarg; break;
-        case O_SEED:
-            if (cli_keyopt_seed(&ko, optarg) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_DEVICE:
-            if (cli_keyopt_device(&ko, optarg) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_COUNTER:
-            if (cli_parse_u64(optarg, &s.counter))
-                return cli_usage("--counter: expected an integer 0..2^64-1, got '%s'", optarg);
-            break;
-        case O_BYTES:
-            if (cli_parse_size(optarg, &bytes) || bytes == 0)
-                return cli_usage("--bytes: expected a positive size like 4096, 64K or 1G, got '%s'",
-                                 optarg);
-            have_bytes = 1;
-            break;
-        case O_THREADS:
-            if (cli_parse_uint(optarg, 1, 256, &threads))
-                return cli_usage("--threads: expected 1..256, got '%s'", optarg);
-            break;
-        case O_BACKEND: backend = optarg; break;
-        case O_DEVICES: devices = optarg; break;
-        case O_PER_DEVICE: per_device = optarg; break;
-        case O_FORCE: force = 1; break;
-        case 'o': out = optarg; break;
-        case 'h': help(); return CLI_OK;
-        default: return CLI_USAGE;
-        }
-    }
-    if (optind < argc)
-        return cli_usage("raw: unexpected argument '%s'", argv[optind]);
-    if (out && !*out)
-        return cli_usage("-o: empty file name");
+    rc = cli_raw_parse(argc, argv, &ro, NULL);
+    if (rc == CLI_HELP)
+        help();
+    if (rc != CLI_OK)
+        return rc == CLI_HELP ? CLI_OK : rc;
+    rc = CLI_OK;
+    s = ro.s;
+    out = ro.out;
+    bytes = ro.bytes;
+    have_bytes = ro.have_bytes;
     to_file = out && strcmp(out, "-") != 0;
-    if (per_device) { /* its own files, not stdout */
+    if (ro.per_device) { /* its own files, not stdout */
         if (out)
             return cli_usage("--per-device names its own files; drop -o");
-        return cli_raw_per_device(per_device, backend, devices, &ko, &s, bytes);
+        return cli_raw_per_device(ro.per_device, ro.backend, ro.devices, &ro.ko, &s, bytes);
     }
     if (!have_bytes) {
         /* An endless stream into a regular file would only stop when the disk is full. */
@@ -168,14 +121,14 @@ int cmd_raw(int argc, char **argv)
         if (regular)
             return cli_usage("raw: an endless stream cannot go to a regular file; give --bytes");
     }
-    if (!to_file && (rc = cli_refuse_terminal(force)) != CLI_OK)
+    if (!to_file && (rc = cli_refuse_terminal(ro.force)) != CLI_OK)
         return rc;
-    if ((rc = cli_resolve_key(&ko, &s.key)) != CLI_OK)
+    if ((rc = cli_resolve_key(&ro.ko, &s.key)) != CLI_OK)
         return rc;
     /* The target before the devices, so that a wrong path fails at once. */
     if (to_file && (st = cli_output_open(&file, out)) != TN_OK)
         return cli_output_fail(out, st);
-    if ((rc = cli_gen_open(&gen, backend, devices, threads)) != CLI_OK) {
+    if ((rc = cli_gen_open(&gen, ro.backend, ro.devices, ro.threads)) != CLI_OK) {
         cli_output_abort(file);
         return rc;
     }

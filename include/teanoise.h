@@ -298,6 +298,14 @@ TN_API tn_status tn_noise_fill_progress(const tn_noise_params *p, tn_noise_kind 
                                         const tn_grid *g, float *out, unsigned threads,
                                         const tn_progress *progress);
 
+/* Rows row0 .. row0 + rows - 1 of the grid into out[(j - row0) * width + i]: the same values as
+ * those rows of tn_noise_fill, so an image split by rows (over processes, machines: teagen-mpi)
+ * is the whole image. rows 0, or row0 + rows beyond the grid's height, is
+ * TN_ERR_INVALID_ARGUMENT. Progress in samples (done of width * rows). */
+TN_API tn_status tn_noise_fill_rows(const tn_noise_params *p, tn_noise_kind kind,
+                                    const tn_grid *g, uint32_t row0, uint32_t rows, float *out,
+                                    unsigned threads, const tn_progress *progress);
+
 /* ---- image and data files ---------------------------------------------------------------- */
 
 /* Output formats. Values of PNG and PGM are clamped to [0, 1] and quantised round half up,

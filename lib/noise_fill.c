@@ -31,6 +31,7 @@ typedef struct fill_job {
     tn_u32 rounds;
     tn_core_fbm fbm;
     float *out;
+    size_t row0; /* the grid row of out's first row (g.height counts out's rows) */
     size_t tiles_x, tiles_y;
     const tn__kern *kv;
     tn__prog *prog;
@@ -78,7 +79,7 @@ static void tile_points(const fill_job *j, size_t i0, size_t i1, size_t r0, size
     size_t r, i;
     for (r = r0; r < r1; r++) {
         float *o = j->out + r * (size_t)j->g.width;
-        float y = sample_y(&j->g, r);
+        float y = sample_y(&j->g, j->row0 + r);
         for (i = i0; i < i1; i++)
             o[i] = point(j, sample_x(&j->g, i), y);
     }
@@ -165,7 +166,7 @@ static int octave(const fill_job *j, scratch *s, size_t i0, size_t n, size_t r0,
         k.k2 += cz0;
     }
     for (r = r0; r < r1; r++) {
-        float y = sample_y(g, r) * freq;
+        float y = sample_y(g, j->row0 + r) * freq;
         float fy = tn_core_floorf(y);
         float ty = tn_core_frac(y, fy);
         tn_u32 y0 = tn_core_wrap(tn_core_cell(fy), period), y1 = tn_core_next(y0, period);
@@ -273,19 +274,30 @@ tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_g
 tn_status tn_noise_fill_progress(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
                                  float *out, unsigned threads, const tn_progress *progress)
 {
+    return tn_noise_fill_rows(p, kind, g, 0, g ? g->height : 0u, out, threads, progress);
+}
+
+tn_status tn_noise_fill_rows(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
+                             uint32_t row0, uint32_t rows, float *out, unsigned threads,
+                             const tn_progress *progress)
+{
     fill_job j;
     tn__prog prog;
     TN_TRY(tn__noise_request_check(p, kind, g, out));
+    if (rows == 0 || row0 > g->height || rows > g->height - row0)
+        return TN_ERR_INVALID_ARGUMENT;
     j.kind = kind;
     j.g = *g;
+    j.g.height = rows;
+    j.row0 = row0;
     j.key = tn__ckey(&p->key);
     j.rounds = p->rounds;
     j.fbm = tn__fbm_of(p);
     j.out = out;
     j.tiles_x = (g->width + TILE_W - 1) / TILE_W;
-    j.tiles_y = (g->height + TILE_H - 1) / TILE_H;
+    j.tiles_y = (rows + TILE_H - 1) / TILE_H;
     j.kv = tn__kern_active();
-    tn__prog_init(&prog, progress, (uint64_t)g->width * g->height);
+    tn__prog_init(&prog, progress, (uint64_t)g->width * rows);
     j.prog = &prog;
     tn__parallel(threads, j.tiles_x * j.tiles_y, tile_task, &j);
     tn__prog_end(&prog);

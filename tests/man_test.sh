@@ -2,7 +2,7 @@
 # The manual pages keep up with the program and the headers:
 #   - every command that `teagen --help` lists has a subsection `.SS "teagen CMD"` in
 #     man/teagen.1, and every long option that `teagen CMD --help` prints, or that CMD's getopt
-#     table in cli/cmd_CMD.c takes (--help aside), appears in that subsection; the options of
+#     table in cli/cmd_CMD.c or cli/opt_CMD.c takes (--help aside), appears in that subsection; the options of
 #     `teagen --help` itself appear in the page;
 #   - every function and data object that the headers below declare TN_API is named in
 #     man/teanoise.3.
@@ -44,11 +44,12 @@ for cmd in $cmds; do
   fi
   opts=$("$teagen" "$cmd" --help | long_opts)
   [ -n "$opts" ] || fail "'teagen $cmd --help' prints no long option"
-  if [ -f "$src/cli/cmd_$cmd.c" ]; then
+  for f in "$src/cli/cmd_$cmd.c" "$src/cli/opt_$cmd.c"; do
+    [ -f "$f" ] || continue
     opts="$opts
-$(grep -oE '\{"[a-z0-9-]+", *(no|required|optional)_argument' "$src/cli/cmd_$cmd.c" |
+$(grep -oE '\{"[a-z0-9-]+", *(no|required|optional)_argument' "$f" |
       sed 's/{"\([^"]*\)".*/--\1/' | grep -vx -- --help || true)"
-  fi
+  done
   for o in $(printf '%s\n' "$opts" | sort -u); do
     has_opt "$o" <<< "$section" || missing="$missing $cmd:$o"
   done

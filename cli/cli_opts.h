@@ -1,0 +1,96 @@
+/* cli_opts.h - the options of teagen's raw, noise, render and sample parsed into structures,
+ * so that every program running those commands (teagen, teagen-mpi) takes them the same way.
+ * A parser prints its usage errors itself and returns CLI_OK, CLI_HELP (for --help, which the
+ * caller prints) or the exit code. Keys are not resolved: the caller does that (teagen-mpi
+ * first agrees on the seed over its ranks). */
+#ifndef TN_CLI_OPTS_H
+#define TN_CLI_OPTS_H
+
+#include "cli.h"
+
+#define CLI_HELP (-1)
+
+/* Options a program adds to a command's own: long options whose values start at
+ * CLI_EXTRA_FIRST, ended by a zero entry, and the function that takes each (0, or the exit code
+ * after its message). NULL: none. */
+#define CLI_EXTRA_FIRST 1024
+typedef struct cli_extra {
+    const struct option *opts;
+    int (*take)(void *ctx, int val, const char *arg);
+    void *ctx;
+} cli_extra;
+
+/* cli_getopt over a command's table followed by the extra one (at most 64 entries in all). */
+int cli_getopt_x(int argc, char **argv, const char *shortopts, const struct option *own,
+                 const cli_extra *extra);
+/* The parsers' last case: an extra option's value to its function; anything else ('?', an
+ * error already said) is the usage exit code. */
+int cli_extra_take(const cli_extra *extra, int c, const char *arg);
+
+/* ---- raw ---- */
+typedef struct cli_raw_opts {
+    tn_stream s; /* rounds and counter; the key comes from ko */
+    cli_keyopt ko;
+    uint64_t bytes; /* with have_bytes */
+    int have_bytes, force;
+    unsigned threads; /* 0: the default */
+    const char *out, *backend, *devices, *per_device; /* out NULL: not given */
+} cli_raw_opts;
+int cli_raw_parse(int argc, char **argv, cli_raw_opts *o, const cli_extra *extra);
+
+/* ---- noise ---- */
+typedef struct cli_noise_opts {
+    tn_noise_params p; /* checked; the key comes from ko */
+    tn_noise_kind kind;
+    tn_grid g;
+    cli_keyopt ko;
+    tn_format fmt; /* resolved from the extension when not given */
+    unsigned bits, threads;
+    int force;
+    const char *out, *backend, *devices;
+} cli_noise_opts;
+int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *extra);
+
+/* ---- render ---- */
+typedef struct cli_render_opts {
+    uint32_t w, h;
+    int have_step, no_fog, jitter, fog_shadows, have_eye, have_at, stats, force;
+    tn_format format;
+    float step, fov, density, eye[3], at[3];
+    unsigned rounds, frames, spp, threads, octaves; /* frames 0: one image, no number */
+    tn_noise_kind noise;
+    cli_keyopt ko;
+    const char *out;
+} cli_render_opts;
+int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra *extra);
+/* The library's parameters from the options and the resolved key: 0 or an exit code. */
+int cli_render_params(const cli_render_opts *o, const tn_key *key, tn_render_params *p);
+/* The file name of frame i: PATH_%04u with the extension kept (malloc'ed; NULL: no memory). */
+char *cli_frame_path(const char *path, unsigned i);
+
+/* ---- sample ---- */
+typedef enum cli_out_kind { CLI_OUT_NPY, CLI_OUT_RAW, CLI_OUT_STDOUT } cli_out_kind;
+typedef struct cli_sample_opts {
+    tn_stream s; /* rounds and counter; the key comes from ko */
+    tn_dist d;   /* checked */
+    cli_keyopt ko;
+    uint64_t count, offset;
+    unsigned threads;
+    int force;
+    cli_out_kind kind;
+    const char *out, *backend, *devices;
+} cli_sample_opts;
+int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra *extra);
+
+/* ---- .npy (cli_npy.c) ---- */
+/* An NPY v1.0 header for little-endian values of dtype descr ("<f4", "<f8", "<i4", "<i8") and
+ * the shape's ndims (1 or 2) sizes into head: magic, version, the dict padded with spaces to a
+ * multiple of 64 bytes and ended by '\n', as the library's image writer makes it. Returns its
+ * length. */
+size_t cli_npy_header(unsigned char head[128], const char *descr, const uint64_t *shape,
+                      unsigned ndims);
+/* n values of size bytes each to little-endian order, in place (nothing on a little-endian
+ * host). */
+void cli_to_le(void *buf, size_t n, size_t size);
+
+#endif

@@ -1,0 +1,186 @@
+/* opt_render.c - the options of `teagen render` (and teagen-mpi render), the library's
+ * parameters they make and the frames' file names. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_opts.h"
+
+int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra *extra)
+{
+    enum { O_W = 256, O_H, O_STEP, O_NOFOG, O_ROUNDS, O_KEY, O_SEED, O_DEVICE, O_EYE, O_AT,
+           O_FOV, O_FRAMES, O_SPP, O_NOISE, O_OCT, O_DENS, O_NOJIT, O_FSH, O_THREADS, O_STATS,
+           O_FORMAT, O_FORCE };
+    static const struct option lopts[] = {
+        {"width", required_argument, 0, O_W},       {"height", required_argument, 0, O_H},
+        {"step", required_argument, 0, O_STEP},     {"no-fog", no_argument, 0, O_NOFOG},
+        {"rounds", required_argument, 0, O_ROUNDS}, {"key", required_argument, 0, O_KEY},
+        {"seed", required_argument, 0, O_SEED},     {"device", required_argument, 0, O_DEVICE},
+        {"eye", required_argument, 0, O_EYE},       {"at", required_argument, 0, O_AT},
+        {"fov", required_argument, 0, O_FOV},       {"frames", required_argument, 0, O_FRAMES},
+        {"spp", required_argument, 0, O_SPP},       {"noise", required_argument, 0, O_NOISE},
+        {"octaves", required_argument, 0, O_OCT},   {"density", required_argument, 0, O_DENS},
+        {"no-jitter", no_argument, 0, O_NOJIT},     {"fog-shadows", no_argument, 0, O_FSH},
+        {"threads", required_argument, 0, O_THREADS}, {"stats", no_argument, 0, O_STATS},
+        {"output", required_argument, 0, 'o'},      {"help", no_argument, 0, 'h'},
+        {"format", required_argument, 0, O_FORMAT}, {"force", no_argument, 0, O_FORCE},
+        {0, 0, 0, 0}};
+    int c, i, rc;
+    memset(o, 0, sizeof *o);
+    o->w = 1080;
+    o->h = 720;
+    o->step = 0.05f;
+    o->fov = 60.0f;
+    o->density = 0.6f;
+    o->jitter = 1;
+    o->rounds = TN_ROUNDS_NOISE_DEFAULT;
+    o->spp = 1;
+    o->octaves = 4;
+    o->noise = TN_NOISE_FBM;
+    optind = 1;
+    while ((c = cli_getopt_x(argc, argv, "o:h", lopts, extra)) != -1) {
+        switch (c) {
+        case O_W:
+        case O_H: {
+            uint32_t *v = c == O_W ? &o->w : &o->h;
+            if (cli_parse_u32(optarg, v) || *v == 0 || *v > TN_RENDER_MAX_SIDE)
+                return cli_usage("--%s: expected 1..%u pixels, got '%s'",
+                                 c == O_W ? "width" : "height", TN_RENDER_MAX_SIDE, optarg);
+            break;
+        }
+        case O_STEP:
+            if (cli_parse_float(optarg, &o->step) || !(o->step > 0.0f))
+                return cli_usage("--step: expected a positive number, got '%s'", optarg);
+            if (o->step < TN_RENDER_STEP_MIN || o->step > TN_RENDER_STEP_MAX)
+                return cli_usage("--step: %s is outside 0.0001..100", optarg);
+            o->have_step = 1;
+            break;
+        case O_NOFOG: o->no_fog = 1; break;
+        case O_ROUNDS:
+            if (cli_parse_rounds(optarg, &o->rounds) != CLI_OK)
+                return CLI_USAGE;
+            break;
+        case O_KEY: o->ko.key = optarg; break;
+        case O_SEED:
+            if (cli_keyopt_seed(&o->ko, optarg) != CLI_OK)
+                return CLI_USAGE;
+            break;
+        case O_DEVICE:
+            if (cli_keyopt_device(&o->ko, optarg) != CLI_OK)
+                return CLI_USAGE;
+            break;
+        case O_EYE:
+        case O_AT:
+            if (cli_parse_vec3(optarg, c == O_EYE ? o->eye : o->at))
+                return cli_usage("--%s: expected X,Y,Z, got '%s'", c == O_EYE ? "eye" : "at",
+                                 optarg);
+            for (i = 0; i < 3; i++)
+                if (fabsf((c == O_EYE ? o->eye : o->at)[i]) > TN_RENDER_COORD_MAX)
+                    return cli_usage("--%s: each coordinate must lie within +-%.0f, got '%s'",
+                                     c == O_EYE ? "eye" : "at", (double)TN_RENDER_COORD_MAX,
+                                     optarg);
+            *(c == O_EYE ? &o->have_eye : &o->have_at) = 1;
+            break;
+        case O_FOV:
+            if (cli_parse_float(optarg, &o->fov) || !(o->fov >= 1.0f && o->fov <= 170.0f))
+                return cli_usage("--fov: expected 1..170 degrees, got '%s'", optarg);
+            break;
+        case O_FRAMES:
+            if (cli_parse_uint(optarg, 1, 100000, &o->frames))
+                return cli_usage("--frames: expected 1..100000, got '%s'", optarg);
+            break;
+        case O_SPP:
+            if (cli_parse_uint(optarg, 1, TN_RENDER_MAX_SPP, &o->spp))
+                return cli_usage("--spp: expected 1..%u, got '%s'", TN_RENDER_MAX_SPP, optarg);
+            break;
+        case O_NOISE:
+            if (strcmp(optarg, "fbm") == 0)
+                o->noise = TN_NOISE_FBM;
+            else if (strcmp(optarg, "gradient") == 0)
+                o->noise = TN_NOISE_GRADIENT;
+            else
+                return cli_usage("--noise: expected fbm or gradient, got '%s'", optarg);
+            break;
+        case O_OCT:
+            if (cli_parse_uint(optarg, 1, 16, &o->octaves))
+                return cli_usage("--octaves: expected 1..16, got '%s'", optarg);
+            break;
+        case O_DENS:
+            if (cli_parse_float(optarg, &o->density) || !(o->density > 0.0f) ||
+                o->density > 1000.0f)
+                return cli_usage("--density: expected a number in (0, 1000], got '%s'", optarg);
+            break;
+        case O_NOJIT: o->jitter = 0; break;
+        case O_FSH: o->fog_shadows = 1; break;
+        case O_THREADS:
+            if (cli_parse_uint(optarg, 1, 256, &o->threads))
+                return cli_usage("--threads: expected 1..256, got '%s'", optarg);
+            break;
+        case O_STATS: o->stats = 1; break;
+        case O_FORMAT:
+            if (cli_parse_format(optarg, &o->format))
+                return cli_usage("--format: expected png, exr, npy or raw, got '%s'", optarg);
+            break;
+        case O_FORCE: o->force = 1; break;
+        case 'o': o->out = optarg; break;
+        case 'h': return CLI_HELP;
+        default:
+            if ((rc = cli_extra_take(extra, c, optarg)) != CLI_OK)
+                return rc;
+        }
+    }
+    if (optind < argc)
+        return cli_usage("render: unexpected argument '%s'", argv[optind]);
+    if (o->no_fog && o->have_step)
+        return cli_usage("render: --step and --no-fog exclude each other");
+    if (!o->out || !*o->out)
+        return cli_usage("render: give the output file with -o FILE.png or -o FILE.exr");
+    if (strcmp(o->out, "-") == 0 && o->format == TN_FORMAT_NONE)
+        return cli_usage("render: -o - (stdout) needs --format png|exr|npy|raw");
+    if (o->format == TN_FORMAT_NONE)
+        o->format = tn_format_from_path(o->out);
+    if (o->format == TN_FORMAT_PGM || o->format == TN_FORMAT_NONE)
+        return cli_usage("%s: render writes RGB as .png, .exr, .npy or .raw (or --format)",
+                         o->out);
+    return CLI_OK;
+}
+
+/* Fill the library's parameters from the options; 0 or an exit code. */
+int cli_render_params(const cli_render_opts *o, const tn_key *key, tn_render_params *p)
+{
+    tn_status st;
+    float eye[3] = {7.0f, 9.2f, -6.0f}, at[3] = {0.0f, 4.0f, 0.0f};
+    int i;
+    if ((st = tn_render_set_size(p, o->w, o->h)) != TN_OK)
+        return cli_usage("render: %ux%u is too large (at most %u pixels in all)",
+                         (unsigned)o->w, (unsigned)o->h, TN_RENDER_MAX_PIXELS);
+    for (i = 0; i < 3; i++) {
+        if (o->have_eye)
+            eye[i] = o->eye[i];
+        if (o->have_at)
+            at[i] = o->at[i];
+    }
+    if (tn_render_set_camera(p, eye, at, o->fov) != TN_OK) /* coordinates were checked */
+        return cli_usage("render: --eye and --at must differ horizontally (the camera's up is +y)");
+    if ((st = tn_render_set_fog(p, !o->no_fog, o->step)) != TN_OK ||
+        (st = tn_render_set_fog_noise(p, o->noise, o->octaves)) != TN_OK ||
+        (st = tn_render_set_fog_density(p, o->density)) != TN_OK ||
+        (st = tn_render_set_jitter(p, o->jitter)) != TN_OK ||
+        (st = tn_render_set_fog_shadows(p, o->fog_shadows)) != TN_OK ||
+        (st = tn_render_set_key(p, key, o->rounds)) != TN_OK ||
+        (st = tn_render_set_spp(p, o->spp)) != TN_OK ||
+        (st = tn_render_set_threads(p, o->threads)) != TN_OK)
+        return cli_status(st, "render parameters");
+    return CLI_OK;
+}
+
+char *cli_frame_path(const char *path, unsigned i)
+{
+    const char *dot = strrchr(path, '.');
+    size_t stem = dot ? (size_t)(dot - path) : strlen(path), n = strlen(path) + 16;
+    char *s = malloc(n);
+    if (s)
+        snprintf(s, n, "%.*s_%04u%s", (int)stem, path, i, dot ? dot : "");
+    return s;
+}
