@@ -112,6 +112,7 @@ include lib/lib.mk
 -include cl/cl.mk
 -include lib/fog/fog.mk
 include cli/cli.mk
+-include cli/mpi.mk
 # stats.mk adds to TEST_PROGS, so it comes before tests.mk, whose rules expand that list.
 -include stats/stats.mk
 -include tests/tests.mk

@@ -65,6 +65,10 @@ typedef struct cli_render_opts {
 int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra *extra);
 /* The library's parameters from the options and the resolved key: 0 or an exit code. */
 int cli_render_params(const cli_render_opts *o, const tn_key *key, tn_render_params *p);
+/* A rendered frame (linear RGB, w x h) into out as fmt: PNG gets sRGB through tmp (the frame's
+ * size), the others the floats as they are. */
+tn_status cli_render_write(tn_output *out, tn_format fmt, float *rgb, float *tmp, uint32_t w,
+                           uint32_t h, const tn_progress *pr);
 /* The file name of frame i: PATH_%04u with the extension kept (malloc'ed; NULL: no memory). */
 char *cli_frame_path(const char *path, unsigned i);
 

@@ -52,23 +52,6 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static tn_status write_frame(tn_output *out, tn_format fmt, float *rgb, float *tmp,
-                             uint32_t w, uint32_t h, const tn_progress *pr)
-{
-    tn_image img;
-    size_t n = (size_t)w * h * 3u;
-    img.width = w;
-    img.height = h;
-    img.channels = 3;
-    img.data = rgb;
-    if (fmt == TN_FORMAT_PNG) {
-        memcpy(tmp, rgb, n * sizeof *tmp);
-        tn_render_encode_srgb(tmp, n);
-        img.data = tmp;
-    }
-    return tn_output_write_image(out, fmt, &img, 8, pr);
-}
-
 int cmd_render(int argc, char **argv)
 {
     cli_render_opts o;
@@ -140,7 +123,7 @@ int cmd_render(int argc, char **argv)
             (st = tn_render_set_progress(p, o.stats ? NULL : &pr)) == TN_OK)
             st = tn_render_frame(sc, p, rgb, n, &stats);
         if (st == TN_OK)
-            st = write_frame(out, o.format, rgb, tmp, o.w, o.h, o.stats ? NULL : &pr);
+            st = cli_render_write(out, o.format, rgb, tmp, o.w, o.h, o.stats ? NULL : &pr);
         if (st == TN_OK) {
             st = cli_output_commit(out);
             out = NULL;

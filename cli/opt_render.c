@@ -184,3 +184,20 @@ char *cli_frame_path(const char *path, unsigned i)
         snprintf(s, n, "%.*s_%04u%s", (int)stem, path, i, dot ? dot : "");
     return s;
 }
+
+tn_status cli_render_write(tn_output *out, tn_format fmt, float *rgb, float *tmp,
+                             uint32_t w, uint32_t h, const tn_progress *pr)
+{
+    tn_image img;
+    size_t n = (size_t)w * h * 3u;
+    img.width = w;
+    img.height = h;
+    img.channels = 3;
+    img.data = rgb;
+    if (fmt == TN_FORMAT_PNG) {
+        memcpy(tmp, rgb, n * sizeof *tmp);
+        tn_render_encode_srgb(tmp, n);
+        img.data = tmp;
+    }
+    return tn_output_write_image(out, fmt, &img, 8, pr);
+}

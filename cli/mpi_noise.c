@@ -1,0 +1,109 @@
+/* mpi_noise.c - teagen-mpi noise: an image's rows split over the ranks, one .npy or .raw file
+ * equal to teagen noise's. */
+#include <stdio.h>
+#include <string.h>
+
+#include "mpi_util.h"
+#include "teanoise_mpi.h"
+
+static void help(void)
+{
+    printf("usage: mpirun [-n R] teagen-mpi noise white|gradient|fbm -o FILE.npy|FILE.raw\n"
+           "                                      [teagen noise's options] [--stats]\n\n"
+           "The image of `teagen noise` with the same options, byte for byte: rank r computes\n"
+           "its contiguous share of the rows (tn_mpi_share, tn_noise_fill_rows) and writes them\n"
+           "at their offset with MPI_File_write_at_all; rank 0 writes the .npy header once.\n"
+           "Only the float32 formats (npy, raw) are split; teagen noise writes the others.\n\n"
+           "  --threads T     threads per rank (default: this rank's share of the node's cores)\n"
+           "  --stats         print the slowest rank's compute and write times\n"
+           "  --backend B     cpu or auto (the ranks run the C core)\n");
+}
+
+enum { X_STATS = CLI_EXTRA_FIRST };
+
+static int take(void *ctx, int val, const char *arg)
+{
+    (void)arg;
+    if (val != X_STATS)
+        return CLI_USAGE;
+    *(int *)ctx = 1;
+    return CLI_OK;
+}
+
+typedef struct noise_job {
+    const cli_noise_opts *o;
+    unsigned threads;
+} noise_job;
+
+/* Whole rows: the units are samples, and every chunk is a number of rows. */
+static int make_rows(void *ctx, uint64_t first, size_t n, void *buf)
+{
+    const noise_job *j = ctx;
+    uint32_t w = j->o->g.width;
+    tn_status st = tn_noise_fill_rows(&j->o->p, j->o->kind, &j->o->g, (uint32_t)(first / w),
+                                      (uint32_t)(n / w), buf, j->threads, NULL);
+    if (st != TN_OK)
+        return cli_status(st, "generating noise");
+    cli_to_le(buf, n, sizeof(float));
+    return CLI_OK;
+}
+
+int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
+{
+    static const struct option extra_opts[] = {{"stats", no_argument, 0, X_STATS},
+                                               {0, 0, 0, 0}};
+    cli_noise_opts o;
+    cli_extra extra;
+    noise_job j;
+    mpi_out f;
+    mpi_times t = {0.0, 0.0};
+    unsigned char head[128];
+    uint64_t shape[2], r0, nr, w, rows_per_chunk;
+    size_t hl = 0;
+    double t0;
+    int rc, wrc, stats = 0, os_seed = 0;
+    extra.opts = extra_opts;
+    extra.take = take;
+    extra.ctx = &stats;
+    rc = cli_noise_parse(argc, argv, &o, &extra);
+    if (rc == CLI_HELP) {
+        if (m->rank == 0)
+            help();
+        return CLI_OK;
+    }
+    if (rc == CLI_OK)
+        rc = mpi_cpu_only(o.backend, o.devices);
+    if (rc == CLI_OK && strcmp(o.out, "-") == 0)
+        rc = cli_usage("noise: the ranks write one file, not stdout: -o FILE.npy or FILE.raw");
+    if (rc == CLI_OK && o.fmt != TN_FORMAT_NPY && o.fmt != TN_FORMAT_RAW)
+        rc = cli_usage("noise: teagen-mpi writes .npy or .raw (float32 rows); teagen noise "
+                       "writes png, exr and pgm");
+    if ((rc = mpi_agree(m, rc)) != CLI_OK || (rc = mpi_seed(m, &o.ko, 0, &os_seed)) != CLI_OK ||
+        (rc = mpi_agree(m, cli_resolve_key(&o.ko, &o.p.key))) != CLI_OK)
+        return rc;
+    w = o.g.width;
+    shape[0] = o.g.height;
+    shape[1] = w;
+    if (o.fmt == TN_FORMAT_NPY)
+        hl = cli_npy_header(head, "<f4", shape, 2);
+    tn_mpi_share(o.g.height, m->rank, m->size, &r0, &nr);
+    rows_per_chunk = MPI_CHUNK / sizeof(float) / w;
+    if (rows_per_chunk == 0)
+        rows_per_chunk = 1;
+    j.o = &o;
+    j.threads = o.threads ? o.threads : m->threads;
+    t0 = mpi_now();
+    if ((rc = mpi_out_open(m, &f, o.out)) != CLI_OK)
+        return rc;
+    mpi_announce(m, &o.ko, os_seed);
+    if (m->rank == 0 && hl)
+        rc = mpi_out_write_one(&f, 0, head, hl);
+    /* Every rank takes part in the collective writes, a failed one with nothing. */
+    wrc = mpi_write_units(m, &f, hl, sizeof(float), r0 * w, nr * w, (size_t)(rows_per_chunk * w),
+                          make_rows, &j, &t);
+    rc = rc != CLI_OK ? rc : wrc;
+    rc = mpi_out_close(m, &f, rc);
+    if (rc == CLI_OK && stats)
+        mpi_print_times(m, "noise", &t, mpi_now() - t0, hl + shape[0] * w * sizeof(float));
+    return rc;
+}

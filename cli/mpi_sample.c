@@ -1,0 +1,99 @@
+/* mpi_sample.c - teagen-mpi sample: a distribution's values split over the ranks, one .npy or
+ * .raw file equal to teagen sample's. */
+#include <stdio.h>
+#include <string.h>
+
+#include "mpi_util.h"
+#include "teanoise_mpi.h"
+
+static void help(void)
+{
+    printf("usage: mpirun [-n R] teagen-mpi sample normal|exponential|uniform|integer --count N\n"
+           "                     -o FILE.npy|FILE.raw [teagen sample's options] [--stats]\n\n"
+           "The values of `teagen sample` with the same options, byte for byte: rank r computes\n"
+           "its contiguous share (tn_mpi_share) and writes it at its offset with\n"
+           "MPI_File_write_at_all; rank 0 writes the .npy header once.\n\n"
+           "  --threads T     threads per rank (default: this rank's share of the node's cores)\n"
+           "  --stats         print the slowest rank's compute and write times\n"
+           "  --backend B     cpu or auto (the ranks run the C core)\n");
+}
+
+enum { X_STATS = CLI_EXTRA_FIRST };
+
+static int take(void *ctx, int val, const char *arg)
+{
+    (void)arg;
+    if (val != X_STATS)
+        return CLI_USAGE;
+    *(int *)ctx = 1;
+    return CLI_OK;
+}
+
+typedef struct sample_job {
+    const cli_sample_opts *o;
+    unsigned threads;
+} sample_job;
+
+static int make_values(void *ctx, uint64_t first, size_t n, void *buf)
+{
+    const sample_job *j = ctx;
+    tn_status st = tn_fill_dist(&j->o->s, &j->o->d, j->o->offset + first, buf, n, j->threads);
+    if (st != TN_OK)
+        return cli_status(st, "generating the values");
+    cli_to_le(buf, n, tn_dist_type_size(j->o->d.type));
+    return CLI_OK;
+}
+
+int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
+{
+    static const struct option extra_opts[] = {{"stats", no_argument, 0, X_STATS},
+                                               {0, 0, 0, 0}};
+    static const char *const descr[] = {"<f4", "<f8", "<i4", "<i8"};
+    cli_sample_opts o;
+    cli_extra extra;
+    sample_job j;
+    mpi_out f;
+    mpi_times t = {0.0, 0.0};
+    unsigned char head[128];
+    uint64_t first, n;
+    size_t hl = 0, size;
+    double t0;
+    int rc, wrc, stats = 0, os_seed = 0;
+    extra.opts = extra_opts;
+    extra.take = take;
+    extra.ctx = &stats;
+    rc = cli_sample_parse(argc, argv, &o, &extra);
+    if (rc == CLI_HELP) {
+        if (m->rank == 0)
+            help();
+        return CLI_OK;
+    }
+    if (rc == CLI_OK)
+        rc = mpi_cpu_only(o.backend, o.devices);
+    if (rc == CLI_OK && o.kind == CLI_OUT_STDOUT)
+        rc = cli_usage("sample: the ranks write one file, not stdout: -o FILE.npy or FILE.raw");
+    size = rc == CLI_OK ? tn_dist_type_size(o.d.type) : 1;
+    if (rc == CLI_OK && o.count > ((uint64_t)INT64_MAX - MPI_CHUNK) / size)
+        rc = cli_usage("--count: too many values for one file");
+    if ((rc = mpi_agree(m, rc)) != CLI_OK || (rc = mpi_seed(m, &o.ko, 0, &os_seed)) != CLI_OK ||
+        (rc = mpi_agree(m, cli_resolve_key(&o.ko, &o.s.key))) != CLI_OK)
+        return rc;
+    if (o.kind == CLI_OUT_NPY)
+        hl = cli_npy_header(head, descr[o.d.type], &o.count, 1);
+    tn_mpi_share(o.count, m->rank, m->size, &first, &n);
+    j.o = &o;
+    j.threads = o.threads ? o.threads : m->threads;
+    t0 = mpi_now();
+    if ((rc = mpi_out_open(m, &f, o.out)) != CLI_OK)
+        return rc;
+    mpi_announce(m, &o.ko, os_seed);
+    if (m->rank == 0 && hl)
+        rc = mpi_out_write_one(&f, 0, head, hl);
+    /* Every rank takes part in the collective writes, a failed one with nothing. */
+    wrc = mpi_write_units(m, &f, hl, size, first, n, MPI_CHUNK / size, make_values, &j, &t);
+    rc = rc != CLI_OK ? rc : wrc;
+    rc = mpi_out_close(m, &f, rc);
+    if (rc == CLI_OK && stats)
+        mpi_print_times(m, "sample", &t, mpi_now() - t0, hl + o.count * size);
+    return rc;
+}
