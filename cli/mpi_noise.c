@@ -102,7 +102,7 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     wrc = mpi_write_units(m, &f, hl, sizeof(float), r0 * w, nr * w, (size_t)(rows_per_chunk * w),
                           make_rows, &j, &t);
     rc = rc != CLI_OK ? rc : wrc;
-    rc = mpi_out_close(m, &f, rc);
+    rc = mpi_out_close(m, &f, rc, hl + shape[0] * w * sizeof(float));
     if (rc == CLI_OK && stats)
         mpi_print_times(m, "noise", &t, mpi_now() - t0, hl + shape[0] * w * sizeof(float));
     return rc;

@@ -100,7 +100,7 @@ static int one_file(mpi_ctx *m, const cli_raw_opts *ro, const raw_extra *x, int 
     mpi_announce(m, &ro->ko, os_seed);
     rc = mpi_write_units(m, &f, 0, 1, first, end > first ? end - first : 0, MPI_CHUNK,
                          make_bytes, &j, &t);
-    rc = mpi_out_close(m, &f, rc);
+    rc = mpi_out_close(m, &f, rc, ro->bytes);
     if (rc == CLI_OK && x->stats)
         mpi_print_times(m, "raw", &t, mpi_now() - t0, ro->bytes);
     return rc;

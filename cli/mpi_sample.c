@@ -92,7 +92,7 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     /* Every rank takes part in the collective writes, a failed one with nothing. */
     wrc = mpi_write_units(m, &f, hl, size, first, n, MPI_CHUNK / size, make_values, &j, &t);
     rc = rc != CLI_OK ? rc : wrc;
-    rc = mpi_out_close(m, &f, rc);
+    rc = mpi_out_close(m, &f, rc, hl + o.count * size);
     if (rc == CLI_OK && stats)
         mpi_print_times(m, "sample", &t, mpi_now() - t0, hl + o.count * size);
     return rc;

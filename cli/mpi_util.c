@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -282,8 +283,9 @@ int mpi_out_write_one(mpi_out *f, uint64_t offset, const void *buf, size_t n)
     return CLI_OK;
 }
 
-int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc)
+int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc, uint64_t size)
 {
+    struct stat sb;
     tn_status st;
     int r3 = CLI_OK;
     rc = mpi_agree(m, rc);
@@ -301,6 +303,13 @@ int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc)
             rc = r2;
     }
     if (m->rank == 0 && f->o) {
+        /* MPI-IO may take a short write (a file size limit, say) for a whole one: the file
+         * must have every byte before it replaces the target. */
+        if (rc == CLI_OK && stat(f->tmp, &sb) != 0)
+            rc = r3 = cli_fail("%s: %s", f->path, strerror(errno));
+        else if (rc == CLI_OK && (uint64_t)sb.st_size != size)
+            rc = r3 = cli_fail("%s: %llu of %llu bytes reached the file", f->path,
+                               (unsigned long long)sb.st_size, (unsigned long long)size);
         if (rc == CLI_OK) {
             if ((st = cli_output_commit(f->o)) != TN_OK)
                 r3 = cli_output_fail(f->path, st);

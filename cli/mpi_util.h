@@ -70,8 +70,9 @@ int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path);
 int mpi_out_write_all(mpi_out *f, uint64_t offset, const void *buf, size_t n);
 /* Rank 0 alone (before or after the collective writes): the header. 0 or 1 as above. */
 int mpi_out_write_one(mpi_out *f, uint64_t offset, const void *buf, size_t n);
-/* Collective: agree on rc, close, commit or remove. Returns the agreed exit code. */
-int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc);
+/* Collective: agree on rc, close, commit (when the file has size bytes) or remove. Returns the
+ * agreed exit code. */
+int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc, uint64_t size);
 
 /* Collective: units [first, first + count) of one size each, at base + unit * size of f, a
  * chunk of at most chunk units at a time: make() computes one (0, or an exit code after a

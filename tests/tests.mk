@@ -25,6 +25,8 @@ check: all $(TEST_PROGS)
 	bash tests/man_test.sh $(CURDIR) $(CURDIR)/$(TEAGEN) || fail=1; \
 	echo "== tests/install_test.sh"; \
 	MAKEFLAGS= TN_WITH_OPENCL=$(WITH_OPENCL) TN_SRCDIR=$(CURDIR) TN_CC_FLAGS="$(SANFLAGS)" bash tests/install_test.sh || fail=1; \
+	echo "== MPI (cli/mpi.mk)"; \
+	$(MAKE) --no-print-directory check-mpi-if-available || fail=1; \
 	echo "== python (tests/python.mk)"; \
 	$(MAKE) --no-print-directory check-python-if-available || fail=1; \
 	if [ $$fail = 0 ]; then echo "make check: all test programs passed"; \
