@@ -153,6 +153,47 @@ START_TEST(threads_do_not_matter)
 }
 END_TEST
 
+/* Rows computed apart, split anywhere (inside a tile, across tiles, one row at a time), are the
+ * rows of the whole fill, in 2D and 3D, for every kind, with y0 and dy such that a shifted grid
+ * (y0 + row0 * dy) would round differently. */
+START_TEST(rows_equal_whole)
+{
+    const uint32_t w = 1100, h = 70;
+    static const uint32_t cuts[][2] = {{0, 70}, {0, 1}, {1, 31}, {31, 3}, {33, 37}, {69, 1}};
+    float *all = malloc((size_t)w * h * 4), *part = malloc((size_t)w * h * 4);
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(w, h, 0.0337f);
+    size_t c;
+    int kind, d3;
+    tn_noise_params_default(&p);
+    p.key = tn_device_key(5, 11);
+    g.y0 = -3.3f;
+    ck_assert_ptr_nonnull(all);
+    ck_assert_ptr_nonnull(part);
+    for (d3 = 0; d3 < 2; d3++) {
+        g.dims = d3 ? 3 : 2;
+        g.z = 1.7f;
+        for (kind = 0; kind < 3; kind++) {
+            ck_assert_int_eq(tn_noise_fill(&p, (tn_noise_kind)kind, &g, all, 2), TN_OK);
+            for (c = 0; c < sizeof cuts / sizeof cuts[0]; c++) {
+                ck_assert_int_eq(tn_noise_fill_rows(&p, (tn_noise_kind)kind, &g, cuts[c][0],
+                                                    cuts[c][1], part, 2, NULL),
+                                 TN_OK);
+                ck_assert_mem_eq(all + (size_t)cuts[c][0] * w, part, (size_t)cuts[c][1] * w * 4);
+            }
+        }
+    }
+    ck_assert_int_eq(tn_noise_fill_rows(&p, TN_NOISE_FBM, &g, 0, 0, part, 1, NULL),
+                     TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_noise_fill_rows(&p, TN_NOISE_FBM, &g, 69, 2, part, 1, NULL),
+                     TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_noise_fill_rows(&p, TN_NOISE_FBM, &g, 71, 1, part, 1, NULL),
+                     TN_ERR_INVALID_ARGUMENT);
+    free(all);
+    free(part);
+}
+END_TEST
+
 /* A small deterministic generator for test coordinates (independent of the library). */
 static float coord(uint64_t *s, float span)
 {
@@ -336,6 +377,7 @@ int main(void)
     tcase_add_test(tc, frozen_points);
     tcase_add_loop_test(tc, batch_equals_points, 0, (int)(sizeof cases / sizeof cases[0]));
     tcase_add_test(tc, threads_do_not_matter);
+    tcase_add_test(tc, rows_equal_whole);
     tcase_add_test(tc, ranges);
     tcase_add_test(tc, zero_on_lattice);
     tcase_add_test(tc, continuity);
