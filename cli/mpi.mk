@@ -38,6 +38,7 @@ EXTRA_CLEAN += $(TEAGEN_MPI)
 check-mpi: $(TEAGEN_MPI) $(MPI_PI) $(TEAGEN)
 	bash tests/mpi_test.sh $(CURDIR)/$(TEAGEN) $(CURDIR)/$(TEAGEN_MPI) $(CURDIR)/$(MPI_PI)
 	bash tests/public_api_test.sh $(CURDIR) $(MPI_OBJS)
+	bash tests/man_test.sh $(CURDIR) $(CURDIR)/$(TEAGEN) $(CURDIR)/$(TEAGEN_MPI)
 
 # make check's hook: the MPI tests, or a line saying why they did not run.
 check-mpi-if-available:
@@ -49,3 +50,21 @@ endif
 
 bench-mpi: $(TEAGEN_MPI) $(TEAGEN)
 	bash bench/mpi_bench.sh $(CURDIR)/$(TEAGEN) $(CURDIR)/$(TEAGEN_MPI)
+
+# teanoise_mpi.h is installed either way (header-only: it needs MPI where it is used, not
+# here); teagen-mpi and its page when built.
+.PHONY: install-mpi uninstall-mpi
+install: install-mpi
+install-mpi: all
+	install -d $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(MANDIR)/man1
+	install -m 644 include/teanoise_mpi.h $(DESTDIR)$(INCLUDEDIR)/
+ifeq ($(WITH_MPI),1)
+	install -d $(DESTDIR)$(BINDIR)
+	install -m 755 $(TEAGEN_MPI) $(DESTDIR)$(BINDIR)/
+	$(MAN_SED) man/teagen-mpi.1 > $(DESTDIR)$(MANDIR)/man1/teagen-mpi.1
+endif
+
+uninstall: uninstall-mpi
+uninstall-mpi:
+	rm -f $(DESTDIR)$(INCLUDEDIR)/teanoise_mpi.h $(DESTDIR)$(BINDIR)/teagen-mpi \
+	      $(DESTDIR)$(MANDIR)/man1/teagen-mpi.1

@@ -78,6 +78,18 @@ if [ "${TN_WITH_OPENCL:-1}" = 1 ]; then
   ./cl_buffer > cl_buffer.out || { cat cl_buffer.out >&2; fail "teanoise_cl.h example run"; }
   passed=$((passed + 1))
 fi
+# teanoise_mpi.h is installed either way; with Open MPI, the example builds against the install
+# and teagen-mpi's page renders.
+[ -f "$stage/opt/teanoise/include/teanoise_mpi.h" ] || fail "teanoise_mpi.h not installed"
+if command -v mpicc >/dev/null && [ -x "$stage/opt/teanoise/bin/teagen-mpi" ]; then
+  cc -std=c99 -Wall -Wextra -Wpedantic -Werror ${TN_CC_FLAGS:-} "$src/examples/mpi_pi.c" \
+      $(pc --cflags teanoise) $(mpicc --showme:compile) $(pc --libs teanoise) \
+      $(mpicc --showme:link) -Wl,-rpath,"$lib" -o mpi_pi || fail "teanoise_mpi.h example build"
+  f=$stage/opt/teanoise/share/man/man1/teagen-mpi.1
+  warn=$(groff -man -Tutf8 -ww -z "$f" 2>&1) || fail "teagen-mpi.1: groff failed: $warn"
+  [ -z "$warn" ] || fail "teagen-mpi.1: groff warnings: $warn"
+fi
+passed=$((passed + 1))
 make -s -C "$src" uninstall DESTDIR="$stage" PREFIX=/opt/teanoise >/dev/null
 [ -z "$(find "$stage/opt/teanoise" -type f -o -type l)" ] || fail "uninstall left files: $(find "$stage/opt/teanoise" -type f -o -type l)"
 passed=$((passed + 1))

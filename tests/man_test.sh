@@ -26,46 +26,68 @@ long_opts() { grep -oE -- '--[a-z0-9][a-z0-9-]*' | sort -u; }
 # feed grep -q, not pipes: under pipefail an early exit of grep would fail the writer.
 has_opt() { grep -qE -- "(^|[^A-Za-z0-9-])$1([^A-Za-z0-9-]|\$)"; }
 
-page1=$src/man/teagen.1
 page3=$src/man/teanoise.3
-[ -f "$page1" ] && [ -f "$page3" ] || fail "man/teagen.1 or man/teanoise.3 missing"
-text1=$(plain "$page1")
+[ -f "$page3" ] || fail "man/teanoise.3 missing"
 
-help=$("$teagen" --help)
-cmds=$(awk '/^commands:/ {on = 1; next} on && /^  [a-z]/ {print $1} on && /^$/ {exit}' <<< "$help")
-[ -n "$cmds" ] || fail "no commands in 'teagen --help'"
-missing=""
-for cmd in $cmds; do
-  section=$(awk -v h=".SS \"teagen $cmd\"" '$0 == h {on = 1; next} on && /^\.S[HS]/ {exit} on' \
-            <<< "$text1")
-  if [ -z "$section" ]; then
-    missing="$missing [no .SS \"teagen $cmd\"]"
-    continue
-  fi
-  opts=$("$teagen" "$cmd" --help | long_opts)
-  [ -n "$opts" ] || fail "'teagen $cmd --help' prints no long option"
-  for f in "$src/cli/cmd_$cmd.c" "$src/cli/opt_$cmd.c"; do
-    [ -f "$f" ] || continue
-    opts="$opts
+# check_page PROGRAM NAME PAGE SOURCES...: every command of `PROGRAM --help` has its subsection
+# `.SS "NAME CMD"` in PAGE naming every long option that `PROGRAM CMD --help` prints or that the
+# getopt tables of the SOURCES (patterns with CMD for the command) take; the general options
+# appear in the page.
+check_page() {
+  local prog=$1 name=$2 page=$3 text help cmds cmd section opts f o
+  shift 3
+  [ -f "$page" ] || fail "${page#"$src"/} missing"
+  text=$(plain "$page")
+  help=$("$prog" --help)
+  cmds=$(awk '/^commands:/ {on = 1; next} on && /^  [a-z]/ {print $1} on && /^$/ {exit}' <<< "$help")
+  [ -n "$cmds" ] || fail "no commands in '$name --help'"
+  missing=""
+  for cmd in $cmds; do
+    section=$(awk -v h=".SS \"$name $cmd\"" '$0 == h {on = 1; next} on && /^\.S[HS]/ {exit} on' \
+              <<< "$text")
+    if [ -z "$section" ]; then
+      missing="$missing [no .SS \"$name $cmd\"]"
+      continue
+    fi
+    opts=$("$prog" "$cmd" --help | long_opts)
+    [ -n "$opts" ] || fail "'$name $cmd --help' prints no long option"
+    for f in "$@"; do
+      f=$src/${f//CMD/$cmd}
+      [ -f "$f" ] || continue
+      opts="$opts
 $(grep -oE '\{"[a-z0-9-]+", *(no|required|optional)_argument' "$f" |
-      sed 's/{"\([^"]*\)".*/--\1/' | grep -vx -- --help || true)"
+        sed 's/{"\([^"]*\)".*/--\1/' | grep -vx -- --help || true)"
+    done
+    for o in $(printf '%s\n' "$opts" | sort -u); do
+      has_opt "$o" <<< "$section" || missing="$missing $cmd:$o"
+    done
   done
-  for o in $(printf '%s\n' "$opts" | sort -u); do
-    has_opt "$o" <<< "$section" || missing="$missing $cmd:$o"
+  [ -z "$missing" ] || fail "${page#"$src"/} lacks:$missing"
+  passed=$((passed + 1))
+  for o in $(sed -n '/^commands:/,$p' <<< "$help" | long_opts); do
+    has_opt "$o" <<< "$text" || missing="$missing $o"
   done
-done
-[ -z "$missing" ] || fail "teagen.1 lacks:$missing"
-passed=$((passed + 1))
-for o in $(sed -n '/^commands:/,$p' <<< "$help" | long_opts); do
-  has_opt "$o" <<< "$text1" || missing="$missing $o"
-done
-[ -z "$missing" ] || fail "teagen.1 lacks the general options:$missing"
-passed=$((passed + 1))
+  [ -z "$missing" ] || fail "${page#"$src"/} lacks the general options:$missing"
+  passed=$((passed + 1))
+}
+check_page "$teagen" teagen "$src/man/teagen.1" cli/cmd_CMD.c cli/opt_CMD.c
+if [ -n "${3:-}" ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader
+  check_page "$3" teagen-mpi "$src/man/teagen-mpi.1" cli/mpi_CMD.c
+fi
 
 text3=$(plain "$page3")
 for h in "${man3_headers[@]}"; do
   names=$(bash "$src/tests/exports_test.sh" --names "$src/include/$h")
   [ -n "$names" ] || fail "no TN_API names found in include/$h"
+  for n in $names; do
+    grep -qw -- "$n" <<< "$text3" || missing="$missing $n"
+  done
+done
+for h in "${man3_inline_headers[@]}"; do
+  names=$(grep -oE '^static inline [^(]*\btn_[a-z0-9_]+\(' "$src/include/$h" |
+          grep -oE 'tn_[a-z0-9_]+\($' | tr -d '(')
+  [ -n "$names" ] || fail "no static inline functions found in include/$h"
   for n in $names; do
     grep -qw -- "$n" <<< "$text3" || missing="$missing $n"
   done
