@@ -60,7 +60,7 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     unsigned char head[128];
     uint64_t shape[2], r0, nr, w, rows_per_chunk;
     size_t hl = 0;
-    double t0;
+    double t0, t1;
     int rc, wrc, stats = 0, os_seed = 0;
     extra.opts = extra_opts;
     extra.take = take;
@@ -102,7 +102,10 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     wrc = mpi_write_units(m, &f, hl, sizeof(float), r0 * w, nr * w, (size_t)(rows_per_chunk * w),
                           make_rows, &j, &t);
     rc = rc != CLI_OK ? rc : wrc;
+    /* The sync, the close and rank 0's rename count as writing, as teagen's commit does. */
+    t1 = mpi_now();
     rc = mpi_out_close(m, &f, rc, hl + shape[0] * w * sizeof(float));
+    t.write += mpi_now() - t1;
     if (rc == CLI_OK && stats)
         mpi_print_times(m, "noise", &t, mpi_now() - t0, hl + shape[0] * w * sizeof(float));
     return rc;

@@ -84,7 +84,7 @@ static int one_file(mpi_ctx *m, const cli_raw_opts *ro, const raw_extra *x, int 
     mpi_out f;
     mpi_times t = {0.0, 0.0};
     uint64_t blocks = ro->bytes / 8 + (ro->bytes % 8 != 0), fb, cb, first, end;
-    double t0;
+    double t0, t1;
     int rc;
     j.s = ro->s;
     j.threads = ro->threads ? ro->threads : m->threads;
@@ -100,7 +100,10 @@ static int one_file(mpi_ctx *m, const cli_raw_opts *ro, const raw_extra *x, int 
     mpi_announce(m, &ro->ko, os_seed);
     rc = mpi_write_units(m, &f, 0, 1, first, end > first ? end - first : 0, MPI_CHUNK,
                          make_bytes, &j, &t);
+    /* The sync, the close and rank 0's rename count as writing, as teagen's commit does. */
+    t1 = mpi_now();
     rc = mpi_out_close(m, &f, rc, ro->bytes);
+    t.write += mpi_now() - t1;
     if (rc == CLI_OK && x->stats)
         mpi_print_times(m, "raw", &t, mpi_now() - t0, ro->bytes);
     return rc;

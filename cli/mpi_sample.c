@@ -57,7 +57,7 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     unsigned char head[128];
     uint64_t first, n;
     size_t hl = 0, size;
-    double t0;
+    double t0, t1;
     int rc, wrc, stats = 0, os_seed = 0;
     extra.opts = extra_opts;
     extra.take = take;
@@ -92,7 +92,10 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     /* Every rank takes part in the collective writes, a failed one with nothing. */
     wrc = mpi_write_units(m, &f, hl, size, first, n, MPI_CHUNK / size, make_values, &j, &t);
     rc = rc != CLI_OK ? rc : wrc;
+    /* The sync, the close and rank 0's rename count as writing, as teagen's commit does. */
+    t1 = mpi_now();
     rc = mpi_out_close(m, &f, rc, hl + o.count * size);
+    t.write += mpi_now() - t1;
     if (rc == CLI_OK && stats)
         mpi_print_times(m, "sample", &t, mpi_now() - t0, hl + o.count * size);
     return rc;
