@@ -48,6 +48,8 @@ static int run(mpi_ctx *m, int argc, char **argv)
             printf("teagen-mpi %s\n", tn_version_string());
         return CLI_OK;
     }
+    if (m->chunk == 0)
+        return cli_usage("TEAGEN_MPI_CHUNK: expected a size from 64K to 1G");
     for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0) {
             cli_command = commands[i].name;

@@ -87,13 +87,15 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     if (o.fmt == TN_FORMAT_NPY)
         hl = cli_npy_header(head, "<f4", shape, 2);
     tn_mpi_share(o.g.height, m->rank, m->size, &r0, &nr);
-    rows_per_chunk = MPI_CHUNK / sizeof(float) / w;
+    rows_per_chunk = m->chunk / sizeof(float) / w;
     if (rows_per_chunk == 0)
         rows_per_chunk = 1;
     j.o = &o;
     j.threads = o.threads ? o.threads : m->threads;
     t0 = mpi_now();
-    if ((rc = mpi_out_open(m, &f, o.out)) != CLI_OK)
+    rc = mpi_out_open(m, &f, o.out, hl + shape[0] * w * sizeof(float));
+    t.write += mpi_now() - t0; /* creating and reserving the file is writing it */
+    if (rc != CLI_OK)
         return rc;
     mpi_announce(m, &o.ko, os_seed);
     if (m->rank == 0 && hl)

@@ -95,10 +95,12 @@ static int one_file(mpi_ctx *m, const cli_raw_opts *ro, const raw_extra *x, int 
     first = fb * 8;
     end = (fb + cb) * 8 < ro->bytes ? (fb + cb) * 8 : ro->bytes;
     t0 = mpi_now();
-    if ((rc = mpi_out_open(m, &f, ro->out)) != CLI_OK)
+    rc = mpi_out_open(m, &f, ro->out, ro->bytes);
+    t.write += mpi_now() - t0; /* creating and reserving the file is writing it */
+    if (rc != CLI_OK)
         return rc;
     mpi_announce(m, &ro->ko, os_seed);
-    rc = mpi_write_units(m, &f, 0, 1, first, end > first ? end - first : 0, MPI_CHUNK,
+    rc = mpi_write_units(m, &f, 0, 1, first, end > first ? end - first : 0, m->chunk,
                          make_bytes, &j, &t);
     /* The sync, the close and rank 0's rename count as writing, as teagen's commit does. */
     t1 = mpi_now();
@@ -140,14 +142,14 @@ static int per_rank(mpi_ctx *m, const cli_raw_opts *ro, const raw_extra *x, int 
     j.threads = ro->threads ? ro->threads : m->threads;
     if ((st = cli_output_open(&o, path)) != TN_OK)
         rc = cli_output_fail(path, st);
-    else if (!(buf = malloc(MPI_CHUNK)))
+    else if (!(buf = malloc(m->chunk)))
         rc = cli_fail("out of memory");
     if ((rc = mpi_agree(m, rc)) == CLI_OK) {
         if (os_seed && m->rank == 0)
             cli_note("per-rank keys: seed %lu (from the OS; repeat with --seed %lu)",
                      (unsigned long)ro->ko.seed, (unsigned long)ro->ko.seed);
         while (rc == CLI_OK && done < ro->bytes) {
-            size_t n = ro->bytes - done < MPI_CHUNK ? (size_t)(ro->bytes - done) : MPI_CHUNK;
+            size_t n = ro->bytes - done < m->chunk ? (size_t)(ro->bytes - done) : m->chunk;
             if ((rc = make_bytes(&j, done, n, buf)) == CLI_OK &&
                 (st = tn_output_write(o, buf, n)) != TN_OK)
                 rc = cli_output_fail(path, st);
@@ -193,8 +195,8 @@ int mpi_cmd_raw(mpi_ctx *m, int argc, char **argv)
         rc = mpi_cpu_only(ro.backend, ro.devices);
     if (rc == CLI_OK && !ro.have_bytes)
         rc = cli_usage("raw: give the size with --bytes N (files only, no endless stream)");
-    if (rc == CLI_OK && ro.bytes > (uint64_t)INT64_MAX - MPI_CHUNK)
-        rc = cli_usage("--bytes: at most 2^63 - 2^22 bytes in one file");
+    if (rc == CLI_OK && ro.bytes > (uint64_t)INT64_MAX - MPI_CHUNK_MAX)
+        rc = cli_usage("--bytes: at most 2^63 - 2^30 bytes in one file");
     if (rc == CLI_OK && x.identity && !x.per_rank)
         rc = cli_usage("--identity applies to --per-rank");
     if (rc == CLI_OK && x.per_rank) {

@@ -73,7 +73,7 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     if (rc == CLI_OK && o.kind == CLI_OUT_STDOUT)
         rc = cli_usage("sample: the ranks write one file, not stdout: -o FILE.npy or FILE.raw");
     size = rc == CLI_OK ? tn_dist_type_size(o.d.type) : 1;
-    if (rc == CLI_OK && o.count > ((uint64_t)INT64_MAX - MPI_CHUNK) / size)
+    if (rc == CLI_OK && o.count > ((uint64_t)INT64_MAX - MPI_CHUNK_MAX) / size)
         rc = cli_usage("--count: too many values for one file");
     if ((rc = mpi_agree(m, rc)) != CLI_OK || (rc = mpi_seed(m, &o.ko, 0, &os_seed)) != CLI_OK ||
         (rc = mpi_agree(m, cli_resolve_key(&o.ko, &o.s.key))) != CLI_OK)
@@ -84,13 +84,15 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     j.o = &o;
     j.threads = o.threads ? o.threads : m->threads;
     t0 = mpi_now();
-    if ((rc = mpi_out_open(m, &f, o.out)) != CLI_OK)
+    rc = mpi_out_open(m, &f, o.out, hl + o.count * size);
+    t.write += mpi_now() - t0; /* creating and reserving the file is writing it */
+    if (rc != CLI_OK)
         return rc;
     mpi_announce(m, &o.ko, os_seed);
     if (m->rank == 0 && hl)
         rc = mpi_out_write_one(&f, 0, head, hl);
     /* Every rank takes part in the collective writes, a failed one with nothing. */
-    wrc = mpi_write_units(m, &f, hl, size, first, n, MPI_CHUNK / size, make_values, &j, &t);
+    wrc = mpi_write_units(m, &f, hl, size, first, n, m->chunk / size, make_values, &j, &t);
     rc = rc != CLI_OK ? rc : wrc;
     /* The sync, the close and rank 0's rename count as writing, as teagen's commit does. */
     t1 = mpi_now();

@@ -82,6 +82,18 @@ static unsigned share_cores(int local_rank, int local_size)
     return t ? t : 1u;
 }
 
+/* $TEAGEN_MPI_CHUNK, else the default; 0 when it is not a size in range. */
+static size_t chunk_size(void)
+{
+    const char *env = getenv("TEAGEN_MPI_CHUNK");
+    uint64_t v;
+    if (!env)
+        return MPI_CHUNK_DEFAULT;
+    if (cli_parse_size(env, &v) || v < MPI_CHUNK_MIN || v > MPI_CHUNK_MAX)
+        return 0;
+    return (size_t)v;
+}
+
 int mpi_start(mpi_ctx *m, int *argc, char ***argv)
 {
     MPI_Comm local = MPI_COMM_NULL;
@@ -117,6 +129,7 @@ int mpi_start(mpi_ctx *m, int *argc, char ***argv)
     my_rank = m->rank;
     cli_msg_hook = keep_message;
     m->threads = share_cores(m->local_rank, m->local_size);
+    m->chunk = chunk_size();
     return CLI_OK;
 }
 
@@ -199,7 +212,7 @@ void mpi_print_times(mpi_ctx *m, const char *what, const mpi_times *t, double to
 
 /* ---- the one output ---------------------------------------------------------------------- */
 
-int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path)
+int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path, uint64_t size)
 {
     tn_status st;
     int rc = CLI_OK, fd;
@@ -216,6 +229,24 @@ int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path)
                           "standard output", path);
         } else {
             strcpy(f->tmp, tn_output_temp_path(f->o));
+        }
+    }
+    /* The whole size reserved first, where the file system can (a full disk, a quota or a
+     * size limit fails here, before any rank writes): a collective write that fails on some
+     * ranks only can leave MPI-IO's internal exchanges unmatched. */
+    if (m->rank == 0 && rc == CLI_OK && size > 0) {
+        if ((fd = open(f->tmp, O_WRONLY | O_CLOEXEC)) < 0) {
+            rc = cli_fail("%s: %s", path, strerror(errno));
+        } else {
+            int err = posix_fallocate(fd, 0, (off_t)size);
+            if (err && err != EOPNOTSUPP && err != EINVAL && err != ENOSYS)
+                rc = cli_fail("%s: %s", path, strerror(err));
+            if (close(fd) != 0 && rc == CLI_OK)
+                rc = cli_fail("%s: %s", path, strerror(errno));
+        }
+        if (rc != CLI_OK) {
+            cli_output_abort(f->o);
+            f->o = NULL;
         }
     }
     if ((rc = mpi_agree(m, rc)) != CLI_OK)
@@ -329,7 +360,7 @@ int mpi_write_units(mpi_ctx *m, mpi_out *f, uint64_t base, size_t size, uint64_t
 {
     uint64_t rounds = (count + chunk - 1) / chunk, most = 0, r, done = 0;
     unsigned char *buf = NULL;
-    int rc = CLI_OK, wrc;
+    int rc = CLI_OK, wrc, bad, any = 0;
     if (mpi_failed(MPI_Allreduce(&rounds, &most, 1, MPI_UINT64_T, MPI_MAX, m->comm),
                    "MPI_Allreduce"))
         return CLI_FAIL; /* every rank fails here alike */
@@ -349,8 +380,15 @@ int mpi_write_units(mpi_ctx *m, mpi_out *f, uint64_t base, size_t size, uint64_t
         wrc = mpi_out_write_all(f, base + (first + done) * size, buf, rc == CLI_OK ? n * size : 0);
         if (rc == CLI_OK)
             rc = wrc;
-        t->write += mpi_now() - t1;
         done += n;
+        /* A collective write that failed on one rank may leave the others' next one without a
+         * partner: after a failure anywhere, no rank starts another round. */
+        bad = rc != CLI_OK;
+        if (mpi_failed(MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, m->comm), "MPI_Allreduce"))
+            any = 1, rc = rc != CLI_OK ? rc : CLI_FAIL;
+        t->write += mpi_now() - t1;
+        if (any)
+            break;
     }
     free(buf);
     return rc;

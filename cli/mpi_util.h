@@ -13,6 +13,7 @@ typedef struct mpi_ctx {
     int rank, size;
     int local_rank, local_size; /* on this node (MPI_COMM_TYPE_SHARED) */
     unsigned threads;           /* this rank's share of the node's cores */
+    size_t chunk;               /* bytes per collective round; 0: $TEAGEN_MPI_CHUNK is bad */
 } mpi_ctx;
 
 /* MPI_Init and the context; prints and returns 1 on failure (then MPI may be unusable). */
@@ -38,8 +39,11 @@ void mpi_announce(const mpi_ctx *m, const cli_keyopt *ko, int os_seed);
 /* --backend and --devices: teagen-mpi's ranks run the C core. 0 or 2 after the message. */
 int mpi_cpu_only(const char *backend, const char *devices);
 
-/* What every rank computes and writes at a time (4 MiB). */
-#define MPI_CHUNK ((size_t)4 << 20)
+/* What every rank computes and writes at a time: 16 MiB, or $TEAGEN_MPI_CHUNK (64K..1G), so
+ * that a large job makes few collective rounds. */
+#define MPI_CHUNK_DEFAULT ((size_t)16 << 20)
+#define MPI_CHUNK_MIN ((size_t)64 << 10)
+#define MPI_CHUNK_MAX ((size_t)1 << 30)
 
 /* Phase times of this rank, seconds. */
 typedef struct mpi_times {
@@ -63,8 +67,9 @@ typedef struct mpi_out {
     int failed;  /* a write failed here: later rounds write nothing */
     char tmp[4096];
 } mpi_out;
-/* Collective: 0 or the agreed exit code (nothing is left behind on failure). */
-int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path);
+/* Collective: open for a file of size bytes (reserved where the file system can); 0 or the
+ * agreed exit code (nothing is left behind on failure). */
+int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path, uint64_t size);
 /* Collective: every rank calls it the same number of times, with n = 0 when it has nothing
  * (n < 2^31). 0, or 1 with a pending message. */
 int mpi_out_write_all(mpi_out *f, uint64_t offset, const void *buf, size_t n);

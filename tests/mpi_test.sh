@@ -12,6 +12,8 @@ tmpi=${2:?usage: mpi_test.sh TEAGEN TEAGEN_MPI MPI_PI}
 pi=${3:?usage: mpi_test.sh TEAGEN TEAGEN_MPI MPI_PI}
 # Root may run mpirun here (CI containers); -q keeps mpirun's own banners out of stderr.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Small collective rounds, so that small files take many (and shares end inside one).
+export TEAGEN_MPI_CHUNK=64K
 # Shared memory only: one host, and no time spent probing networks.
 export OMPI_MCA_btl=self,vader
 mpirun=(mpirun -q --oversubscribe)
@@ -43,7 +45,7 @@ same() { # RANKS ("1 2 3 5"), NAME, then teagen's arguments (the command and its
 }
 same "1 2 3 5" 13.bin raw --bytes 13
 same "1 2 3 5" 1001.bin raw --bytes 1001 --key derived --seed 42 --counter 0xfffffffffffffffe
-same "2" big.bin raw --bytes 9437187 --rounds 6 --key 00112233445566778899aabbccddeeff
+same "2" big.bin raw --bytes 1048579 --rounds 6 --key 00112233445566778899aabbccddeeff
 same "3" fbm.npy noise fbm --size 333x77
 same "2" white.raw noise white --size 64x5 --z 2.5 --seed 3
 same "5" grad.npy noise gradient --size 17x3 --period 4 --scale 0.25
@@ -131,6 +133,7 @@ usage() { # expected exit code, then teagen-mpi's arguments
   [ "$(wc -l < err.txt)" = 1 ] && grep -q '^teagen-mpi: ' err.txt ||
     fail "teagen-mpi $*: not one line: $(cat err.txt)"
 }
+TEAGEN_MPI_CHUNK=1K usage 2 raw --bytes 10 -o x.bin
 for args in "raw --bytes 0 -o x.bin" "raw --bytes 10 -o -" "raw -o x.bin" \
             "raw --bytes 10 -o x.bin --backend opencl" "raw --bytes 10 --per-rank p --key fixed" \
             "noise fbm -o x.png" "render -o -"; do
@@ -157,6 +160,18 @@ OMPI_MCA_btl=self,tcp "${mpirun[@]}" -n 3 sh -c "trap '' XFSZ; ulimit -f 64; exe
 [ "$rc" = 1 ] && [ "$(wc -l < err.txt)" = 1 ] ||
   fail "a write beyond the file size limit: exit $rc, $(cat err.txt)"
 [ "$(cat kept.bin)" = keep ] || fail "the failed run changed the target"
+no_temps
+ok
+
+# A signal to mpirun reaches every rank: the temporary file goes, no target appears.
+"${mpirun[@]}" -n 2 "$tmpi" raw --bytes 4G -o sig.bin 2>/dev/null &
+pid=$!
+sleep 1
+kill -TERM "$pid"
+rc=0
+wait "$pid" || rc=$?
+[ "$rc" != 0 ] || fail "the run ended before the signal (too fast to test?)"
+[ ! -e sig.bin ] || fail "an interrupted run left its target"
 no_temps
 ok
 
