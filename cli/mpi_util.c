@@ -1,6 +1,7 @@
 /* mpi_util.c - teagen-mpi's ranks: agreement on outcomes, the seed, threads, phase times and
  * the one output file written through MPI-IO. */
-#define _POSIX_C_SOURCE 200809L
+/* fallocate(2): the reservation without glibc's emulation, which writes a byte per block. */
+#define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -212,6 +213,26 @@ void mpi_print_times(mpi_ctx *m, const char *what, const mpi_times *t, double to
 
 /* ---- the one output ---------------------------------------------------------------------- */
 
+/* Reserve size bytes of fd's file: 0, or the errno of a real failure (a file system that cannot
+ * reserve is no failure: the writes will tell). */
+static int reserve(int fd, uint64_t size)
+{
+#if defined(__linux__)
+    int err = 0;
+    while (fallocate(fd, 0, 0, (off_t)size) != 0) {
+        err = errno;
+        if (err != EINTR)
+            break;
+        err = 0;
+    }
+    return err == EOPNOTSUPP || err == ENOSYS || err == EINVAL ? 0 : err;
+#else
+    (void)fd;
+    (void)size;
+    return 0;
+#endif
+}
+
 int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path, uint64_t size)
 {
     tn_status st;
@@ -238,8 +259,8 @@ int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path, uint64_t size)
         if ((fd = open(f->tmp, O_WRONLY | O_CLOEXEC)) < 0) {
             rc = cli_fail("%s: %s", path, strerror(errno));
         } else {
-            int err = posix_fallocate(fd, 0, (off_t)size);
-            if (err && err != EOPNOTSUPP && err != EINVAL && err != ENOSYS)
+            int err = reserve(fd, size);
+            if (err)
                 rc = cli_fail("%s: %s", path, strerror(err));
             if (close(fd) != 0 && rc == CLI_OK)
                 rc = cli_fail("%s: %s", path, strerror(errno));
