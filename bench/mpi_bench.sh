@@ -27,7 +27,8 @@ mpi_run() { # RANKS, then options
   local n=$1
   shift
   mpirun -q --oversubscribe -n "$n" "$tmpi" raw --bytes "$bytes" -o "$dir/mpi.bin" --stats "$@" \
-    2>&1 >/dev/null | sed -n 's/.*compute \([0-9.]*\) s, write \([0-9.]*\) s.*, \([0-9.]*\) s in all.*/\1 \2 \3/p'
+    2>&1 >/dev/null |
+    sed -n 's/.*compute \([0-9.]*\) s, write \([0-9.]*\) s.*, \([0-9.]*\) s in all.*/\1 \2 \3/p'
 }
 # Seconds of a command.
 secs() {
@@ -57,13 +58,14 @@ for ((i = 0; i < reps; i++)); do
 done
 ratio() { printf '%.2f' "$(echo "$1 / $2" | bc -l)"; }
 tw=$(echo "${best[tfile]} - ${best[tnull]}" | bc -l)
-echo "teagen-mpi raw --bytes $bytes, $cores cores, best of $reps, in $base ($(df -T "$dir" | awk 'NR == 2 {print $2}'))"
+fs=$(df -T "$dir" | awk 'NR == 2 {print $2}')
+echo "teagen-mpi raw --bytes $bytes, $cores cores, best of $reps, in $base ($fs)"
 printf '  compute, 1 thread a rank:  1 rank %.3f s, 2 ranks %.3f s: %sx\n' \
   "${best[c1t1]}" "${best[c2t1]}" "$(ratio "${best[c1t1]}" "${best[c2t1]}")"
 printf '  compute, the cores shared: 1 rank %.3f s (%d threads), 2 ranks %.3f s: %sx\n' \
   "${best[c1]}" "$cores" "${best[c2]}" "$(ratio "${best[c1]}" "${best[c2]}")"
-printf '  write (write_at_all, sync, close, rename): 1 rank %.3f s; 2 ranks %.3f s, %.3f s individual\n' \
-  "${best[w1]}" "${best[w2d]}" "${best[w2i]}"
+printf '  write (open, write_at_all, sync, close, rename): 1 rank %.3f s; 2 ranks %.3f s, %.3f s %s\n' \
+  "${best[w1]}" "${best[w2d]}" "${best[w2i]}" "(fcoll individual)"
 printf '  teagen raw -o: %.3f s in all, %.3f s to /dev/null: its write %.3f s\n' \
   "${best[tfile]}" "${best[tnull]}" "$tw"
 printf '  MPI-IO write / teagen write (1 rank): %s; teagen-mpi / teagen in all: %s\n' \

@@ -12,8 +12,9 @@
 static void help(void)
 {
     printf("usage: mpirun [-n R] teagen-mpi raw --bytes N -o FILE [teagen raw's options]\n"
-           "       mpirun [-n R] teagen-mpi raw --bytes N --per-rank PREFIX [--identity index|host]\n"
-           "                                    [--seed S] [--key derived|HEX]\n\n"
+           "       mpirun [-n R] teagen-mpi raw --bytes N --per-rank PREFIX\n"
+           "                                    [--identity index|host] [--seed S]\n"
+           "                                    [--key derived|HEX]\n\n"
            "With -o, the N bytes of `teagen raw --bytes N` with the same options, byte for byte\n"
            "for any number of ranks: rank r computes its contiguous share of the blocks\n"
            "(tn_mpi_share) and writes it at its offset with MPI_File_write_at_all, into a\n"

@@ -2,11 +2,13 @@
 # The manual pages keep up with the program and the headers:
 #   - every command that `teagen --help` lists has a subsection `.SS "teagen CMD"` in
 #     man/teagen.1, and every long option that `teagen CMD --help` prints, or that CMD's getopt
-#     table in cli/cmd_CMD.c or cli/opt_CMD.c takes (--help aside), appears in that subsection; the options of
-#     `teagen --help` itself appear in the page;
-#   - every function and data object that the headers below declare TN_API is named in
-#     man/teanoise.3.
-#   bash tests/man_test.sh SRCDIR TEAGEN
+#     table in cli/cmd_CMD.c or cli/opt_CMD.c takes (--help aside), appears in that subsection;
+#     the options of `teagen --help` itself appear in the page;
+#   - every function and data object that the headers below declare TN_API, and every static
+#     inline function of the header-only ones, is named in man/teanoise.3;
+#   - given TEAGEN_MPI, the same of `teagen-mpi` and man/teagen-mpi.1 (its tables in
+#     cli/mpi_CMD.c; run under MPI as a singleton).
+#   bash tests/man_test.sh SRCDIR TEAGEN [TEAGEN_MPI]
 # Prints "man: N passed, 0 failed" or fails, naming what the pages lack. (install_test.sh checks
 # that the installed pages render without warnings.)
 set -euo pipefail

@@ -27,7 +27,9 @@ cd "$tmp"
 fail() { echo "mpi: $*" >&2; echo "mpi: $passed passed, 1 failed"; exit 1; }
 ok() { passed=$((passed + 1)); }
 # No temporary file of an output is left in the folder.
-no_temps() { ! ls -a "${1:-.}" | grep -q '\.tmp\.' || fail "temporary files left: $(ls -a "${1:-.}")"; }
+no_temps() {
+  ! ls -a "${1:-.}" | grep -q '\.tmp\.' || fail "temporary files left: $(ls -a "${1:-.}")"
+}
 
 # ---- one file, equal to teagen's, for every rank count ----
 # Sizes: under a block, odd, fewer blocks than ranks, several 4 MiB rounds with a tail.
@@ -155,8 +157,8 @@ usage 1 raw --bytes 100 -o missing/x.bin
 # TCP: the limit would stop the shared-memory transport's own files too).
 echo keep > kept.bin
 rc=0
-OMPI_MCA_btl=self,tcp "${mpirun[@]}" -n 3 sh -c "trap '' XFSZ; ulimit -f 64; exec \"$tmpi\" raw --bytes 1M -o kept.bin" \
-  2> err.txt || rc=$?
+OMPI_MCA_btl=self,tcp "${mpirun[@]}" -n 3 \
+  sh -c "trap '' XFSZ; ulimit -f 64; exec \"$tmpi\" raw --bytes 1M -o kept.bin" 2> err.txt || rc=$?
 [ "$rc" = 1 ] && [ "$(wc -l < err.txt)" = 1 ] ||
   fail "a write beyond the file size limit: exit $rc, $(cat err.txt)"
 [ "$(cat kept.bin)" = keep ] || fail "the failed run changed the target"
