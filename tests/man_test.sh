@@ -16,6 +16,8 @@ src=${1:?usage: man_test.sh SRCDIR TEAGEN}
 teagen=${2:?usage: man_test.sh SRCDIR TEAGEN}
 # Public headers whose API teanoise.3 documents.
 man3_headers=(teanoise.h teanoise_cl.h)
+# Header-only helpers: their static inline functions are the API.
+man3_inline_headers=(teanoise_mpi.h)
 
 passed=0
 fail() { echo "man: $*" >&2; echo "man: $passed passed, 1 failed"; exit 1; }
