@@ -20,8 +20,8 @@ int main(int argc, char **argv)
 
     if (MPI_Init(&argc, &argv) != MPI_SUCCESS)
         return 1;
-    MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
-    if (MPI_Comm_rank(MPI_COMM_WORLD, &rank) != MPI_SUCCESS ||
+    if (MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN) != MPI_SUCCESS ||
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank) != MPI_SUCCESS ||
         MPI_Comm_size(MPI_COMM_WORLD, &size) != MPI_SUCCESS || points == 0) {
         fprintf(stderr, "mpi_pi: bad set-up or no points\n");
         MPI_Abort(MPI_COMM_WORLD, 1);
