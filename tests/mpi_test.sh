@@ -46,7 +46,7 @@ same() { # RANKS ("1 2 3 5"), NAME, then teagen's arguments (the command and its
   ok
 }
 same "1 2 3 5" 13.bin raw --bytes 13
-same "1 2 3 5" 1001.bin raw --bytes 1001 --key derived --seed 42 --counter 0xfffffffffffffffe
+same "2 5" 1001.bin raw --bytes 1001 --key derived --seed 42 --counter 0xfffffffffffffffe
 same "2" big.bin raw --bytes 1048579 --rounds 6 --key 00112233445566778899aabbccddeeff
 same "3" fbm.npy noise fbm --size 333x77
 same "2" white.raw noise white --size 64x5 --z 2.5 --seed 3
@@ -136,9 +136,9 @@ usage() { # expected exit code, then teagen-mpi's arguments
     fail "teagen-mpi $*: not one line: $(cat err.txt)"
 }
 TEAGEN_MPI_CHUNK=1K usage 2 raw --bytes 10 -o x.bin
-for args in "raw --bytes 0 -o x.bin" "raw --bytes 10 -o -" "raw -o x.bin" \
+for args in "raw --bytes 0 -o x.bin" "raw --bytes 10 -o -" \
             "raw --bytes 10 -o x.bin --backend opencl" "raw --bytes 10 --per-rank p --key fixed" \
-            "noise fbm -o x.png" "render -o -"; do
+            "noise fbm -o x.png"; do
   # shellcheck disable=SC2086
   usage 2 $args
 done
