@@ -12,6 +12,9 @@ tmpi=${2:?usage: mpi_test.sh TEAGEN TEAGEN_MPI MPI_PI}
 pi=${3:?usage: mpi_test.sh TEAGEN TEAGEN_MPI MPI_PI}
 # Root may run mpirun here (CI containers); -q keeps mpirun's own banners out of stderr.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Under SANITIZE=1, AddressSanitizer still checks every access, but not leaks: Open MPI unloads
+# its components before the leak check, so what they keep cannot be told from ours.
+export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
 # Small collective rounds, so that small files take many (and shares end inside one).
 export TEAGEN_MPI_CHUNK=64K
 # Shared memory only: one host, and no time spent probing networks.
