@@ -64,6 +64,8 @@ printf '  compute, 1 thread a rank:  1 rank %.3f s, 2 ranks %.3f s: %sx\n' \
   "${best[c1t1]}" "${best[c2t1]}" "$(ratio "${best[c1t1]}" "${best[c2t1]}")"
 printf '  compute, the cores shared: 1 rank %.3f s (%d threads), 2 ranks %.3f s: %sx\n' \
   "${best[c1]}" "$cores" "${best[c2]}" "$(ratio "${best[c1]}" "${best[c2]}")"
+# What a second core gives at all right now: threads in one process, the same runs.
+printf '  control, 1 rank, %d threads against 1: %sx\n' "$cores" "$(ratio "${best[c1t1]}" "${best[c1]}")"
 printf '  write (open, write_at_all, sync, close, rename): 1 rank %.3f s; 2 ranks %.3f s, %.3f s %s\n' \
   "${best[w1]}" "${best[w2d]}" "${best[w2i]}" "(fcoll individual)"
 printf '  teagen raw -o: %.3f s in all, %.3f s to /dev/null: its write %.3f s\n' \
