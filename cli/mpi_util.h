@@ -39,9 +39,10 @@ void mpi_announce(const mpi_ctx *m, const cli_keyopt *ko, int os_seed);
 /* --backend and --devices: teagen-mpi's ranks run the C core. 0 or 2 after the message. */
 int mpi_cpu_only(const char *backend, const char *devices);
 
-/* What every rank computes and writes at a time: 16 MiB, or $TEAGEN_MPI_CHUNK (64K..1G), so
- * that a large job makes few collective rounds. */
-#define MPI_CHUNK_DEFAULT ((size_t)16 << 20)
+/* What every rank computes and writes at a time: 4 MiB (the fill's buffer stays in the cache
+ * until it is written: larger rounds computed slower here), or $TEAGEN_MPI_CHUNK (64K..1G),
+ * for fewer collective rounds on a large job. */
+#define MPI_CHUNK_DEFAULT ((size_t)4 << 20)
 #define MPI_CHUNK_MIN ((size_t)64 << 10)
 #define MPI_CHUNK_MAX ((size_t)1 << 30)
 
