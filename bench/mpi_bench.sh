@@ -4,7 +4,8 @@
 # write are measured apart (--stats: the slowest rank's time in tn_fill_bytes and in
 # MPI_File_write_at_all), because writes from several ranks into one file meet at its inode
 # lock on a local file system. Each figure is the best of REPS runs; runs alternate, so the
-# ratios come from the same minutes of a shared machine.
+# ratios come from the same minutes of a shared machine. Ranks are not bound (--bind-to none),
+# so that one rank's threads may use every core.
 # The 2-rank write is also timed with Open MPI's "individual" collective module (each rank
 # writes its own part: the parts are contiguous, so the default two-phase exchange only adds a
 # copy between the ranks on one machine).
@@ -26,7 +27,7 @@ cores=$(nproc)
 mpi_run() { # RANKS, then options
   local n=$1
   shift
-  mpirun -q --oversubscribe -n "$n" "$tmpi" raw --bytes "$bytes" -o "$dir/mpi.bin" --stats "$@" \
+  mpirun -q --oversubscribe --bind-to none -n "$n" "$tmpi" raw --bytes "$bytes" -o "$dir/mpi.bin" --stats "$@" \
     2>&1 >/dev/null |
     sed -n 's/.*compute \([0-9.]*\) s, write \([0-9.]*\) s.*, \([0-9.]*\) s in all.*/\1 \2 \3/p'
 }

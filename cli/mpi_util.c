@@ -4,6 +4,7 @@
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,14 +73,24 @@ int mpi_agree(mpi_ctx *m, int rc)
 
 /* ---- start and end ----------------------------------------------------------------------- */
 
-/* Cores of this node shared among its ranks; the first ones get the remainder. */
+/* Cores of this node shared among its ranks, the first ones getting the remainder, but no more
+ * than the CPUs this rank may run on: mpirun binds each rank to one core by default for up to
+ * two ranks, and threads beyond the binding would only take turns. */
 static unsigned share_cores(int local_rank, int local_size)
 {
     unsigned cores = tn_default_threads(), n = (unsigned)local_size, r = (unsigned)local_rank;
     unsigned t;
+#if defined(__linux__)
+    cpu_set_t set;
+#endif
     if (cores == 0)
         cores = 1;
     t = cores / n + (r < cores % n ? 1u : 0u);
+#if defined(__linux__)
+    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0 &&
+        (unsigned)CPU_COUNT(&set) < t)
+        t = (unsigned)CPU_COUNT(&set);
+#endif
     return t ? t : 1u;
 }
 

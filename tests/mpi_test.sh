@@ -104,9 +104,10 @@ ok
 seed=$(sed -n 's/.*repeat with --seed \([0-9]*\).*/\1/p' seed.txt)
 "$teagen" raw --key derived --seed "$seed" --bytes 4099 -o want.bin
 cmp -s want.bin os.bin || fail "the OS seed: the file is not that of seed $seed"
-# Threads: the node's cores shared among its ranks (rank 0 takes the odd one).
+# Threads: the node's cores shared among its ranks (rank 0 takes the odd one), unbound ranks
+# (mpirun binds up to two ranks to a core each by default, and then each runs one thread).
 cores=$(nproc)
-"${mpirun[@]}" -n 2 "$tmpi" raw --bytes 1K -o t.bin --stats 2> st.txt
+"${mpirun[@]}" --bind-to none -n 2 "$tmpi" raw --bytes 1K -o t.bin --stats 2> st.txt
 grep -q "2 ranks x $((cores / 2 + cores % 2)) threads" st.txt ||
   fail "2 ranks on $cores cores: $(cat st.txt)"
 ok
