@@ -8,7 +8,7 @@ MPIRUN ?= mpirun
 WITH_MPI ?= $(shell command -v $(MPICC) >/dev/null 2>&1 && echo 1 || echo 0)
 HAVE_MPIRUN := $(shell command -v $(MPIRUN) >/dev/null 2>&1 && echo 1 || echo 0)
 TEAGEN_MPI := cli/teagen-mpi
-MPI_SRCS := cli/mpi_main.c cli/mpi_util.c cli/mpi_raw.c cli/mpi_noise.c cli/mpi_render.c \
+MPI_SRCS := cli/mpi_main.c cli/mpi_util.c cli/mpi_out.c cli/mpi_raw.c cli/mpi_noise.c cli/mpi_render.c \
             cli/mpi_sample.c
 MPI_OBJS := $(patsubst %.c,$(OBJDIR)/%.o,$(MPI_SRCS))
 MPI_CLI_OBJS := $(patsubst %.c,$(OBJDIR)/%.o,$(CLI_SHARED_SRCS))

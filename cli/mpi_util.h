@@ -55,6 +55,8 @@ double mpi_now(void);
 void mpi_print_times(mpi_ctx *m, const char *what, const mpi_times *t, double total,
                      uint64_t bytes);
 
+/* ---- mpi_out.c ---- */
+
 /* One file written by all ranks. Rank 0 opens it through cli_output_open (a temporary file in
  * the target's folder, links followed, removed on a signal), every rank opens that temporary
  * file with MPI_File_open and writes its parts; mpi_out_close closes it on every rank and, when
