@@ -71,7 +71,9 @@ lib/libteanoise_render.so: $(RENDER_SHARED_LIB)
 lib/teanoise_render.pc: lib/fog/teanoise_render.pc.in include/teanoise.h $(BUILD)/flags.stamp
 	$(RENDER_PC_SED) > $@
 
-CLI_SRCS += cli/cmd_render.c
+# teagen render's options, shared with teagen-mpi (cli/mpi.mk).
+CLI_RENDER_SRCS := cli/opt_render.c
+CLI_SRCS += cli/cmd_render.c $(CLI_RENDER_SRCS)
 TEAGEN_LIBS += $(RENDER_STATIC_LIB)
 TEAGEN_DEPLIBS += $(RENDER_DEPLIBS)
 
