@@ -17,7 +17,7 @@ fail() { echo "install: $*" >&2; echo "install: $passed passed, 1 failed"; exit 
 [ -f "$stage/opt/teanoise/include/teanoise.h" ] || fail "header not installed"
 [ -x "$stage/opt/teanoise/bin/teagen" ] || fail "teagen not installed"
 [ "$(readlink "$lib/libteanoise.so")" = "$(readlink "$lib/libteanoise.so.0")" ] || fail "soname links"
-objdump -p "$lib/libteanoise.so" | grep -q 'SONAME *libteanoise.so.0' || fail "soname"
+grep -q 'SONAME *libteanoise.so.0' <<< "$(objdump -p "$lib/libteanoise.so")" || fail "soname"
 passed=$((passed + 1))
 # The installed libraries export exactly what the installed headers declare TN_API.
 bash "$src/tests/exports_test.sh" "$stage/opt/teanoise" || fail "exported symbols (above)"
@@ -27,7 +27,8 @@ render=${TN_WITH_EMBREE:-1}
 if [ "$render" = 1 ]; then
   [ -f "$stage/opt/teanoise/include/teanoise_render.h" ] && [ -e "$lib/libteanoise_render.so" ] ||
     fail "the render library or its header is not installed"
-  objdump -p "$lib/libteanoise_render.so" | grep -q 'SONAME *libteanoise_render.so.0' || fail "render soname"
+  grep -q 'SONAME *libteanoise_render.so.0' <<< "$(objdump -p "$lib/libteanoise_render.so")" ||
+    fail "render soname"
 else
   [ -z "$(find "$stage/opt/teanoise" -name '*render*')" ] ||
     fail "a build without Embree installed: $(find "$stage/opt/teanoise" -name '*render*')"
@@ -92,7 +93,9 @@ if [ "$render" = 1 ]; then
     cmp -s "$out" render_teagen.raw || fail "render example: $prog's frame differs from teagen render's"
   done
   # The shared build loads the render library, which loads the core.
-  ldd ./render_shared | grep -q 'libteanoise_render\.so\.0 => '"$lib" || fail "render_shared: not the staged library"
+  loads=$(ldd ./render_shared)
+  grep -q 'libteanoise_render\.so\.0 => '"$lib" <<< "$loads" ||
+    fail "render_shared: not the staged library: $(tr '\n' ' ' <<< "$loads")"
   passed=$((passed + 1))
 fi
 [ -f "$stage/opt/teanoise/include/teanoise_core.h" ] || fail "device header not installed"
