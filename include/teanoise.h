@@ -237,11 +237,64 @@ typedef struct tn_progress {
  *     when tiling, period P * lacunarity^o; sum = 0; sum += gain^o * n_o; the result is
  *     sum * (1 / sum of gain^o), that reciprocal computed once in float on the host. */
 
+/* Simplex and cellular noise, exactly (include/teanoise_core.h is the code; float constants are
+ * the decimal literals there, rounded once to float; every operation rounds to float):
+ *   - simplex, n = 2, 3, 4 axes: s = (sum of the coordinates, added in axis order) * F_n;
+ *     skewed p_a + s per axis a, cell floor of it (tn cell rule above), t_a its fraction; rank
+ *     of each axis: for the pairs xy xz yz (xw yw zw in 4D), in that order, the first axis
+ *     scores 1 if t_first > t_second, else the second does. Corner 0 is the cell, corner c
+ *     (1..n) adds 1 on every axis of rank >= n - c; u = (sum of t in axis order) * G_n, d0_a =
+ *     t_a - u, corner c's offset (d0_a - step_a) + G_n * c (G_n * c a float product; corner 0
+ *     has d0). Weight a = ((0.5 - d_x^2) - d_y^2) [- d_z^2] [- d_w^2], 0 if not > 0; the
+ *     corner's term ((a*a)*(a*a)) * (g . d). sum = 0, then sum = sum + term in corner order;
+ *     the value is sum * S_n. F2 0.366025403784, G2 0.211324865405, S2 99.15; F3 1/3
+ *     (0.333333333333), G3 0.166666666667, S3 76.84; F4 0.309016994375, G4 0.138196601125,
+ *     S4 62.74. Corner hashes: h(i, j) and h(i, j, l) as above; 4D h(i, j, l, m) is the 3D
+ *     hash with m also added to key word 0.
+ *   - simplex gradients: 2D g = h >> 27, q = g >> 3, j = g & 7, c = C[j], s = j ? C[8 - j] : 0
+ *     with C = cos(j * 11.25 deg) rounded (1, 0.980785280, 0.923879533, 0.831469612,
+ *     0.707106781, 0.555570233, 0.382683432, 0.195090322); (gx, gy) = (c, s), (-s, c), (-c, -s),
+ *     (s, -c) for q = 0..3; g . d = gx*dx + gy*dy. 3D: the gradient noise's 3D table and dot
+ *     product. 4D g = h >> 27: axis g >> 3 is left out, the other three in axis order are
+ *     negated where bit 2, 1, 0 of g is set; g . d = (a + b) + c of those.
+ *   - simplex derivatives (2D, 3D): per corner b = a*a, t = ((b*a)*(g . d))*8, value part
+ *     (b*b)*(g . d), axis part (b*b)*g_axis - t*d_axis; each of v, dx, dy, dz summed from 0
+ *     in corner order and multiplied by S_n (v equals the noise; 2D dz = 0).
+ *   - cellular, 2D/3D: cell c = floor(p) reduced modulo the axis's period (0: none), t the
+ *     fraction; neighbours dz outer, dy, dx inner in -1, 0, 1: cell (c + d) with the
+ *     period's wrap (c - 1 of cell 0 is P - 1). Its hash h (2D h(x, y), 3D h(x, y, z)) gives
+ *     u per axis (2D (h >> 16) and (h & 0xFFFF) times 2^-16; 3D (h >> 21) and ((h >> 10) &
+ *     0x7FF) times 2^-11, (h & 0x3FF) times 2^-10), o = 0.5 + jitter * (u - 0.5), e = d + o,
+ *     difference e - t per axis; distance Euclidean dx*dx + dy*dy (+ dz*dz), Manhattan
+ *     |dx| + |dy| (+ |dz|) or Chebyshev max of the |d|. Per candidate F2 = min(F2, max(F1, d)),
+ *     F1 = min(F1, d) from 3e38; the nearest cell is the first candidate with d < F1. Euclidean
+ *     F1, F2 then become sqrt_f32 (the distributions' square root below). F1, F2, F2 - F1: v * A
+ *     - 1 clamped to [-1, 1], A = 2 / D from tn_core_cellular_scale's table; cell value: the
+ *     nearest cell's hash under the key with word 1 plus 0x9E3779B9, as white noise. */
+
 typedef enum tn_noise_kind {
     TN_NOISE_WHITE = 0,    /* one hash per integer cell, in [-1, 1) */
     TN_NOISE_GRADIENT = 1, /* gradient noise, one octave, in [-1, 1] */
-    TN_NOISE_FBM = 2       /* fractional Brownian motion of gradient noise, in [-1, 1] */
+    TN_NOISE_FBM = 2,      /* fractional Brownian motion of gradient noise, in [-1, 1] */
+    TN_NOISE_SIMPLEX = 4,  /* simplex noise (2D, 3D; tn_simplex4 for 4D), in [-1, 1]; no tiling */
+    TN_NOISE_CELLULAR = 5  /* cellular (Worley) noise, 2D or 3D, in [-1, 1]; tiles */
 } tn_noise_kind;
+
+/* What cellular noise returns: the distance to the nearest feature point (F1), to the second
+ * nearest (F2), their difference, or a value per cell (the nearest point's cell). */
+typedef enum tn_cell_return {
+    TN_CELL_F1 = 0,
+    TN_CELL_F2 = 1,
+    TN_CELL_F2_F1 = 2,
+    TN_CELL_VALUE = 3
+} tn_cell_return;
+
+/* Cellular noise's distance. */
+typedef enum tn_distance {
+    TN_DIST_EUCLIDEAN = 0,
+    TN_DIST_MANHATTAN = 1,
+    TN_DIST_CHEBYSHEV = 2
+} tn_distance;
 
 /* Noise parameters. Start from tn_noise_params_default() and change what you need. */
 typedef struct tn_noise_params {
@@ -253,6 +306,10 @@ typedef struct tn_noise_params {
     uint32_t period;  /* tiling period in lattice cells (octave 0), 0 = none; with tiling the
                          lacunarity must be an integer and period * lacunarity^(octaves-1)
                          must fit in 31 bits */
+    /* cellular noise */
+    tn_cell_return cell_return; /* default TN_CELL_F1 */
+    tn_distance distance;       /* default TN_DIST_EUCLIDEAN */
+    float jitter;               /* feature point spread inside its cell, 0..1; default 1 */
 } tn_noise_params;
 
 /* The defaults: TN_KEY_FIXED, 4 rounds, 6 octaves, lacunarity 2, gain 0.5, no tiling. 4 rounds
@@ -273,6 +330,27 @@ TN_API float tn_gradient2(const tn_noise_params *p, float x, float y);
 TN_API float tn_gradient3(const tn_noise_params *p, float x, float y, float z);
 TN_API float tn_fbm2(const tn_noise_params *p, float x, float y);
 TN_API float tn_fbm3(const tn_noise_params *p, float x, float y, float z);
+
+/* Simplex noise (an OpenSimplex2-style skewed simplex lattice, 32 gradient directions in 2D) in
+ * [-1, 1], 2D, 3D and 4D. The lattice is skewed, so it cannot tile: p->period must be 0 for
+ * tn_noise_fill (TN_ERR_INVALID_ARGUMENT); the point functions ignore it. */
+TN_API float tn_simplex2(const tn_noise_params *p, float x, float y);
+TN_API float tn_simplex3(const tn_noise_params *p, float x, float y, float z);
+TN_API float tn_simplex4(const tn_noise_params *p, float x, float y, float z, float w);
+
+/* A noise value v with its analytic partial derivatives (2D leaves dz 0). */
+typedef struct tn_deriv {
+    float v, dx, dy, dz;
+} tn_deriv;
+
+/* Simplex noise with its derivatives; v is the value of tn_simplex2/3, bit for bit. */
+TN_API tn_deriv tn_simplex2_deriv(const tn_noise_params *p, float x, float y);
+TN_API tn_deriv tn_simplex3_deriv(const tn_noise_params *p, float x, float y, float z);
+
+/* Cellular (Worley) noise in [-1, 1] with p->cell_return, p->distance and p->jitter; tiles
+ * with p->period on every axis. */
+TN_API float tn_cellular2(const tn_noise_params *p, float x, float y);
+TN_API float tn_cellular3(const tn_noise_params *p, float x, float y, float z);
 
 /* A regular grid of sample positions: sample (i, j), 0 <= i < width, 0 <= j < height, is taken
  * at x = x0 + (float)i * dx, y = y0 + (float)j * dy and, for 3D noise, at z. Each operation is

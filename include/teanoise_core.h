@@ -121,6 +121,63 @@ TN_CORE float tn_core_u32_to_f32(tn_u32 w)
     return (float)(w >> 8) * 5.9604644775390625e-08f /* 2^-24 */;
 }
 
+/* ---- exact float helpers (bit reinterpretation, square root; used by noise and the
+ * distributions below) ---- */
+#if defined(__OPENCL_VERSION__)
+#if defined(cl_khr_fp64)
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#define TN_CORE_HAVE_F64 1
+#else
+#define TN_CORE_HAVE_F64 0
+#endif
+#define tn_core_f32_bits(x) as_uint(x)
+#define tn_core_f32_of(u) as_float(u)
+#if TN_CORE_HAVE_F64
+#define tn_core_f64_bits(x) as_ulong(x)
+#define tn_core_f64_of(u) as_double(u)
+#endif
+#else
+#include <string.h>
+#define TN_CORE_HAVE_F64 1
+TN_CORE tn_u32 tn_core_f32_bits(float x)
+{
+    tn_u32 u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+TN_CORE float tn_core_f32_of(tn_u32 u)
+{
+    float x;
+    memcpy(&x, &u, sizeof x);
+    return x;
+}
+TN_CORE tn_u64 tn_core_f64_bits(double x)
+{
+    tn_u64 u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+TN_CORE double tn_core_f64_of(tn_u64 u)
+{
+    double x;
+    memcpy(&x, &u, sizeof x);
+    return x;
+}
+#endif
+
+/* Square root of a finite a >= 0 (zero or normal): 1/sqrt(a) from the bit-level seed
+ * 0x5F375A86 and two Newton steps (relative error below 5e-6), s = a * y, then one correction
+ * s + (y / 2)(a - s s), which squares the error. sqrt(0) = 0. */
+TN_CORE float tn_core_sqrt_f32(float a)
+{
+    float y = tn_core_f32_of(0x5F375A86u - (tn_core_f32_bits(a) >> 1));
+    float h = 0.5f * a, s;
+    y = y * (1.5f - h * y * y);
+    y = y * (1.5f - h * y * y);
+    s = a * y;
+    return s + 0.5f * y * (a - s * s);
+}
+
 /* ---- noise ------------------------------------------------------------------------------- */
 
 /* Perlin's quintic fade 6t^5 - 15t^4 + 10t^3, written in Horner form; exact order matters. */
@@ -313,6 +370,528 @@ typedef struct tn_core_deriv {
     float v, dx, dy, dz;
 } tn_core_deriv;
 
+/* ---- simplex noise ----------------------------------------------------------------------- */
+/* Simplex noise on the skewed simplex lattice (the lattice of OpenSimplex2's 2D noise and of
+ * Gustavson's 3D and 4D simplex noise), with the kernel (0.5 - |d|^2)^4 around each of the
+ * n + 1 corners of the simplex that holds the sample. 0.5 is the largest squared radius at
+ * which every lattice point outside that simplex is farther than the kernel reaches, so the
+ * noise is continuous (C^3) everywhere. Coordinates are skewed to s = p + (p.1) F, the cell is
+ * floor(s), the corners are ordered by ranking the fractional parts, and each corner's offset
+ * d is unskewed back. Gradients come from the corners' lattice hashes: 2D 32 unit directions
+ * (every 11.25 degrees: no axis bias), 3D the twelve cube edges of tn_core_dot3, 4D the 32
+ * tesseract edges (+-1, +-1, +-1, 0). The sum is scaled into [-1, 1] by TN_CORE_SIMPLEX_S*,
+ * 0.9995 / (the largest possible sum: every corner's gradient the best aligned one, found by
+ * numerical maximisation over the simplex). The skewed lattice does not tile with a period per
+ * axis, so simplex noise takes no period. */
+#define TN_CORE_SIMPLEX_F2 0.366025403784f /* (sqrt(3) - 1) / 2 */
+#define TN_CORE_SIMPLEX_G2 0.211324865405f /* (3 - sqrt(3)) / 6 */
+#define TN_CORE_SIMPLEX_F3 0.333333333333f /* 1 / 3 */
+#define TN_CORE_SIMPLEX_G3 0.166666666667f /* 1 / 6 */
+#define TN_CORE_SIMPLEX_F4 0.309016994375f /* (sqrt(5) - 1) / 4 */
+#define TN_CORE_SIMPLEX_G4 0.138196601125f /* (5 - sqrt(5)) / 20 */
+#define TN_CORE_SIMPLEX_S2 99.15f          /* 0.9995 / 0.0100802 */
+#define TN_CORE_SIMPLEX_S3 76.84f          /* 0.9995 / 0.0130072 */
+#define TN_CORE_SIMPLEX_S4 62.74f          /* 0.9995 / 0.0159292 */
+
+/* cos(j * 11.25 degrees) for j in 0..7. */
+TN_CORE float tn_core_cos32(tn_u32 j)
+{
+    return (j & 4u) ? ((j & 2u) ? ((j & 1u) ? 0.195090322f : 0.382683432f)
+                                : ((j & 1u) ? 0.555570233f : 0.707106781f))
+                    : ((j & 2u) ? ((j & 1u) ? 0.831469612f : 0.923879533f)
+                                : ((j & 1u) ? 0.980785280f : 1.0f));
+}
+
+/* The 2D simplex gradient of hash h: direction g = h >> 27 at g * 11.25 degrees, as quadrant
+ * q = g >> 3 and step j = g & 7: (c, s) = (cos32(j), j ? cos32(8 - j) : 0) turned by q * 90
+ * degrees, (c, s) (-s, c) (-c, -s) (s, -c) for q = 0..3. */
+TN_CORE float tn_core_sgrad2_x(tn_u32 h)
+{
+    tn_u32 q = h >> 30, j = (h >> 27) & 7u;
+    float c = tn_core_cos32(j), s = j ? tn_core_cos32(8u - j) : 0.0f;
+    float a = (q & 1u) ? s : c;
+    return (q == 1u || q == 2u) ? -a : a;
+}
+
+TN_CORE float tn_core_sgrad2_y(tn_u32 h)
+{
+    tn_u32 q = h >> 30, j = (h >> 27) & 7u;
+    float c = tn_core_cos32(j), s = j ? tn_core_cos32(8u - j) : 0.0f;
+    float a = (q & 1u) ? c : s;
+    return (q >= 2u) ? -a : a;
+}
+
+/* The 4D gradient of hash h: g = h >> 27; axis g >> 3 is 0 and the other three, in axis order,
+ * are -1 where bits 2, 1, 0 of g (in that order) are set, else +1. The dot product adds the
+ * three signed offsets in axis order. */
+TN_CORE float tn_core_dot4(tn_u32 h, float dx, float dy, float dz, float dw)
+{
+    tn_u32 g = h >> 27, zero = g >> 3;
+    float a = (zero == 0u) ? dy : dx;
+    float b = (zero <= 1u) ? dz : dy;
+    float c = (zero <= 2u) ? dw : dz;
+    a = (g & 4u) ? -a : a;
+    b = (g & 2u) ? -b : b;
+    c = (g & 1u) ? -c : c;
+    return (a + b) + c;
+}
+
+/* A corner's kernel weight: a = (0.5 - dx^2) - dy^2 [- dz^2 [- dw^2]], 0 where negative; the
+ * contribution is (a^2)^2 * (g . d). */
+TN_CORE float tn_core_simplex_w(float a)
+{
+    return a > 0.0f ? a : 0.0f;
+}
+
+/* 2D simplex noise in [-1, 1]. tx, ty are the fractional parts of the skewed coordinates,
+ * u = (tx + ty) G2, corner 0 at d0 = (tx - u, ty - u); corner 1 is (1, 0) if tx > ty, else
+ * (0, 1), at d1 = (d0 - corner) + G2 (per component); corner 2 at d2 = (d0 - 1) + 2 G2. */
+TN_CORE float tn_core_simplex2(float x, float y, tn_core_key k, tn_u32 rounds)
+{
+    float s = (x + y) * TN_CORE_SIMPLEX_F2;
+    float sx = x + s, sy = y + s;
+    float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy);
+    float tx = tn_core_frac(sx, fx), ty = tn_core_frac(sy, fy);
+    tn_u32 i = tn_core_cell(fx), j = tn_core_cell(fy);
+    tn_u32 i1 = (tx > ty) ? 1u : 0u, j1 = 1u - i1;
+    float u = (tx + ty) * TN_CORE_SIMPLEX_G2;
+    float x0 = tx - u, y0 = ty - u;
+    float x1 = (x0 - (float)i1) + TN_CORE_SIMPLEX_G2, y1 = (y0 - (float)j1) + TN_CORE_SIMPLEX_G2;
+    float x2 = (x0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f, y2 = (y0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f;
+    tn_u32 h0 = tn_core_hash2(i, j, k, rounds);
+    tn_u32 h1 = tn_core_hash2(i + i1, j + j1, k, rounds);
+    tn_u32 h2 = tn_core_hash2(i + 1u, j + 1u, k, rounds);
+    float a0 = tn_core_simplex_w((0.5f - x0 * x0) - y0 * y0);
+    float a1 = tn_core_simplex_w((0.5f - x1 * x1) - y1 * y1);
+    float a2 = tn_core_simplex_w((0.5f - x2 * x2) - y2 * y2);
+    float b0 = a0 * a0, b1 = a1 * a1, b2 = a2 * a2;
+    float n0 = (b0 * b0) * (tn_core_sgrad2_x(h0) * x0 + tn_core_sgrad2_y(h0) * y0);
+    float n1 = (b1 * b1) * (tn_core_sgrad2_x(h1) * x1 + tn_core_sgrad2_y(h1) * y1);
+    float n2 = (b2 * b2) * (tn_core_sgrad2_x(h2) * x2 + tn_core_sgrad2_y(h2) * y2);
+    return (((0.0f + n0) + n1) + n2) * TN_CORE_SIMPLEX_S2;
+}
+
+/* One corner's part of a derivative: with a the weight, t = ((a^2 a) (g . d)) 8, the value
+ * part (a^2)^2 (g . d) and the gradient parts (a^2)^2 g_x - t d_x (and y, z alike). */
+TN_CORE void tn_core_simplex_dcorner(tn_core_deriv *r, float a, float dot, float gx, float gy,
+                                     float gz, float dx, float dy, float dz)
+{
+    float b = a * a, b2 = b * b, t = ((b * a) * dot) * 8.0f;
+    r->v = r->v + b2 * dot;
+    r->dx = r->dx + (b2 * gx - t * dx);
+    r->dy = r->dy + (b2 * gy - t * dy);
+    r->dz = r->dz + (b2 * gz - t * dz);
+}
+
+/* 2D simplex noise with its analytic derivatives d/dx, d/dy (dz = 0): the corners' parts
+ * summed in corner order from 0.0f, then times S2; v is tn_core_simplex2's value. */
+TN_CORE tn_core_deriv tn_core_simplex2_deriv(float x, float y, tn_core_key k, tn_u32 rounds)
+{
+    float s = (x + y) * TN_CORE_SIMPLEX_F2;
+    float sx = x + s, sy = y + s;
+    float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy);
+    float tx = tn_core_frac(sx, fx), ty = tn_core_frac(sy, fy);
+    tn_u32 i = tn_core_cell(fx), j = tn_core_cell(fy);
+    tn_u32 i1 = (tx > ty) ? 1u : 0u, j1 = 1u - i1;
+    float u = (tx + ty) * TN_CORE_SIMPLEX_G2;
+    float x0 = tx - u, y0 = ty - u;
+    float x1 = (x0 - (float)i1) + TN_CORE_SIMPLEX_G2, y1 = (y0 - (float)j1) + TN_CORE_SIMPLEX_G2;
+    float x2 = (x0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f, y2 = (y0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f;
+    tn_u32 h0 = tn_core_hash2(i, j, k, rounds);
+    tn_u32 h1 = tn_core_hash2(i + i1, j + j1, k, rounds);
+    tn_u32 h2 = tn_core_hash2(i + 1u, j + 1u, k, rounds);
+    float g0x = tn_core_sgrad2_x(h0), g0y = tn_core_sgrad2_y(h0);
+    float g1x = tn_core_sgrad2_x(h1), g1y = tn_core_sgrad2_y(h1);
+    float g2x = tn_core_sgrad2_x(h2), g2y = tn_core_sgrad2_y(h2);
+    tn_core_deriv r;
+    r.v = 0.0f;
+    r.dx = 0.0f;
+    r.dy = 0.0f;
+    r.dz = 0.0f;
+    tn_core_simplex_dcorner(&r, tn_core_simplex_w((0.5f - x0 * x0) - y0 * y0),
+                            g0x * x0 + g0y * y0, g0x, g0y, 0.0f, x0, y0, 0.0f);
+    tn_core_simplex_dcorner(&r, tn_core_simplex_w((0.5f - x1 * x1) - y1 * y1),
+                            g1x * x1 + g1y * y1, g1x, g1y, 0.0f, x1, y1, 0.0f);
+    tn_core_simplex_dcorner(&r, tn_core_simplex_w((0.5f - x2 * x2) - y2 * y2),
+                            g2x * x2 + g2y * y2, g2x, g2y, 0.0f, x2, y2, 0.0f);
+    r.v = r.v * TN_CORE_SIMPLEX_S2;
+    r.dx = r.dx * TN_CORE_SIMPLEX_S2;
+    r.dy = r.dy * TN_CORE_SIMPLEX_S2;
+    r.dz = 0.0f;
+    return r;
+}
+
+/* The simplex of a 3D or 4D sample: each axis's rank among the fractional parts (pairs in
+ * order xy xz yz [xw yw zw]; the first of a pair scores if strictly greater, else the second),
+ * and corner c (1..n-1) steps along the axes whose rank is at least n - c. */
+typedef struct tn_core_simplex3c {
+    float x[4], y[4], z[4];
+    tn_u32 i[4], j[4], l[4];
+} tn_core_simplex3c;
+
+/* The four corners of a 3D sample: lattice points (i, j, l) and offsets. Corner c's offset is
+ * (d0 - step) + c G3 (c G3 as float products G3 * 2, G3 * 3). */
+TN_CORE tn_core_simplex3c tn_core_simplex3_corners(float x, float y, float z)
+{
+    tn_core_simplex3c c;
+    float s = ((x + y) + z) * TN_CORE_SIMPLEX_F3;
+    float sx = x + s, sy = y + s, sz = z + s;
+    float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy), fz = tn_core_floorf(sz);
+    float tx = tn_core_frac(sx, fx), ty = tn_core_frac(sy, fy), tz = tn_core_frac(sz, fz);
+    tn_u32 ci = tn_core_cell(fx), cj = tn_core_cell(fy), cl = tn_core_cell(fz);
+    tn_u32 rx = 0u, ry = 0u, rz = 0u, q;
+    float u = ((tx + ty) + tz) * TN_CORE_SIMPLEX_G3;
+    float x0 = tx - u, y0 = ty - u, z0 = tz - u;
+    float gq[4];
+    gq[0] = 0.0f;
+    gq[1] = TN_CORE_SIMPLEX_G3;
+    gq[2] = TN_CORE_SIMPLEX_G3 * 2.0f;
+    gq[3] = TN_CORE_SIMPLEX_G3 * 3.0f;
+    if (tx > ty)
+        rx++;
+    else
+        ry++;
+    if (tx > tz)
+        rx++;
+    else
+        rz++;
+    if (ty > tz)
+        ry++;
+    else
+        rz++;
+    for (q = 0u; q < 4u; q++) {
+        tn_u32 a = (q == 0u) ? 0u : (rx >= 3u - q ? 1u : 0u);
+        tn_u32 b = (q == 0u) ? 0u : (ry >= 3u - q ? 1u : 0u);
+        tn_u32 e = (q == 0u) ? 0u : (rz >= 3u - q ? 1u : 0u);
+        c.i[q] = ci + a;
+        c.j[q] = cj + b;
+        c.l[q] = cl + e;
+        c.x[q] = (q == 0u) ? x0 : (x0 - (float)a) + gq[q];
+        c.y[q] = (q == 0u) ? y0 : (y0 - (float)b) + gq[q];
+        c.z[q] = (q == 0u) ? z0 : (z0 - (float)e) + gq[q];
+    }
+    return c;
+}
+
+/* 3D simplex noise in [-1, 1]: the corners' contributions added in corner order to 0.0f (as
+ * in every dimension), times S3. */
+TN_CORE float tn_core_simplex3(float x, float y, float z, tn_core_key k, tn_u32 rounds)
+{
+    tn_core_simplex3c c = tn_core_simplex3_corners(x, y, z);
+    float n = 0.0f;
+    tn_u32 q;
+    for (q = 0u; q < 4u; q++) {
+        float a = tn_core_simplex_w(((0.5f - c.x[q] * c.x[q]) - c.y[q] * c.y[q]) -
+                                    c.z[q] * c.z[q]);
+        float b = a * a;
+        float t = (b * b) * tn_core_dot3(tn_core_hash3(c.i[q], c.j[q], c.l[q], k, rounds),
+                                         c.x[q], c.y[q], c.z[q]);
+        n = n + t;
+    }
+    return n * TN_CORE_SIMPLEX_S3;
+}
+
+/* The gradient of tn_core_dot3's entry for hash h, component by component. */
+TN_CORE float tn_core_grad3_c(tn_u32 h, tn_u32 axis)
+{
+    float e[3];
+    e[0] = axis == 0u ? 1.0f : 0.0f;
+    e[1] = axis == 1u ? 1.0f : 0.0f;
+    e[2] = axis == 2u ? 1.0f : 0.0f;
+    return tn_core_dot3(h, e[0], e[1], e[2]);
+}
+
+/* 3D simplex noise with d/dx, d/dy, d/dz; v is tn_core_simplex3's value. */
+TN_CORE tn_core_deriv tn_core_simplex3_deriv(float x, float y, float z, tn_core_key k,
+                                             tn_u32 rounds)
+{
+    tn_core_simplex3c c = tn_core_simplex3_corners(x, y, z);
+    tn_core_deriv r;
+    tn_u32 q;
+    r.v = 0.0f;
+    r.dx = 0.0f;
+    r.dy = 0.0f;
+    r.dz = 0.0f;
+    for (q = 0u; q < 4u; q++) {
+        tn_u32 h = tn_core_hash3(c.i[q], c.j[q], c.l[q], k, rounds);
+        float a = tn_core_simplex_w(((0.5f - c.x[q] * c.x[q]) - c.y[q] * c.y[q]) -
+                                    c.z[q] * c.z[q]);
+        tn_core_simplex_dcorner(&r, a, tn_core_dot3(h, c.x[q], c.y[q], c.z[q]),
+                                tn_core_grad3_c(h, 0u), tn_core_grad3_c(h, 1u),
+                                tn_core_grad3_c(h, 2u), c.x[q], c.y[q], c.z[q]);
+    }
+    r.v = r.v * TN_CORE_SIMPLEX_S3;
+    r.dx = r.dx * TN_CORE_SIMPLEX_S3;
+    r.dy = r.dy * TN_CORE_SIMPLEX_S3;
+    r.dz = r.dz * TN_CORE_SIMPLEX_S3;
+    return r;
+}
+
+/* Hash of a 4D lattice point: tn_core_hash3 with w also added to the key's first word, so the
+ * slice w = 0 is the 3D lattice. */
+TN_CORE tn_u32 tn_core_hash4(tn_u32 x, tn_u32 y, tn_u32 z, tn_u32 w, tn_core_key k,
+                             tn_u32 rounds)
+{
+    k.k0 += w;
+    return tn_core_hash3(x, y, z, k, rounds);
+}
+
+/* 4D simplex noise in [-1, 1] (the 3D scheme with four axes: pairs xy xz xw yz yw zw ranked,
+ * corner offsets (d0 - step) + c G4 with c G4 = G4 * c as float products), times S4. */
+TN_CORE float tn_core_simplex4(float x, float y, float z, float w, tn_core_key k, tn_u32 rounds)
+{
+    float s = (((x + y) + z) + w) * TN_CORE_SIMPLEX_F4;
+    float sx = x + s, sy = y + s, sz = z + s, sw = w + s;
+    float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy);
+    float fz = tn_core_floorf(sz), fw = tn_core_floorf(sw);
+    float tx = tn_core_frac(sx, fx), ty = tn_core_frac(sy, fy);
+    float tz = tn_core_frac(sz, fz), tw = tn_core_frac(sw, fw);
+    tn_u32 ci = tn_core_cell(fx), cj = tn_core_cell(fy), cl = tn_core_cell(fz);
+    tn_u32 cm = tn_core_cell(fw);
+    tn_u32 rx = 0u, ry = 0u, rz = 0u, rw = 0u, q;
+    float u = (((tx + ty) + tz) + tw) * TN_CORE_SIMPLEX_G4;
+    float x0 = tx - u, y0 = ty - u, z0 = tz - u, w0 = tw - u;
+    float n = 0.0f;
+    if (tx > ty)
+        rx++;
+    else
+        ry++;
+    if (tx > tz)
+        rx++;
+    else
+        rz++;
+    if (tx > tw)
+        rx++;
+    else
+        rw++;
+    if (ty > tz)
+        ry++;
+    else
+        rz++;
+    if (ty > tw)
+        ry++;
+    else
+        rw++;
+    if (tz > tw)
+        rz++;
+    else
+        rw++;
+    for (q = 0u; q < 5u; q++) {
+        tn_u32 a = (q == 0u) ? 0u : (rx >= 4u - q ? 1u : 0u);
+        tn_u32 b = (q == 0u) ? 0u : (ry >= 4u - q ? 1u : 0u);
+        tn_u32 e = (q == 0u) ? 0u : (rz >= 4u - q ? 1u : 0u);
+        tn_u32 f = (q == 0u) ? 0u : (rw >= 4u - q ? 1u : 0u);
+        float gq = TN_CORE_SIMPLEX_G4 * (float)q;
+        float dx = (q == 0u) ? x0 : (x0 - (float)a) + gq;
+        float dy = (q == 0u) ? y0 : (y0 - (float)b) + gq;
+        float dz = (q == 0u) ? z0 : (z0 - (float)e) + gq;
+        float dw = (q == 0u) ? w0 : (w0 - (float)f) + gq;
+        float t = tn_core_simplex_w((((0.5f - dx * dx) - dy * dy) - dz * dz) - dw * dw);
+        float bb = t * t;
+        float v = (bb * bb) * tn_core_dot4(tn_core_hash4(ci + a, cj + b, cl + e, cm + f, k,
+                                                         rounds),
+                                           dx, dy, dz, dw);
+        n = n + v;
+    }
+    return n * TN_CORE_SIMPLEX_S4;
+}
+
+/* ---- cellular noise ---------------------------------------------------------------------- */
+/* Cellular (Worley) noise: one feature point per integer cell, at offset o = 0.5 + jitter *
+ * (u - 0.5) per axis inside the cell, u from the cell's lattice hash h: 2D u_x = (h >> 16)
+ * 2^-16, u_y = (h & 0xFFFF) 2^-16; 3D u_x = (h >> 21) 2^-11, u_y = ((h >> 10) & 0x7FF) 2^-11,
+ * u_z = (h & 0x3FF) 2^-10. The sample at offset t in its cell (tn_core_frac) looks at the 3 x 3
+ * (x 3) cells around it, dz outer, then dy, dx inner, each from -1 to 1; the candidate's offset
+ * is e = (float)d + o, its distance from (e - t) per axis: Euclidean squared (dx^2 + dy^2
+ * [+ dz^2]), Manhattan |dx| + |dy| [+ |dz|] or Chebyshev max(|dx|, |dy| [, |dz|]), added in
+ * axis order. F1 and F2 are the smallest and second smallest (F2 = min(F2, max(F1, d)), F1 =
+ * min(F1, d) per candidate) and the nearest cell is the first candidate with the smallest
+ * distance. Euclidean F1, F2 are then tn_core_sqrt_f32 of the squared ones (only +, -, *, so
+ * every backend agrees; no library sqrt). The returns, mapped into [-1, 1] and clamped there:
+ * F1, F2 and F2 - F1 as value * A - 1 with A = 2 / D for a reference distance D
+ * (tn_core_cellular_scale: about the 99.9th percentile at jitter 1), and the cell value as
+ * white noise of the nearest cell's hash under the key with word 1 increased by 0x9E3779B9.
+ * Cell indices wrap with a period per axis (0 = none), so cellular noise tiles. */
+#define TN_CORE_CELL_F1 0u
+#define TN_CORE_CELL_F2 1u
+#define TN_CORE_CELL_F2_F1 2u
+#define TN_CORE_CELL_VALUE 3u
+#define TN_CORE_DIST_EUCLIDEAN 0u
+#define TN_CORE_DIST_MANHATTAN 1u
+#define TN_CORE_DIST_CHEBYSHEV 2u
+
+typedef struct tn_core_cellular {
+    tn_u32 ret;    /* TN_CORE_CELL_* */
+    tn_u32 metric; /* TN_CORE_DIST_* */
+    float jitter;  /* 0..1 */
+} tn_core_cellular;
+
+/* A = 2 / D, D by dimensions, metric and return (F1, F2, F2 - F1):
+ *   2D Euclidean 1, 1.25, 1; Manhattan 1.25, 1.5, 1.25; Chebyshev 0.875, 1.125, 0.875;
+ *   3D Euclidean 1, 1.125, 0.875; Manhattan 1.5, 1.75, 1.25; Chebyshev 0.875, 1, 0.75. */
+TN_CORE float tn_core_cellular_scale(tn_u32 dims, tn_u32 metric, tn_u32 ret)
+{
+    if (dims == 3u) {
+        if (metric == TN_CORE_DIST_MANHATTAN)
+            return ret == 0u ? 1.33333333f : (ret == 1u ? 1.14285714f : 1.6f);
+        if (metric == TN_CORE_DIST_CHEBYSHEV)
+            return ret == 0u ? 2.28571429f : (ret == 1u ? 2.0f : 2.66666667f);
+        return ret == 0u ? 2.0f : (ret == 1u ? 1.77777778f : 2.28571429f);
+    }
+    if (metric == TN_CORE_DIST_MANHATTAN)
+        return ret == 0u ? 1.6f : (ret == 1u ? 1.33333333f : 1.6f);
+    if (metric == TN_CORE_DIST_CHEBYSHEV)
+        return ret == 0u ? 2.28571429f : (ret == 1u ? 1.77777778f : 2.28571429f);
+    return ret == 0u ? 2.0f : (ret == 1u ? 1.6f : 2.0f);
+}
+
+/* |a| by clearing the sign bit (so |-0| is +0). */
+TN_CORE float tn_core_absf(float a)
+{
+    return tn_core_f32_of(tn_core_f32_bits(a) & 0x7FFFFFFFu);
+}
+
+TN_CORE float tn_core_minf(float a, float b)
+{
+    return b < a ? b : a;
+}
+
+TN_CORE float tn_core_maxf(float a, float b)
+{
+    return b > a ? b : a;
+}
+
+/* The cell before c, modulo the period (0 = none, plain wrapping). */
+TN_CORE tn_u32 tn_core_prev(tn_u32 cell, tn_u32 period)
+{
+    return (period != 0u && cell == 0u) ? period - 1u : cell - 1u;
+}
+
+/* Cell d in -1..1 from c (already reduced modulo its period). */
+TN_CORE tn_u32 tn_core_step(tn_u32 cell, tn_i32 d, tn_u32 period)
+{
+    return d < 0 ? tn_core_prev(cell, period) : (d > 0 ? tn_core_next(cell, period) : cell);
+}
+
+TN_CORE float tn_core_feature(float jitter, tn_u32 bits, float unit)
+{
+    return 0.5f + jitter * ((float)(tn_i32)bits * unit - 0.5f);
+}
+
+/* The distance of a candidate by metric, from its per-axis differences (dz 0 in 2D adds
+ * nothing: Euclidean and Manhattan add +0, Chebyshev compares with 0). */
+TN_CORE float tn_core_cell_dist(tn_u32 metric, float dx, float dy, float dz, tn_u32 dims)
+{
+    if (metric == TN_CORE_DIST_MANHATTAN) {
+        float m = tn_core_absf(dx) + tn_core_absf(dy);
+        return dims == 3u ? m + tn_core_absf(dz) : m;
+    }
+    if (metric == TN_CORE_DIST_CHEBYSHEV) {
+        float m = tn_core_maxf(tn_core_absf(dx), tn_core_absf(dy));
+        return dims == 3u ? tn_core_maxf(m, tn_core_absf(dz)) : m;
+    }
+    {
+        float m = dx * dx + dy * dy;
+        return dims == 3u ? m + dz * dz : m;
+    }
+}
+
+/* The return from F1, F2 (distances, Euclidean ones still squared) and the nearest cell's
+ * value hash. */
+TN_CORE float tn_core_cellular_out(tn_core_cellular c, tn_u32 dims, float f1, float f2,
+                                   tn_u32 vh)
+{
+    float v;
+    if (c.ret == TN_CORE_CELL_VALUE)
+        return tn_core_u32_to_f32(vh) * 2.0f - 1.0f;
+    if (c.metric == TN_CORE_DIST_EUCLIDEAN) {
+        f1 = tn_core_sqrt_f32(f1);
+        f2 = tn_core_sqrt_f32(f2);
+    }
+    v = (c.ret == TN_CORE_CELL_F1) ? f1 : (c.ret == TN_CORE_CELL_F2 ? f2 : f2 - f1);
+    v = v * tn_core_cellular_scale(dims, c.metric, c.ret) - 1.0f;
+    return tn_core_minf(tn_core_maxf(v, -1.0f), 1.0f);
+}
+
+/* The key of the cell value hashes. */
+TN_CORE tn_core_key tn_core_cell_value_key(tn_core_key k)
+{
+    k.k1 += TN_CORE_DELTA;
+    return k;
+}
+
+/* 2D cellular noise with periods px, py. */
+TN_CORE float tn_core_cellular2(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 px,
+                                tn_u32 py, tn_core_cellular c)
+{
+    float fx = tn_core_floorf(x), fy = tn_core_floorf(y);
+    float tx = tn_core_frac(x, fx), ty = tn_core_frac(y, fy);
+    tn_u32 cx = tn_core_wrap(tn_core_cell(fx), px), cy = tn_core_wrap(tn_core_cell(fy), py);
+    float f1 = 3.0e38f, f2 = 3.0e38f;
+    tn_u32 bx = cx, by = cy;
+    tn_i32 dx, dy;
+    for (dy = -1; dy <= 1; dy++) {
+        tn_u32 ny = tn_core_step(cy, dy, py);
+        for (dx = -1; dx <= 1; dx++) {
+            tn_u32 nx = tn_core_step(cx, dx, px);
+            tn_u32 h = tn_core_hash2(nx, ny, k, rounds);
+            float ex = (float)dx + tn_core_feature(c.jitter, h >> 16, 1.52587890625e-05f);
+            float ey = (float)dy + tn_core_feature(c.jitter, h & 0xFFFFu, 1.52587890625e-05f);
+            float d = tn_core_cell_dist(c.metric, ex - tx, ey - ty, 0.0f, 2u);
+            if (d < f1) {
+                bx = nx;
+                by = ny;
+            }
+            f2 = tn_core_minf(f2, tn_core_maxf(f1, d));
+            f1 = tn_core_minf(f1, d);
+        }
+    }
+    return tn_core_cellular_out(
+        c, 2u, f1, f2,
+        c.ret == TN_CORE_CELL_VALUE ? tn_core_hash2(bx, by, tn_core_cell_value_key(k), rounds)
+                                    : 0u);
+}
+
+/* 3D cellular noise with periods px, py, pz. */
+TN_CORE float tn_core_cellular3(float x, float y, float z, tn_core_key k, tn_u32 rounds,
+                                tn_u32 px, tn_u32 py, tn_u32 pz, tn_core_cellular c)
+{
+    float fx = tn_core_floorf(x), fy = tn_core_floorf(y), fz = tn_core_floorf(z);
+    float tx = tn_core_frac(x, fx), ty = tn_core_frac(y, fy), tz = tn_core_frac(z, fz);
+    tn_u32 cx = tn_core_wrap(tn_core_cell(fx), px), cy = tn_core_wrap(tn_core_cell(fy), py);
+    tn_u32 cz = tn_core_wrap(tn_core_cell(fz), pz);
+    float f1 = 3.0e38f, f2 = 3.0e38f;
+    tn_u32 bx = cx, by = cy, bz = cz;
+    tn_i32 dx, dy, dz;
+    for (dz = -1; dz <= 1; dz++) {
+        tn_u32 nz = tn_core_step(cz, dz, pz);
+        for (dy = -1; dy <= 1; dy++) {
+            tn_u32 ny = tn_core_step(cy, dy, py);
+            for (dx = -1; dx <= 1; dx++) {
+                tn_u32 nx = tn_core_step(cx, dx, px);
+                tn_u32 h = tn_core_hash3(nx, ny, nz, k, rounds);
+                float ex = (float)dx + tn_core_feature(c.jitter, h >> 21, 4.8828125e-04f);
+                float ey = (float)dy +
+                           tn_core_feature(c.jitter, (h >> 10) & 0x7FFu, 4.8828125e-04f);
+                float ez = (float)dz + tn_core_feature(c.jitter, h & 0x3FFu, 9.765625e-04f);
+                float d = tn_core_cell_dist(c.metric, ex - tx, ey - ty, ez - tz, 3u);
+                if (d < f1) {
+                    bx = nx;
+                    by = ny;
+                    bz = nz;
+                }
+                f2 = tn_core_minf(f2, tn_core_maxf(f1, d));
+                f1 = tn_core_minf(f1, d);
+            }
+        }
+    }
+    return tn_core_cellular_out(
+        c, 3u, f1, f2,
+        c.ret == TN_CORE_CELL_VALUE
+            ? tn_core_hash3(bx, by, bz, tn_core_cell_value_key(k), rounds)
+            : 0u);
+}
+
 /* fBm parameters shared by host and devices. norm is 1 / (sum of octave amplitudes), computed
  * once on the host (tn_core_fbm_make) and passed in, because devices may divide inexactly. */
 typedef struct tn_core_fbm {
@@ -383,48 +962,6 @@ TN_CORE float tn_core_fbm_eval(float x, float y, float z, tn_u32 dims, tn_core_k
  * are computed once by the host and passed in, as fBm's norm is. The double functions exist
  * where doubles do: everywhere but on OpenCL devices without cl_khr_fp64. */
 
-#if defined(__OPENCL_VERSION__)
-#if defined(cl_khr_fp64)
-#pragma OPENCL EXTENSION cl_khr_fp64 : enable
-#define TN_CORE_HAVE_F64 1
-#else
-#define TN_CORE_HAVE_F64 0
-#endif
-#define tn_core_f32_bits(x) as_uint(x)
-#define tn_core_f32_of(u) as_float(u)
-#if TN_CORE_HAVE_F64
-#define tn_core_f64_bits(x) as_ulong(x)
-#define tn_core_f64_of(u) as_double(u)
-#endif
-#else
-#include <string.h>
-#define TN_CORE_HAVE_F64 1
-TN_CORE tn_u32 tn_core_f32_bits(float x)
-{
-    tn_u32 u;
-    memcpy(&u, &x, sizeof u);
-    return u;
-}
-TN_CORE float tn_core_f32_of(tn_u32 u)
-{
-    float x;
-    memcpy(&x, &u, sizeof x);
-    return x;
-}
-TN_CORE tn_u64 tn_core_f64_bits(double x)
-{
-    tn_u64 u;
-    memcpy(&u, &x, sizeof u);
-    return u;
-}
-TN_CORE double tn_core_f64_of(tn_u64 u)
-{
-    double x;
-    memcpy(&x, &u, sizeof x);
-    return x;
-}
-#endif
-
 typedef struct tn_core_f32x2 {
     float x, y;
 } tn_core_f32x2;
@@ -474,19 +1011,6 @@ TN_CORE float tn_core_log_f32(float x)
     float p2 = 0.142323181f + -0.124208145f * t, p3 = 0.118121363f + -0.115572877f * t;
     float q = -0.5f + t * (((p0 + p1 * t2) + (p2 + p3 * t2) * t4) + 0.0676902384f * t8);
     return k * 0.693138122559f + (t + (t2 * q + k * 9.05800061445e-06f));
-}
-
-/* Square root of a finite a >= 0 (zero or normal): 1/sqrt(a) from the bit-level seed
- * 0x5F375A86 and two Newton steps (relative error below 5e-6), s = a * y, then one correction
- * s + (y / 2)(a - s s), which squares the error. sqrt(0) = 0. */
-TN_CORE float tn_core_sqrt_f32(float a)
-{
-    float y = tn_core_f32_of(0x5F375A86u - (tn_core_f32_bits(a) >> 1));
-    float h = 0.5f * a, s;
-    y = y * (1.5f - h * y * y);
-    y = y * (1.5f - h * y * y);
-    s = a * y;
-    return s + 0.5f * y * (a - s * s);
 }
 
 /* cos (x) and sin (y) of the angle 2 pi (w >> 5) / 2^27: octant o = w >> 29, the fraction g of

@@ -14,6 +14,9 @@ void tn_noise_params_default(tn_noise_params *p)
     p->lacunarity = 2.0f;
     p->gain = 0.5f;
     p->period = 0;
+    p->cell_return = TN_CELL_F1;
+    p->distance = TN_DIST_EUCLIDEAN;
+    p->jitter = 1.0f;
 }
 
 tn_status tn_noise_params_check(const tn_noise_params *p)
@@ -42,6 +45,7 @@ tn_status tn_noise_params_check(const tn_noise_params *p)
         if (!(1.0f / total > 0.0f))
             return TN_ERR_INVALID_ARGUMENT;
     }
+    TN_TRY(tn__cellular_check(p));
     if (p->period != 0) {
         uint64_t per = p->period;
         unsigned o;
@@ -64,7 +68,11 @@ tn_status tn__noise_request_check(const tn_noise_params *p, tn_noise_kind kind, 
     TN_TRY(tn_noise_params_check(p));
     if (!g || !out)
         return TN_ERR_INVALID_ARGUMENT;
-    if (kind != TN_NOISE_WHITE && kind != TN_NOISE_GRADIENT && kind != TN_NOISE_FBM)
+    if (kind != TN_NOISE_WHITE && kind != TN_NOISE_GRADIENT && kind != TN_NOISE_FBM &&
+        kind != TN_NOISE_SIMPLEX && kind != TN_NOISE_CELLULAR)
+        return TN_ERR_INVALID_ARGUMENT;
+    /* The skewed simplex lattice has no period per axis. */
+    if (kind == TN_NOISE_SIMPLEX && p->period != 0)
         return TN_ERR_INVALID_ARGUMENT;
     if (g->dims != 2 && g->dims != 3)
         return TN_ERR_INVALID_ARGUMENT;

@@ -30,6 +30,7 @@ typedef struct fill_job {
     tn_core_key key;
     tn_u32 rounds;
     tn_core_fbm fbm;
+    tn_core_cellular cell;
     float *out;
     size_t tiles_x, tiles_y;
     const tn__kern *kv;
@@ -67,6 +68,14 @@ static float point(const fill_job *j, float x, float y)
     case TN_NOISE_GRADIENT:
         return d3 ? tn_core_gradient3(x, y, j->g.z, j->key, j->rounds, j->fbm.period)
                   : tn_core_gradient2(x, y, j->key, j->rounds, j->fbm.period);
+    case TN_NOISE_SIMPLEX:
+        return d3 ? tn_core_simplex3(x, y, j->g.z, j->key, j->rounds)
+                  : tn_core_simplex2(x, y, j->key, j->rounds);
+    case TN_NOISE_CELLULAR:
+        return d3 ? tn_core_cellular3(x, y, j->g.z, j->key, j->rounds, j->fbm.period,
+                                      j->fbm.period, j->fbm.period, j->cell)
+                  : tn_core_cellular2(x, y, j->key, j->rounds, j->fbm.period, j->fbm.period,
+                                      j->cell);
     case TN_NOISE_FBM:
         break;
     }
@@ -224,7 +233,8 @@ static void tile_task(void *ctx, size_t task)
     size_t n = i1 - i0, r, i;
     scratch *s;
 
-    if (j->kind == TN_NOISE_WHITE || !j->kv) {
+    if (j->kind == TN_NOISE_WHITE || j->kind == TN_NOISE_SIMPLEX ||
+        j->kind == TN_NOISE_CELLULAR || !j->kv) {
         tile_points(j, i0, i1, r0, r1);
         tn__prog_add(j->prog, (uint64_t)n * (r1 - r0));
         return;
@@ -281,6 +291,7 @@ tn_status tn_noise_fill_progress(const tn_noise_params *p, tn_noise_kind kind, c
     j.key = tn__ckey(&p->key);
     j.rounds = p->rounds;
     j.fbm = tn__fbm_of(p);
+    j.cell = tn__cellular_of(p);
     j.out = out;
     j.tiles_x = (g->width + TILE_W - 1) / TILE_W;
     j.tiles_y = (g->height + TILE_H - 1) / TILE_H;

@@ -16,6 +16,10 @@ tn_core_fbm tn__fbm_of(const tn_noise_params *p);
 tn_status tn__noise_request_check(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
                                   const float *out);
 
+/* The cellular block of teanoise_core.h, and the check of its parameters (lib/noise_sc.c). */
+tn_core_cellular tn__cellular_of(const tn_noise_params *p);
+tn_status tn__cellular_check(const tn_noise_params *p);
+
 /* Rounds clamped into 1..64. */
 unsigned tn__noise_rounds(const tn_noise_params *p);
 

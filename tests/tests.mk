@@ -2,7 +2,7 @@
 # A part adds its program with `TEST_PROGS += tests/test_NAME` (source tests/test_NAME.c) and may
 # set TEST_LIBS_test_NAME for extra libraries. Every program links the static library.
 TEST_PROGS += tests/test_tea tests/test_stream tests/test_noise tests/test_cli tests/test_cli_io
-TEST_PROGS += tests/test_dist
+TEST_PROGS += tests/test_dist tests/test_noise_sc
 -include tests/io.mk
 -include tests/python.mk
 

@@ -10,6 +10,8 @@ by the C tests:  python3 tests/kat/gen_vectors.py > tests/kat/vectors.txt
 import math
 import struct
 
+import ref_simplex_cellular
+
 M = 0xFFFFFFFF
 DELTA = 0x9E3779B9
 FIXED = (0xA341316C, 0xC8013EA4, 0xAD90777D, 0x7E95761E)
@@ -506,8 +508,9 @@ def main():
                                '%08x %08x' % ((kind, dims, r) + k + (period, octaves, bits(lac),
                                               bits(gain), bits(x), bits(y), bits(z), bits(val))))
     out.extend(distribution_lines(keys))
+    out.extend(ref_simplex_cellular.lines(keys))  # simplex and cellular: their own reference
     print('# teanoise known-answer vectors, from tests/kat/gen_vectors.py (independent reference)')
-    print('\n'.join('# ' + line for line in LEGEND))
+    print('\n'.join('# ' + line for line in LEGEND + ref_simplex_cellular.LEGEND))
     print('\n'.join(out))
 
 

@@ -1,0 +1,436 @@
+/* test_noise_sc.c - simplex and cellular noise: frozen vectors, ranges, derivatives against
+ * finite differences, continuity, tiling, batch == point on every vector variant. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "teanoise.h"
+#include "tn_test.h"
+
+static float from_bits(uint32_t b)
+{
+    float f;
+    memcpy(&f, &b, 4);
+    return f;
+}
+
+static uint32_t to_bits(float f)
+{
+    uint32_t b;
+    memcpy(&b, &f, 4);
+    return b;
+}
+
+static const char *const returns[] = {"f1", "f2", "f2-f1", "value"};
+static const char *const metrics[] = {"euclidean", "manhattan", "chebyshev"};
+
+static int index_of(const char *const *names, int n, const char *s)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        if (strcmp(names[i], s) == 0)
+            return i;
+    return -1;
+}
+
+/* A 1x1 grid at (x, y, z): the batch path at one point. */
+static float fill_one(const tn_noise_params *p, tn_noise_kind kind, int dims, float x, float y,
+                      float z)
+{
+    tn_grid g = tn_grid_make(1, 1, 1.0f);
+    float v = NAN;
+    g.x0 = x;
+    g.y0 = y;
+    g.z = z;
+    g.dims = dims;
+    ck_assert_int_eq(tn_noise_fill(p, kind, &g, &v, 1), TN_OK);
+    return v;
+}
+
+START_TEST(frozen_simplex)
+{
+    FILE *f = tn_test_open_src("tests/kat/vectors.txt");
+    char rest[512];
+    int n = 0;
+    ck_assert_ptr_nonnull(f);
+    while (tn_test_kat_next(f, "simplex", rest, sizeof rest)) {
+        tn_noise_params p;
+        unsigned dims;
+        uint32_t x, y, z, w, want;
+        float got;
+        tn_noise_params_default(&p);
+        ck_assert_int_eq(sscanf(rest, "%u %u %x %x %x %x %x %x %x %x %x", &dims, &p.rounds,
+                                &p.key.k[0], &p.key.k[1], &p.key.k[2], &p.key.k[3], &x, &y, &z,
+                                &w, &want),
+                         11);
+        got = dims == 2   ? tn_simplex2(&p, from_bits(x), from_bits(y))
+              : dims == 3 ? tn_simplex3(&p, from_bits(x), from_bits(y), from_bits(z))
+                          : tn_simplex4(&p, from_bits(x), from_bits(y), from_bits(z),
+                                        from_bits(w));
+        ck_assert_msg(to_bits(got) == want, "simplex %uD at (%g, %g, %g, %g): %.9g != %.9g",
+                      dims, from_bits(x), from_bits(y), from_bits(z), from_bits(w), got,
+                      from_bits(want));
+        if (dims < 4)
+            ck_assert_uint_eq(to_bits(fill_one(&p, TN_NOISE_SIMPLEX, (int)dims, from_bits(x),
+                                               from_bits(y), from_bits(z))),
+                              want);
+        n++;
+    }
+    fclose(f);
+    ck_assert_int_ge(n, 90);
+}
+END_TEST
+
+START_TEST(frozen_simplex_deriv)
+{
+    FILE *f = tn_test_open_src("tests/kat/vectors.txt");
+    char rest[512];
+    int n = 0;
+    ck_assert_ptr_nonnull(f);
+    while (tn_test_kat_next(f, "simplex_deriv", rest, sizeof rest)) {
+        tn_noise_params p;
+        unsigned dims;
+        uint32_t x, y, z, want[4];
+        tn_deriv d;
+        tn_noise_params_default(&p);
+        ck_assert_int_eq(sscanf(rest, "%u %u %x %x %x %x %x %x %x %x %x %x %x", &dims,
+                                &p.rounds, &p.key.k[0], &p.key.k[1], &p.key.k[2], &p.key.k[3],
+                                &x, &y, &z, &want[0], &want[1], &want[2], &want[3]),
+                         13);
+        d = dims == 2 ? tn_simplex2_deriv(&p, from_bits(x), from_bits(y))
+                      : tn_simplex3_deriv(&p, from_bits(x), from_bits(y), from_bits(z));
+        ck_assert_msg(to_bits(d.v) == want[0] && to_bits(d.dx) == want[1] &&
+                          to_bits(d.dy) == want[2] && to_bits(d.dz) == want[3],
+                      "simplex_deriv %uD at (%g, %g, %g): (%.9g %.9g %.9g %.9g)", dims,
+                      from_bits(x), from_bits(y), from_bits(z), d.v, d.dx, d.dy, d.dz);
+        n++;
+    }
+    fclose(f);
+    ck_assert_int_ge(n, 60);
+}
+END_TEST
+
+START_TEST(frozen_cellular)
+{
+    FILE *f = tn_test_open_src("tests/kat/vectors.txt");
+    char rest[512];
+    int n = 0;
+    ck_assert_ptr_nonnull(f);
+    while (tn_test_kat_next(f, "cellular", rest, sizeof rest)) {
+        tn_noise_params p;
+        unsigned dims, px, py, pz;
+        char ret[16], met[16];
+        uint32_t jit, x, y, z, want;
+        float got;
+        tn_noise_params_default(&p);
+        ck_assert_int_eq(sscanf(rest, "%u %u %x %x %x %x %u %u %u %15s %15s %x %x %x %x %x",
+                                &dims, &p.rounds, &p.key.k[0], &p.key.k[1], &p.key.k[2],
+                                &p.key.k[3], &px, &py, &pz, ret, met, &jit, &x, &y, &z, &want),
+                         16);
+        ck_assert_int_ge(index_of(returns, 4, ret), 0);
+        ck_assert_int_ge(index_of(metrics, 3, met), 0);
+        p.cell_return = (tn_cell_return)index_of(returns, 4, ret);
+        p.distance = (tn_distance)index_of(metrics, 3, met);
+        p.jitter = from_bits(jit);
+        /* One period for every axis until the per-axis periods arrive: only those lines. */
+        if (px != py || (dims == 3 && pz != px))
+            continue;
+        p.period = px;
+        got = dims == 2 ? tn_cellular2(&p, from_bits(x), from_bits(y))
+                        : tn_cellular3(&p, from_bits(x), from_bits(y), from_bits(z));
+        ck_assert_msg(to_bits(got) == want, "cellular %uD %s %s j=%g P=%u at (%g, %g, %g): %.9g != %.9g",
+                      dims, ret, met, p.jitter, px, from_bits(x), from_bits(y), from_bits(z),
+                      got, from_bits(want));
+        ck_assert_uint_eq(to_bits(fill_one(&p, TN_NOISE_CELLULAR, (int)dims, from_bits(x),
+                                           from_bits(y), from_bits(z))),
+                          want);
+        n++;
+    }
+    fclose(f);
+    ck_assert_int_ge(n, 600);
+}
+END_TEST
+
+/* A reproducible coordinate in [-r, r). */
+static float coord(uint32_t *s, float r)
+{
+    *s = *s * 1664525u + 1013904223u;
+    return ((float)(*s >> 8) * (1.0f / 16777216.0f) * 2.0f - 1.0f) * r;
+}
+
+/* Simplex noise stays in [-1, 1] and reaches beyond +-0.85 both ways (not washed out). */
+START_TEST(simplex_range)
+{
+    tn_noise_params p;
+    uint32_t s = 12345;
+    int dims = _i + 2, i;
+    float lo = 0.0f, hi = 0.0f;
+    tn_noise_params_default(&p);
+    for (i = 0; i < 2000000; i++) {
+        float x = coord(&s, 300.0f), y = coord(&s, 300.0f), z = coord(&s, 300.0f);
+        float w = coord(&s, 300.0f);
+        float v = dims == 2 ? tn_simplex2(&p, x, y)
+                  : dims == 3 ? tn_simplex3(&p, x, y, z) : tn_simplex4(&p, x, y, z, w);
+        ck_assert_msg(v >= -1.0f && v <= 1.0f, "%dD (%g %g %g %g): %g", dims, x, y, z, w, v);
+        lo = v < lo ? v : lo;
+        hi = v > hi ? v : hi;
+    }
+    ck_assert_msg(lo < -0.85f && hi > 0.85f, "%dD range [%g, %g]", dims, lo, hi);
+}
+END_TEST
+
+/* Every cellular return and distance stays in [-1, 1] and spans most of it. */
+START_TEST(cellular_range)
+{
+    tn_noise_params p;
+    uint32_t s = 777;
+    int dims = _i / 12 + 2, ret = (_i / 3) % 4, met = _i % 3, i;
+    float lo = 1.0f, hi = -1.0f;
+    tn_noise_params_default(&p);
+    p.cell_return = (tn_cell_return)ret;
+    p.distance = (tn_distance)met;
+    for (i = 0; i < 200000; i++) {
+        float x = coord(&s, 100.0f), y = coord(&s, 100.0f), z = coord(&s, 100.0f);
+        float v;
+        p.jitter = (float)(i % 5) * 0.25f;
+        v = dims == 2 ? tn_cellular2(&p, x, y) : tn_cellular3(&p, x, y, z);
+        ck_assert_msg(v >= -1.0f && v <= 1.0f, "%dD %s %s: %g", dims, returns[ret],
+                      metrics[met], v);
+        lo = v < lo ? v : lo;
+        hi = v > hi ? v : hi;
+    }
+    /* F2 is never 0: its low end is higher */
+    ck_assert_msg(lo < (ret == 1 ? -0.7f : -0.9f) && hi > 0.5f, "%dD %s %s range [%g, %g]", dims, returns[ret],
+                  metrics[met], lo, hi);
+}
+END_TEST
+
+/* Analytic derivatives agree with central differences in double steps of the float noise. */
+START_TEST(simplex_derivatives)
+{
+    tn_noise_params p;
+    uint32_t s = 99;
+    int dims = _i + 2, i, checked = 0;
+    const float h = 1.0f / 1024;
+    tn_noise_params_default(&p);
+    p.key = tn_device_key(1, 2);
+    for (i = 0; i < 20000; i++) {
+        /* near the origin, where float steps of the skewed coordinates are fine enough for
+         * differences over 2^-9 */
+        float x = coord(&s, 4.0f), y = coord(&s, 4.0f), z = coord(&s, 4.0f);
+        tn_deriv d = dims == 2 ? tn_simplex2_deriv(&p, x, y) : tn_simplex3_deriv(&p, x, y, z);
+        float fd[3];
+        int a;
+        ck_assert_uint_eq(to_bits(d.v), to_bits(dims == 2 ? tn_simplex2(&p, x, y)
+                                                          : tn_simplex3(&p, x, y, z)));
+        if (dims == 2) {
+            fd[0] = (tn_simplex2(&p, x + h, y) - tn_simplex2(&p, x - h, y)) / (2 * h);
+            fd[1] = (tn_simplex2(&p, x, y + h) - tn_simplex2(&p, x, y - h)) / (2 * h);
+            fd[2] = 0.0f;
+            ck_assert(d.dz == 0.0f);
+        } else {
+            fd[0] = (tn_simplex3(&p, x + h, y, z) - tn_simplex3(&p, x - h, y, z)) / (2 * h);
+            fd[1] = (tn_simplex3(&p, x, y + h, z) - tn_simplex3(&p, x, y - h, z)) / (2 * h);
+            fd[2] = (tn_simplex3(&p, x, y, z + h) - tn_simplex3(&p, x, y, z - h)) / (2 * h);
+        }
+        for (a = 0; a < dims; a++) {
+            float an = a == 0 ? d.dx : a == 1 ? d.dy : d.dz;
+            /* truncation O(h^2 f''') and float rounding of about 1e-6 / h */
+            ck_assert_msg(fabsf(an - fd[a]) < 0.02f + 0.002f * fabsf(an),
+                          "%dD axis %d at (%g, %g, %g): %g vs %g", dims, a, x, y, z, an, fd[a]);
+        }
+        checked++;
+    }
+    ck_assert_int_eq(checked, 20000);
+}
+END_TEST
+
+/* Small steps give small changes: no seams at simplex or cell boundaries (F1 and the returns
+ * built on distances are continuous; cell value is not, by design). */
+START_TEST(continuity)
+{
+    tn_noise_params p;
+    uint32_t s = 4242;
+    int i;
+    const float e = 1.0f / 4096;
+    tn_noise_params_default(&p);
+    for (i = 0; i < 200000; i++) {
+        float x = coord(&s, 20.0f), y = coord(&s, 20.0f), z = coord(&s, 20.0f);
+        float w = coord(&s, 20.0f);
+        ck_assert(fabsf(tn_simplex2(&p, x + e, y) - tn_simplex2(&p, x, y)) < 0.01f);
+        ck_assert(fabsf(tn_simplex3(&p, x, y + e, z) - tn_simplex3(&p, x, y, z)) < 0.01f);
+        ck_assert(fabsf(tn_simplex4(&p, x, y, z, w + e) - tn_simplex4(&p, x, y, z, w)) < 0.01f);
+        p.cell_return = TN_CELL_F1;
+        ck_assert(fabsf(tn_cellular2(&p, x + e, y) - tn_cellular2(&p, x, y)) < 0.01f);
+        ck_assert(fabsf(tn_cellular3(&p, x, y, z + e) - tn_cellular3(&p, x, y, z)) < 0.01f);
+    }
+}
+END_TEST
+
+/* Cellular noise tiles: a shift by the period gives the same bits. */
+START_TEST(cellular_tiles)
+{
+    tn_noise_params p;
+    int ret, i;
+    tn_noise_params_default(&p);
+    p.period = 5;
+    for (ret = 0; ret < 4; ret++) {
+        p.cell_return = (tn_cell_return)ret;
+        p.distance = (tn_distance)(ret % 3);
+        for (i = 0; i < 4000; i++) {
+            float x = (float)(i % 320) / 64.0f, y = (float)(i / 320) / 16.0f, z = 0.375f;
+            float a = tn_cellular2(&p, x, y);
+            ck_assert_uint_eq(to_bits(a), to_bits(tn_cellular2(&p, x + 5.0f, y)));
+            ck_assert_uint_eq(to_bits(a), to_bits(tn_cellular2(&p, x - 10.0f, y + 5.0f)));
+            a = tn_cellular3(&p, x, y, z);
+            ck_assert_uint_eq(to_bits(a), to_bits(tn_cellular3(&p, x + 5.0f, y, z - 5.0f)));
+        }
+    }
+}
+END_TEST
+
+START_TEST(rejects)
+{
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(4, 4, 0.1f);
+    float out[16];
+    tn_noise_params_default(&p);
+    p.period = 8; /* simplex cannot tile */
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_OK);
+    p.period = 0;
+    p.jitter = 1.5f;
+    ck_assert_int_eq(tn_noise_params_check(&p), TN_ERR_INVALID_ARGUMENT);
+    p.jitter = NAN;
+    ck_assert_int_eq(tn_noise_params_check(&p), TN_ERR_INVALID_ARGUMENT);
+    p.jitter = -0.01f;
+    ck_assert_int_eq(tn_noise_params_check(&p), TN_ERR_INVALID_ARGUMENT);
+    p.jitter = 0.0f;
+    ck_assert_int_eq(tn_noise_params_check(&p), TN_OK);
+    p.distance = (tn_distance)3;
+    ck_assert_int_eq(tn_noise_params_check(&p), TN_ERR_INVALID_ARGUMENT);
+    p.distance = TN_DIST_CHEBYSHEV;
+    p.cell_return = (tn_cell_return)4;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_ERR_INVALID_ARGUMENT);
+}
+END_TEST
+
+typedef struct grid_case {
+    uint32_t w, h;
+    float x0, y0, dx, dy;
+    int dims;
+    float z;
+    uint32_t period;
+} grid_case;
+
+static const grid_case cases[] = {
+    {257, 67, 0.0f, 0.0f, 1.0f / 37, 1.0f / 37, 2, 0.0f, 0},
+    {1100, 40, -3.3f, 7.1f, 0.013f, 0.021f, 2, 0.0f, 0},
+    {300, 70, 5.0f, -2.0f, -0.07f, 0.05f, 2, 0.0f, 0},
+    {64, 64, 0.0f, 0.0f, 0.25f, 0.25f, 2, 0.0f, 4},
+    {129, 33, -10.0f, -10.0f, 1.7f, 2.3f, 2, 0.0f, 0},
+    {200, 50, 0.1f, 0.2f, 0.04f, 0.03f, 3, 2.6f, 0},
+    {96, 40, 0.0f, 0.0f, 1.0f / 16, 1.0f / 16, 3, -1.25f, 3},
+    {80, 20, 0.0f, 0.0f, 600.0f, 0.5f, 2, 0.0f, 0},
+    {40, 12, 3.0e9f, -3.0e9f, 1000.0f, 7.0f, 2, 0.0f, 0},
+    {7, 5, INFINITY, 0.5f, 1.0f, 0.25f, 2, 0.0f, 0},
+    {7, 5, 0.5f, NAN, 0.25f, 1.0f, 3, NAN, 5},
+    {70, 30, 2.5f, 1.0f, 0.031f, -0.07f, 3, 0.77f, 0},
+    {2100, 9, 0.0f, 0.0f, 1.0f / 37, 1.0f / 37, 3, 0.3f, 0},
+};
+
+static float point(const tn_noise_params *p, tn_noise_kind k, int dims, float x, float y, float z)
+{
+    if (k == TN_NOISE_SIMPLEX)
+        return dims == 3 ? tn_simplex3(p, x, y, z) : tn_simplex2(p, x, y);
+    return dims == 3 ? tn_cellular3(p, x, y, z) : tn_cellular2(p, x, y);
+}
+
+/* Every variant this CPU runs equals the point functions bit for bit, for simplex and for
+ * every cellular return and distance. */
+START_TEST(batch_equals_points)
+{
+    const grid_case *c = &cases[_i];
+    const char *run[8], *notrun[8];
+    int nnot, nv = tn_test_variants(run, notrun, &nnot), v, mode;
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(c->w, c->h, c->dx);
+    float *out = malloc((size_t)c->w * c->h * sizeof *out);
+    size_t i, j;
+    ck_assert_ptr_nonnull(out);
+    tn_noise_params_default(&p);
+    g.dy = c->dy;
+    g.x0 = c->x0;
+    g.y0 = c->y0;
+    g.dims = c->dims;
+    g.z = c->z;
+    for (v = 0; v < nv; v++) {
+        ck_assert_int_eq(tn_isa_select(run[v]), TN_OK);
+        for (mode = 0; mode < 13; mode++) {
+            tn_noise_kind kind = mode == 0 ? TN_NOISE_SIMPLEX : TN_NOISE_CELLULAR;
+            p.period = mode == 0 ? 0 : c->period;
+            p.cell_return = (tn_cell_return)((mode + 3) % 4);
+            p.distance = (tn_distance)((mode + 2) / 4 % 3);
+            p.jitter = mode % 2 ? 1.0f : 0.6875f;
+            ck_assert_int_eq(tn_noise_fill(&p, kind, &g, out, 0), TN_OK);
+            for (j = 0; j < c->h; j++)
+                for (i = 0; i < c->w; i++) {
+                    float x = g.x0 + (float)i * g.dx, y = g.y0 + (float)j * g.dy;
+                    float want = point(&p, kind, c->dims, x, y, g.z);
+                    float got = out[j * c->w + i];
+                    ck_assert_msg(to_bits(got) == to_bits(want),
+                                  "%s: case %d mode %d at (%zu, %zu): %.9g != %.9g", run[v], _i,
+                                  mode, i, j, got, want);
+                }
+        }
+    }
+    ck_assert_int_eq(tn_isa_select(NULL), TN_OK);
+    if (_i == 0)
+        tn_test_report_variants("simplex, cellular");
+    free(out);
+}
+END_TEST
+
+START_TEST(threads_do_not_matter)
+{
+    const uint32_t w = 1500, h = 100;
+    float *a = malloc((size_t)w * h * 4), *b = malloc((size_t)w * h * 4);
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(w, h, 1.0f / 40);
+    unsigned t;
+    int k;
+    tn_noise_params_default(&p);
+    ck_assert_ptr_nonnull(a);
+    ck_assert_ptr_nonnull(b);
+    for (k = 0; k < 2; k++) {
+        tn_noise_kind kind = k ? TN_NOISE_CELLULAR : TN_NOISE_SIMPLEX;
+        ck_assert_int_eq(tn_noise_fill(&p, kind, &g, a, 1), TN_OK);
+        for (t = 2; t <= 4; t++) {
+            ck_assert_int_eq(tn_noise_fill(&p, kind, &g, b, t), TN_OK);
+            ck_assert_mem_eq(a, b, (size_t)w * h * 4);
+        }
+    }
+    free(a);
+    free(b);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("noise_sc");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 600);
+    tcase_add_test(tc, frozen_simplex);
+    tcase_add_test(tc, frozen_simplex_deriv);
+    tcase_add_test(tc, frozen_cellular);
+    tcase_add_loop_test(tc, simplex_range, 0, 3);
+    tcase_add_loop_test(tc, cellular_range, 0, 24);
+    tcase_add_loop_test(tc, simplex_derivatives, 0, 2);
+    tcase_add_test(tc, continuity);
+    tcase_add_test(tc, cellular_tiles);
+    tcase_add_test(tc, rejects);
+    tcase_add_loop_test(tc, batch_equals_points, 0, (int)(sizeof cases / sizeof cases[0]));
+    tcase_add_test(tc, threads_do_not_matter);
+    suite_add_tcase(s, tc);
+    return tn_test_run(s);
+}
