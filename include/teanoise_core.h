@@ -393,6 +393,16 @@ typedef struct tn_core_deriv {
 #define TN_CORE_SIMPLEX_S3 76.84f          /* 0.9995 / 0.0130072 */
 #define TN_CORE_SIMPLEX_S4 62.74f          /* 0.9995 / 0.0159292 */
 
+/* The corner hash as simplex gradients read it: h * 0x9E3779B1 (mod 2^32). At the 4 rounds
+ * noise uses, the top bits of lattice hashes of diagonal neighbours are still correlated, and
+ * the simplex lattice's corners are diagonal neighbours: the gradients would line up (2D
+ * anisotropy 1.50 by the stats/ measure instead of 1.03). The product makes the top bits
+ * depend on every bit of the hash, as more rounds would, for one multiplication. */
+TN_CORE tn_u32 tn_core_smix(tn_u32 h)
+{
+    return h * 0x9E3779B1u;
+}
+
 /* cos(j * 11.25 degrees) for j in 0..7. */
 TN_CORE float tn_core_cos32(tn_u32 j)
 {
@@ -458,9 +468,9 @@ TN_CORE float tn_core_simplex2(float x, float y, tn_core_key k, tn_u32 rounds)
     float x0 = tx - u, y0 = ty - u;
     float x1 = (x0 - (float)i1) + TN_CORE_SIMPLEX_G2, y1 = (y0 - (float)j1) + TN_CORE_SIMPLEX_G2;
     float x2 = (x0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f, y2 = (y0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f;
-    tn_u32 h0 = tn_core_hash2(i, j, k, rounds);
-    tn_u32 h1 = tn_core_hash2(i + i1, j + j1, k, rounds);
-    tn_u32 h2 = tn_core_hash2(i + 1u, j + 1u, k, rounds);
+    tn_u32 h0 = tn_core_smix(tn_core_hash2(i, j, k, rounds));
+    tn_u32 h1 = tn_core_smix(tn_core_hash2(i + i1, j + j1, k, rounds));
+    tn_u32 h2 = tn_core_smix(tn_core_hash2(i + 1u, j + 1u, k, rounds));
     float a0 = tn_core_simplex_w((0.5f - x0 * x0) - y0 * y0);
     float a1 = tn_core_simplex_w((0.5f - x1 * x1) - y1 * y1);
     float a2 = tn_core_simplex_w((0.5f - x2 * x2) - y2 * y2);
@@ -497,9 +507,9 @@ TN_CORE tn_core_deriv tn_core_simplex2_deriv(float x, float y, tn_core_key k, tn
     float x0 = tx - u, y0 = ty - u;
     float x1 = (x0 - (float)i1) + TN_CORE_SIMPLEX_G2, y1 = (y0 - (float)j1) + TN_CORE_SIMPLEX_G2;
     float x2 = (x0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f, y2 = (y0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f;
-    tn_u32 h0 = tn_core_hash2(i, j, k, rounds);
-    tn_u32 h1 = tn_core_hash2(i + i1, j + j1, k, rounds);
-    tn_u32 h2 = tn_core_hash2(i + 1u, j + 1u, k, rounds);
+    tn_u32 h0 = tn_core_smix(tn_core_hash2(i, j, k, rounds));
+    tn_u32 h1 = tn_core_smix(tn_core_hash2(i + i1, j + j1, k, rounds));
+    tn_u32 h2 = tn_core_smix(tn_core_hash2(i + 1u, j + 1u, k, rounds));
     float g0x = tn_core_sgrad2_x(h0), g0y = tn_core_sgrad2_y(h0);
     float g1x = tn_core_sgrad2_x(h1), g1y = tn_core_sgrad2_y(h1);
     float g2x = tn_core_sgrad2_x(h2), g2y = tn_core_sgrad2_y(h2);
@@ -584,7 +594,8 @@ TN_CORE float tn_core_simplex3(float x, float y, float z, tn_core_key k, tn_u32 
         float a = tn_core_simplex_w(((0.5f - c.x[q] * c.x[q]) - c.y[q] * c.y[q]) -
                                     c.z[q] * c.z[q]);
         float b = a * a;
-        float t = (b * b) * tn_core_dot3(tn_core_hash3(c.i[q], c.j[q], c.l[q], k, rounds),
+        float t = (b * b) * tn_core_dot3(tn_core_smix(tn_core_hash3(c.i[q], c.j[q], c.l[q], k,
+                                                                     rounds)),
                                          c.x[q], c.y[q], c.z[q]);
         n = n + t;
     }
@@ -613,7 +624,7 @@ TN_CORE tn_core_deriv tn_core_simplex3_deriv(float x, float y, float z, tn_core_
     r.dy = 0.0f;
     r.dz = 0.0f;
     for (q = 0u; q < 4u; q++) {
-        tn_u32 h = tn_core_hash3(c.i[q], c.j[q], c.l[q], k, rounds);
+        tn_u32 h = tn_core_smix(tn_core_hash3(c.i[q], c.j[q], c.l[q], k, rounds));
         float a = tn_core_simplex_w(((0.5f - c.x[q] * c.x[q]) - c.y[q] * c.y[q]) -
                                     c.z[q] * c.z[q]);
         tn_core_simplex_dcorner(&r, a, tn_core_dot3(h, c.x[q], c.y[q], c.z[q]),
@@ -688,8 +699,8 @@ TN_CORE float tn_core_simplex4(float x, float y, float z, float w, tn_core_key k
         float dw = (q == 0u) ? w0 : (w0 - (float)f) + gq;
         float t = tn_core_simplex_w((((0.5f - dx * dx) - dy * dy) - dz * dz) - dw * dw);
         float bb = t * t;
-        float v = (bb * bb) * tn_core_dot4(tn_core_hash4(ci + a, cj + b, cl + e, cm + f, k,
-                                                         rounds),
+        float v = (bb * bb) * tn_core_dot4(tn_core_smix(tn_core_hash4(ci + a, cj + b, cl + e,
+                                                                      cm + f, k, rounds)),
                                            dx, dy, dz, dw);
         n = n + v;
     }

@@ -112,9 +112,8 @@ def gradient_of(n, h):
 
 
 def dot(g, d):
-    """g . d over the gradient's non-zero terms in axis order (entry 12 and 14 of the 3D
-    table: y first; their x term and y term swap, which changes nothing for two terms, but the
-    sum order is kept by adding the terms as the table's spec says)."""
+    """g . d over the gradient's non-zero terms in axis order (a sum of two terms is the same
+    in either order, so the 3D table's y-first entries need no care)."""
     terms = [f32(gi * di) for gi, di in zip(g, d) if gi != 0.0]
     if len(g) == 2:  # 2D: gx*dx + gy*dy, both terms always
         return f32(f32(g[0] * d[0]) + f32(g[1] * d[1]))
@@ -149,7 +148,7 @@ def simplex(p, k, r, deriv=False):
             a = f32(a - f32(da * da))
         a = a if a > 0.0 else 0.0
         h = hash_n([(cells[ax] + step[ax]) & M for ax in range(n)], k, r)
-        g = gradient_of(n, h)
+        g = gradient_of(n, (h * 0x9E3779B1) & M)  # gradients read the mixed hash
         gd = dot(g, d)
         b = f32(a * a)
         b2 = f32(b * b)
