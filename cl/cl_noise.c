@@ -25,6 +25,8 @@ tn_status tn__cl_enqueue_noise(tn__cl_err *err, tn__cl_kern *k, cl_command_queue
     cl_float lac = fbm.lacunarity, gain = fbm.gain, norm = fbm.norm;
     cl_float x0 = g->x0, y0 = g->y0, dx = g->dx, dy = g->dy, z = g->z;
     cl_ulong cout0 = out0;
+    cl_uint cell_ret = (cl_uint)p->cell_return, metric = (cl_uint)p->distance;
+    cl_float jitter = p->jitter;
     cl_uint4 key;
     size_t local[2], global[2];
     cl_uint a = 0;
@@ -55,6 +57,9 @@ tn_status tn__cl_enqueue_noise(tn__cl_err *err, tn__cl_kern *k, cl_command_queue
     TN_CL_ARG(crow0);
     TN_CL_ARG(cout0);
     TN_CL_ARG(buf);
+    TN_CL_ARG(cell_ret);
+    TN_CL_ARG(metric);
+    TN_CL_ARG(jitter);
 #undef TN_CL_ARG
     TN_CL_TRY(err, "clEnqueueNDRangeKernel",
               clEnqueueNDRangeKernel(q, kern, 2, NULL, global, local, nwait, wait, done));

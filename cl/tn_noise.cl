@@ -9,11 +9,13 @@
  * keeps every write inside the image. fBm's norm comes from the host (tn__fbm_of): devices may
  * divide inexactly. */
 
-/* kind: 0 white, 1 gradient, 2 fBm (tn_noise_kind); dims: 2 or 3. */
+/* kind: 0 white, 1 gradient, 2 fBm, 4 simplex, 5 cellular (tn_noise_kind); dims: 2 or 3;
+ * cell_ret, metric, jitter: cellular noise's tn_core_cellular. */
 __kernel void tn_noise(uint kind, uint dims, uint4 key, uint rounds, uint octaves,
                        float lacunarity, float gain, float norm, uint period, uint period_mul,
                        float x0, float y0, float dx, float dy, float z, uint width, uint rows,
-                       uint row0, ulong out0, __global float *out)
+                       uint row0, ulong out0, __global float *out, uint cell_ret, uint metric,
+                       float jitter)
 {
     uint i = (uint)get_global_id(0), j = (uint)get_global_id(1);
     tn_core_key k = tn_core_key_make(key.s0, key.s1, key.s2, key.s3);
@@ -28,6 +30,15 @@ __kernel void tn_noise(uint kind, uint dims, uint4 key, uint rounds, uint octave
     } else if (kind == 1u) {
         v = (dims == 3u) ? tn_core_gradient3(x, y, z, k, rounds, period)
                          : tn_core_gradient2(x, y, k, rounds, period);
+    } else if (kind == 4u) {
+        v = (dims == 3u) ? tn_core_simplex3(x, y, z, k, rounds) : tn_core_simplex2(x, y, k, rounds);
+    } else if (kind == 5u) {
+        tn_core_cellular c;
+        c.ret = cell_ret;
+        c.metric = metric;
+        c.jitter = jitter;
+        v = (dims == 3u) ? tn_core_cellular3(x, y, z, k, rounds, period, period, period, c)
+                         : tn_core_cellular2(x, y, k, rounds, period, period, c);
     } else {
         tn_core_fbm f;
         f.octaves = octaves;

@@ -788,6 +788,40 @@ START_TEST(noise_matches_core)
 }
 END_TEST
 
+/* Simplex and cellular images equal tn_noise_fill (and so the point functions) bit for bit:
+ * 2D and 3D, every cellular return and distance, jitter, tiling. */
+START_TEST(simplex_cellular_match_core)
+{
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(61, 37, 0.093f);
+    size_t n = (size_t)g.width * g.height;
+    float *want = xmalloc(n * sizeof *want), *got = xmalloc(n * sizeof *got);
+    int mode, dims;
+    tn_noise_params_default(&p);
+    g.x0 = -2.3f;
+    g.y0 = 4.9f;
+    g.z = 1.7f;
+    for (mode = 0; mode < 13; mode++)
+        for (dims = 2; dims <= 3; dims++) {
+            tn_noise_kind kind = mode == 0 ? TN_NOISE_SIMPLEX : TN_NOISE_CELLULAR;
+            g.dims = dims;
+            p.cell_return = (tn_cell_return)((mode + 3) % 4);
+            p.distance = (tn_distance)((mode + 2) / 4 % 3);
+            p.jitter = mode % 2 ? 1.0f : 0.4375f;
+            p.period = mode > 6 ? 3 : 0;
+            p.rounds = mode % 3 ? 4 : 6;
+            ck_assert_int_eq(tn_noise_fill(&p, kind, &g, want, 0), TN_OK);
+            memset(got, 0xFF, n * sizeof *got);
+            ck_assert_int_eq(tn_cl_noise_fill(all_ctx, (unsigned)mode % ndev, &p, kind, &g, got),
+                             TN_OK);
+            ck_assert_msg(memcmp(got, want, n * sizeof *got) == 0, "mode %d dims %d differs",
+                          mode, dims);
+        }
+    free(want);
+    free(got);
+}
+END_TEST
+
 /* The independent reference's noise values, one 1 x 1 grid per point. */
 START_TEST(frozen_noise_values)
 {
@@ -1214,6 +1248,7 @@ static Suite *suite(void)
 #endif
     tcase_add_test(t, noise_arguments_match_core);
     tcase_add_loop_test(t, noise_matches_core, 0, 3);
+    tcase_add_test(t, simplex_cellular_match_core);
     tcase_add_test(t, frozen_noise_values);
     tcase_add_test(t, build_failure_returns_log);
     tcase_add_test(t, bad_arguments);
