@@ -8,7 +8,8 @@
 
 static void help(void)
 {
-    printf("usage: teagen noise white|gradient|fbm [--size WxH] [--scale F] [--octaves N]\n"
+    printf("usage: teagen noise white|gradient|fbm|simplex|cellular [--size WxH] [--scale F]\n"
+           "                  [--octaves N] [--cell-return R] [--distance D] [--jitter J]\n"
            "                  [--lacunarity L] [--gain G] [--rounds N] [--key fixed|derived|HEX]\n"
            "                  [--seed S] [--device D] [--period P] [--z Z] [--x0 X] [--y0 Y]\n"
            "                  [--bits 8|16] [--threads T] [--backend B] [--devices L]\n"
@@ -25,6 +26,9 @@ static void help(void)
            "  --key K         fixed (default), derived, or 32 hex digits; --seed, --device\n"
            "  --period P      tile every P lattice cells (seamless when W*scale = P)\n"
            "  --z Z           3D noise: the slice z\n"
+           "  --cell-return R cellular: f1 (default), f2, f2-f1 or value (of the nearest cell)\n"
+           "  --distance D    cellular: euclidean (default), manhattan or chebyshev\n"
+           "  --jitter J      cellular: feature point spread in its cell, 0..1 (default 1)\n"
            "  --bits B        PNG/PGM grey depth, 8 (default) or 16\n"
            "  --backend B     cpu, opencl or auto (default auto); --devices as for raw\n"
            "  --format F      png, exr, pgm, npy or raw, whatever the extension; needed for -o -\n"
@@ -41,10 +45,27 @@ static int parse_kind(const char *s, tn_noise_kind *k)
         *k = TN_NOISE_GRADIENT;
     else if (strcmp(s, "fbm") == 0)
         *k = TN_NOISE_FBM;
+    else if (strcmp(s, "simplex") == 0)
+        *k = TN_NOISE_SIMPLEX;
+    else if (strcmp(s, "cellular") == 0)
+        *k = TN_NOISE_CELLULAR;
     else
         return -1;
     return 0;
 }
+
+/* A name's index in a NULL-terminated list, or -1. */
+static int name_index(const char *const *names, const char *s)
+{
+    int i;
+    for (i = 0; names[i]; i++)
+        if (strcmp(names[i], s) == 0)
+            return i;
+    return -1;
+}
+
+static const char *const cell_returns[] = {"f1", "f2", "f2-f1", "value", NULL};
+static const char *const distances[] = {"euclidean", "manhattan", "chebyshev", NULL};
 
 int cli_parse_format(const char *s, tn_format *f)
 {
@@ -66,7 +87,7 @@ int cmd_noise(int argc, char **argv)
 {
     enum { O_SIZE = 256, O_SCALE, O_OCT, O_LAC, O_GAIN, O_ROUNDS, O_KEY, O_SEED, O_DEVICE,
            O_PERIOD, O_Z, O_X0, O_Y0, O_BITS, O_THREADS, O_BACKEND, O_DEVICES, O_FORMAT,
-           O_FORCE };
+           O_FORCE, O_CELLRET, O_DIST, O_JITTER };
     static const struct option opts[] = {
         {"size", required_argument, 0, O_SIZE},       {"scale", required_argument, 0, O_SCALE},
         {"octaves", required_argument, 0, O_OCT},     {"lacunarity", required_argument, 0, O_LAC},
@@ -78,6 +99,8 @@ int cmd_noise(int argc, char **argv)
         {"threads", required_argument, 0, O_THREADS}, {"backend", required_argument, 0, O_BACKEND},
         {"devices", required_argument, 0, O_DEVICES}, {"output", required_argument, 0, 'o'},
         {"format", required_argument, 0, O_FORMAT},   {"force", no_argument, 0, O_FORCE},
+        {"cell-return", required_argument, 0, O_CELLRET},
+        {"distance", required_argument, 0, O_DIST},   {"jitter", required_argument, 0, O_JITTER},
         {"help", no_argument, 0, 'h'},                {0, 0, 0, 0}};
     tn_noise_params p;
     tn_noise_kind kind;
@@ -85,7 +108,8 @@ int cmd_noise(int argc, char **argv)
     cli_keyopt ko = {0};
     uint32_t w = 512, h = 512;
     float scale = 0.0f, z = 0.0f, x0 = 0.0f, y0 = 0.0f;
-    int have_scale = 0, have_z = 0, have_rounds = 0, force = 0, c, rc;
+    int have_scale = 0, have_z = 0, have_rounds = 0, force = 0, c, rc, ix;
+    int have_cell = 0; /* a cellular option was given */
     unsigned bits = 8, threads = 0;
     const char *out = NULL, *backend = "auto", *devices = "all";
     tn_format fmt = TN_FORMAT_NONE;
@@ -169,15 +193,39 @@ int cmd_noise(int argc, char **argv)
                 return cli_usage("--format: expected png, exr, pgm, npy or raw, got '%s'", optarg);
             break;
         case O_FORCE: force = 1; break;
+        case O_CELLRET:
+            if ((ix = name_index(cell_returns, optarg)) < 0)
+                return cli_usage("--cell-return: expected f1, f2, f2-f1 or value, got '%s'",
+                                 optarg);
+            p.cell_return = (tn_cell_return)ix;
+            have_cell = 1;
+            break;
+        case O_DIST:
+            if ((ix = name_index(distances, optarg)) < 0)
+                return cli_usage("--distance: expected euclidean, manhattan or chebyshev, got '%s'",
+                                 optarg);
+            p.distance = (tn_distance)ix;
+            have_cell = 1;
+            break;
+        case O_JITTER:
+            if (cli_parse_float(optarg, &p.jitter) || !(p.jitter >= 0.0f && p.jitter <= 1.0f))
+                return cli_usage("--jitter: expected a number in 0..1, got '%s'", optarg);
+            have_cell = 1;
+            break;
         case 'o': out = optarg; break;
         case 'h': help(); return CLI_OK;
         default: return CLI_USAGE;
         }
     }
     if (optind >= argc)
-        return cli_usage("noise: say which noise: white, gradient or fbm");
+        return cli_usage("noise: say which noise: white, gradient, fbm, simplex or cellular");
     if (parse_kind(argv[optind], &kind))
-        return cli_usage("noise: unknown kind '%s' (white, gradient or fbm)", argv[optind]);
+        return cli_usage("noise: unknown kind '%s' (white, gradient, fbm, simplex or cellular)",
+                         argv[optind]);
+    if (kind == TN_NOISE_SIMPLEX && p.period)
+        return cli_usage("--period: simplex noise does not tile (its lattice is skewed)");
+    if (kind != TN_NOISE_CELLULAR && have_cell)
+        return cli_usage("--cell-return, --distance and --jitter apply to cellular noise only");
     if (optind + 1 < argc)
         return cli_usage("noise: unexpected argument '%s'", argv[optind + 1]);
     if (!out || !*out)
