@@ -265,8 +265,8 @@ typedef struct tn_progress {
  *     period's wrap (c - 1 of cell 0 is P - 1). Its hash h (2D h(x, y), 3D h(x, y, z)) gives
  *     u per axis (2D (h >> 16) and (h & 0xFFFF) times 2^-16; 3D (h >> 21) and ((h >> 10) &
  *     0x7FF) times 2^-11, (h & 0x3FF) times 2^-10), o = 0.5 + jitter * (u - 0.5), e = d + o,
- *     difference e - t per axis; distance Euclidean dx*dx + dy*dy (+ dz*dz), Manhattan
- *     |dx| + |dy| (+ |dz|) or Chebyshev max of the |d|. Per candidate F2 = min(F2, max(F1, d)),
+ *     difference e - t per axis; distance Euclidean dx*dx + (dy*dy [+ dz*dz]), Manhattan
+ *     |dx| + (|dy| [+ |dz|]) or Chebyshev max(|dx|, max(|dy|[, |dz|])). Per candidate F2 = min(F2, max(F1, d)),
  *     F1 = min(F1, d) from 3e38; the nearest cell is the first candidate with d < F1. Euclidean
  *     F1, F2 then become sqrt_f32 (the distributions' square root below). F1, F2, F2 - F1: v * A
  *     - 1 clamped to [-1, 1], A = 2 / D from tn_core_cellular_scale's table; cell value: the

@@ -713,9 +713,9 @@ TN_CORE float tn_core_simplex4(float x, float y, float z, float w, tn_core_key k
  * 2^-16, u_y = (h & 0xFFFF) 2^-16; 3D u_x = (h >> 21) 2^-11, u_y = ((h >> 10) & 0x7FF) 2^-11,
  * u_z = (h & 0x3FF) 2^-10. The sample at offset t in its cell (tn_core_frac) looks at the 3 x 3
  * (x 3) cells around it, dz outer, then dy, dx inner, each from -1 to 1; the candidate's offset
- * is e = (float)d + o, its distance from (e - t) per axis: Euclidean squared (dx^2 + dy^2
- * [+ dz^2]), Manhattan |dx| + |dy| [+ |dz|] or Chebyshev max(|dx|, |dy| [, |dz|]), added in
- * axis order. F1 and F2 are the smallest and second smallest (F2 = min(F2, max(F1, d)), F1 =
+ * is e = (float)d + o, its distance from (e - t) per axis: Euclidean squared (dx^2 + (dy^2
+ * [+ dz^2])), Manhattan |dx| + (|dy| [+ |dz|]) or Chebyshev max(|dx|, max(|dy| [, |dz|])):
+ * the y and z terms first (tn_core_cell_dist). F1 and F2 are the smallest and second smallest (F2 = min(F2, max(F1, d)), F1 =
  * min(F1, d) per candidate) and the nearest cell is the first candidate with the smallest
  * distance. Euclidean F1, F2 are then tn_core_sqrt_f32 of the squared ones (only +, -, *, so
  * every backend agrees; no library sqrt). The returns, mapped into [-1, 1] and clamped there:
@@ -789,22 +789,27 @@ TN_CORE float tn_core_feature(float jitter, tn_u32 bits, float unit)
     return 0.5f + jitter * ((float)(tn_i32)bits * unit - 0.5f);
 }
 
-/* The distance of a candidate by metric, from its per-axis differences (dz 0 in 2D adds
- * nothing: Euclidean and Manhattan add +0, Chebyshev compares with 0). */
+/* A candidate's distance term along one axis. */
+TN_CORE float tn_core_cell_term(tn_u32 metric, float d)
+{
+    return metric == TN_CORE_DIST_EUCLIDEAN ? d * d : tn_core_absf(d);
+}
+
+/* Two terms combined: added, or for Chebyshev the larger. */
+TN_CORE float tn_core_cell_join(tn_u32 metric, float a, float b)
+{
+    return metric == TN_CORE_DIST_CHEBYSHEV ? tn_core_maxf(a, b) : a + b;
+}
+
+/* The distance of a candidate from its per-axis differences: the x term joined to the rest,
+ * x_term + r with r = y_term (2D) or y_term + z_term (3D), so that batch code, whose rows
+ * share y and z, computes r once per lattice column. */
 TN_CORE float tn_core_cell_dist(tn_u32 metric, float dx, float dy, float dz, tn_u32 dims)
 {
-    if (metric == TN_CORE_DIST_MANHATTAN) {
-        float m = tn_core_absf(dx) + tn_core_absf(dy);
-        return dims == 3u ? m + tn_core_absf(dz) : m;
-    }
-    if (metric == TN_CORE_DIST_CHEBYSHEV) {
-        float m = tn_core_maxf(tn_core_absf(dx), tn_core_absf(dy));
-        return dims == 3u ? tn_core_maxf(m, tn_core_absf(dz)) : m;
-    }
-    {
-        float m = dx * dx + dy * dy;
-        return dims == 3u ? m + dz * dz : m;
-    }
+    float r = tn_core_cell_term(metric, dy);
+    if (dims == 3u)
+        r = tn_core_cell_join(metric, r, tn_core_cell_term(metric, dz));
+    return tn_core_cell_join(metric, tn_core_cell_term(metric, dx), r);
 }
 
 /* The return from F1, F2 (distances, Euclidean ones still squared) and the nearest cell's

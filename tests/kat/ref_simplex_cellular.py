@@ -230,12 +230,11 @@ def cellular(p, periods, k, r, ret, metric, jitter):
         else:
             us = [(h >> 21, 2.0 ** -11), ((h >> 10) & 0x7FF, 2.0 ** -11), (h & 0x3FF, 2.0 ** -10)]
         diff = [f32(f32(off[a] + feature(jitter, us[a][0], us[a][1])) - ts[a]) for a in range(n)]
-        if metric == 'euclidean':
-            d = add_seq([f32(v * v) for v in diff])
-        elif metric == 'manhattan':
-            d = add_seq([abs(v) for v in diff])
-        else:
-            d = max(abs(v) for v in diff)
+        # the x term joined to the others: x + (y [+ z])
+        terms = [f32(v * v) if metric == 'euclidean' else abs(v) for v in diff]
+        join = (lambda a, b: max(a, b)) if metric == 'chebyshev' else (lambda a, b: f32(a + b))
+        rest = terms[1] if n == 2 else join(terms[1], terms[2])
+        d = join(terms[0], rest)
         if d < f1:
             best = nc
         f2 = min(f2, max(f1, d))
