@@ -251,12 +251,14 @@ typedef struct tn_progress {
  *     (0.333333333333), G3 0.166666666667, S3 76.84; F4 0.309016994375, G4 0.138196601125,
  *     S4 62.74. Corner hashes: h(i, j) and h(i, j, l) as above; 4D h(i, j, l, m) is the 3D
  *     hash with m also added to key word 0.
- *   - simplex gradients read m = h * 0x9E3779B1 (mod 2^32) of the corner hash h: 2D
- *     g = m >> 27, q = g >> 3, j = g & 7, c = C[j], s = j ? C[8 - j] : 0 with C = cos(j * 11.25 deg) rounded (1, 0.980785280, 0.923879533, 0.831469612,
- *     0.707106781, 0.555570233, 0.382683432, 0.195090322); (gx, gy) = (c, s), (-s, c), (-c, -s),
- *     (s, -c) for q = 0..3; g . d = gx*dx + gy*dy. 3D: the gradient noise's 3D table and dot
- *     product of m. 4D g = m >> 27: axis g >> 3 is left out, the other three in axis order are
- *     negated where bit 2, 1, 0 of g is set; g . d = (a + b) + c of those.
+ *   - simplex gradients read m = h * 0x9E3779B1 (mod 2^32) of the corner hash h. 2D:
+ *     g = m >> 27, q = g >> 3, j = g & 7, c = C[j], s = j ? C[8 - j] : 0 with C = cos(j *
+ *     11.25 deg) rounded (1, 0.980785280, 0.923879533, 0.831469612, 0.707106781, 0.555570233,
+ *     0.382683432, 0.195090322); (gx, gy) = (c, s), (-s, c), (-c, -s), (s, -c) for q = 0..3;
+ *     g . d = gx*dx + gy*dy. 3D: by m >> 28 the twelve cube edges and four repeats, and the
+ *     dot product, of gradient noise's 3D table above (simplex keeps its own copy). 4D:
+ *     g = m >> 27: axis g >> 3 is left out, the other three in axis order are negated where
+ *     bit 2, 1, 0 of g is set; g . d = (a + b) + c of those.
  *   - simplex derivatives (2D, 3D): per corner b = a*a, t = ((b*a)*(g . d))*8, value part
  *     (b*b)*(g . d), axis part (b*b)*g_axis - t*d_axis; each of v, dx, dy, dz summed from 0
  *     in corner order and multiplied by S_n (v equals the noise; 2D dz = 0).

@@ -378,7 +378,7 @@ typedef struct tn_core_deriv {
  * noise is continuous (C^3) everywhere. Coordinates are skewed to s = p + (p.1) F, the cell is
  * floor(s), the corners are ordered by ranking the fractional parts, and each corner's offset
  * d is unskewed back. Gradients come from the corners' lattice hashes: 2D 32 unit directions
- * (every 11.25 degrees: no axis bias), 3D the twelve cube edges of tn_core_dot3, 4D the 32
+ * (every 11.25 degrees: no axis bias), 3D the twelve cube edges (tn_core_sdot3), 4D the 32
  * tesseract edges (+-1, +-1, +-1, 0). The sum is scaled into [-1, 1] by TN_CORE_SIMPLEX_S*,
  * 0.9995 / (the largest possible sum: every corner's gradient the best aligned one, found by
  * numerical maximisation over the simplex). The skewed lattice does not tile with a period per
@@ -444,6 +444,17 @@ TN_CORE float tn_core_dot4(tn_u32 h, float dx, float dy, float dz, float dw)
     b = (g & 2u) ? -b : b;
     c = (g & 1u) ? -c : c;
     return (a + b) + c;
+}
+
+/* The 3D simplex gradient of (mixed) hash h: the twelve cube edges of improved noise with four
+ * repeated, by h >> 28, as gradient noise's 3D table had them when simplex noise was written
+ * (kept here so that simplex noise does not change with gradient noise's table). */
+TN_CORE float tn_core_sdot3(tn_u32 h, float dx, float dy, float dz)
+{
+    tn_u32 g = h >> 28;
+    float u = (g < 8u) ? dx : dy;
+    float v = (g < 4u) ? dy : ((g == 12u || g == 14u) ? dx : dz);
+    return ((g & 1u) ? -u : u) + ((g & 2u) ? -v : v);
 }
 
 /* A corner's kernel weight: a = (0.5 - dx^2) - dy^2 [- dz^2 [- dw^2]], 0 where negative; the
@@ -594,7 +605,7 @@ TN_CORE float tn_core_simplex3(float x, float y, float z, tn_core_key k, tn_u32 
         float a = tn_core_simplex_w(((0.5f - c.x[q] * c.x[q]) - c.y[q] * c.y[q]) -
                                     c.z[q] * c.z[q]);
         float b = a * a;
-        float t = (b * b) * tn_core_dot3(tn_core_smix(tn_core_hash3(c.i[q], c.j[q], c.l[q], k,
+        float t = (b * b) * tn_core_sdot3(tn_core_smix(tn_core_hash3(c.i[q], c.j[q], c.l[q], k,
                                                                      rounds)),
                                          c.x[q], c.y[q], c.z[q]);
         n = n + t;
@@ -602,14 +613,14 @@ TN_CORE float tn_core_simplex3(float x, float y, float z, tn_core_key k, tn_u32 
     return n * TN_CORE_SIMPLEX_S3;
 }
 
-/* The gradient of tn_core_dot3's entry for hash h, component by component. */
+/* The gradient of tn_core_sdot3's entry for hash h, component by component. */
 TN_CORE float tn_core_grad3_c(tn_u32 h, tn_u32 axis)
 {
     float e[3];
     e[0] = axis == 0u ? 1.0f : 0.0f;
     e[1] = axis == 1u ? 1.0f : 0.0f;
     e[2] = axis == 2u ? 1.0f : 0.0f;
-    return tn_core_dot3(h, e[0], e[1], e[2]);
+    return tn_core_sdot3(h, e[0], e[1], e[2]);
 }
 
 /* 3D simplex noise with d/dx, d/dy, d/dz; v is tn_core_simplex3's value. */
@@ -627,7 +638,7 @@ TN_CORE tn_core_deriv tn_core_simplex3_deriv(float x, float y, float z, tn_core_
         tn_u32 h = tn_core_smix(tn_core_hash3(c.i[q], c.j[q], c.l[q], k, rounds));
         float a = tn_core_simplex_w(((0.5f - c.x[q] * c.x[q]) - c.y[q] * c.y[q]) -
                                     c.z[q] * c.z[q]);
-        tn_core_simplex_dcorner(&r, a, tn_core_dot3(h, c.x[q], c.y[q], c.z[q]),
+        tn_core_simplex_dcorner(&r, a, tn_core_sdot3(h, c.x[q], c.y[q], c.z[q]),
                                 tn_core_grad3_c(h, 0u), tn_core_grad3_c(h, 1u),
                                 tn_core_grad3_c(h, 2u), c.x[q], c.y[q], c.z[q]);
     }
