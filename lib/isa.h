@@ -37,6 +37,35 @@ enum { TN__PUT_STORE = 0, TN__PUT_FIRST = 1, TN__PUT_ADD = 2 };
 
 struct tn__dist;
 
+/* Simplex noise's lattice box for a tile: lattice point (i, j[, l]) at index (i - imin) +
+ * (j - jmin) w + (l - lmin) w h; 2D its decoded gradients gx, gy, 3D its mixed hash m
+ * (tn_core_smix). key and rounds for the samples the kernels leave to teanoise_core.h. */
+typedef struct tn__sbox {
+    const float *gx, *gy;
+    const tn_u32 *m;
+    int32_t imin, jmin, lmin, w, h;
+    tn_core_key key;
+    tn_u32 rounds;
+} tn__sbox;
+
+/* Cellular noise along one pixel row: per sample i < n its slot (the column of its cell in the
+ * row arrays, >= 1, with a column on either side) and offset tx; per lattice row r < nrows
+ * (3 in 2D, 9 in 3D, in the candidates' order: dz outer, dy inner) and column the feature
+ * point's x offset ox (0.5 + jitter (u - 0.5)), the rest of the distance (the y [and z]
+ * terms, joined) and the cell's value hash. mono as in tn__row; scale is
+ * tn_core_cellular_scale. Row arrays have 2 * 16 entries past the last column. */
+typedef struct tn__crow {
+    size_t n;
+    const int32_t *slot;
+    const float *tx;
+    int mono, nrows;
+    const float *ox[9], *rest[9];
+    const tn_u32 *val[9];
+    tn_u32 metric, ret, dims;
+    float scale;
+    tn_core_cellular cell;
+} tn__crow;
+
 /* The kernels of one variant. */
 typedef struct tn__kern {
     tn__isa isa;
@@ -72,6 +101,15 @@ typedef struct tn__kern {
      * into out: what tn__dist_unit gives unit by unit. */
     void (*dist_units)(const struct tn__dist *d, void *out, uint64_t b, size_t nunits,
                        tn_core_key k, unsigned rounds);
+
+    /* ---- simplex and cellular noise (lib/kern/noise_sc_k.c) ---- */
+    /* out[i] = tn_core_simplex2(xs[i], y) for i < n, corners from box b. */
+    void (*simplex2_row)(float *out, const float *xs, size_t n, float y, const tn__sbox *b);
+    /* out[i] = tn_core_simplex3(xs[i], y, z). */
+    void (*simplex3_row)(float *out, const float *xs, size_t n, float y, float z,
+                         const tn__sbox *b);
+    /* out[i] = the cellular noise of sample i of row c. */
+    void (*cellular_row)(float *out, const tn__crow *c);
 } tn__kern;
 
 extern const tn__kern tn__kern_baseline, tn__kern_avx2, tn__kern_avx512, tn__kern_neon;

@@ -10,3 +10,7 @@ KERN_SRCS := lib/kern/stream_k.c lib/kern/noise_k.c lib/kern/table_k.c
 # Distributions (lib/dist.c; kernel lib/kern/dist_k.c per variant).
 LIB_SRCS += lib/dist.c
 KERN_SRCS += lib/kern/dist_k.c
+
+# Simplex and cellular noise: the batch fill (lib/noise_fill_sc.c) and its row kernels.
+LIB_SRCS += lib/noise_fill_sc.c
+KERN_SRCS += lib/kern/noise_sc_k.c

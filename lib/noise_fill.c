@@ -233,8 +233,14 @@ static void tile_task(void *ctx, size_t task)
     size_t n = i1 - i0, r, i;
     scratch *s;
 
-    if (j->kind == TN_NOISE_WHITE || j->kind == TN_NOISE_SIMPLEX ||
-        j->kind == TN_NOISE_CELLULAR || !j->kv) {
+    if (j->kind == TN_NOISE_SIMPLEX || j->kind == TN_NOISE_CELLULAR) {
+        if (!tn__sc_tile(j->kv, j->kind, &j->g, j->key, j->rounds, j->fbm.period, j->cell,
+                         j->out, i0, n, r0, r1))
+            tile_points(j, i0, i1, r0, r1);
+        tn__prog_add(j->prog, (uint64_t)n * (r1 - r0));
+        return;
+    }
+    if (j->kind == TN_NOISE_WHITE || !j->kv) {
         tile_points(j, i0, i1, r0, r1);
         tn__prog_add(j->prog, (uint64_t)n * (r1 - r0));
         return;

@@ -20,6 +20,14 @@ tn_status tn__noise_request_check(const tn_noise_params *p, tn_noise_kind kind, 
 tn_core_cellular tn__cellular_of(const tn_noise_params *p);
 tn_status tn__cellular_check(const tn_noise_params *p);
 
+/* One tile of simplex or cellular noise through the vector kernels kv (lib/noise_fill_sc.c):
+ * columns i0..i0 + n (n <= 1024), rows r0..r1 of g into out. 0: the tile must use the point
+ * functions (nothing written). */
+struct tn__kern;
+int tn__sc_tile(const struct tn__kern *kv, tn_noise_kind kind, const tn_grid *g,
+                tn_core_key key, tn_u32 rounds, tn_u32 period, tn_core_cellular c, float *out,
+                size_t i0, size_t n, size_t r0, size_t r1);
+
 /* Rounds clamped into 1..64. */
 unsigned tn__noise_rounds(const tn_noise_params *p);
 

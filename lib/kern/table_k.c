@@ -16,6 +16,10 @@ void TN_V(tn__mix3)(const tn__row *r, float *out, const tn_u32 *const h[4], floa
                     float v, float w, float amp, int mode);
 void TN_V(tn__dist_units)(const struct tn__dist *d, void *out, uint64_t b, size_t nunits,
                           tn_core_key k, unsigned rounds);
+void TN_V(tn__simplex2_row)(float *out, const float *xs, size_t n, float y, const tn__sbox *b);
+void TN_V(tn__simplex3_row)(float *out, const float *xs, size_t n, float y, float z,
+                            const tn__sbox *b);
+void TN_V(tn__cellular_row)(float *out, const tn__crow *c);
 
 const tn__kern TN_V(tn__kern) = {
     TN_VARIANT_ISA,        TN_V(tn__stream_step_blocks), TN_V(tn__stream_steps),
@@ -23,4 +27,6 @@ const tn__kern TN_V(tn__kern) = {
     TN_V(tn__mix2c),       TN_V(tn__mix2),               TN_V(tn__mix3),
     /* distributions */
     TN_V(tn__dist_units),
+    /* simplex and cellular */
+    TN_V(tn__simplex2_row), TN_V(tn__simplex3_row), TN_V(tn__cellular_row),
 };
