@@ -18,18 +18,42 @@ tn_status tn__cl_enqueue_noise(tn__cl_err *err, tn__cl_kern *k, cl_command_queue
                                uint32_t row0, uint32_t rows, cl_mem buf, uint64_t out0,
                                cl_uint nwait, const cl_event *wait, cl_event *done)
 {
-    tn_core_fbm fbm = tn__fbm_of(p);
-    cl_uint ckind = (cl_uint)kind, dims = (cl_uint)g->dims, width = g->width;
-    cl_uint rounds = tn__noise_rounds(p), octaves = fbm.octaves, period = p->period;
-    cl_uint period_mul = fbm.period_mul, crows = rows, crow0 = row0;
-    cl_float lac = fbm.lacunarity, gain = fbm.gain, norm = fbm.norm;
-    cl_float x0 = g->x0, y0 = g->y0, dx = g->dx, dy = g->dy, z = g->z;
+    tn__noise_req r = tn__noise_req_of(p, kind, g->dims, g->cell);
+    cl_uint ckind = r.kind, dims = r.dims, deriv = r.derivative, width = g->width;
+    cl_uint rounds = r.base.rounds, crows = rows, crow0 = row0;
+    cl_float norm = r.fractal.norm;
+    cl_float x0 = g->x0, y0 = g->y0, dx = g->dx, dy = g->dy, z = g->z, w = g->w;
     cl_ulong cout0 = out0;
-    cl_uint4 key;
+    cl_uint4 key, period, offset, fr, wu;
+    cl_float4 ff, wf;
     size_t local[2], global[2];
     cl_uint a = 0;
+    int i;
     cl_kernel kern = k->k_noise;
-    memcpy(key.s, p->key.k, sizeof key.s);
+    key.s[0] = r.base.key.k0;
+    key.s[1] = r.base.key.k1;
+    key.s[2] = r.base.key.k2;
+    key.s[3] = r.base.key.k3;
+    for (i = 0; i < 4; i++) {
+        period.s[i] = r.base.period[i];
+        offset.s[i] = r.base.offset[i];
+    }
+    fr.s[0] = r.fractal.type;
+    fr.s[1] = r.fractal.octaves;
+    fr.s[2] = r.fractal.mul;
+    fr.s[3] = 0;
+    ff.s[0] = r.fractal.lacunarity;
+    ff.s[1] = r.fractal.gain;
+    ff.s[2] = r.fractal.weighted;
+    ff.s[3] = r.fractal.pingpong;
+    wf.s[0] = r.warp.amp;
+    wf.s[1] = r.warp.freq;
+    wf.s[2] = r.warp.fbm.norm;
+    wf.s[3] = 0.0f;
+    wu.s[0] = r.warp.fbm.octaves;
+    wu.s[1] = r.warp.pmul;
+    wu.s[2] = r.warp.omul;
+    wu.s[3] = 0;
     local[0] = k->noise_local;
     local[1] = 1;
     global[0] = (g->width + local[0] - 1) / local[0] * local[0];
@@ -37,19 +61,22 @@ tn_status tn__cl_enqueue_noise(tn__cl_err *err, tn__cl_kern *k, cl_command_queue
 #define TN_CL_ARG(v) TN_CL_TRY(err, "clSetKernelArg", clSetKernelArg(kern, a++, sizeof(v), &(v)))
     TN_CL_ARG(ckind);
     TN_CL_ARG(dims);
+    TN_CL_ARG(deriv);
     TN_CL_ARG(key);
     TN_CL_ARG(rounds);
-    TN_CL_ARG(octaves);
-    TN_CL_ARG(lac);
-    TN_CL_ARG(gain);
-    TN_CL_ARG(norm);
     TN_CL_ARG(period);
-    TN_CL_ARG(period_mul);
+    TN_CL_ARG(offset);
+    TN_CL_ARG(fr);
+    TN_CL_ARG(ff);
+    TN_CL_ARG(norm);
+    TN_CL_ARG(wf);
+    TN_CL_ARG(wu);
     TN_CL_ARG(x0);
     TN_CL_ARG(y0);
     TN_CL_ARG(dx);
     TN_CL_ARG(dy);
     TN_CL_ARG(z);
+    TN_CL_ARG(w);
     TN_CL_ARG(width);
     TN_CL_ARG(crows);
     TN_CL_ARG(crow0);

@@ -40,6 +40,7 @@ int cli_parse_uint(const char *s, unsigned lo, unsigned hi, unsigned *out);
 int cli_parse_u32(const char *s, uint32_t *out);          /* decimal or 0x hex, 0..2^32-1 */
 int cli_parse_size(const char *s, uint64_t *out);         /* bytes, with K/M/G/T suffix (2^10..) */
 int cli_parse_float(const char *s, float *out);           /* finite, |v| <= 3e38 */
+int cli_parse_double(const char *s, double *out);         /* finite */
 int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h); /* WxH, each 1..2^24 */
 int cli_parse_vec3(const char *s, float v[3]);            /* X,Y,Z */
 /* --format png|exr|pgm|npy|raw. Returns 0 on success. */

@@ -228,6 +228,20 @@ int cli_parse_float(const char *s, float *out)
     return 0;
 }
 
+int cli_parse_double(const char *s, double *out)
+{
+    char *end;
+    double v;
+    if (!s || !*s || isspace((unsigned char)*s))
+        return -1;
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno || *end || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
 int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h)
 {
     const char *x = strchr(s, 'x');

@@ -54,7 +54,7 @@ extern "C" {
 /* ---- version ----------------------------------------------------------------------------- */
 
 #define TN_VERSION_MAJOR 0
-#define TN_VERSION_MINOR 1
+#define TN_VERSION_MINOR 2
 #define TN_VERSION_PATCH 0
 #define TN_VERSION_NUMBER (TN_VERSION_MAJOR * 10000 + TN_VERSION_MINOR * 100 + TN_VERSION_PATCH)
 
@@ -217,56 +217,110 @@ typedef struct tn_progress {
 } tn_progress;
 
 /* ---- noise ------------------------------------------------------------------------------- */
-/* The noise, exactly (every backend computes this, in float, with these operations in this order;
- * lib/tn_core.h is the code):
- *   - cell c = floor(x) as a wrapping 32-bit integer (0 beyond +-2^62 or for NaN); with a tiling
- *     period P, c mod P (non-negative) and the right neighbour (c + 1) mod P. The offset t =
- *     x - floor(x), 0 if that is NaN (non-finite input). fade(t) = t*t*t*(t*(t*6 - 15) + 10).
- *   - lattice hash h(x, y) = the SECOND word of TEA((x, y), key, rounds); in 3D h(x, y, z) is
- *     the same with z added to key word 2.
- *   - white noise: (h >> 8) * 2^-24 * 2 - 1 at the sample's cell.
- *   - 2D gradients by h >> 29: (1,1) (-1,1) (1,-1) (-1,-1) (1,0) (-1,0) (0,1) (0,-1);
- *     3D gradients by h >> 28: Perlin's twelve cube edges, with (1,1,0) (0,-1,1) (-1,1,0)
- *     (0,-1,-1) repeated as entries 12..15; each dot product is g.x*dx + g.y*dy (+ g.z*dz) over
- *     the gradient's non-zero terms in x, y, z order (entries 12 and 14 take y first).
- *   - gradient noise: bilinear (trilinear) lerp a + t*(b - a) of the corner dot products with
- *     the faded offsets, x first; 3D is then multiplied by 2/3 (0.6666667f), so both lie in
- *     [-1, 1].
- *   - fBm: octave o samples gradient noise at (x, y[, z]) * lacunarity^o (the factor built by
- *     repeated float multiplication) under the key with word 3 increased by o * 0x9E3779B9 and,
- *     when tiling, period P * lacunarity^o; sum = 0; sum += gain^o * n_o; the result is
- *     sum * (1 / sum of gain^o), that reciprocal computed once in float on the host. */
+/* The noise, exactly (every backend computes this, in float, with these operations in this
+ * order, contraction off; include/teanoise_core.h is the code, "noise kinds"):
+ *   - Axis a (x, y, z, w) of a sample: fl = floor(coordinate), t = coordinate - fl (0 if that
+ *     is NaN: non-finite input); the lattice cell c = fl as a wrapping 32-bit integer (0 beyond
+ *     +-2^62 or for NaN) plus the axis's cell offset o (the grid origin's integer part); with a
+ *     tiling period P on the axis, c = ((c mod P, non-negative) + o) mod P with o < P, and the
+ *     upper neighbour is (c + 1) mod P, else c + 1. fade(t) = t*t*t*(t*(t*6 - 15) + 10);
+ *     lerp(a, b, t) = a + t*(b - a).
+ *   - Lattice hash h(x, y, z, w) = the SECOND word of TEA((x, y), key', rounds), key' = key
+ *     with z added to word 2 and w to word 0 (2D: z = w = 0), then h ^= h >> 16,
+ *     h *= 0x7FEB352D (wrapping), h ^= h >> 15. value(h) = (h >> 8) * 2^-24 * 2 - 1.
+ *   - white: value(h) of the sample's cell. In [-1, 1).
+ *   - value: value(h) of the cell's corners, lerped with the fades along x, then y, z, w (the
+ *     corners 0 before 1 on each axis). In [-1, 1).
+ *   - gradient: per corner of the cell (4, 8, 16), d = t - corner (t - 1 on the corner's upper
+ *     axes), d2 = dx*dx + dy*dy (+ dz*dz (+ dw*dw)), q = 1 - d2, 0 if not positive, q = q*q,
+ *     q = q*q, term = q * (g . d). 2D: g by bits 31..28 of h: pair (a, b) = (0.980785251,
+ *     0.195090324) or, bit 28 set, (0.831469595, 0.555570245); bit 29 swaps them to (b, a);
+ *     bit 31 negates x, bit 30 y; g . d = gx*dx + gy*dy. 3D/4D: g . d = (+-dx) + (+-dy) +
+ *     (+-dz) (+ (+-dw)), bit 31, 30, 29, 28 negating dx, dy, dz, dw. Sum (corner bits x = 1,
+ *     y = 2, z = 4, w = 8): 2D ((00 + 10) + (01 + 11)) * 3.16049; 3D ((0 + 1) + (2 + 3)) +
+ *     ((4 + 5) + (6 + 7)), times 2.49749; 4D the same for corners 0..7 and 8..15, added,
+ *     times 2.32165. In [-1, 1]; 0 on lattice points.
+ *   - Fractals over a base kind: sum = 0, amp = 1, freq = 1; octave o samples the base at
+ *     (x, y, z, w) * freq (freq built by repeated float multiplication by the lacunarity) under
+ *     the key with word 3 increased by o * 0x9E3779B9, the periods and cell offsets multiplied
+ *     by mul^o (mul: the lacunarity if it is an integer 1..65536, else 1). term: fbm n, ridged
+ *     1 - 2|n|, billow 2|n| - 1, ping-pong (pp((n + 1) * s) - 0.5) * 2 with pp(t) = t - floor(t
+ *     * 0.5) * 2 reflected as 2 - t above 1; wt: (n + 1) * 0.5, 1 - |n|, |n|, pp(...). sum +=
+ *     amp * term; amp = (amp * (1 + weighted * (wt - 1))) * gain. Result sum * norm, norm =
+ *     1 / (the sum of gain^o in float) computed once in float on the host, clamped to [-1, 1].
+ *   - Domain warp: displacement a = warp amp * gradient fBm(p * warp freq) (warp octaves, the
+ *     lacunarity and gain, weighted 0) under the key with word 1 increased by (a + 1) *
+ *     0x6A09E667, periods times the warp frequency (an integer when tiling), offsets times it
+ *     if it is an integer 1..65536 (else 1); every axis is displaced from the unwarped point.
+ *   - Derivatives (gradient, 2D/3D): per corner q4 * g_a - (8 * q3 * (g . d)) * d_a, q3 = q*q*q
+ *     of the unsquared q, summed as the value and times the scale; fBm: dsum += amp * (freq *
+ *     dn), times norm.
+ * The classic 0.1 noise (8 gradients, separable fade, no hash mix) stays in teanoise_core.h
+ * for the fog renderer. */
 
 typedef enum tn_noise_kind {
     TN_NOISE_WHITE = 0,    /* one hash per integer cell, in [-1, 1) */
-    TN_NOISE_GRADIENT = 1, /* gradient noise, one octave, in [-1, 1] */
-    TN_NOISE_FBM = 2       /* fractional Brownian motion of gradient noise, in [-1, 1] */
+    TN_NOISE_GRADIENT = 1, /* isotropic gradient noise, 2D/3D/4D, in [-1, 1] */
+    TN_NOISE_FBM = 2,      /* gradient noise with the fBm fractal (fractal NONE means FBM) */
+    TN_NOISE_VALUE = 3,    /* lattice values with the quintic fade, 2D/3D/4D, in [-1, 1) */
+    TN_NOISE_SIMPLEX = 4,  /* simplex noise (reserved: TN_ERR_UNSUPPORTED until built) */
+    TN_NOISE_CELLULAR = 5  /* cellular (Worley) noise (reserved: TN_ERR_UNSUPPORTED) */
 } tn_noise_kind;
+#define TN_NOISE_KIND_COUNT 6
+
+/* Fractals over any kind (tn_noise_params.fractal). */
+typedef enum tn_fractal {
+    TN_FRACTAL_NONE = 0,    /* one octave of the kind */
+    TN_FRACTAL_FBM = 1,     /* fractional Brownian motion */
+    TN_FRACTAL_RIDGED = 2,  /* 1 - 2|n| per octave */
+    TN_FRACTAL_BILLOW = 3,  /* 2|n| - 1 per octave (turbulence) */
+    TN_FRACTAL_PINGPONG = 4 /* a triangle wave of the octave's value */
+} tn_fractal;
 
 /* Noise parameters. Start from tn_noise_params_default() and change what you need. */
 typedef struct tn_noise_params {
     tn_key key;       /* gradient/hash key; default TN_KEY_FIXED */
     unsigned rounds;  /* TEA rounds per lattice hash, 1..64; default 4 (white noise wants 6) */
-    unsigned octaves; /* fBm octaves, 1..32; default 6 */
-    float lacunarity; /* fBm frequency ratio per octave, > 0; default 2 */
-    float gain;       /* fBm amplitude ratio per octave, > 0; default 0.5 */
-    uint32_t period;  /* tiling period in lattice cells (octave 0), 0 = none; with tiling the
-                         lacunarity must be an integer and period * lacunarity^(octaves-1)
-                         must fit in 31 bits */
+    unsigned octaves; /* fractal octaves, 1..32; default 6 */
+    float lacunarity; /* frequency ratio per octave, > 0; default 2 */
+    float gain;       /* amplitude ratio per octave, > 0; default 0.5 */
+    uint32_t period;  /* tiling period in lattice cells (octave 0) of every axis whose
+                         periods[] entry is 0; 0 = none. With tiling the lacunarity must be an
+                         integer and period * lacunarity^(octaves-1) must fit in 31 bits */
+    /* since 0.2 */
+    uint32_t periods[4];   /* per-axis periods x, y, z, w (0: `period`) */
+    tn_fractal fractal;    /* default NONE (TN_NOISE_FBM: NONE means FBM) */
+    float weighted;        /* weighted strength in [0, 1]: octaves scaled by the previous
+                              octave's value; default 0 */
+    float pingpong;        /* ping-pong strength, > 0; default 2 */
+    float warp_amp;        /* domain warp amplitude in lattice units, 0 = off (default) */
+    float warp_freq;       /* the warp field's frequency, > 0; default 1 */
+    unsigned warp_octaves; /* fBm octaves of the warp field, 1..32; default 1 */
+    unsigned derivative;   /* fills: 0 the value (default), 1, 2, 3 its d/dx, d/dy, d/dz
+                              (gradient noise, 2D/3D, fractal NONE or FBM, weighted 0, no
+                              warp) */
+    /* cellular parameters follow (distance, return type, jitter) */
 } tn_noise_params;
 
-/* The defaults: TN_KEY_FIXED, 4 rounds, 6 octaves, lacunarity 2, gain 0.5, no tiling. 4 rounds
- * suit gradient noise and fBm (indistinguishable from 16 there); white noise, whose hashes are
- * the values themselves, needs 5 for a flat spectrum and wants TN_ROUNDS_WHITE_DEFAULT (6),
- * which is what teagen noise white uses. */
+/* The defaults: TN_KEY_FIXED, 4 rounds, 6 octaves, lacunarity 2, gain 0.5, no tiling, no
+ * fractal, weighted 0, ping-pong 2, no warp (freq 1, 1 octave), the value. 4 rounds suit
+ * gradient, value noise and fractals; white noise, whose hashes are the values themselves,
+ * wants TN_ROUNDS_WHITE_DEFAULT (6), which is what teagen noise white uses. */
 TN_API void tn_noise_params_default(tn_noise_params *p);
 
 /* Check parameters; TN_OK or the reason they are unusable. */
 TN_API tn_status tn_noise_params_check(const tn_noise_params *p);
 
-/* Point functions. Parameters must pass tn_noise_params_check (they are not re-checked here;
- * out-of-range rounds are clamped into 1..64). Coordinates are lattice units: one integer cell
- * per unit. Accurate for |coordinate| < 2^20 (float resolution). */
+/* Which kinds tile: every kind this build has (white, gradient, value, fBm) tiles on every
+ * axis with its own period. */
+
+/* Point functions: the slow path (use tn_noise_fill for images). Parameters must pass
+ * tn_noise_params_check (they are not re-checked here; out-of-range rounds are clamped into
+ * 1..64). Coordinates are lattice units: one integer cell per unit. Float coordinates resolve
+ * 2^-24 of their magnitude: for |coordinate| beyond about 2^16 the noise turns blocky; put the
+ * large part in the grid's cell offset (tn_grid_origin) instead. tn_gradient2/3 and tn_fbm2/3
+ * ignore the fractal, warp and derivative fields (fBm is FBM with the octaves, lacunarity,
+ * gain and weighted strength); tn_noise_point honours every field. */
 TN_API float tn_white2(const tn_noise_params *p, float x, float y);
 TN_API float tn_white3(const tn_noise_params *p, float x, float y, float z);
 TN_API float tn_gradient2(const tn_noise_params *p, float x, float y);
@@ -274,22 +328,50 @@ TN_API float tn_gradient3(const tn_noise_params *p, float x, float y, float z);
 TN_API float tn_fbm2(const tn_noise_params *p, float x, float y);
 TN_API float tn_fbm3(const tn_noise_params *p, float x, float y, float z);
 
+/* Any kind, fractal, warp and derivative of p, in dims 2..4, at cell offset cell[a] (NULL:
+ * none) plus x[a] (x[0..dims-1] read): exactly what tn_noise_fill puts at a grid sample with
+ * those coordinates. NaN if kind, dims or the derivative request is unusable (see
+ * tn_noise_fill's statuses). */
+TN_API float tn_noise_point(const tn_noise_params *p, tn_noise_kind kind, int dims,
+                            const float x[4], const int64_t cell[4]);
+
+/* A value with its analytic derivatives. */
+typedef struct tn_noise_deriv {
+    float v, dx, dy, dz; /* dz 0 in 2D */
+} tn_noise_deriv;
+
+/* Gradient noise (kind GRADIENT, or FBM / fractal FBM with weighted 0) and its derivatives at
+ * (x, y[, z]) for dims 2 or 3; v equals tn_noise_point's value bit for bit. TN_ERR_INVALID_
+ * ARGUMENT / TN_ERR_UNSUPPORTED as tn_noise_fill with p->derivative set. */
+TN_API tn_status tn_noise_deriv_point(const tn_noise_params *p, tn_noise_kind kind, int dims,
+                                      const float x[3], tn_noise_deriv *out);
+
 /* A regular grid of sample positions: sample (i, j), 0 <= i < width, 0 <= j < height, is taken
- * at x = x0 + (float)i * dx, y = y0 + (float)j * dy and, for 3D noise, at z. Each operation is
- * rounded to float, in that order, on every backend. */
+ * at x = x0 + (float)i * dx, y = y0 + (float)j * dy and, for 3D and 4D noise, at z and w. Each
+ * operation is rounded to float, in that order, on every backend. The lattice is shifted by
+ * cell[a] whole cells per axis (x, y, z, w): the noise at sample (i, j) is the noise at
+ * (cell[0] + x, cell[1] + y, ...), so a tile far from the origin keeps full float resolution. */
 typedef struct tn_grid {
     uint32_t width, height;
     float x0, y0, dx, dy;
-    int dims; /* 2 or 3 */
-    float z;  /* the slice, for dims == 3 */
+    int dims;   /* 2, 3 or 4 */
+    float z;    /* the slice, for dims >= 3 */
+    float w;    /* the 4th coordinate, for dims 4 (since 0.2) */
+    int64_t cell[4]; /* lattice cell offsets (since 0.2), |cell| < 2^31 */
 } tn_grid;
 
 /* A grid of width x height samples, dx = dy = scale, from (0, 0); dims 2. */
 TN_API tn_grid tn_grid_make(uint32_t width, uint32_t height, float scale);
 
+/* Put the grid's origin at the double-precision point (x0, y0, z, w): the integer parts
+ * (floor) go to cell[], the remainders to x0, y0, z, w. TN_ERR_INVALID_ARGUMENT for a
+ * non-finite coordinate or one beyond +-2^31. */
+TN_API tn_status tn_grid_origin(tn_grid *g, double x0, double y0, double z, double w);
+
 /* Fill out[j * width + i] with noise of `kind` at grid sample (i, j). Equal, bit for bit, to
- * the point functions at the same coordinates; threads = 0 uses every core. Sizes are limited
- * to 2^24 per side and 2^34 samples in all (TN_ERR_OVERFLOW). */
+ * tn_noise_point at the same coordinates; threads = 0 uses every core. Sizes are limited
+ * to 2^24 per side and 2^34 samples in all (TN_ERR_OVERFLOW). TN_ERR_UNSUPPORTED for a kind
+ * this build lacks, or derivatives of a kind or fractal without them. */
 TN_API tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
                                float *out, unsigned threads);
 

@@ -27,7 +27,7 @@
 #ifndef TN_CORE_H
 #define TN_CORE_H
 
-#define TN_CORE_VERSION 100 /* 0.1.x */
+#define TN_CORE_VERSION 200 /* 0.2.x */
 
 #if defined(__OPENCL_VERSION__)
 #pragma OPENCL FP_CONTRACT OFF
@@ -121,7 +121,11 @@ TN_CORE float tn_core_u32_to_f32(tn_u32 w)
     return (float)(w >> 8) * 5.9604644775390625e-08f /* 2^-24 */;
 }
 
-/* ---- noise ------------------------------------------------------------------------------- */
+/* ---- noise: shared lattice helpers and the classic (0.1) gradient noise ------------------ */
+/* The classic functions (the 8-gradient 2D set, Perlin's cube edges, separable fade) are the
+ * 0.1 noise, kept bit for bit because the fog renderer (lib/fog/) builds its density from them:
+ * tn_core_gradient2_mix, tn_core_fbm_eval and friends. The library's noise kinds are below,
+ * under "noise kinds". */
 
 /* Perlin's quintic fade 6t^5 - 15t^4 + 10t^3, written in Horner form; exact order matters. */
 TN_CORE float tn_core_fade(float t)
@@ -233,25 +237,6 @@ TN_CORE float tn_core_dot3(tn_u32 h, float dx, float dy, float dz)
  * (|g . d| <= |dx| + |dy| + |dz| bounds the unscaled value by 3/2). */
 #define TN_CORE_SCALE3 0.6666667f
 
-/* White noise: one hash per integer cell, mapped to [-1, 1). */
-TN_CORE float tn_core_white2(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
-{
-    float fx = tn_core_floorf(x), fy = tn_core_floorf(y);
-    tn_u32 ix = tn_core_wrap(tn_core_cell(fx), period);
-    tn_u32 iy = tn_core_wrap(tn_core_cell(fy), period);
-    return tn_core_u32_to_f32(tn_core_hash2(ix, iy, k, rounds)) * 2.0f - 1.0f;
-}
-
-TN_CORE float tn_core_white3(float x, float y, float z, tn_core_key k, tn_u32 rounds,
-                             tn_u32 period)
-{
-    float fx = tn_core_floorf(x), fy = tn_core_floorf(y), fz = tn_core_floorf(z);
-    tn_u32 ix = tn_core_wrap(tn_core_cell(fx), period);
-    tn_u32 iy = tn_core_wrap(tn_core_cell(fy), period);
-    tn_u32 iz = tn_core_wrap(tn_core_cell(fz), period);
-    return tn_core_u32_to_f32(tn_core_hash3(ix, iy, iz, k, rounds)) * 2.0f - 1.0f;
-}
-
 /* The interpolation step of 2D gradient noise, given the four corner hashes, the offsets inside
  * the cell and their fades. Batch code computes the inputs once per cell, row or column and
  * calls this per sample, so it is bit-identical to the point function. */
@@ -265,8 +250,9 @@ TN_CORE float tn_core_gradient2_mix(tn_u32 h00, tn_u32 h10, tn_u32 h01, tn_u32 h
     return tn_core_lerp(tn_core_lerp(n00, n10, u), tn_core_lerp(n01, n11, u), v);
 }
 
-/* 2D gradient noise in the style of Perlin's improved noise, in [-1, 1]; 0 on lattice points. */
-TN_CORE float tn_core_gradient2(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
+/* Classic 2D gradient noise in the style of Perlin's improved noise, in [-1, 1]; 0 on lattice
+ * points. */
+TN_CORE float tn_core_gradient2_classic(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
 {
     float fx = tn_core_floorf(x), fy = tn_core_floorf(y);
     float tx = tn_core_frac(x, fx), ty = tn_core_frac(y, fy);
@@ -291,8 +277,8 @@ TN_CORE float tn_core_gradient3_mix(tn_u32 h000, tn_u32 h100, tn_u32 h010, tn_u3
     return tn_core_lerp(tn_core_lerp(a, b, v), tn_core_lerp(c, d, v), w) * TN_CORE_SCALE3;
 }
 
-/* 3D gradient noise (improved-noise gradients), scaled into [-1, 1]. */
-TN_CORE float tn_core_gradient3(float x, float y, float z, tn_core_key k, tn_u32 rounds,
+/* Classic 3D gradient noise (improved-noise gradients), scaled into [-1, 1]. */
+TN_CORE float tn_core_gradient3_classic(float x, float y, float z, tn_core_key k, tn_u32 rounds,
                                 tn_u32 period)
 {
     float fx = tn_core_floorf(x), fy = tn_core_floorf(y), fz = tn_core_floorf(z);
@@ -348,8 +334,8 @@ static inline tn_core_fbm tn_core_fbm_make(tn_u32 octaves, float lacunarity, flo
 }
 #endif
 
-/* fBm: sum over octaves o of gain^o * noise(lacunarity^o * p) under octave o's key, times norm,
- * so the result stays in [-1, 1]. dims is 2 or 3. */
+/* Classic fBm (the fog's): sum over octaves o of gain^o * classic gradient noise(lacunarity^o *
+ * p) under octave o's key, times norm, so the result stays in [-1, 1]. dims is 2 or 3. */
 TN_CORE float tn_core_fbm_eval(float x, float y, float z, tn_u32 dims, tn_core_key k,
                                tn_u32 rounds, tn_core_fbm f)
 {
@@ -358,8 +344,8 @@ TN_CORE float tn_core_fbm_eval(float x, float y, float z, tn_u32 dims, tn_core_k
     tn_u32 o;
     for (o = 0u; o < f.octaves; o++) {
         tn_core_key ko = tn_core_octave_key(k, o);
-        float n = (dims == 3u) ? tn_core_gradient3(x * freq, y * freq, z * freq, ko, rounds, period)
-                               : tn_core_gradient2(x * freq, y * freq, ko, rounds, period);
+        float n = (dims == 3u) ? tn_core_gradient3_classic(x * freq, y * freq, z * freq, ko, rounds, period)
+                               : tn_core_gradient2_classic(x * freq, y * freq, ko, rounds, period);
         sum += amp * n;
         amp *= f.gain;
         freq *= f.lacunarity;
@@ -367,6 +353,615 @@ TN_CORE float tn_core_fbm_eval(float x, float y, float z, tn_u32 dims, tn_core_k
     }
     return sum * f.norm;
 }
+
+/* ---- noise kinds ------------------------------------------------------------------------- */
+/* Every noise kind of the library, as teanoise.h's "noise, exactly" block specifies it. A base
+ * kind maps (dims, x, y, z, w) and a tn_core_base (key, rounds, per-axis tiling periods and
+ * lattice cell offsets) to a value in [-1, 1]; tn_core_noise_base() is the one switch over the
+ * kinds, and fractals (tn_core_fractal_eval) and domain warp (tn_core_noise_eval) are written
+ * over it, so they work for every kind, including kinds added to that switch later.
+ *
+ * Adding a kind: its point function here (same tn_core_base argument), one case in
+ * tn_core_noise_base() (and tn_core_noise_base_d() if it has derivatives), TN_CORE_KIND_*
+ * equal to its tn_noise_kind value; the library then offers it everywhere (fill, OpenCL,
+ * fractals, warp), with a point-by-point batch fill until it adds a row kernel. */
+
+/* Base kinds, equal to tn_noise_kind (TN_NOISE_FBM = 2 is gradient noise with the fBm fractal,
+ * not a base kind). */
+#define TN_CORE_KIND_WHITE 0u
+#define TN_CORE_KIND_GRADIENT 1u
+#define TN_CORE_KIND_VALUE 3u
+#define TN_CORE_KIND_SIMPLEX 4u
+#define TN_CORE_KIND_CELLULAR 5u
+
+/* What a base kind needs besides its coordinates. Axis a is 0 x, 1 y, 2 z, 3 w. */
+typedef struct tn_core_base {
+    tn_core_key key;
+    tn_u32 rounds;
+    tn_u32 period[4]; /* tiling period in lattice cells per axis, 0 = none */
+    tn_u32 offset[4]; /* lattice cell offset per axis (below period[a] when tiling) */
+    /* parameters of particular kinds follow (cellular: distance, return type, jitter) */
+} tn_core_base;
+
+TN_CORE tn_core_base tn_core_base_make(tn_core_key k, tn_u32 rounds, tn_u32 period)
+{
+    tn_core_base b;
+    int a;
+    b.key = k;
+    b.rounds = rounds;
+    for (a = 0; a < 4; a++) {
+        b.period[a] = period;
+        b.offset[a] = 0u;
+    }
+    return b;
+}
+
+/* The lattice cell of floor value fl on an axis with cell offset off and tiling period (0 =
+ * none): cell(fl) + off, wrapping; when tiling, (cell(fl) mod period + off) mod period with
+ * off < period. */
+TN_CORE tn_u32 tn_core_lcell(float fl, tn_u32 off, tn_u32 period)
+{
+    tn_u32 c = tn_core_cell(fl);
+    if (period == 0u)
+        return c + off;
+    c = tn_core_wrap(c, period) + off;
+    return c >= period ? c - period : c;
+}
+
+/* The lattice hash of every kind: the second word of TEA((x, y), key, rounds), with z added to
+ * key word 2 and w to key word 0, then mixed once more, h ^= h >> 16, h *= 0x7FEB352D,
+ * h ^= h >> 15: at the few rounds noise uses, TEA's output words of neighbouring lattice points
+ * are still correlated (the classic 2D noise's axis streaks), and the multiply spreads them. */
+TN_CORE tn_u32 tn_core_lmix(tn_u32 h)
+{
+    h ^= h >> 16;
+    h *= 0x7FEB352Du;
+    return h ^ (h >> 15);
+}
+
+TN_CORE tn_u32 tn_core_lhash(tn_u32 x, tn_u32 y, tn_u32 z, tn_u32 w, tn_core_key k, tn_u32 rounds)
+{
+    k.k2 += z;
+    k.k0 += w;
+    return tn_core_lmix(tn_core_tea(x, y, k, rounds).y);
+}
+
+/* A hash as a value in [-1, 1): (h >> 8) * 2^-24 * 2 - 1. */
+TN_CORE float tn_core_hash_value(tn_u32 h)
+{
+    return tn_core_u32_to_f32(h) * 2.0f - 1.0f;
+}
+
+/* The cells and offsets of a sample on one axis. */
+typedef struct tn_core_axis {
+    tn_u32 c0, c1; /* the lower cell and its upper neighbour */
+    float t;       /* offset in the cell, x - floor(x) (0 if not finite) */
+} tn_core_axis;
+
+TN_CORE tn_core_axis tn_core_axis_of(float x, tn_u32 off, tn_u32 period)
+{
+    tn_core_axis a;
+    float fl = tn_core_floorf(x);
+    a.t = tn_core_frac(x, fl);
+    a.c0 = tn_core_lcell(fl, off, period);
+    a.c1 = tn_core_next(a.c0, period);
+    return a;
+}
+
+/* White noise: the hash of the sample's cell as a value; dims 2, 3 or 4 (z, w unused below). */
+TN_CORE float tn_core_white_at(tn_u32 dims, float x, float y, float z, float w, tn_core_base b)
+{
+    tn_u32 ix = tn_core_lcell(tn_core_floorf(x), b.offset[0], b.period[0]);
+    tn_u32 iy = tn_core_lcell(tn_core_floorf(y), b.offset[1], b.period[1]);
+    tn_u32 iz = dims >= 3u ? tn_core_lcell(tn_core_floorf(z), b.offset[2], b.period[2]) : 0u;
+    tn_u32 iw = dims >= 4u ? tn_core_lcell(tn_core_floorf(w), b.offset[3], b.period[3]) : 0u;
+    return tn_core_hash_value(tn_core_lhash(ix, iy, iz, iw, b.key, b.rounds));
+}
+
+TN_CORE float tn_core_white2(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
+{
+    return tn_core_white_at(2u, x, y, 0.0f, 0.0f, tn_core_base_make(k, rounds, period));
+}
+
+TN_CORE float tn_core_white3(float x, float y, float z, tn_core_key k, tn_u32 rounds,
+                             tn_u32 period)
+{
+    return tn_core_white_at(3u, x, y, z, 0.0f, tn_core_base_make(k, rounds, period));
+}
+
+/* ---- value noise: lattice values (tn_core_hash_value), lerped with the quintic fade, x first,
+ * then y, z, w. In [-1, 1). */
+TN_CORE float tn_core_value2_mix(tn_u32 h00, tn_u32 h10, tn_u32 h01, tn_u32 h11, float u, float v)
+{
+    return tn_core_lerp(tn_core_lerp(tn_core_hash_value(h00), tn_core_hash_value(h10), u),
+                        tn_core_lerp(tn_core_hash_value(h01), tn_core_hash_value(h11), u), v);
+}
+
+TN_CORE float tn_core_value_at(tn_u32 dims, float x, float y, float z, float w, tn_core_base b)
+{
+    tn_core_axis ax = tn_core_axis_of(x, b.offset[0], b.period[0]);
+    tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
+    tn_core_axis az, aw;
+    float u = tn_core_fade(ax.t), v = tn_core_fade(ay.t), s, q, r[4];
+    tn_u32 nz = dims >= 3u ? 2u : 1u, nw = dims >= 4u ? 2u : 1u, iz, iw;
+    az.c0 = az.c1 = aw.c0 = aw.c1 = 0u;
+    az.t = aw.t = 0.0f;
+    if (dims >= 3u)
+        az = tn_core_axis_of(z, b.offset[2], b.period[2]);
+    if (dims >= 4u)
+        aw = tn_core_axis_of(w, b.offset[3], b.period[3]);
+    s = tn_core_fade(az.t);
+    q = tn_core_fade(aw.t);
+    for (iw = 0u; iw < nw; iw++)
+        for (iz = 0u; iz < nz; iz++) {
+            tn_u32 cz = iz ? az.c1 : az.c0, cw = iw ? aw.c1 : aw.c0;
+            r[iw * 2u + iz] = tn_core_value2_mix(
+                tn_core_lhash(ax.c0, ay.c0, cz, cw, b.key, b.rounds),
+                tn_core_lhash(ax.c1, ay.c0, cz, cw, b.key, b.rounds),
+                tn_core_lhash(ax.c0, ay.c1, cz, cw, b.key, b.rounds),
+                tn_core_lhash(ax.c1, ay.c1, cz, cw, b.key, b.rounds), u, v);
+        }
+    if (dims == 2u)
+        return r[0];
+    if (dims == 3u)
+        return tn_core_lerp(r[0], r[1], s);
+    return tn_core_lerp(tn_core_lerp(r[0], r[1], s), tn_core_lerp(r[2], r[3], s), q);
+}
+
+/* ---- gradient noise: isotropic. Each lattice corner within distance 1 of the sample (the
+ * cell's 4, 8 or 16 corners; no other lattice point is nearer than 1) adds q^4 (g . d), d the
+ * sample minus the corner, q = 1 - (d . d) where positive (else 0), g the corner's gradient.
+ * The radial falloff has no preferred axis, where the separable fade of classic noise has. The
+ * sum is scaled by the reciprocal of its largest possible magnitude, so it lies in [-1, 1]. */
+
+/* 2D gradients: 16 unit vectors at 11.25 + 22.5 k degrees, from the top four bits of the hash:
+ * bit 28 picks the pair (cos, sin) of 11.25 (0) or 33.75 degrees (1), bit 29 swaps the two,
+ * bits 31 and 30 negate x and y. */
+TN_CORE float tn_core_igrad2_x(tn_u32 h)
+{
+    float a = (h & 0x10000000u) ? 0.831469595f : 0.980785251f;
+    float b = (h & 0x10000000u) ? 0.555570245f : 0.195090324f;
+    float g = (h & 0x20000000u) ? b : a;
+    return (h & 0x80000000u) ? -g : g;
+}
+
+TN_CORE float tn_core_igrad2_y(tn_u32 h)
+{
+    float a = (h & 0x10000000u) ? 0.831469595f : 0.980785251f;
+    float b = (h & 0x10000000u) ? 0.555570245f : 0.195090324f;
+    float g = (h & 0x20000000u) ? a : b;
+    return (h & 0x40000000u) ? -g : g;
+}
+
+/* The falloff q^4 of a squared distance: q = 1 - d2, 0 beyond 1; (q * q) * (q * q). */
+TN_CORE float tn_core_falloff(float d2)
+{
+    float q = 1.0f - d2;
+    q = q > 0.0f ? q : 0.0f;
+    q = q * q;
+    return q * q;
+}
+
+/* The scale factors: 1 / max |sum| over the cell (81/256 in 2D, reached on an edge's middle;
+ * 0.40040175 in 3D and 0.43072678 in 4D, numerically), rounded down. */
+#define TN_CORE_IGRAD2_SCALE 3.16049f
+#define TN_CORE_IGRAD3_SCALE 2.49749f
+#define TN_CORE_IGRAD4_SCALE 2.32165f
+
+/* One 2D corner's term, q^4 * (gx dx + gy dy), d2 = dx dx + dy dy. */
+TN_CORE float tn_core_igrad2_term(tn_u32 h, float dx, float dy)
+{
+    float d2 = dx * dx + dy * dy;
+    return tn_core_falloff(d2) * (tn_core_igrad2_x(h) * dx + tn_core_igrad2_y(h) * dy);
+}
+
+/* The sum of the four corners (00 + 10) + (01 + 11), scaled; shared by point and batch code. */
+TN_CORE float tn_core_gradient2_sum(tn_u32 h00, tn_u32 h10, tn_u32 h01, tn_u32 h11, float tx,
+                                    float ty)
+{
+    float sx = tx - 1.0f, sy = ty - 1.0f;
+    float a = tn_core_igrad2_term(h00, tx, ty) + tn_core_igrad2_term(h10, sx, ty);
+    float c = tn_core_igrad2_term(h01, tx, sy) + tn_core_igrad2_term(h11, sx, sy);
+    return (a + c) * TN_CORE_IGRAD2_SCALE;
+}
+
+/* 3D and 4D gradients: the cube (tesseract) diagonals, (+-1, +-1, +-1[, +-1]), bit 31 - a of
+ * the hash negating axis a; the dot product is the signed offsets summed in x, y, z, w order. */
+TN_CORE float tn_core_sgn(tn_u32 h, tn_u32 bit, float d)
+{
+    return (h & bit) ? -d : d;
+}
+
+TN_CORE float tn_core_igrad3_term(tn_u32 h, float dx, float dy, float dz)
+{
+    float d2 = dx * dx + dy * dy + dz * dz;
+    float g = tn_core_sgn(h, 0x80000000u, dx) + tn_core_sgn(h, 0x40000000u, dy) +
+              tn_core_sgn(h, 0x20000000u, dz);
+    return tn_core_falloff(d2) * g;
+}
+
+TN_CORE float tn_core_igrad4_term(tn_u32 h, float dx, float dy, float dz, float dw)
+{
+    float d2 = dx * dx + dy * dy + dz * dz + dw * dw;
+    float g = tn_core_sgn(h, 0x80000000u, dx) + tn_core_sgn(h, 0x40000000u, dy) +
+              tn_core_sgn(h, 0x20000000u, dz) + tn_core_sgn(h, 0x10000000u, dw);
+    return tn_core_falloff(d2) * g;
+}
+
+/* 3D: the corners' terms summed in pairs along x, then y, then z:
+ * ((000 + 100) + (010 + 110)) + ((001 + 101) + (011 + 111)), scaled. */
+TN_CORE float tn_core_gradient3_sum(const tn_u32 h[8], float tx, float ty, float tz)
+{
+    float sx = tx - 1.0f, sy = ty - 1.0f, sz = tz - 1.0f;
+    float a = tn_core_igrad3_term(h[0], tx, ty, tz) + tn_core_igrad3_term(h[1], sx, ty, tz);
+    float b = tn_core_igrad3_term(h[2], tx, sy, tz) + tn_core_igrad3_term(h[3], sx, sy, tz);
+    float c = tn_core_igrad3_term(h[4], tx, ty, sz) + tn_core_igrad3_term(h[5], sx, ty, sz);
+    float d = tn_core_igrad3_term(h[6], tx, sy, sz) + tn_core_igrad3_term(h[7], sx, sy, sz);
+    return ((a + b) + (c + d)) * TN_CORE_IGRAD3_SCALE;
+}
+
+TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float w,
+                                  tn_core_base b)
+{
+    tn_core_axis ax = tn_core_axis_of(x, b.offset[0], b.period[0]);
+    tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
+    tn_core_axis az, aw;
+    tn_u32 h[8];
+    float sum[2];
+    tn_u32 iw, i;
+    if (dims == 2u)
+        return tn_core_gradient2_sum(tn_core_lhash(ax.c0, ay.c0, 0u, 0u, b.key, b.rounds),
+                                     tn_core_lhash(ax.c1, ay.c0, 0u, 0u, b.key, b.rounds),
+                                     tn_core_lhash(ax.c0, ay.c1, 0u, 0u, b.key, b.rounds),
+                                     tn_core_lhash(ax.c1, ay.c1, 0u, 0u, b.key, b.rounds), ax.t,
+                                     ay.t);
+    az = tn_core_axis_of(z, b.offset[2], b.period[2]);
+    aw.c0 = aw.c1 = 0u;
+    aw.t = 0.0f;
+    if (dims >= 4u)
+        aw = tn_core_axis_of(w, b.offset[3], b.period[3]);
+    for (iw = 0u; iw < (dims >= 4u ? 2u : 1u); iw++) {
+        tn_u32 cw = iw ? aw.c1 : aw.c0;
+        float dw = iw ? aw.t - 1.0f : aw.t;
+        for (i = 0u; i < 8u; i++)
+            h[i] = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
+                                 (i & 4u) ? az.c1 : az.c0, cw, b.key, b.rounds);
+        if (dims == 3u)
+            return tn_core_gradient3_sum(h, ax.t, ay.t, az.t);
+        {
+            float sx = ax.t - 1.0f, sy = ay.t - 1.0f, sz = az.t - 1.0f;
+            float t0 = tn_core_igrad4_term(h[0], ax.t, ay.t, az.t, dw) +
+                       tn_core_igrad4_term(h[1], sx, ay.t, az.t, dw);
+            float t1 = tn_core_igrad4_term(h[2], ax.t, sy, az.t, dw) +
+                       tn_core_igrad4_term(h[3], sx, sy, az.t, dw);
+            float t2 = tn_core_igrad4_term(h[4], ax.t, ay.t, sz, dw) +
+                       tn_core_igrad4_term(h[5], sx, ay.t, sz, dw);
+            float t3 = tn_core_igrad4_term(h[6], ax.t, sy, sz, dw) +
+                       tn_core_igrad4_term(h[7], sx, sy, sz, dw);
+            sum[iw] = (t0 + t1) + (t2 + t3);
+        }
+    }
+    /* 4D: the w = 0 half plus the w = 1 half */
+    return (sum[0] + sum[1]) * TN_CORE_IGRAD4_SCALE;
+}
+
+TN_CORE float tn_core_gradient2(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
+{
+    return tn_core_gradient_at(2u, x, y, 0.0f, 0.0f, tn_core_base_make(k, rounds, period));
+}
+
+TN_CORE float tn_core_gradient3(float x, float y, float z, tn_core_key k, tn_u32 rounds,
+                                tn_u32 period)
+{
+    return tn_core_gradient_at(3u, x, y, z, 0.0f, tn_core_base_make(k, rounds, period));
+}
+
+/* Analytic derivatives of gradient noise (2D and 3D): per corner, d/dx of q^4 (g . d) is
+ * q^4 g_x - 8 q^3 d_x (g . d) (q as in tn_core_falloff, 0 beyond 1), summed over the corners in
+ * the value's order and scaled by the same factor. The value is tn_core_gradient_at's, bit for
+ * bit. */
+typedef struct tn_core_term_d {
+    float q3, q4, dot;
+} tn_core_term_d;
+
+TN_CORE tn_core_term_d tn_core_term_d_of(float d2, float dot)
+{
+    tn_core_term_d t;
+    float q = 1.0f - d2, qq;
+    q = q > 0.0f ? q : 0.0f;
+    qq = q * q;
+    t.q4 = qq * qq;
+    t.q3 = qq * q;
+    t.dot = dot;
+    return t;
+}
+
+TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z, tn_core_base b)
+{
+    tn_core_axis ax = tn_core_axis_of(x, b.offset[0], b.period[0]);
+    tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
+    tn_core_axis az;
+    tn_core_deriv r;
+    float v[8], gx[8], gy[8], gz[8];
+    tn_u32 i, n = dims == 3u ? 8u : 4u;
+    float sc = dims == 3u ? TN_CORE_IGRAD3_SCALE : TN_CORE_IGRAD2_SCALE;
+    az.c0 = az.c1 = 0u;
+    az.t = 0.0f;
+    if (dims == 3u)
+        az = tn_core_axis_of(z, b.offset[2], b.period[2]);
+    for (i = 0u; i < n; i++) {
+        float dx = (i & 1u) ? ax.t - 1.0f : ax.t, dy = (i & 2u) ? ay.t - 1.0f : ay.t;
+        float dz = (i & 4u) ? az.t - 1.0f : az.t;
+        tn_u32 h = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
+                                 dims == 3u ? ((i & 4u) ? az.c1 : az.c0) : 0u, 0u, b.key,
+                                 b.rounds);
+        float ex, ey, ez, d2, dot, k;
+        tn_core_term_d t;
+        if (dims == 3u) {
+            ex = tn_core_sgn(h, 0x80000000u, 1.0f);
+            ey = tn_core_sgn(h, 0x40000000u, 1.0f);
+            ez = tn_core_sgn(h, 0x20000000u, 1.0f);
+            d2 = dx * dx + dy * dy + dz * dz;
+            dot = tn_core_sgn(h, 0x80000000u, dx) + tn_core_sgn(h, 0x40000000u, dy) +
+                  tn_core_sgn(h, 0x20000000u, dz);
+        } else {
+            ex = tn_core_igrad2_x(h);
+            ey = tn_core_igrad2_y(h);
+            ez = 0.0f;
+            d2 = dx * dx + dy * dy;
+            dot = ex * dx + ey * dy;
+        }
+        t = tn_core_term_d_of(d2, dot);
+        k = 8.0f * t.q3 * t.dot;
+        v[i] = t.q4 * t.dot;
+        gx[i] = t.q4 * ex - k * dx;
+        gy[i] = t.q4 * ey - k * dy;
+        gz[i] = t.q4 * ez - k * dz;
+    }
+    if (dims == 3u) {
+        r.v = (((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]))) * sc;
+        r.dx = (((gx[0] + gx[1]) + (gx[2] + gx[3])) + ((gx[4] + gx[5]) + (gx[6] + gx[7]))) * sc;
+        r.dy = (((gy[0] + gy[1]) + (gy[2] + gy[3])) + ((gy[4] + gy[5]) + (gy[6] + gy[7]))) * sc;
+        r.dz = (((gz[0] + gz[1]) + (gz[2] + gz[3])) + ((gz[4] + gz[5]) + (gz[6] + gz[7]))) * sc;
+    } else {
+        r.v = ((v[0] + v[1]) + (v[2] + v[3])) * sc;
+        r.dx = ((gx[0] + gx[1]) + (gx[2] + gx[3])) * sc;
+        r.dy = ((gy[0] + gy[1]) + (gy[2] + gy[3])) * sc;
+        r.dz = 0.0f;
+    }
+    return r;
+}
+
+/* ---- the dispatch ---- */
+
+/* Base kind `kind` (TN_CORE_KIND_*) at (x, y[, z[, w]]), dims 2..4. Kinds this header does not
+ * have give 0 (the library rejects them before they get here). */
+TN_CORE float tn_core_noise_base(tn_u32 kind, tn_u32 dims, float x, float y, float z, float w,
+                                 tn_core_base b)
+{
+    switch (kind) {
+    case TN_CORE_KIND_WHITE: return tn_core_white_at(dims, x, y, z, w, b);
+    case TN_CORE_KIND_GRADIENT: return tn_core_gradient_at(dims, x, y, z, w, b);
+    case TN_CORE_KIND_VALUE: return tn_core_value_at(dims, x, y, z, w, b);
+    default: return 0.0f;
+    }
+}
+
+/* The value and derivatives of a base kind that has them (gradient, 2D and 3D); 0 for others. */
+TN_CORE tn_core_deriv tn_core_noise_base_d(tn_u32 kind, tn_u32 dims, float x, float y, float z,
+                                           tn_core_base b)
+{
+    tn_core_deriv r;
+    switch (kind) {
+    case TN_CORE_KIND_GRADIENT: return tn_core_gradient_d(dims, x, y, z, b);
+    default: break;
+    }
+    r.v = r.dx = r.dy = r.dz = 0.0f;
+    return r;
+}
+
+/* ---- fractals ---- */
+#define TN_CORE_FRACTAL_NONE 0u
+#define TN_CORE_FRACTAL_FBM 1u
+#define TN_CORE_FRACTAL_RIDGED 2u
+#define TN_CORE_FRACTAL_BILLOW 3u
+#define TN_CORE_FRACTAL_PINGPONG 4u
+
+/* Fractal parameters shared by host and devices; norm (1 / sum of the octave amplitudes
+ * gain^o) is computed once on the host, as the classic fBm's. */
+typedef struct tn_core_fractal {
+    tn_u32 type;      /* TN_CORE_FRACTAL_* */
+    tn_u32 octaves;   /* 1..32 */
+    float lacunarity; /* frequency ratio */
+    float gain;       /* amplitude ratio */
+    float weighted;   /* weighted strength: 0 = plain */
+    float pingpong;   /* ping-pong strength */
+    float norm;
+    tn_u32 mul;       /* the lacunarity as an integer (1..65536) if it is one, else 1: periods
+                         and cell offsets of octave o are those of octave 0 times mul^o */
+} tn_core_fractal;
+
+/* Ping-pong of t >= 0: t - 2 floor(t / 2), reflected above 1 (a triangle wave in [0, 1]). */
+TN_CORE float tn_core_pingpong(float t)
+{
+    t = t - tn_core_floorf(t * 0.5f) * 2.0f;
+    return t < 1.0f ? t : 2.0f - t;
+}
+
+/* One octave's value n transformed by the fractal type: fbm n, ridged 1 - 2|n|, billow
+ * 2|n| - 1, ping-pong (pingpong((n + 1) s) - 0.5) * 2; and (*wt) the octave's weight term
+ * (n + 1) / 2, 1 - |n|, |n| (= (billow + 1) / 2), pingpong(...) of FastNoiseLite's weighted
+ * strength. */
+TN_CORE float tn_core_fractal_term(tn_u32 type, float n, float pp, float *wt)
+{
+    float a = n < 0.0f ? -n : n, p;
+    switch (type) {
+    case TN_CORE_FRACTAL_RIDGED: *wt = 1.0f - a; return 1.0f - 2.0f * a;
+    case TN_CORE_FRACTAL_BILLOW: *wt = a; return 2.0f * a - 1.0f;
+    case TN_CORE_FRACTAL_PINGPONG:
+        p = tn_core_pingpong((n + 1.0f) * pp);
+        *wt = p;
+        return (p - 0.5f) * 2.0f;
+    default: *wt = (n + 1.0f) * 0.5f; return n;
+    }
+}
+
+/* The amplitude after an octave: amp * (1 + weighted (wt - 1)) * gain. */
+TN_CORE float tn_core_fractal_amp(float amp, float wt, tn_core_fractal f)
+{
+    return (amp * (1.0f + f.weighted * (wt - 1.0f))) * f.gain;
+}
+
+/* Octave o's base: its key (word 3 plus o * delta), periods and cell offsets times mul^o. */
+TN_CORE tn_core_base tn_core_octave_base(tn_core_base b, tn_u32 o, tn_u32 mulo)
+{
+    int a;
+    b.key = tn_core_octave_key(b.key, o);
+    for (a = 0; a < 4; a++) {
+        b.period[a] *= mulo;
+        b.offset[a] *= mulo;
+    }
+    return b;
+}
+
+/* The fractal of a base kind: sum = 0; per octave o, n = base(p * freq) under octave o's base,
+ * sum += amp * term(n), amp = tn_core_fractal_amp(amp, wt), freq *= lacunarity; the result is
+ * sum * norm clamped to [-1, 1]. Type NONE is the base kind itself. */
+TN_CORE float tn_core_fractal_eval(tn_u32 kind, tn_u32 dims, float x, float y, float z, float w,
+                                   tn_core_base b, tn_core_fractal f)
+{
+    float sum = 0.0f, amp = 1.0f, freq = 1.0f, r;
+    tn_u32 o, mulo = 1u;
+    if (f.type == TN_CORE_FRACTAL_NONE)
+        return tn_core_noise_base(kind, dims, x, y, z, w, b);
+    for (o = 0u; o < f.octaves; o++) {
+        float wt, n = tn_core_noise_base(kind, dims, x * freq, y * freq, z * freq, w * freq,
+                                         tn_core_octave_base(b, o, mulo));
+        sum += amp * tn_core_fractal_term(f.type, n, f.pingpong, &wt);
+        amp = tn_core_fractal_amp(amp, wt, f);
+        freq *= f.lacunarity;
+        mulo *= f.mul;
+    }
+    r = sum * f.norm;
+    r = r < -1.0f ? -1.0f : r;
+    return r > 1.0f ? 1.0f : r;
+}
+
+/* Value and derivatives of a fractal of a kind with derivatives: NONE, or FBM with weighted
+ * strength 0 (the library allows no other); the derivative of octave o is scaled by its
+ * frequency: sum += amp * n, dsum += amp * (freq * dn), result (sum, dsum) * norm, the value
+ * clamped as tn_core_fractal_eval's (it equals that value bit for bit). */
+TN_CORE tn_core_deriv tn_core_fractal_d(tn_u32 kind, tn_u32 dims, float x, float y, float z,
+                                        tn_core_base b, tn_core_fractal f)
+{
+    tn_core_deriv s, n;
+    float amp = 1.0f, freq = 1.0f;
+    tn_u32 o, mulo = 1u;
+    if (f.type == TN_CORE_FRACTAL_NONE)
+        return tn_core_noise_base_d(kind, dims, x, y, z, b);
+    s.v = s.dx = s.dy = s.dz = 0.0f;
+    for (o = 0u; o < f.octaves; o++) {
+        float wt;
+        n = tn_core_noise_base_d(kind, dims, x * freq, y * freq, z * freq,
+                                 tn_core_octave_base(b, o, mulo));
+        s.v += amp * tn_core_fractal_term(TN_CORE_FRACTAL_FBM, n.v, f.pingpong, &wt);
+        s.dx += amp * (freq * n.dx);
+        s.dy += amp * (freq * n.dy);
+        s.dz += amp * (freq * n.dz);
+        amp = tn_core_fractal_amp(amp, wt, f);
+        freq *= f.lacunarity;
+        mulo *= f.mul;
+    }
+    s.v = s.v * f.norm;
+    s.v = s.v < -1.0f ? -1.0f : (s.v > 1.0f ? 1.0f : s.v);
+    s.dx = s.dx * f.norm;
+    s.dy = s.dy * f.norm;
+    s.dz = s.dz * f.norm;
+    return s;
+}
+
+/* ---- domain warp ---- */
+
+/* Domain warp parameters: amp 0 = off. The displacement along axis a is amp times gradient
+ * fBm (octaves, the fractal's lacunarity and gain, its own norm) at p * freq under the key
+ * with word 1 increased by (a + 1) * 0x6A09E667, periods times pmul (freq as an integer when
+ * tiling) and cell offsets times omul (freq as an integer if it is one, else 1). */
+typedef struct tn_core_warp {
+    float amp, freq;
+    tn_core_fractal fbm; /* type FBM, weighted 0 */
+    tn_u32 pmul, omul;
+} tn_core_warp;
+
+TN_CORE float tn_core_warp_axis(tn_u32 a, tn_u32 dims, float x, float y, float z, float w,
+                                tn_core_base b, tn_core_warp wp)
+{
+    int i;
+    b.key.k1 += (a + 1u) * 0x6A09E667u;
+    for (i = 0; i < 4; i++) {
+        b.period[i] *= wp.pmul;
+        b.offset[i] *= wp.omul;
+    }
+    return wp.amp * tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, dims, x * wp.freq, y * wp.freq,
+                                         z * wp.freq, w * wp.freq, b, wp.fbm);
+}
+
+/* A sample of any kind, fractal and warp: with warp on, every axis of the sample (up to dims)
+ * is displaced first, all displacements computed at the unwarped point, x first. */
+TN_CORE float tn_core_noise_eval(tn_u32 kind, tn_u32 dims, float x, float y, float z, float w,
+                                 tn_core_base b, tn_core_fractal f, tn_core_warp wp)
+{
+    if (wp.amp != 0.0f) {
+        float wx = x + tn_core_warp_axis(0u, dims, x, y, z, w, b, wp);
+        float wy = y + tn_core_warp_axis(1u, dims, x, y, z, w, b, wp);
+        float wz = dims >= 3u ? z + tn_core_warp_axis(2u, dims, x, y, z, w, b, wp) : z;
+        float ww = dims >= 4u ? w + tn_core_warp_axis(3u, dims, x, y, z, w, b, wp) : w;
+        x = wx;
+        y = wy;
+        z = wz;
+        w = ww;
+    }
+    return tn_core_fractal_eval(kind, dims, x, y, z, w, b, f);
+}
+
+/* What a fill puts at a sample: the value (deriv 0) or its d/dx, d/dy, d/dz (deriv 1..3; no
+ * warp then). */
+TN_CORE float tn_core_noise_sample(tn_u32 kind, tn_u32 dims, float x, float y, float z, float w,
+                                   tn_core_base b, tn_core_fractal f, tn_core_warp wp,
+                                   tn_u32 deriv)
+{
+    if (deriv != 0u) {
+        tn_core_deriv d = tn_core_fractal_d(kind, dims, x, y, z, b, f);
+        return deriv == 1u ? d.dx : (deriv == 2u ? d.dy : d.dz);
+    }
+    return tn_core_noise_eval(kind, dims, x, y, z, w, b, f, wp);
+}
+
+#if !defined(__OPENCL_VERSION__)
+/* The fractal block as the library makes it (host code only: its one division is correctly
+ * rounded there). */
+static inline tn_core_fractal tn_core_fractal_make(tn_u32 type, tn_u32 octaves, float lacunarity,
+                                                   float gain, float weighted, float pingpong)
+{
+    tn_core_fractal f;
+    float total = 0.0f, amp = 1.0f;
+    tn_u32 o;
+    for (o = 0u; o < octaves; o++) {
+        total += amp;
+        amp *= gain;
+    }
+    f.type = type;
+    f.octaves = octaves;
+    f.lacunarity = lacunarity;
+    f.gain = gain;
+    f.weighted = weighted;
+    f.pingpong = pingpong;
+    f.norm = 1.0f / total;
+    f.mul = (lacunarity >= 1.0f && lacunarity <= 65536.0f && lacunarity == floorf(lacunarity))
+                ? (tn_u32)lacunarity
+                : 1u;
+    return f;
+}
+#endif
 
 /* ---- distributions ----------------------------------------------------------------------- */
 /* Uniform, normal, exponential and integer variates from stream words, exactly specified: only

@@ -323,7 +323,9 @@ START_TEST(bad_parameters)
     g = tn_grid_make(1u << 20, 1u << 20, 1.0f);
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_FBM, &g, out, 1), TN_ERR_OVERFLOW);
     g = tn_grid_make(4, 4, 1.0f);
-    g.dims = 4;
+    g.dims = 5;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_FBM, &g, out, 1), TN_ERR_INVALID_ARGUMENT);
+    g.dims = 1;
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_FBM, &g, out, 1), TN_ERR_INVALID_ARGUMENT);
 }
 END_TEST

@@ -97,7 +97,15 @@ static void sample_xz(const tn__seg *s, float scale, uint32_t i, float *x, float
     *z = (s->o[2] + t * s->d[2]) * scale;
 }
 
-/* The portable path's noise (tn__fog_noise) against tn_fbm2(): the runs, the lane loop (large
+/* The fog's density noise: the classic (0.1) fBm that teanoise_core.h keeps for it. */
+static float classic_fbm2(const tn_noise_params *np, float x, float z)
+{
+    tn_core_key k = tn_core_key_make(np->key.k[0], np->key.k[1], np->key.k[2], np->key.k[3]);
+    return tn_core_fbm_eval(x, z, 0.0f, 2u, k, np->rounds,
+                            tn_core_fbm_make(np->octaves, np->lacunarity, np->gain, 0u));
+}
+
+/* The portable path's noise (tn__fog_noise) against the classic fBm: the runs, the lane loop (large
  * steps, where cells change within a few samples) and hashing without tables. */
 static void check_noise_exact(int use_lut)
 {
@@ -130,7 +138,7 @@ static void check_noise_exact(int use_lut)
                 for (i = 0; i < cnt; i++) {
                     float x, z, want;
                     sample_xz(&s, f.scale, first + i, &x, &z);
-                    want = tn_fbm2(&np, x, z);
+                    want = classic_fbm2(&np, x, z);
                     total++;
                     if (memcmp(&want, &got[i], sizeof want) != 0 && bad++ < 5)
                         fprintf(stderr, "octaves %u step %g sample %u: %.9g, want %.9g\n",
@@ -139,7 +147,7 @@ static void check_noise_exact(int use_lut)
             }
         }
     }
-    ck_assert_msg(bad == 0, "%u of %u noise values differ from tn_fbm2()", bad, total);
+    ck_assert_msg(bad == 0, "%u of %u noise values differ from the classic fBm", bad, total);
     ck_assert_uint_gt(total, 5000);
     tn__fog_lut_free(&lut);
     tn_render_params_free(p);
@@ -193,7 +201,7 @@ START_TEST(marcher_depth_matches_density_sum)
             x = (s.o[0] + t * s.d[0]) * f.scale;
             z = (s.o[2] + t * s.d[2]) * f.scale;
             w = 1.0 - (double)y / 2.0;
-            d = (double)f.bias + (double)f.contrast * (double)tn_fbm2(&np, x, z);
+            d = (double)f.bias + (double)f.contrast * (double)classic_fbm2(&np, x, z);
             want += wt * (d > 0.0 ? d : 0.0) * (w > 0.0 ? w : 0.0);
         }
         want *= (double)f.sigma * (double)s.dt;

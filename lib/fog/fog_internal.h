@@ -3,7 +3,8 @@
  * Units are world units (the scene is the OptiX SDK tutorial's). The fog fills the floor's XZ
  * extent from y = 0 to y = TN__FOG_TOP; its extinction at a point is
  *     sigma * max(0, bias + contrast * n(s x, s z)) * max(0, 1 - y / TN__FOG_TOP)
- * with n the library's 2D gradient noise or fBm (bit-identical to tn_fbm2()). */
+ * with n the library's 2D gradient noise or fBm (bit-identical to the classic fBm,
+ * tn_core_fbm_eval, which teanoise_core.h keeps for the fog). */
 #ifndef TN_FOG_INTERNAL_H
 #define TN_FOG_INTERNAL_H
 
@@ -124,7 +125,7 @@ void tn__fog_rays16(const tn__fog *f, const float *o0, const float *o1, const fl
                     float *tau, uint64_t *steps);
 
 /* The noise value n of samples first .. first + count - 1 of a segment (count <= 256), by the
- * marcher's cached evaluation: for the tests, which compare it with tn_fbm2(). */
+ * marcher's cached evaluation: for the tests, which compare it with the classic fBm (tn_core_fbm_eval). */
 void tn__fog_noise(const tn__fog *f, const tn__seg *s, uint32_t first, uint32_t count, float *n);
 
 /* Clip the ray o + t d, t in [t0, t1], to the fog box; returns 0 when it misses it. */

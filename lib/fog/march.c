@@ -8,7 +8,7 @@
  * from a linear estimate checked against the samples themselves, its four gradients come from a
  * table of the whole fog box's lattice (or from the hash, outside it), and the run is evaluated
  * in fixed-width masked blocks. The per-sample operations are exactly those of
- * tn_core_gradient2_mix() and tn_core_fbm_eval(), so every noise value equals tn_fbm2() bit for
+ * tn_core_gradient2_mix() and tn_core_fbm_eval(), so every noise value equals the classic tn_core_fbm_eval() bit for
  * bit, whatever the vector width. */
 #include <math.h>
 #include <stdlib.h>
@@ -43,7 +43,7 @@ void tn__fog_from_params(tn__fog *f, const struct tn_render_params *p)
     tn_noise_params_default(&np);
     f->key = tn__ckey(&p->key);
     f->rounds = p->rounds;
-    /* As tn__fbm_of() does it, so that the sum matches tn_fbm2() with these octaves. */
+    /* As tn__fbm_of() does it, so that the sum matches the classic tn_core_fbm_eval() with these octaves. */
     f->fbm.octaves = octaves;
     f->fbm.lacunarity = np.lacunarity;
     f->fbm.gain = np.gain;

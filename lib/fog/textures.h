@@ -4,7 +4,7 @@
 
 #include "fog/scene.h"
 
-/* The fog hashes with the parameters' key itself (it is tn_fbm2() of that key); the textures and
+/* The fog hashes with the parameters' key itself (it is the classic fBm, tn_core_fbm_eval, of that key); the textures and
  * the jitter each get a key derived from it, so that all are independent fields. */
 enum { TN__KEY_RUST = 2, TN__KEY_TILES = 3, TN__KEY_JITTER = 4 };
 tn_core_key tn__sub_key(const tn_key *key, tn_u32 purpose);
