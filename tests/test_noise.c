@@ -52,6 +52,33 @@ START_TEST(frozen_points)
 }
 END_TEST
 
+/* The extended vectors: every kind, fractal, dims, per-axis period, cell offset, warp and
+ * derivative, through tn_noise_point and a 1 x 1 fill. */
+START_TEST(frozen_points_extended)
+{
+    FILE *f = tn_test_open_src("tests/kat/vectors.txt");
+    char rest[512];
+    int n = 0;
+    ck_assert_ptr_nonnull(f);
+    while (tn_test_kat_next(f, "noisex", rest, sizeof rest)) {
+        tn_test_noise_kat v;
+        float got, one, xs[4];
+        ck_assert_msg(tn_test_kat_noisex(rest, &v), "bad vector line: %s", rest);
+        xs[0] = v.g.x0;
+        xs[1] = v.g.y0;
+        xs[2] = v.g.z;
+        xs[3] = v.g.w;
+        got = tn_noise_point(&v.p, v.kind, v.g.dims, xs, v.g.cell);
+        ck_assert_msg(to_bits(got) == v.want, "%s: %.9g != %.9g", rest, got, from_bits(v.want));
+        ck_assert_int_eq(tn_noise_fill(&v.p, v.kind, &v.g, &one, 1), TN_OK);
+        ck_assert_uint_eq(to_bits(one), v.want);
+        n++;
+    }
+    fclose(f);
+    ck_assert_int_ge(n, 100);
+}
+END_TEST
+
 /* Grids of several shapes: scales, offsets, negative steps, tiling, 2D and 3D, every kind. */
 typedef struct grid_case {
     uint32_t w, h;
@@ -336,6 +363,7 @@ int main(void)
     TCase *tc = tcase_create("core");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, frozen_points);
+    tcase_add_test(tc, frozen_points_extended);
     tcase_add_loop_test(tc, batch_equals_points, 0, (int)(sizeof cases / sizeof cases[0]));
     tcase_add_test(tc, threads_do_not_matter);
     tcase_add_test(tc, ranges);

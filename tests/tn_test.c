@@ -168,6 +168,54 @@ int tn_test_kat_noise(const char *rest, tn_test_noise_kat *v)
     return 1;
 }
 
+int tn_test_kat_noisex(const char *rest, tn_test_noise_kat *v)
+{
+    static const char *const fractals[] = {"none", "fbm", "ridged", "billow", "pingpong"};
+    char fr[16];
+    unsigned dims, f;
+    long long c[4];
+    uint32_t lac, gain, wgt, pp, wamp, wfreq, x, y, z, w;
+    tn_noise_params_default(&v->p);
+    if (sscanf(rest,
+               "%15s %15s %u %u %x %x %x %x %u %u %u %u %lld %lld %lld %lld %u %x %x %x %x %x %x "
+               "%u %u %x %x %x %x %x",
+               v->name, fr, &dims, &v->p.rounds, &v->p.key.k[0], &v->p.key.k[1], &v->p.key.k[2],
+               &v->p.key.k[3], &v->p.periods[0], &v->p.periods[1], &v->p.periods[2],
+               &v->p.periods[3], &c[0], &c[1], &c[2], &c[3], &v->p.octaves, &lac, &gain, &wgt,
+               &pp, &wamp, &wfreq, &v->p.warp_octaves, &v->p.derivative, &x, &y, &z, &w,
+               &v->want) != 30)
+        return 0;
+    v->p.lacunarity = bits_to_float(lac);
+    v->p.gain = bits_to_float(gain);
+    v->p.weighted = bits_to_float(wgt);
+    v->p.pingpong = bits_to_float(pp);
+    v->p.warp_amp = bits_to_float(wamp);
+    v->p.warp_freq = bits_to_float(wfreq);
+    for (f = 0; f < 5; f++)
+        if (strcmp(fr, fractals[f]) == 0)
+            break;
+    if (f == 5)
+        return 0;
+    v->p.fractal = (tn_fractal)f;
+    if (strcmp(v->name, "white") == 0)
+        v->kind = TN_NOISE_WHITE;
+    else if (strcmp(v->name, "gradient") == 0)
+        v->kind = TN_NOISE_GRADIENT;
+    else if (strcmp(v->name, "value") == 0)
+        v->kind = TN_NOISE_VALUE;
+    else
+        return 0;
+    v->g = tn_grid_make(1, 1, 1.0f);
+    v->g.x0 = bits_to_float(x);
+    v->g.y0 = bits_to_float(y);
+    v->g.z = bits_to_float(z);
+    v->g.w = bits_to_float(w);
+    v->g.dims = (int)dims;
+    for (f = 0; f < 4; f++)
+        v->g.cell[f] = c[f];
+    return 1;
+}
+
 int tn_test_variants(const char *run[8], const char *notrun[8], int *nnot)
 {
     unsigned i;

@@ -44,11 +44,15 @@ int tn_test_kat_stream(const char *rest, tn_stream *s, uint64_t *idx, uint32_t *
 typedef struct tn_test_noise_kat {
     tn_noise_params p;
     tn_noise_kind kind;
-    char name[16]; /* "white", "gradient" or "fbm" */
+    char name[16]; /* "white", "gradient", "fbm", "value" */
     tn_grid g;
     uint32_t want;
 } tn_test_noise_kat;
 int tn_test_kat_noise(const char *rest, tn_test_noise_kat *v);
+/* One "noisex" line: every field of tn_noise_params that the line sets, the kind, a 1x1 grid at
+ * the point with its cell offsets and dims. tn_noise_point(&p, kind, dims, (x0, y0, z, w),
+ * cell) is the value. */
+int tn_test_kat_noisex(const char *rest, tn_test_noise_kat *v);
 
 /* Vector variants (tn_isa_*): the ones this build contains that this CPU runs, scalar first,
  * into run[] (returns their count), and the ones it contains but cannot run into notrun[]

@@ -110,66 +110,299 @@ def dot3(h, dx, dy, dz):
     return f32(f32(terms[a][0] * terms[a][1]) + f32(terms[b][0] * terms[b][1]))
 
 
-def white(x, y, z, dims, k, r, period):
-    ix = wrap(cell(math.floor(x)), period)
-    iy = wrap(cell(math.floor(y)), period)
-    if dims == 3:
-        h = hash3(ix, iy, wrap(cell(math.floor(z)), period), k, r)
-    else:
-        h = hash2(ix, iy, k, r)
+# The 0.2 noise kinds ("noise, exactly"): per-axis periods and cell offsets, the mixed lattice
+# hash, white, value and isotropic gradient noise in 2D..4D, fractals, warp and derivatives.
+def lcell(fl, off, period):
+    c = cell(fl)
+    if period == 0:
+        return (c + off) & M
+    return (wrap(c, period) + off) % period
+
+
+def lhash(c, k, r):
+    x, y, z, w = (list(c) + [0, 0])[:4]
+    kk = ((k[0] + w) & M, k[1], (k[2] + z) & M, k[3])
+    h = tea((x, y), kk, r)[1]
+    h ^= h >> 16
+    h = (h * 0x7FEB352D) & M
+    return h ^ (h >> 15)
+
+
+def hval(h):
     return f32(f32(f32((h >> 8) * 2.0 ** -24) * 2.0) - 1.0)
 
 
+def axes(p, dims, base):
+    """Per axis: (lower cell, upper cell, offset t)."""
+    out = []
+    for a in range(dims):
+        fl = float(math.floor(p[a])) if math.isfinite(p[a]) else p[a]
+        t = f32(p[a] - fl) if math.isfinite(p[a]) else 0.0
+        per, off = base['period'][a], base['offset'][a]
+        c0 = lcell(fl, off, per)
+        out.append((c0, nxt(c0, per), t))
+    return out
+
+
+def white_k(p, dims, base):
+    cs = [lcell(float(math.floor(p[a])) if math.isfinite(p[a]) else p[a], base['offset'][a],
+                base['period'][a]) for a in range(dims)]
+    return hval(lhash(cs, base['key'], base['rounds']))
+
+
+def corner_cells(ax, bitsel):
+    return [ax[a][1] if (bitsel >> a) & 1 else ax[a][0] for a in range(len(ax))]
+
+
+def value_k(p, dims, base):
+    ax = axes(p, dims, base)
+    fd = [fade(a[2]) for a in ax]
+    vals = [hval(lhash(corner_cells(ax, i), base['key'], base['rounds']))
+            for i in range(1 << dims)]
+    # lerp along x first (pairs of corners differing in bit 0), then y, z, w
+    for a in range(dims):
+        vals = [lerp(vals[2 * j], vals[2 * j + 1], fd[a]) for j in range(len(vals) // 2)]
+    return vals[0]
+
+
+G2 = {0: (0.980785251, 0.195090324), 1: (0.831469595, 0.555570245)}
+SCALE = {2: f32(3.16049), 3: f32(2.49749), 4: f32(2.32165)}
+
+
+def grad_vec(h, dims):
+    if dims == 2:
+        a, b = (f32(v) for v in G2[(h >> 28) & 1])
+        gx, gy = (b, a) if (h >> 29) & 1 else (a, b)
+        return [-gx if h >> 31 else gx, -gy if (h >> 30) & 1 else gy]
+    return [-1.0 if (h >> (31 - a)) & 1 else 1.0 for a in range(dims)]
+
+
+def corner_term(h, d, dims, want_deriv=False):
+    d2 = 0.0
+    for a in range(dims):
+        d2 = f32(d2 + f32(d[a] * d[a])) if a else f32(d[0] * d[0])
+    q = f32(1.0 - d2)
+    q = q if q > 0.0 else 0.0
+    qq = f32(q * q)
+    q4 = f32(qq * qq)
+    g = grad_vec(h, dims)
+    if dims == 2:
+        dot = f32(f32(g[0] * d[0]) + f32(g[1] * d[1]))
+    else:
+        dot = d[0] * g[0]
+        for a in range(1, dims):
+            dot = f32(dot + d[a] * g[a])
+    if not want_deriv:
+        return f32(q4 * dot)
+    q3 = f32(qq * q)
+    kk = f32(f32(8.0 * q3) * dot)
+    return f32(q4 * dot), [f32(f32(q4 * g[a]) - f32(kk * d[a])) for a in range(dims)]
+
+
+def tree_sum(v):
+    """((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)) ...: pairs, then pairs of pairs."""
+    while len(v) > 1:
+        v = [f32(v[2 * j] + v[2 * j + 1]) for j in range(len(v) // 2)]
+    return v[0]
+
+
+def gradient_k(p, dims, base, deriv=False):
+    ax = axes(p, dims, base)
+    terms, dterms = [], []
+    for i in range(1 << dims):
+        d = [f32(ax[a][2] - 1.0) if (i >> a) & 1 else ax[a][2] for a in range(dims)]
+        h = lhash(corner_cells(ax, i), base['key'], base['rounds'])
+        t = corner_term(h, d, dims, deriv)
+        if deriv:
+            terms.append(t[0])
+            dterms.append(t[1])
+        else:
+            terms.append(t)
+    v = f32(tree_sum(terms) * SCALE[dims])
+    if not deriv:
+        return v
+    ds = [f32(tree_sum([dt[a] for dt in dterms]) * SCALE[dims]) for a in range(dims)]
+    return v, ds
+
+
+def base_k(kind, p, dims, base):
+    return {'white': white_k, 'value': value_k, 'gradient': gradient_k}[kind](p, dims, base)
+
+
+def pingpong(t):
+    t = f32(t - f32(math.floor(f32(t * 0.5)) * 2.0))
+    return t if t < 1.0 else f32(2.0 - t)
+
+
+def frac_term(ftype, n):
+    a = abs(n)
+    if ftype == 'ridged':
+        return f32(1.0 - f32(2.0 * a)), f32(1.0 - a)
+    if ftype == 'billow':
+        return f32(f32(2.0 * a) - 1.0), a
+    if ftype == 'pingpong':
+        raise AssertionError('handled by the caller')
+    return n, f32(f32(n + 1.0) * 0.5)
+
+
+def int_mul(v):
+    return int(v) if 1.0 <= v <= 65536.0 and v == math.floor(v) else 1
+
+
+def fractal(kind, ftype, p, dims, base, fr):
+    if ftype == 'none':
+        return base_k(kind, p, dims, base)
+    total, amp = 0.0, 1.0
+    for _ in range(fr['octaves']):
+        total = f32(total + amp)
+        amp = f32(amp * fr['gain'])
+    norm = f32(1.0 / total)
+    s, amp, freq, mul = 0.0, 1.0, 1.0, 1
+    m = int_mul(fr['lac'])
+    k = base['key']
+    for o in range(fr['octaves']):
+        bo = {'key': (k[0], k[1], k[2], (k[3] + o * DELTA) & M), 'rounds': base['rounds'],
+              'period': [(c * mul) & M for c in base['period']],
+              'offset': [(c * mul) & M for c in base['offset']]}
+        n = base_k(kind, [f32(c * freq) for c in p], dims, bo)
+        if ftype == 'pingpong':
+            pp = pingpong(f32(f32(n + 1.0) * fr['pp']))
+            t, wt = f32(f32(pp - 0.5) * 2.0), pp
+        else:
+            t, wt = frac_term(ftype, n)
+        s = f32(s + f32(amp * t))
+        amp = f32(f32(amp * f32(1.0 + f32(fr['weighted'] * f32(wt - 1.0)))) * fr['gain'])
+        freq = f32(freq * fr['lac'])
+        mul = (mul * m) & M
+    r = f32(s * norm)
+    return min(1.0, max(-1.0, r))
+
+
+def noise_sample(kind, ftype, p, dims, base, fr, warp):
+    """What a fill puts at a sample with these parameters (value; warp as specified)."""
+    if warp['amp'] != 0.0:
+        disp = []
+        for a in range(dims):
+            wb = dict(base)
+            kk = base['key']
+            wb['key'] = (kk[0], (kk[1] + (a + 1) * 0x6A09E667) & M, kk[2], kk[3])
+            tiling = any(base['period'])
+            pm = int(warp['freq']) if tiling else 1
+            om = int_mul(warp['freq'])
+            wb['period'] = [(c * pm) & M for c in base['period']]
+            wb['offset'] = [(c * om) & M for c in base['offset']]
+            wfr = dict(fr, octaves=warp['octaves'], weighted=0.0)
+            v = fractal('gradient', 'fbm', [f32(c * warp['freq']) for c in p], dims, wb, wfr)
+            disp.append(f32(warp['amp'] * v))
+        p = [f32(p[a] + disp[a]) for a in range(dims)]
+    return fractal(kind, ftype, p, dims, base, fr)
+
+
+def deriv_sample(ftype, p, dims, base, fr, axis):
+    if ftype == 'none':
+        return gradient_k(p, dims, base, True)[1][axis]
+    total, amp = 0.0, 1.0
+    for _ in range(fr['octaves']):
+        total = f32(total + amp)
+        amp = f32(amp * fr['gain'])
+    norm = f32(1.0 / total)
+    ds, amp, freq, mul = 0.0, 1.0, 1.0, 1
+    m = int_mul(fr['lac'])
+    k = base['key']
+    for o in range(fr['octaves']):
+        bo = {'key': (k[0], k[1], k[2], (k[3] + o * DELTA) & M), 'rounds': base['rounds'],
+              'period': [(c * mul) & M for c in base['period']],
+              'offset': [(c * mul) & M for c in base['offset']]}
+        _, d = gradient_k([f32(c * freq) for c in p], dims, bo, True)
+        ds = f32(ds + f32(amp * f32(freq * d[axis])))
+        amp = f32(amp * fr['gain'])
+        freq = f32(freq * fr['lac'])
+        mul = (mul * m) & M
+    return f32(ds * norm)
+
+
+def white(x, y, z, dims, k, r, period):
+    return white_k([x, y, z][:dims], dims, plain_base(k, r, period))
+
+
+def plain_base(k, r, period):
+    return {'key': k, 'rounds': r, 'period': [period] * 4, 'offset': [0] * 4}
+
+
 def gradient2(x, y, k, r, period):
-    fx, fy = float(math.floor(x)), float(math.floor(y))
-    tx, ty = f32(x - fx), f32(y - fy)
-    x0 = wrap(cell(fx), period)
-    y0 = wrap(cell(fy), period)
-    x1, y1 = nxt(x0, period), nxt(y0, period)
-    u, v = fade(tx), fade(ty)
-    sx, sy = f32(tx - 1.0), f32(ty - 1.0)
-    n00 = dot2(hash2(x0, y0, k, r), tx, ty)
-    n10 = dot2(hash2(x1, y0, k, r), sx, ty)
-    n01 = dot2(hash2(x0, y1, k, r), tx, sy)
-    n11 = dot2(hash2(x1, y1, k, r), sx, sy)
-    return lerp(lerp(n00, n10, u), lerp(n01, n11, u), v)
+    return gradient_k([x, y], 2, plain_base(k, r, period))
 
 
 def gradient3(x, y, z, k, r, period):
-    f = [float(math.floor(c)) for c in (x, y, z)]
-    t = [f32(c - fc) for c, fc in zip((x, y, z), f)]
-    s = [f32(c - 1.0) for c in t]
-    lo = [wrap(cell(fc), period) for fc in f]
-    hi = [nxt(c, period) for c in lo]
-    fd = [fade(c) for c in t]
-
-    def corner(bx, by, bz):
-        h = hash3(hi[0] if bx else lo[0], hi[1] if by else lo[1], hi[2] if bz else lo[2], k, r)
-        return dot3(h, s[0] if bx else t[0], s[1] if by else t[1], s[2] if bz else t[2])
-
-    a = lerp(corner(0, 0, 0), corner(1, 0, 0), fd[0])
-    b = lerp(corner(0, 1, 0), corner(1, 1, 0), fd[0])
-    c = lerp(corner(0, 0, 1), corner(1, 0, 1), fd[0])
-    d = lerp(corner(0, 1, 1), corner(1, 1, 1), fd[0])
-    return f32(lerp(lerp(a, b, fd[1]), lerp(c, d, fd[1]), fd[2]) * f32(2.0 / 3.0))
+    return gradient_k([x, y, z], 3, plain_base(k, r, period))
 
 
 def fbm(x, y, z, dims, k, r, period, octaves, lac, gain):
-    total, amp = 0.0, 1.0
-    for _ in range(octaves):
-        total = f32(total + amp)
-        amp = f32(amp * gain)
-    norm = f32(1.0 / total)
-    acc, amp, freq, per = 0.0, 1.0, 1.0, period
-    for o in range(octaves):
-        ko = (k[0], k[1], k[2], (k[3] + o * DELTA) & M)
-        px, py, pz = f32(x * freq), f32(y * freq), f32(z * freq)
-        n = gradient3(px, py, pz, ko, r, per) if dims == 3 else gradient2(px, py, ko, r, per)
-        acc = f32(acc + f32(amp * n))
-        amp = f32(amp * gain)
-        freq = f32(freq * lac)
-        per = (per * int(lac)) & M if period else 0
-    return f32(acc * norm)
+    fr = {'octaves': octaves, 'lac': lac, 'gain': gain, 'weighted': 0.0, 'pp': 2.0}
+    return fractal('gradient', 'fbm', [x, y, z][:dims], dims, plain_base(k, r, period), fr)
+
+
+def noisex_lines(keys):
+    """Every kind, fractal, dims, per-axis period, cell offset, warp and derivative."""
+    out = []
+    pts = [(0.0, 0.0, 0.0, 0.0), (0.5, 0.25, 0.75, 0.125), (3.7, -2.2, 1.9, -0.6),
+           (-0.001, 123.456, -7.5, 2.25), (1000.3, 2000.7, 3.3, 4.4), (7.99, 7.01, 0.5, 0.5)]
+    pts = [[f32(c) for c in q] for q in pts]
+    cases = [
+        # (kind, fractal, dims, key, rounds, periods, offsets, octaves, lac, gain, weighted,
+        #  pingpong, warp (amp, freq, octaves), deriv)
+        ('value', 'none', 2, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('value', 'none', 3, 3, 3, (0, 0, 0, 0), (5, -7, 0, 0), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('value', 'none', 4, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('gradient', 'none', 4, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('gradient', 'none', 4, 2, 5, (3, 4, 5, 6), (1, 2, 3, 4), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('white', 'none', 4, 3, 6, (0, 0, 0, 0), (-9, 4, 1, 2), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('gradient', 'none', 2, 0, 4, (8, 4, 0, 0), (3, -5, 0, 0), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('gradient', 'none', 2, 3, 4, (0, 0, 0, 0), (4000000, -123456, 0, 0), 1, 2.0, 0.5, 0.0,
+         2.0, (0, 1, 1), 0),
+        ('gradient', 'fbm', 3, 0, 4, (8, 4, 2, 0), (1, 2, 1, 0), 4, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('gradient', 'ridged', 2, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 5, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('value', 'billow', 3, 3, 4, (0, 0, 0, 0), (0, 0, 0, 0), 4, 1.875, 0.625, 0.5, 2.0,
+         (0, 1, 1), 0),
+        ('gradient', 'pingpong', 2, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 3, 2.0, 0.5, 0.0, 2.0,
+         (0, 1, 1), 0),
+        ('value', 'pingpong', 2, 2, 4, (0, 0, 0, 0), (0, 0, 0, 0), 3, 2.5, 0.5, 0.7, 1.5,
+         (0, 1, 1), 0),
+        ('gradient', 'fbm', 2, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 6, 2.0, 0.5, 1.0, 2.0, (0, 1, 1), 0),
+        ('white', 'fbm', 2, 0, 6, (0, 0, 0, 0), (0, 0, 0, 0), 3, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 0),
+        ('gradient', 'none', 2, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 1, 2.0, 0.5, 0.0, 2.0,
+         (1.5, 0.5, 2), 0),
+        ('value', 'fbm', 3, 3, 4, (0, 0, 0, 0), (2, 3, 4, 0), 3, 2.0, 0.5, 0.0, 2.0, (0.75, 2.0, 1), 0),
+        ('gradient', 'ridged', 2, 0, 4, (8, 8, 0, 0), (0, 0, 0, 0), 2, 2.0, 0.5, 0.0, 2.0,
+         (2.0, 2.0, 1), 0),
+        ('gradient', 'none', 2, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 1),
+        ('gradient', 'none', 2, 0, 4, (0, 0, 0, 0), (0, 0, 0, 0), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 2),
+        ('gradient', 'none', 3, 3, 4, (0, 0, 0, 0), (0, 0, 0, 0), 1, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 3),
+        ('gradient', 'fbm', 3, 0, 4, (4, 4, 4, 0), (0, 0, 0, 0), 3, 2.0, 0.5, 0.0, 2.0, (0, 1, 1), 1),
+        ('gradient', 'fbm', 2, 2, 4, (0, 0, 0, 0), (7, 8, 0, 0), 4, 1.875, 0.5, 0.0, 2.0,
+         (0, 1, 1), 2),
+    ]
+    for (kind, ftype, dims, ki, r, pers, offs, octv, lac, gain, wgt, ppv, warp, deriv) in cases:
+        k = keys[ki]
+        lac, gain, wgt, ppv = f32(lac), f32(gain), f32(wgt), f32(ppv)
+        wamp, wfreq, woct = f32(warp[0]), f32(warp[1]), warp[2]
+        base = {'key': k, 'rounds': r, 'period': list(pers),
+                'offset': [(o % pp if pp else o & M) for o, pp in zip(offs, pers)]}
+        fr = {'octaves': octv, 'lac': lac, 'gain': gain, 'weighted': wgt, 'pp': ppv}
+        wp = {'amp': wamp, 'freq': wfreq, 'octaves': woct}
+        for q in pts:
+            p = q[:dims]
+            if deriv:
+                val = deriv_sample(ftype, p, dims, base, fr, deriv - 1)
+            else:
+                val = noise_sample(kind, ftype, p, dims, base, fr, wp)
+            q4 = list(q[:dims]) + [0.0] * (4 - dims)
+            out.append('noisex %s %s %d %d %08x %08x %08x %08x %d %d %d %d %d %d %d %d %d %08x '
+                       '%08x %08x %08x %08x %08x %d %d %08x %08x %08x %08x %08x' %
+                       ((kind, ftype, dims, r) + tuple(k) + tuple(pers) + tuple(offs) +
+                        (octv, bits(lac), bits(gain), bits(wgt), bits(ppv), bits(wamp),
+                         bits(wfreq), woct, deriv) + tuple(bits(c) for c in q4) + (bits(val),)))
+    return out
 
 
 # The column legend printed at the top of vectors.txt, so that the table can be read (and
@@ -187,6 +420,11 @@ LEGEND = [
     'noise KIND DIMS ROUNDS K0 K1 K2 K3 PERIOD OCTAVES LACUNARITY GAIN X Y Z VALUE',
     '    KIND white, gradient or fbm; DIMS 2 or 3; the other fields are tn_noise_params (PERIOD',
     '    0: no tiling); tn_KIND2(p, X, Y) (Z unused) or tn_KIND3(p, X, Y, Z) = VALUE',
+    'noisex KIND FRACTAL DIMS ROUNDS K0 K1 K2 K3 P0 P1 P2 P3 C0 C1 C2 C3 OCTAVES LACUNARITY GAIN',
+    '       WEIGHTED PINGPONG WARP_AMP WARP_FREQ WARP_OCTAVES DERIVATIVE X Y Z W VALUE',
+    '    KIND white, value or gradient; FRACTAL none, fbm, ridged, billow or pingpong; P0..P3 the',
+    '    per-axis periods, C0..C3 the grid cell offsets (signed decimal), DERIVATIVE 0 (value),',
+    '    1..3 (d/dx, d/dy, d/dz): tn_noise_point(p, KIND, DIMS, (X, Y, Z, W), (C0..C3)) = VALUE',
     'normal_f32 ROUNDS K0 K1 K2 K3 COUNTER INDEX MEAN SD VALUE',
     'normal_f64 ROUNDS K0 K1 K2 K3 COUNTER INDEX MEAN SD VALUE',
     'exponential_f32 ROUNDS K0 K1 K2 K3 COUNTER INDEX LAMBDA VALUE',
@@ -505,6 +743,7 @@ def main():
                     out.append('noise %s %d %d %08x %08x %08x %08x %d %d %08x %08x %08x %08x '
                                '%08x %08x' % ((kind, dims, r) + k + (period, octaves, bits(lac),
                                               bits(gain), bits(x), bits(y), bits(z), bits(val))))
+    out.extend(noisex_lines(keys))
     out.extend(distribution_lines(keys))
     print('# teanoise known-answer vectors, from tests/kat/gen_vectors.py (independent reference)')
     print('\n'.join('# ' + line for line in LEGEND))
