@@ -230,43 +230,82 @@ static int table_paper(bench_ctx *b)
     return CLI_OK;
 }
 
-/* Noise samples per second over a whole image, 2D and 3D, 1 and 6 octaves. */
+/* Samples per second of one noise image configuration (median of reps), or < 0 on failure. */
+static double noise_rate(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
+                         float *img, unsigned threads, int reps, tn_status *st)
+{
+    double t[8];
+    int i;
+    for (i = 0; i < reps; i++) {
+        double t0 = bench_now();
+        *st = tn_noise_fill(p, kind, g, img, threads);
+        t[i] = bench_now() - t0;
+        if (*st != TN_OK)
+            return -1.0;
+    }
+    return (double)g->width * g->height / bench_median(t, reps) / 1e6;
+}
+
+/* Noise samples per second over a whole image: gradient (2D/3D, 1 and 6 octaves of fBm) and
+ * value noise (2D/3D, 1 octave), by the vector variant in use and, in the same run, by the
+ * scalar reference (the point functions, sample by sample) on a smaller image. */
 static int table_noise(bench_ctx *b)
 {
-    uint32_t side = b->quick ? 1024 : 2048;
-    size_t n = (size_t)side * side;
+    static const struct {
+        tn_noise_kind kind;
+        int dims, oct;
+        const char *label, *name;
+    } rows[] = {
+        {TN_NOISE_GRADIENT, 2, 1, "2D gradient, 1 octave", "gradient2d_1oct"},
+        {TN_NOISE_FBM, 2, 6, "2D gradient, 6 octaves", "gradient2d_6oct"},
+        {TN_NOISE_GRADIENT, 3, 1, "3D gradient, 1 octave", "gradient3d_1oct"},
+        {TN_NOISE_FBM, 3, 6, "3D gradient, 6 octaves", "gradient3d_6oct"},
+        {TN_NOISE_VALUE, 2, 1, "2D value, 1 octave", "value2d_1oct"},
+        {TN_NOISE_VALUE, 3, 1, "3D value, 1 octave", "value3d_1oct"},
+        {TN_NOISE_GRADIENT, 4, 1, "4D gradient, 1 octave", "gradient4d_1oct"},
+    };
+    uint32_t side = b->quick ? 1024 : 2048, sside = b->quick ? 256 : 512;
+    size_t n = (size_t)side * side, r;
     float *img = malloc(n * sizeof *img);
-    int dims, oct, reps = b->quick ? 3 : 5;
+    int reps = b->quick ? 3 : 5;
+    const char *isa = tn_isa_name();
     tn_noise_params p;
+    tn_status st;
     if (!img)
         return cli_fail("bench: out of memory");
     tn_noise_params_default(&p);
-    printf("\nNoise images, %ux%u, 4 rounds, scale 1/37, %u threads (M samples/s, median of %d)\n",
-           side, side, b->threads, reps);
-    for (dims = 2; dims <= 3; dims++)
-        for (oct = 1; oct <= 6; oct += 5) {
-            tn_grid g = tn_grid_make(side, side, 1.0f / 37);
-            double t[8], rate;
-            int i;
-            char name[48];
-            g.dims = dims;
-            g.z = 0.3f;
-            p.octaves = (unsigned)oct;
-            for (i = 0; i < reps; i++) {
-                double t0 = bench_now();
-                tn_status st = tn_noise_fill(&p, oct == 1 ? TN_NOISE_GRADIENT : TN_NOISE_FBM, &g,
-                                             img, b->threads);
-                t[i] = bench_now() - t0;
-                if (st != TN_OK) {
-                    free(img);
-                    return cli_status(st, "bench: noise");
-                }
-            }
-            rate = (double)n / bench_median(t, reps) / 1e6;
-            printf("  %dD gradient, %d octave%s %10.1f\n", dims, oct, oct > 1 ? "s:" : ": ", rate);
-            snprintf(name, sizeof name, "gradient%dd_%doct", dims, oct);
-            bench_row(b, "noise", name, "cpu", rate, "Msamples/s", 0, "");
+    printf("\nNoise images, %ux%u (scalar: %ux%u), 4 rounds, scale 1/37, %u threads "
+           "(M samples/s, median of %d)\n",
+           side, side, sside, sside, b->threads, reps);
+    printf("  %-24s %10s %10s %8s\n", "", isa, "scalar", "ratio");
+    for (r = 0; r < sizeof rows / sizeof rows[0]; r++) {
+        tn_grid g = tn_grid_make(side, side, 1.0f / 37), gs = tn_grid_make(sside, sside, 1.0f / 37);
+        double rate, srate;
+        char name[64];
+        g.dims = gs.dims = rows[r].dims;
+        g.z = gs.z = 0.3f;
+        g.w = gs.w = 0.6f;
+        p.octaves = (unsigned)rows[r].oct;
+        /* 4D has no vector kernel: the same image size as the scalar row */
+        rate = noise_rate(&p, rows[r].kind, rows[r].dims == 4 ? &gs : &g, img, b->threads, reps,
+                          &st);
+        if (rate >= 0.0 && tn_isa_select("scalar") == TN_OK) {
+            srate = noise_rate(&p, rows[r].kind, &gs, img, b->threads, reps, &st);
+            if (tn_isa_select(NULL) != TN_OK)
+                st = TN_ERR_UNSUPPORTED;
+        } else {
+            srate = -1.0;
         }
+        if (rate < 0.0 || srate < 0.0) {
+            free(img);
+            return cli_status(st, "bench: noise");
+        }
+        printf("  %-24s %10.1f %10.1f %7.1fx\n", rows[r].label, rate, srate, rate / srate);
+        bench_row(b, "noise", rows[r].name, "cpu", rate, "Msamples/s", rate / srate,
+                  "scalar point functions");
+        snprintf(name, sizeof name, "%s_scalar", rows[r].name);
+        bench_row(b, "noise", name, "cpu", srate, "Msamples/s", 0, "");
+    }
     free(img);
     return CLI_OK;
 }
@@ -342,7 +381,7 @@ static const struct {
 } tables[] = {
     {"sweep", "stream fill for rounds 1..32 against memset and a plain C loop", table_sweep},
     {"paper", "the paper's Table 2: 2048 x 1 MB calls, fixed against derived key", table_paper},
-    {"noise", "2D/3D gradient noise, 1 and 6 octaves, samples per second", table_noise},
+    {"noise", "gradient (2D/3D/4D, 1 and 6 octaves) and value noise, against the scalar point functions", table_noise},
     {"raw", "teagen raw > /dev/null against the core fill", table_raw},
     {"opencl", "per OpenCL device: Table 2, the rounds sweep against a store kernel, noise",
      bench_opencl},

@@ -252,7 +252,8 @@ TN_CORE float tn_core_gradient2_mix(tn_u32 h00, tn_u32 h10, tn_u32 h01, tn_u32 h
 
 /* Classic 2D gradient noise in the style of Perlin's improved noise, in [-1, 1]; 0 on lattice
  * points. */
-TN_CORE float tn_core_gradient2_classic(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
+TN_CORE float tn_core_gradient2_classic(float x, float y, tn_core_key k, tn_u32 rounds,
+                                        tn_u32 period)
 {
     float fx = tn_core_floorf(x), fy = tn_core_floorf(y);
     float tx = tn_core_frac(x, fx), ty = tn_core_frac(y, fy);
@@ -344,8 +345,9 @@ TN_CORE float tn_core_fbm_eval(float x, float y, float z, tn_u32 dims, tn_core_k
     tn_u32 o;
     for (o = 0u; o < f.octaves; o++) {
         tn_core_key ko = tn_core_octave_key(k, o);
-        float n = (dims == 3u) ? tn_core_gradient3_classic(x * freq, y * freq, z * freq, ko, rounds, period)
-                               : tn_core_gradient2_classic(x * freq, y * freq, ko, rounds, period);
+        float n = (dims == 3u)
+                      ? tn_core_gradient3_classic(x * freq, y * freq, z * freq, ko, rounds, period)
+                      : tn_core_gradient2_classic(x * freq, y * freq, ko, rounds, period);
         sum += amp * n;
         amp *= f.gain;
         freq *= f.lacunarity;
@@ -399,13 +401,17 @@ TN_CORE tn_core_base tn_core_base_make(tn_core_key k, tn_u32 rounds, tn_u32 peri
 /* The lattice cell of floor value fl on an axis with cell offset off and tiling period (0 =
  * none): cell(fl) + off, wrapping; when tiling, (cell(fl) mod period + off) mod period with
  * off < period. */
-TN_CORE tn_u32 tn_core_lcell(float fl, tn_u32 off, tn_u32 period)
+TN_CORE tn_u32 tn_core_lcell_of(tn_u32 c, tn_u32 off, tn_u32 period)
 {
-    tn_u32 c = tn_core_cell(fl);
     if (period == 0u)
         return c + off;
     c = tn_core_wrap(c, period) + off;
     return c >= period ? c - period : c;
+}
+
+TN_CORE tn_u32 tn_core_lcell(float fl, tn_u32 off, tn_u32 period)
+{
+    return tn_core_lcell_of(tn_core_cell(fl), off, period);
 }
 
 /* The lattice hash of every kind: the second word of TEA((x, y), key, rounds), with z added to

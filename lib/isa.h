@@ -21,13 +21,15 @@ typedef enum tn__isa {
 } tn__isa;
 
 /* What a noise row kernel reads: per sample i < n its slot (lattice column, counted from the
- * row data's first entry), its offset in the cell and its fade; per slot the lattice data of the
- * row(s). Slot arrays hold at least 2 * 16 entries past the last slot used. mono: the slots
- * never decrease or never increase along the row, so a block's first and last sample bound it. */
+ * row data's first entry), its offset in the cell, its fade and squares; per slot the lattice
+ * data of the row(s). Slot arrays hold at least 2 * 16 entries past the last slot used. mono:
+ * the slots never decrease or never increase along the row, so a block's first and last sample
+ * bound it. */
 typedef struct tn__row {
     size_t n;
     const int32_t *slot;
     const float *tx, *u;
+    const float *tx2, *sx2; /* tx * tx and (tx - 1) * (tx - 1) */
     int mono;
 } tn__row;
 
@@ -47,25 +49,35 @@ typedef struct tn__kern {
      * aligned). */
     void (*stream_steps)(uint32_t *out, uint32_t lo, uint32_t hi, size_t steps, tn_core_key k,
                          unsigned rounds, int nt);
-    /* out[q] = tn_core_hash2(cellx[q], y, k, rounds) for q < n. */
+    /* ---- noise (lib/kern/noise_k.c; driven by lib/noise_fill_<kind>.c) ---- */
+    /* out[q] = the lattice hash tn_core_lmix(tn_core_tea(cellx[q], y, k, rounds).y) for q < n
+     * (z and w already folded into k, as tn_core_lhash does). */
     void (*hash_row)(tn_u32 *out, const tn_u32 *cellx, int n, tn_u32 y, tn_core_key k,
                      tn_u32 rounds);
-    /* gx[q], gy[q] = tn_core_grad2_x/y(h[q]) for q < n. */
-    void (*decode_row2)(float *gx, float *gy, const tn_u32 *h, int n);
-    /* Per sample the corner terms of tn_core_gradient2_mix that do not depend on the pixel row:
-     * c[0..3] = gx * (tx or tx - 1) of corners 00 10 01 11, c[4..7] their y gradients; from the
-     * gradient rows g[0] = gx0, g[1] = gy0 (lower lattice row), g[2] = gx1, g[3] = gy1. */
-    void (*coeffs2)(const tn__row *r, const float *const g[4], float *const c[8]);
-    /* A row of 2D gradient noise from those terms at row offset ty (fade v). */
-    void (*mix2c)(const tn__row *r, float *out, const float *const c[8], float ty, float v,
-                  float amp, int mode);
-    /* The same straight from the gradient rows. */
-    void (*mix2)(const tn__row *r, float *out, const float *const g[4], float ty, float v,
-                 float amp, int mode);
-    /* A row of 3D gradient noise from the hash rows h[0] (y0, z0), h[1] (y1, z0), h[2] (y0, z1),
-     * h[3] (y1, z1). */
-    void (*mix3)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty, float tz,
-                 float v, float w, float amp, int mode);
+    /* gx[q], gy[q] = tn_core_igrad2_x/y(h[q]); v[q] = tn_core_hash_value(h[q]). */
+    void (*grad2_decode)(float *gx, float *gy, const tn_u32 *h, int n);
+    void (*value_decode)(float *v, const tn_u32 *h, int n);
+    /* Per sample the terms of 2D gradient noise that do not depend on the pixel row: c[0..3] =
+     * gx * (tx or tx - 1) of corners 00 10 01 11, c[4..7] their y gradients, from the gradient
+     * rows g[0] = gx0, g[1] = gy0 (lower lattice row), g[2] = gx1, g[3] = gy1. */
+    void (*grad2_cols)(const tn__row *r, const float *const g[4], float *const c[8]);
+    /* A row of 2D gradient noise (tn_core_gradient2_sum) at row offset ty from those terms,
+     * or straight from the gradient rows. */
+    void (*grad2_rowc)(const tn__row *r, float *out, const float *const c[8], float ty,
+                       float amp, int mode);
+    void (*grad2_row)(const tn__row *r, float *out, const float *const g[4], float ty,
+                      float amp, int mode);
+    /* A row of 3D gradient noise (tn_core_gradient3_sum) from the hash rows h[0] (y0, z0),
+     * h[1] (y1, z0), h[2] (y0, z1), h[3] (y1, z1). */
+    void (*grad3_row)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty,
+                      float tz, float amp, int mode);
+    /* a[i] = lerp(v[slot], v[slot + 1], u[i]) of one value row. */
+    void (*value_cols)(const tn__row *r, const float *v, float *a);
+    /* Value noise from x-lerped rows: lerp(a0, a1, fy), or with a[2] non-NULL (3D)
+     * lerp(lerp(a0, a1, fy), lerp(a2, a3, fy), fz). */
+    void (*value_rowc)(size_t n, float *out, const float *const a[4], float fy, float fz,
+                       float amp, int mode);
+    /* simplex, cellular: their kernels follow */
 
     /* ---- distributions (lib/kern/dist_k.c) ---- */
     /* nunits whole units of d (dist_internal.h) from block b on (modulo 2^64), their values

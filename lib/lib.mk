@@ -1,6 +1,6 @@
 # lib/lib.mk - the core library sources (always built).
 LIB_SRCS += lib/status.c lib/isa.c lib/threads.c lib/progress.c lib/tea.c lib/key_text.c lib/stream.c lib/noise.c \
-            lib/noise_fill.c lib/noise_fill_gradient.c lib/noise_fill_value.c lib/io_file.c lib/io_png.c lib/io_exr.c lib/io_simple.c
+            lib/noise_fill.c lib/noise_fill_cols.c lib/noise_fill_gradient.c lib/noise_fill_value.c lib/io_file.c lib/io_png.c lib/io_exr.c lib/io_simple.c
 
 EXTRA_CFLAGS_lib_io_exr := $(EXR_CFLAGS)
 

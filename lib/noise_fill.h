@@ -38,6 +38,32 @@ typedef struct tn__tile {
 typedef int (*tn__octave_fn)(const tn__tile *t, tn_core_base b, float freq, float amp,
                              int mode);
 
+/* ---- lattice columns, shared by the lattice kinds' kernels (lib/noise_fill_cols.c) ---- */
+
+/* Lattice columns a tile may span before it is cheaper to evaluate samples one by one. */
+#define TN__MAX_SPAN (4 * TN__TILE_W + 8)
+/* Row arrays have this many spare entries, so a kernel may load two vectors of 16 lanes from
+ * any slot of the span (what it loads past the span it never uses). */
+#define TN__PAD 32
+#define TN__SPAN_CAP (TN__MAX_SPAN + 1 + TN__PAD)
+
+/* The column data of one octave: per sample its offset, fade, squares and slot; per slot the
+ * lattice column (cell offset and wrap applied). */
+typedef struct tn__cols {
+    float tx[TN__TILE_W], u[TN__TILE_W], tx2[TN__TILE_W], sx2[TN__TILE_W];
+    int32_t slot[TN__TILE_W];
+    tn_u32 cellx[TN__SPAN_CAP];
+} tn__cols;
+
+/* Set up the columns of the tile's samples at x * freq on an axis with cell offset `off` and
+ * tiling `period`, and the row descriptor that points at them. Returns the number of slots
+ * (distinct lattice columns + 1 for the right neighbours), or 0 if the tile must use points. */
+int tn__lattice_cols(tn__cols *c, tn__row *row, const tn__tile *t, float freq, tn_u32 off,
+                     tn_u32 period);
+
+/* Row j's lattice axis at y * freq: cells y0, y1 and offset ty. */
+tn_core_axis tn__lattice_row(const tn__tile *t, size_t j, float freq, tn_u32 off, tn_u32 period);
+
 /* The kinds' kernels (lib/noise_fill_<kind>.c). */
 int tn__octave_gradient(const tn__tile *t, tn_core_base b, float freq, float amp, int mode);
 int tn__octave_value(const tn__tile *t, tn_core_base b, float freq, float amp, int mode);

@@ -22,6 +22,14 @@ static uint32_t to_bits(float f)
 
 static float point(const tn_noise_params *p, tn_noise_kind k, int dims, float x, float y, float z)
 {
+    if (k == TN_NOISE_VALUE) {
+        float xs[4];
+        xs[0] = x;
+        xs[1] = y;
+        xs[2] = z;
+        xs[3] = 0.0f;
+        return tn_noise_point(p, k, dims, xs, NULL);
+    }
     if (k == TN_NOISE_WHITE)
         return dims == 3 ? tn_white3(p, x, y, z) : tn_white2(p, x, y);
     if (k == TN_NOISE_GRADIENT)
@@ -86,23 +94,52 @@ typedef struct grid_case {
     int dims;
     float z;
     uint32_t period;
+    float w4;              /* dims 4 */
+    int64_t cx, cy, cz;    /* grid cell offsets */
+    uint32_t px, py, pz;   /* per-axis periods */
 } grid_case;
 
 static const grid_case cases[] = {
-    {257, 67, 0.0f, 0.0f, 1.0f / 32, 1.0f / 32, 2, 0.0f, 0},
-    {1100, 40, -3.3f, 7.1f, 0.013f, 0.021f, 2, 0.0f, 0},
-    {300, 70, 5.0f, -2.0f, -0.07f, 0.05f, 2, 0.0f, 0},
-    {64, 64, 0.0f, 0.0f, 0.25f, 0.25f, 2, 0.0f, 4},
-    {129, 33, -10.0f, -10.0f, 1.7f, 2.3f, 2, 0.0f, 0},
-    {200, 50, 0.1f, 0.2f, 0.04f, 0.03f, 3, 2.6f, 0},
-    {96, 40, 0.0f, 0.0f, 1.0f / 16, 1.0f / 16, 3, -1.25f, 3},
-    {80, 20, 0.0f, 0.0f, 600.0f, 0.5f, 2, 0.0f, 0}, /* sparse: point fallback */
-    {40, 12, 3.0e9f, -3.0e9f, 1000.0f, 7.0f, 2, 0.0f, 0}, /* beyond 2^31 cells */
-    {7, 5, INFINITY, 0.5f, 1.0f, 0.25f, 2, 0.0f, 0},     /* non-finite coordinates */
-    {7, 5, 0.5f, NAN, 0.25f, 1.0f, 3, NAN, 5},
-    {9, 4, -1.0f, 0.0f, INFINITY, 0.3f, 3, INFINITY, 0},
-    {70, 30, 2.5f, 1.0f, 0.031f, -0.07f, 3, 0.77f, 0}, /* 3D, negative dy */
+    {257, 67, 0.0f, 0.0f, 1.0f / 32, 1.0f / 32, 2, 0.0f, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    {1100, 40, -3.3f, 7.1f, 0.013f, 0.021f, 2, 0.0f, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    {300, 70, 5.0f, -2.0f, -0.07f, 0.05f, 2, 0.0f, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    {64, 64, 0.0f, 0.0f, 0.25f, 0.25f, 2, 0.0f, 4, 0.0f, 0, 0, 0, 0, 0, 0},
+    {129, 33, -10.0f, -10.0f, 1.7f, 2.3f, 2, 0.0f, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    {200, 50, 0.1f, 0.2f, 0.04f, 0.03f, 3, 2.6f, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    {96, 40, 0.0f, 0.0f, 1.0f / 16, 1.0f / 16, 3, -1.25f, 3, 0.0f, 0, 0, 0, 0, 0, 0},
+    /* sparse: point fallback */
+    {80, 20, 0.0f, 0.0f, 600.0f, 0.5f, 2, 0.0f, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    /* beyond 2^31 cells */
+    {40, 12, 3.0e9f, -3.0e9f, 1000.0f, 7.0f, 2, 0.0f, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    /* non-finite coordinates */
+    {7, 5, INFINITY, 0.5f, 1.0f, 0.25f, 2, 0.0f, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    {7, 5, 0.5f, NAN, 0.25f, 1.0f, 3, NAN, 5, 0.0f, 0, 0, 0, 0, 0, 0},
+    {9, 4, -1.0f, 0.0f, INFINITY, 0.3f, 3, INFINITY, 0, 0.0f, 0, 0, 0, 0, 0, 0},
+    {70, 30, 2.5f, 1.0f, 0.031f, -0.07f, 3, 0.77f, 0, 0.0f, 0, 0, 0, 0, 0, 0}, /* 3D, negative dy */
+    {150, 40, 0.25f, 0.5f, 1.0f / 8, 1.0f / 8, 2, 0.0f, 0, 0.0f, 0, 0, 0, 8, 4, 0}, /* 8x4 */
+    {90, 35, 0.0f, 0.0f, 0.1f, 0.1f, 3, 0.4f, 0, 0.0f, 0, 0, 0, 4, 6, 2},           /* 4x6x2 */
+    {300, 40, 0.3f, 0.7f, 0.02f, 0.03f, 2, 0.0f, 0, 0.0f, 4000000, -77, 0, 0, 0, 0}, /* far */
+    {200, 20, 0.1f, 0.2f, 0.05f, 0.05f, 3, 0.6f, 0, 0.0f, -300000, 12, 5, 0, 0, 0},
+    {60, 20, 0.1f, 0.2f, 0.05f, 0.07f, 4, 0.6f, 0, 1.3f, 0, 0, 0, 0, 0, 0}, /* 4D: points */
+    /* offsets, tiling */
+    {60, 20, 0.0f, 0.0f, 0.125f, 0.125f, 2, 0.0f, 6, 0.0f, 13, 25, 0, 0, 0, 0},
 };
+
+/* The flavours every kind is filled with: fractal, weighted strength, ping-pong, warp. */
+typedef struct flavour {
+    tn_fractal fractal;
+    float weighted, pingpong, warp;
+} flavour;
+
+static const flavour flavours[] = {
+    {TN_FRACTAL_NONE, 0.0f, 2.0f, 0.0f},     {TN_FRACTAL_FBM, 0.0f, 2.0f, 0.0f},
+    {TN_FRACTAL_RIDGED, 0.5f, 2.0f, 0.0f},   {TN_FRACTAL_BILLOW, 0.0f, 2.0f, 0.0f},
+    {TN_FRACTAL_PINGPONG, 1.0f, 1.5f, 0.0f}, {TN_FRACTAL_FBM, 0.3f, 2.0f, 0.0f},
+    {TN_FRACTAL_NONE, 0.0f, 2.0f, 0.75f},
+};
+
+static const tn_noise_kind kinds[] = {TN_NOISE_WHITE, TN_NOISE_GRADIENT, TN_NOISE_FBM,
+                                      TN_NOISE_VALUE};
 
 /* Every variant this CPU runs equals the point functions (the scalar reference) bit for bit. */
 START_TEST(batch_equals_points)
@@ -113,13 +150,15 @@ START_TEST(batch_equals_points)
     tn_noise_params p;
     tn_grid g;
     float *out;
-    int kind;
-    size_t i, j;
+    size_t i, j, ki, fi;
     tn_noise_params_default(&p);
     p.period = c->period;
+    p.periods[0] = c->px;
+    p.periods[1] = c->py;
+    p.periods[2] = c->pz;
     p.octaves = 5;
     if (_i % 2) { /* odd cases: a lacunarity other than 2 (integer when tiling) */
-        p.lacunarity = c->period ? 3.0f : 1.93f;
+        p.lacunarity = (c->period || c->px) ? 3.0f : 1.93f;
         p.gain = 0.61f;
         p.octaves = 3;
     }
@@ -129,25 +168,50 @@ START_TEST(batch_equals_points)
     g.y0 = c->y0;
     g.dims = c->dims;
     g.z = c->z;
+    g.w = c->w4;
+    g.cell[0] = c->cx;
+    g.cell[1] = c->cy;
+    g.cell[2] = c->cz;
     out = malloc((size_t)c->w * c->h * sizeof *out);
     ck_assert_ptr_nonnull(out);
     for (v = 0; v < nv; v++) {
         ck_assert_int_eq(tn_isa_select(run[v]), TN_OK);
-        for (kind = 0; kind < 3; kind++) {
-            ck_assert_int_eq(tn_noise_fill(&p, (tn_noise_kind)kind, &g, out, 0), TN_OK);
-            for (j = 0; j < c->h; j++)
-                for (i = 0; i < c->w; i++) {
-                    float x = g.x0 + (float)i * g.dx, y = g.y0 + (float)j * g.dy;
-                    float want = point(&p, (tn_noise_kind)kind, c->dims, x, y, g.z);
-                    float got = out[j * c->w + i];
-                    ck_assert_msg(to_bits(got) == to_bits(want),
-                                  "%s: case %d kind %d at (%zu, %zu): %.9g != %.9g", run[v], _i,
-                                  kind, i, j, got, want);
-                    /* Every value is in range, whatever the coordinates (inf and NaN too). */
-                    ck_assert_msg(got >= -1.0f && got <= 1.0f, "case %d kind %d: %g", _i, kind,
-                                  got);
+        for (ki = 0; ki < sizeof kinds / sizeof kinds[0]; ki++)
+            for (fi = 0; fi < sizeof flavours / sizeof flavours[0]; fi++) {
+                tn_noise_kind kind = kinds[ki];
+                p.fractal = flavours[fi].fractal;
+                p.weighted = flavours[fi].weighted;
+                p.pingpong = flavours[fi].pingpong;
+                p.warp_amp = flavours[fi].warp;
+                p.warp_freq = (c->period || c->px) ? 2.0f : 0.7f;
+                /* Warp and white noise go sample by sample on every variant: once is enough. */
+                if ((p.warp_amp != 0.0f || kind == TN_NOISE_WHITE) && v > 0)
+                    continue;
+                ck_assert_int_eq(tn_noise_fill(&p, kind, &g, out, 0), TN_OK);
+                for (j = 0; j < c->h; j++)
+                    for (i = 0; i < c->w; i++) {
+                        float xs[4], want, got = out[j * c->w + i];
+                        xs[0] = g.x0 + (float)i * g.dx;
+                        xs[1] = g.y0 + (float)j * g.dy;
+                        xs[2] = g.z;
+                        xs[3] = g.w;
+                        want = tn_noise_point(&p, kind, c->dims, xs, g.cell);
+                        ck_assert_msg(to_bits(got) == to_bits(want),
+                                      "%s: case %d kind %d flavour %zu at (%zu, %zu): %.9g != "
+                                      "%.9g",
+                                      run[v], _i, (int)kind, fi, i, j, got, want);
+                        /* Every value is in range, whatever the coordinates (inf, NaN too). */
+                        ck_assert_msg(got >= -1.0f && got <= 1.0f, "case %d kind %d: %g", _i,
+                                      (int)kind, got);
+                    }
+                /* The old point functions are the same noise (no fractal, warp). */
+                if (fi == 0 && c->dims <= 3 && !c->cx && !c->cy && !c->cz && !c->px) {
+                    float x = g.x0 + 3.0f * g.dx, y = g.y0;
+                    float want = point(&p, kind, c->dims, x, y, g.z);
+                    if (c->w > 3)
+                        ck_assert_uint_eq(to_bits(out[3]), to_bits(want));
                 }
-        }
+            }
     }
     ck_assert_int_eq(tn_isa_select(NULL), TN_OK);
     if (_i == 0)
@@ -168,7 +232,8 @@ START_TEST(threads_do_not_matter)
     p.key = tn_device_key(3, 9);
     ck_assert_ptr_nonnull(a);
     ck_assert_ptr_nonnull(b);
-    for (kind = 0; kind < 3; kind++) {
+    for (kind = 0; kind < 4; kind++) {
+        p.fractal = kind == 3 ? TN_FRACTAL_RIDGED : TN_FRACTAL_NONE;
         ck_assert_int_eq(tn_noise_fill(&p, (tn_noise_kind)kind, &g, a, 1), TN_OK);
         for (t = 2; t <= 5; t++) {
             ck_assert_int_eq(tn_noise_fill(&p, (tn_noise_kind)kind, &g, b, t), TN_OK);

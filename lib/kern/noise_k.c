@@ -1,5 +1,6 @@
-/* noise_k.c - the noise fill's row kernels: lattice-row hashes, gradient decoding and the
- * per-sample interpolation of 2D and 3D gradient noise, TN_VL samples at a time.
+/* noise_k.c - the noise fill's row kernels: lattice-row hashes, gradient and value decoding,
+ * and the per-sample sums of 2D and 3D gradient noise and lerps of value noise, TN_VL samples
+ * at a time (lib/noise_fill_gradient.c and noise_fill_value.c drive them).
  *
  * Each lane does what teanoise_core.h does for one sample, operation for operation, so the rows are
  * bit-identical to the point functions; a row's last n % TN_VL samples call teanoise_core.h itself.
@@ -82,6 +83,14 @@ static inline void put1(float *o, float v, float amp, int mode)
         *o += amp * v;
 }
 
+/* tn_core_lmix on every lane. */
+static inline tn_vu lmixv(tn_vu h)
+{
+    h ^= h >> 16;
+    h *= 0x7FEB352Du;
+    return h ^ (h >> 15);
+}
+
 void TN_V(tn__hash_row)(tn_u32 *out, const tn_u32 *cellx, int n, tn_u32 y, tn_core_key k,
                         tn_u32 rounds)
 {
@@ -103,31 +112,55 @@ void TN_V(tn__hash_row)(tn_u32 *out, const tn_u32 *cellx, int n, tn_u32 y, tn_co
             TN_VHALF(b0, a0, k2, k3, sum);
             TN_VHALF(b1, a1, k2, k3, sum);
         }
-        tn_stu(out + q, b0);
-        tn_stu(out + q + TN_VL, b1);
+        tn_stu(out + q, lmixv(b0));
+        tn_stu(out + q + TN_VL, lmixv(b1));
     }
     for (; q < n; q++)
-        out[q] = tn_core_hash2(cellx[q], y, k, rounds);
+        out[q] = tn_core_lmix(tn_core_tea(cellx[q], y, k, rounds).y);
 }
 
-void TN_V(tn__decode_row2)(float *gx, float *gy, const tn_u32 *h, int n)
+/* The 2D gradients of tn_core_igrad2_x/y: the pair by bit 28, the swap by bit 29, the signs
+ * by bits 31 and 30 (xor into the sign bit, which is what negation does). */
+void TN_V(tn__grad2_decode)(float *gx, float *gy, const tn_u32 *h, int n)
 {
     int q = 0;
     for (; q + TN_VL <= n; q += TN_VL) {
-        tn_vi g = (tn_vi)(tn_ldu(h + q) >> 29);
-        tn_vf one = tn_splatf(1.0f), mone = tn_splatf(-1.0f), zero = tn_splatf(0.0f);
-        tn_vf sx = tn_self((g & 1) != 0, mone, one), sy2 = tn_self((g & 2) != 0, mone, one);
-        /* x: 0 for g >= 6, else by bit 0; y: 0 for g 4, 5; by bit 0 for g >= 6; else bit 1 */
-        tn_stf(gx + q, tn_self(g >= 6, zero, sx));
-        tn_stf(gy + q, tn_self((g == 4) | (g == 5), zero, tn_self(g >= 6, sx, sy2)));
+        tn_vu hv = tn_ldu(h + q);
+        tn_vi pair = (tn_vi)((hv << 3) >> 31) * -1, sw = (tn_vi)((hv << 2) >> 31) * -1;
+        tn_vf a = tn_self(pair, tn_splatf(0.831469595f), tn_splatf(0.980785251f));
+        tn_vf b = tn_self(pair, tn_splatf(0.555570245f), tn_splatf(0.195090324f));
+        tn_vf x = tn_self(sw, b, a), y = tn_self(sw, a, b);
+        tn_stf(gx + q, (tn_vf)((tn_vu)x ^ (hv & 0x80000000u)));
+        tn_stf(gy + q, (tn_vf)((tn_vu)y ^ ((hv << 1) & 0x80000000u)));
     }
     for (; q < n; q++) {
-        gx[q] = tn_core_grad2_x(h[q]);
-        gy[q] = tn_core_grad2_y(h[q]);
+        gx[q] = tn_core_igrad2_x(h[q]);
+        gy[q] = tn_core_igrad2_y(h[q]);
     }
 }
 
-void TN_V(tn__coeffs2)(const tn__row *r, const float *const g[4], float *const c[8])
+void TN_V(tn__value_decode)(float *v, const tn_u32 *h, int n)
+{
+    int q = 0;
+    for (; q + TN_VL <= n; q += TN_VL) {
+        tn_vi w = (tn_vi)(tn_ldu(h + q) >> 8);
+        tn_vf f = __builtin_convertvector(w, tn_vf);
+        tn_stf(v + q, f * 5.9604644775390625e-08f * 2.0f - 1.0f);
+    }
+    for (; q < n; q++)
+        v[q] = tn_core_hash_value(h[q]);
+}
+
+/* tn_core_falloff on every lane. */
+static inline tn_vf falloffv(tn_vf d2)
+{
+    tn_vf q = 1.0f - d2;
+    q = tn_self(q > 0.0f, q, tn_splatf(0.0f));
+    q = q * q;
+    return q * q;
+}
+
+void TN_V(tn__grad2_cols)(const tn__row *r, const float *const g[4], float *const c[8])
 {
     size_t i = 0;
     for (; i + TN_VL <= r->n; i += TN_VL) {
@@ -161,98 +194,155 @@ void TN_V(tn__coeffs2)(const tn__row *r, const float *const g[4], float *const c
     }
 }
 
-void TN_V(tn__mix2c)(const tn__row *r, float *out, const float *const c[8], float ty, float v,
-                     float amp, int mode)
+/* One corner: falloff(dx dx + dy dy) * (gx dx + gy dy), with gx dx (cx) and dx dx (x2) given. */
+static inline tn_vf term2v(tn_vf cx, tn_vf gy, tn_vf x2, tn_vf dy, tn_vf y2)
 {
-    const float sy = ty - 1.0f;
+    return falloffv(x2 + y2) * (cx + gy * dy);
+}
+
+static inline float term2(float cx, float gy, float x2, float dy, float y2)
+{
+    return tn_core_falloff(x2 + y2) * (cx + gy * dy);
+}
+
+void TN_V(tn__grad2_rowc)(const tn__row *r, float *out, const float *const c[8], float ty,
+                          float amp, int mode)
+{
+    const float sy = ty - 1.0f, y2 = ty * ty, s2 = sy * sy;
+    const tn_vf vty = tn_splatf(ty), vsy = tn_splatf(sy), vy2 = tn_splatf(y2), vs2 = tn_splatf(s2);
     size_t i = 0;
     for (; i + TN_VL <= r->n; i += TN_VL) {
-        tn_vf n00 = tn_ldf(c[0] + i) + tn_ldf(c[4] + i) * ty;
-        tn_vf n10 = tn_ldf(c[1] + i) + tn_ldf(c[5] + i) * ty;
-        tn_vf n01 = tn_ldf(c[2] + i) + tn_ldf(c[6] + i) * sy;
-        tn_vf n11 = tn_ldf(c[3] + i) + tn_ldf(c[7] + i) * sy;
-        tn_vf u = tn_ldf(r->u + i);
-        putv(out + i, lerpv(lerpv(n00, n10, u), lerpv(n01, n11, u), tn_splatf(v)), amp, mode);
+        tn_vf x2 = tn_ldf(r->tx2 + i), sx2 = tn_ldf(r->sx2 + i);
+        tn_vf a = term2v(tn_ldf(c[0] + i), tn_ldf(c[4] + i), x2, vty, vy2) +
+                  term2v(tn_ldf(c[1] + i), tn_ldf(c[5] + i), sx2, vty, vy2);
+        tn_vf b = term2v(tn_ldf(c[2] + i), tn_ldf(c[6] + i), x2, vsy, vs2) +
+                  term2v(tn_ldf(c[3] + i), tn_ldf(c[7] + i), sx2, vsy, vs2);
+        putv(out + i, (a + b) * TN_CORE_IGRAD2_SCALE, amp, mode);
     }
     for (; i < r->n; i++) {
-        float n00 = c[0][i] + c[4][i] * ty, n10 = c[1][i] + c[5][i] * ty;
-        float n01 = c[2][i] + c[6][i] * sy, n11 = c[3][i] + c[7][i] * sy;
-        float u = r->u[i];
-        put1(out + i, tn_core_lerp(tn_core_lerp(n00, n10, u), tn_core_lerp(n01, n11, u), v), amp,
-             mode);
+        float a = term2(c[0][i], c[4][i], r->tx2[i], ty, y2) +
+                  term2(c[1][i], c[5][i], r->sx2[i], ty, y2);
+        float b = term2(c[2][i], c[6][i], r->tx2[i], sy, s2) +
+                  term2(c[3][i], c[7][i], r->sx2[i], sy, s2);
+        put1(out + i, (a + b) * TN_CORE_IGRAD2_SCALE, amp, mode);
     }
 }
 
-void TN_V(tn__mix2)(const tn__row *r, float *out, const float *const g[4], float ty, float v,
-                    float amp, int mode)
+void TN_V(tn__grad2_row)(const tn__row *r, float *out, const float *const g[4], float ty,
+                         float amp, int mode)
 {
-    const float sy = ty - 1.0f;
+    const float sy = ty - 1.0f, y2 = ty * ty, s2 = sy * sy;
+    const tn_vf vty = tn_splatf(ty), vsy = tn_splatf(sy), vy2 = tn_splatf(y2), vs2 = tn_splatf(s2);
     size_t i = 0;
     for (; i + TN_VL <= r->n; i += TN_VL) {
         picks p = plan(r, i);
-        tn_vf tx = tn_ldf(r->tx + i), sx = tx - 1.0f, u = tn_ldf(r->u + i);
-        tn_vf gx00, gx10, gy00, gy10, gx01, gx11, gy01, gy11, n00, n10, n01, n11;
+        tn_vf tx = tn_ldf(r->tx + i), sx = tx - 1.0f;
+        tn_vf x2 = tn_ldf(r->tx2 + i), sx2 = tn_ldf(r->sx2 + i);
+        tn_vf gx00, gx10, gy00, gy10, gx01, gx11, gy01, gy11, a, b;
         fetchf(g[0], &p, &gx00, &gx10);
         fetchf(g[1], &p, &gy00, &gy10);
         fetchf(g[2], &p, &gx01, &gx11);
         fetchf(g[3], &p, &gy01, &gy11);
-        n00 = gx00 * tx + gy00 * ty;
-        n10 = gx10 * sx + gy10 * ty;
-        n01 = gx01 * tx + gy01 * sy;
-        n11 = gx11 * sx + gy11 * sy;
-        putv(out + i, lerpv(lerpv(n00, n10, u), lerpv(n01, n11, u), tn_splatf(v)), amp, mode);
+        a = term2v(gx00 * tx, gy00, x2, vty, vy2) + term2v(gx10 * sx, gy10, sx2, vty, vy2);
+        b = term2v(gx01 * tx, gy01, x2, vsy, vs2) + term2v(gx11 * sx, gy11, sx2, vsy, vs2);
+        putv(out + i, (a + b) * TN_CORE_IGRAD2_SCALE, amp, mode);
     }
     for (; i < r->n; i++) {
         int32_t q = r->slot[i];
-        float tx = r->tx[i], sx = tx - 1.0f, u = r->u[i];
-        float n00 = g[0][q] * tx + g[1][q] * ty;
-        float n10 = g[0][q + 1] * sx + g[1][q + 1] * ty;
-        float n01 = g[2][q] * tx + g[3][q] * sy;
-        float n11 = g[2][q + 1] * sx + g[3][q + 1] * sy;
-        put1(out + i, tn_core_lerp(tn_core_lerp(n00, n10, u), tn_core_lerp(n01, n11, u), v), amp,
-             mode);
+        float tx = r->tx[i], sx = tx - 1.0f;
+        float a = term2(g[0][q] * tx, g[1][q], r->tx2[i], ty, y2) +
+                  term2(g[0][q + 1] * sx, g[1][q + 1], r->sx2[i], ty, y2);
+        float b = term2(g[2][q] * tx, g[3][q], r->tx2[i], sy, s2) +
+                  term2(g[2][q + 1] * sx, g[3][q + 1], r->sx2[i], sy, s2);
+        put1(out + i, (a + b) * TN_CORE_IGRAD2_SCALE, amp, mode);
     }
 }
 
-/* tn_core_dot3 on every lane: the same selections and sign flips, then one add. */
-static inline tn_vf dot3v(tn_vu h, tn_vf dx, tn_vf dy, tn_vf dz)
+/* One 3D corner: falloff((dx dx + dy dy) + dz dz) * ((+-dx) + (+-dy) + (+-dz)), the signs
+ * from bits 31, 30, 29 of the hash. */
+static inline tn_vf term3v(tn_vu h, tn_vf dx, tn_vf x2, tn_vf dy, tn_vf y2, tn_vf dz, tn_vf z2)
 {
-    tn_vi g = (tn_vi)(h >> 28);
-    tn_vf u = tn_self(g < 8, dx, dy);
-    tn_vf v = tn_self(g < 4, dy, tn_self((g == 12) | (g == 14), dx, dz));
-    u = (tn_vf)((tn_vu)u ^ ((h << 3) & 0x80000000u));
-    v = (tn_vf)((tn_vu)v ^ ((h << 2) & 0x80000000u));
-    return u + v;
+    tn_vf g = (tn_vf)((tn_vu)dx ^ (h & 0x80000000u)) +
+              (tn_vf)((tn_vu)dy ^ ((h << 1) & 0x80000000u)) +
+              (tn_vf)((tn_vu)dz ^ ((h << 2) & 0x80000000u));
+    return falloffv((x2 + y2) + z2) * g;
 }
 
-void TN_V(tn__mix3)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty, float tz,
-                    float v, float w, float amp, int mode)
+void TN_V(tn__grad3_row)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty,
+                         float tz, float amp, int mode)
 {
-    const tn_vf vty = tn_splatf(ty), vsy = tn_splatf(ty - 1.0f);
-    const tn_vf vtz = tn_splatf(tz), vsz = tn_splatf(tz - 1.0f);
-    const tn_vf vv = tn_splatf(v), vw = tn_splatf(w);
+    const float sy = ty - 1.0f, sz = tz - 1.0f;
+    const tn_vf vty = tn_splatf(ty), vsy = tn_splatf(sy), vtz = tn_splatf(tz),
+                vsz = tn_splatf(sz);
+    const tn_vf y2 = tn_splatf(ty * ty), s2 = tn_splatf(sy * sy), z2 = tn_splatf(tz * tz),
+                w2 = tn_splatf(sz * sz);
     size_t i = 0;
     for (; i + TN_VL <= r->n; i += TN_VL) {
         picks p = plan(r, i);
-        tn_vf tx = tn_ldf(r->tx + i), sx = tx - 1.0f, u = tn_ldf(r->u + i);
+        tn_vf tx = tn_ldf(r->tx + i), sx = tx - 1.0f;
+        tn_vf x2 = tn_ldf(r->tx2 + i), sx2 = tn_ldf(r->sx2 + i);
         tn_vu h000, h100, h010, h110, h001, h101, h011, h111;
         tn_vf a, b, c, d;
         fetchu(h[0], &p, &h000, &h100);
         fetchu(h[1], &p, &h010, &h110);
         fetchu(h[2], &p, &h001, &h101);
         fetchu(h[3], &p, &h011, &h111);
-        a = lerpv(dot3v(h000, tx, vty, vtz), dot3v(h100, sx, vty, vtz), u);
-        b = lerpv(dot3v(h010, tx, vsy, vtz), dot3v(h110, sx, vsy, vtz), u);
-        c = lerpv(dot3v(h001, tx, vty, vsz), dot3v(h101, sx, vty, vsz), u);
-        d = lerpv(dot3v(h011, tx, vsy, vsz), dot3v(h111, sx, vsy, vsz), u);
-        putv(out + i, lerpv(lerpv(a, b, vv), lerpv(c, d, vv), vw) * TN_CORE_SCALE3, amp, mode);
+        a = term3v(h000, tx, x2, vty, y2, vtz, z2) + term3v(h100, sx, sx2, vty, y2, vtz, z2);
+        b = term3v(h010, tx, x2, vsy, s2, vtz, z2) + term3v(h110, sx, sx2, vsy, s2, vtz, z2);
+        c = term3v(h001, tx, x2, vty, y2, vsz, w2) + term3v(h101, sx, sx2, vty, y2, vsz, w2);
+        d = term3v(h011, tx, x2, vsy, s2, vsz, w2) + term3v(h111, sx, sx2, vsy, s2, vsz, w2);
+        putv(out + i, ((a + b) + (c + d)) * TN_CORE_IGRAD3_SCALE, amp, mode);
     }
     for (; i < r->n; i++) {
         int32_t q = r->slot[i];
-        put1(out + i,
-             tn_core_gradient3_mix(h[0][q], h[0][q + 1], h[1][q], h[1][q + 1], h[2][q],
-                                   h[2][q + 1], h[3][q], h[3][q + 1], r->tx[i], ty, tz, r->u[i],
-                                   v, w),
-             amp, mode);
+        tn_u32 hh[8];
+        hh[0] = h[0][q];
+        hh[1] = h[0][q + 1];
+        hh[2] = h[1][q];
+        hh[3] = h[1][q + 1];
+        hh[4] = h[2][q];
+        hh[5] = h[2][q + 1];
+        hh[6] = h[3][q];
+        hh[7] = h[3][q + 1];
+        put1(out + i, tn_core_gradient3_sum(hh, r->tx[i], ty, tz), amp, mode);
     }
+}
+
+/* a[i] = lerp(v[q], v[q + 1], u[i]): one value row lerped along x at every sample. */
+void TN_V(tn__value_cols)(const tn__row *r, const float *v, float *a)
+{
+    size_t i = 0;
+    for (; i + TN_VL <= r->n; i += TN_VL) {
+        picks p = plan(r, i);
+        tn_vf v0, v1;
+        fetchf(v, &p, &v0, &v1);
+        tn_stf(a + i, lerpv(v0, v1, tn_ldf(r->u + i)));
+    }
+    for (; i < r->n; i++)
+        a[i] = tn_core_lerp(v[r->slot[i]], v[r->slot[i] + 1], r->u[i]);
+}
+
+/* 2D: lerp(a, b, fy); 3D: lerp(lerp(a, b, fy), lerp(c, d, fy), fz) (c, d NULL in 2D). */
+void TN_V(tn__value_rowc)(size_t n, float *out, const float *const a[4], float fy, float fz,
+                          float amp, int mode)
+{
+    const tn_vf vy = tn_splatf(fy), vz = tn_splatf(fz);
+    size_t i = 0;
+    if (!a[2]) {
+        for (; i + TN_VL <= n; i += TN_VL)
+            putv(out + i, lerpv(tn_ldf(a[0] + i), tn_ldf(a[1] + i), vy), amp, mode);
+        for (; i < n; i++)
+            put1(out + i, tn_core_lerp(a[0][i], a[1][i], fy), amp, mode);
+        return;
+    }
+    for (; i + TN_VL <= n; i += TN_VL)
+        putv(out + i,
+             lerpv(lerpv(tn_ldf(a[0] + i), tn_ldf(a[1] + i), vy),
+                   lerpv(tn_ldf(a[2] + i), tn_ldf(a[3] + i), vy), vz),
+             amp, mode);
+    for (; i < n; i++)
+        put1(out + i,
+             tn_core_lerp(tn_core_lerp(a[0][i], a[1][i], fy), tn_core_lerp(a[2][i], a[3][i], fy),
+                          fz),
+             amp, mode);
 }
