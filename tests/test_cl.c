@@ -752,11 +752,37 @@ START_TEST(noise_matches_core)
     g.y0 = 5.1f;
     g.dy = 0.29f;
     g.z = 2.5f;
-    for (kind = 0; kind < 3; kind++)
-        for (dims = 2; dims <= 3; dims++) {
+    g.w = -1.25f;
+    if (_i == 1) { /* per-axis periods and cell offsets */
+        p.periods[0] = 4;
+        p.periods[2] = 2;
+        g.cell[0] = 3;
+        g.cell[1] = -11;
+    } else if (_i == 2) {
+        g.cell[0] = 4000000;
+        g.cell[2] = -5;
+    }
+    for (kind = 0; kind < 4 * 4; kind++)
+        for (dims = 2; dims <= 4; dims++) {
             unsigned dv;
+            /* kinds 0..3, each plain, ridged with weighted strength, ping-pong with warp, and
+             * (gradient) its derivative */
+            int flav = kind / 4;
+            p.fractal = flav == 1 ? TN_FRACTAL_RIDGED : flav == 2 ? TN_FRACTAL_PINGPONG
+                                                                  : TN_FRACTAL_NONE;
+            p.weighted = flav == 1 ? 0.6f : 0.0f;
+            p.warp_amp = flav == 2 ? 0.8f : 0.0f;
+            p.warp_freq = 2.0f;
+            p.warp_octaves = 2;
+            p.derivative = flav == 3 ? (unsigned)(dims == 3 ? 3 : 1) : 0u;
+            if (flav == 3 && ((kind % 4) != TN_NOISE_GRADIENT && (kind % 4) != TN_NOISE_FBM))
+                continue;
+            if (flav == 3 && dims == 4)
+                continue;
             g.dims = dims;
-            ck_assert_int_eq(tn_noise_fill(&p, (tn_noise_kind)kind, &g, want, 0), TN_OK);
+            if (kind % 4 == TN_NOISE_FBM && flav != 3)
+                p.fractal = flav == 1 ? TN_FRACTAL_BILLOW : TN_FRACTAL_NONE;
+            ck_assert_int_eq(tn_noise_fill(&p, (tn_noise_kind)(kind % 4), &g, want, 0), TN_OK);
             for (dv = 0; dv <= ndev; dv++) {
 #if TN_WITH_OPENCL
                 uint64_t before[16];
@@ -766,7 +792,7 @@ START_TEST(noise_matches_core)
 #endif
                 memset(got, 0xFF, n * sizeof *got);
                 ck_assert_int_eq(tn_cl_noise_fill(all_ctx, dv == ndev ? TN_CL_ALL : dv, &p,
-                                                  (tn_noise_kind)kind, &g, got),
+                                                  (tn_noise_kind)(kind % 4), &g, got),
                                  TN_OK);
                 ck_assert_msg(memcmp(got, want, n * sizeof *got) == 0,
                               "kind %d dims %d device %u differs", kind, dims, dv);
@@ -779,6 +805,12 @@ START_TEST(noise_matches_core)
             }
         }
     /* Bands of a few rows each, dealt to every device. */
+    p.fractal = TN_FRACTAL_NONE;
+    p.weighted = 0.0f;
+    p.warp_amp = 0.0f;
+    p.derivative = 0;
+    g.dims = 3;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_FBM, &g, want, 0), TN_OK);
     ck_assert_int_eq(tn_cl_set_chunk_bytes(all_ctx, 3 * g.width * sizeof(float)), TN_OK);
     ck_assert_int_eq(tn_cl_noise_fill(all_ctx, TN_CL_ALL, &p, TN_NOISE_FBM, &g, got), TN_OK);
     ck_assert_int_eq(tn_cl_set_chunk_bytes(all_ctx, (size_t)64 << 20), TN_OK);
@@ -806,8 +838,21 @@ START_TEST(frozen_noise_values)
         ck_assert_msg(bits == v.want, "%s line %d: %08x, want %08x", v.name, n, bits, v.want);
         n++;
     }
+    /* The extended lines: every kind, fractal, dims, period, cell offset, warp, derivative. */
+    rewind(f);
+    while (tn_test_kat_next(f, "noisex", rest, sizeof rest)) {
+        tn_test_noise_kat v;
+        float got;
+        uint32_t bits;
+        ck_assert_msg(tn_test_kat_noisex(rest, &v), "bad vector line: %s", rest);
+        ck_assert_int_eq(tn_cl_noise_fill(all_ctx, (unsigned)n % ndev, &v.p, v.kind, &v.g, &got),
+                         TN_OK);
+        memcpy(&bits, &got, 4);
+        ck_assert_msg(bits == v.want, "noisex %s: %08x, want %08x", rest, bits, v.want);
+        n++;
+    }
     fclose(f);
-    ck_assert_int_ge(n, 100);
+    ck_assert_int_ge(n, 300);
 }
 END_TEST
 
@@ -833,7 +878,8 @@ START_TEST(noise_arguments_match_core)
         {OUT_NULL, TN_NOISE_FBM, 2, 5, 3, 4, 4, 0, 2.0f, 0.5f, TN_ERR_INVALID_ARGUMENT},
         {OUT_NULL, TN_NOISE_FBM, 2, 0, 3, 4, 4, 0, 2.0f, 0.5f, TN_ERR_INVALID_ARGUMENT},
         {0, 7, 2, 5, 3, 4, 4, 0, 2.0f, 0.5f, TN_ERR_INVALID_ARGUMENT},
-        {0, TN_NOISE_FBM, 4, 5, 3, 4, 4, 0, 2.0f, 0.5f, TN_ERR_INVALID_ARGUMENT},
+        {0, TN_NOISE_FBM, 5, 5, 3, 4, 4, 0, 2.0f, 0.5f, TN_ERR_INVALID_ARGUMENT},
+        {0, TN_NOISE_SIMPLEX + 2, 2, 5, 3, 4, 4, 0, 2.0f, 0.5f, TN_ERR_INVALID_ARGUMENT},
         {0, TN_NOISE_FBM, 1, 0, 3, 4, 4, 0, 2.0f, 0.5f, TN_ERR_INVALID_ARGUMENT},
         {0, TN_NOISE_FBM, 2, (1u << 24) + 1, 1, 4, 4, 0, 2.0f, 0.5f, TN_ERR_OVERFLOW},
         {0, TN_NOISE_FBM, 2, 1, (1u << 24) + 1, 4, 4, 0, 2.0f, 0.5f, TN_ERR_OVERFLOW},
@@ -975,7 +1021,7 @@ START_TEST(bad_arguments)
     ck_assert_int_eq(tn_cl_noise_fill(all_ctx, 0, &np, TN_NOISE_FBM, &g, &fv),
                      TN_ERR_INVALID_ARGUMENT);
     tn_noise_params_default(&np);
-    g.dims = 4;
+    g.dims = 5;
     ck_assert_int_eq(tn_cl_noise_fill(all_ctx, 0, &np, TN_NOISE_FBM, &g, &fv),
                      TN_ERR_INVALID_ARGUMENT);
     g.dims = 2;
