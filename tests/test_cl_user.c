@@ -595,7 +595,7 @@ START_TEST(noise_bad_arguments)
         {G_NULL, TN_NOISE_FBM, 2, 5, 3, 4, 4, 0, 2.0f, TN_ERR_INVALID_ARGUMENT},
         {BUF_NULL, TN_NOISE_FBM, 2, 5, 3, 4, 4, 0, 2.0f, TN_ERR_INVALID_ARGUMENT},
         {0, 7, 2, 5, 3, 4, 4, 0, 2.0f, TN_ERR_INVALID_ARGUMENT},
-        {0, TN_NOISE_WHITE, 4, 5, 3, 4, 4, 0, 2.0f, TN_ERR_INVALID_ARGUMENT},
+        {0, TN_NOISE_WHITE, 5, 5, 3, 4, 4, 0, 2.0f, TN_ERR_INVALID_ARGUMENT},
         {0, TN_NOISE_FBM, 2, (1u << 24) + 1, 1, 4, 4, 0, 2.0f, TN_ERR_OVERFLOW},
         {BUF_NULL, TN_NOISE_FBM, 2, 5, 3, 0, 4, 0, 2.0f, TN_ERR_ROUNDS},
         {0, TN_NOISE_FBM, 2, 5, 3, 4, 33, 0, 2.0f, TN_ERR_INVALID_ARGUMENT},
@@ -765,19 +765,22 @@ static const char user_kernels[] =
     "    size_t i = get_global_id(0);\n"
     "    float x = pts[3 * i], y = pts[3 * i + 1], z = pts[3 * i + 2];\n"
     "    tn_core_key k = tn_core_key_make(key.s0, key.s1, key.s2, key.s3);\n"
-    "    tn_core_fbm f;\n"
+    "    tn_core_fractal f;\n"
+    "    tn_core_base b = tn_core_base_make(k, rounds, period);\n"
+    "    f.type = TN_CORE_FRACTAL_FBM;\n"
     "    f.octaves = octaves;\n"
     "    f.lacunarity = lacunarity;\n"
     "    f.gain = gain;\n"
+    "    f.weighted = 0.0f;\n"
+    "    f.pingpong = 2.0f;\n"
     "    f.norm = norm;\n"
-    "    f.period = period;\n"
-    "    f.period_mul = period ? (uint)lacunarity : 0u;\n"
+    "    f.mul = (lacunarity >= 1.0f && lacunarity == floor(lacunarity)) ? (uint)lacunarity : 1u;\n"
     "    out[7 * i] = tn_core_white2(x, y, k, rounds, period);\n"
     "    out[7 * i + 1] = tn_core_white3(x, y, z, k, rounds, period);\n"
     "    out[7 * i + 2] = tn_core_gradient2(x, y, k, rounds, period);\n"
     "    out[7 * i + 3] = tn_core_gradient3(x, y, z, k, rounds, period);\n"
-    "    out[7 * i + 4] = tn_core_fbm_eval(x, y, z, 2u, k, rounds, f);\n"
-    "    out[7 * i + 5] = tn_core_fbm_eval(x, y, z, 3u, k, rounds, f);\n"
+    "    out[7 * i + 4] = tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, 2u, x, y, z, 0.0f, b, f);\n"
+    "    out[7 * i + 5] = tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, 3u, x, y, z, 0.0f, b, f);\n"
     "    out[7 * i + 6] = tn_core_u32_to_f32(tn_core_hash2((uint)i, (uint)x, k, rounds));\n"
     "}\n";
 

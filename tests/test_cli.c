@@ -425,7 +425,9 @@ START_TEST(noise_npy_matches_library)
     tn_noise_params_default(&p);
     p.octaves = 3;
     p.rounds = 6;
-    g.x0 = 1.5f;
+    /* --x0 is a double origin: its integer part becomes the grid's cell offset. */
+    ck_assert_int_eq(tn_grid_origin(&g, 1.5, 0.0, 0.0, 0.0), TN_OK);
+    ck_assert(g.x0 == 0.5f && g.cell[0] == 1);
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_FBM, &g, want, 1), TN_OK);
     snprintf(path, sizeof path, "%s/n.npy", dir);
     snprintf(a, sizeof a, "noise fbm --size 96x40 --scale 0.05 --x0 1.5 --octaves 3 --rounds 6 "
