@@ -21,6 +21,18 @@ static uint32_t to_bits(float f)
     return b;
 }
 
+/* Simplex noise's derivatives through the library's derivative point function. */
+static tn_noise_deriv sderiv(const tn_noise_params *p, int dims, float x, float y, float z)
+{
+    float c[3];
+    tn_noise_deriv d;
+    c[0] = x;
+    c[1] = y;
+    c[2] = z;
+    ck_assert_int_eq(tn_noise_deriv_point(p, TN_NOISE_SIMPLEX, dims, c, &d), TN_OK);
+    return d;
+}
+
 static const char *const returns[] = {"f1", "f2", "f2-f1", "value"};
 static const char *const metrics[] = {"euclidean", "manhattan", "chebyshev"};
 
@@ -91,14 +103,13 @@ START_TEST(frozen_simplex_deriv)
         tn_noise_params p;
         unsigned dims;
         uint32_t x, y, z, want[4];
-        tn_deriv d;
+        tn_noise_deriv d;
         tn_noise_params_default(&p);
         ck_assert_int_eq(sscanf(rest, "%u %u %x %x %x %x %x %x %x %x %x %x %x", &dims,
                                 &p.rounds, &p.key.k[0], &p.key.k[1], &p.key.k[2], &p.key.k[3],
                                 &x, &y, &z, &want[0], &want[1], &want[2], &want[3]),
                          13);
-        d = dims == 2 ? tn_simplex2_deriv(&p, from_bits(x), from_bits(y))
-                      : tn_simplex3_deriv(&p, from_bits(x), from_bits(y), from_bits(z));
+        d = sderiv(&p, (int)dims, from_bits(x), from_bits(y), from_bits(z));
         ck_assert_msg(to_bits(d.v) == want[0] && to_bits(d.dx) == want[1] &&
                           to_bits(d.dy) == want[2] && to_bits(d.dz) == want[3],
                       "simplex_deriv %uD at (%g, %g, %g): (%.9g %.9g %.9g %.9g)", dims,
@@ -132,10 +143,9 @@ START_TEST(frozen_cellular)
         p.cell_return = (tn_cell_return)index_of(returns, 4, ret);
         p.distance = (tn_distance)index_of(metrics, 3, met);
         p.jitter = from_bits(jit);
-        /* One period for every axis until the per-axis periods arrive: only those lines. */
-        if (px != py || (dims == 3 && pz != px))
-            continue;
-        p.period = px;
+        p.periods[0] = px;
+        p.periods[1] = py;
+        p.periods[2] = pz;
         got = dims == 2 ? tn_cellular2(&p, from_bits(x), from_bits(y))
                         : tn_cellular3(&p, from_bits(x), from_bits(y), from_bits(z));
         ck_assert_msg(to_bits(got) == want, "cellular %uD %s %s j=%g P=%u at (%g, %g, %g): %.9g != %.9g",
@@ -218,7 +228,7 @@ START_TEST(simplex_derivatives)
         /* near the origin, where float steps of the skewed coordinates are fine enough for
          * differences over 2^-9 */
         float x = coord(&s, 4.0f), y = coord(&s, 4.0f), z = coord(&s, 4.0f);
-        tn_deriv d = dims == 2 ? tn_simplex2_deriv(&p, x, y) : tn_simplex3_deriv(&p, x, y, z);
+        tn_noise_deriv d = sderiv(&p, dims, x, y, z);
         float fd[3];
         int a;
         ck_assert_uint_eq(to_bits(d.v), to_bits(dims == 2 ? tn_simplex2(&p, x, y)
@@ -296,9 +306,24 @@ START_TEST(rejects)
     float out[16];
     tn_noise_params_default(&p);
     p.period = 8; /* simplex cannot tile */
-    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_ERR_UNSUPPORTED);
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_OK);
     p.period = 0;
+    p.periods[1] = 3;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_ERR_UNSUPPORTED);
+    p.periods[1] = 0;
+    g.cell[0] = 5; /* nor take a cell offset */
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_ERR_UNSUPPORTED);
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_OK);
+    g.cell[0] = 0;
+    g.dims = 4; /* cellular is 2D and 3D */
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_ERR_UNSUPPORTED);
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_OK);
+    g.dims = 2;
+    p.derivative = 1; /* cellular has no derivatives */
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_ERR_UNSUPPORTED);
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_OK);
+    p.derivative = 0;
     p.jitter = 1.5f;
     ck_assert_int_eq(tn_noise_params_check(&p), TN_ERR_INVALID_ARGUMENT);
     p.jitter = NAN;
@@ -339,11 +364,15 @@ static const grid_case cases[] = {
     {2100, 9, 0.0f, 0.0f, 1.0f / 37, 1.0f / 37, 3, 0.3f, 0},
 };
 
-static float point(const tn_noise_params *p, tn_noise_kind k, int dims, float x, float y, float z)
+/* The library's point function at a grid sample (every field of p and the grid honoured). */
+static float point(const tn_noise_params *p, tn_noise_kind k, const tn_grid *g, float x, float y)
 {
-    if (k == TN_NOISE_SIMPLEX)
-        return dims == 3 ? tn_simplex3(p, x, y, z) : tn_simplex2(p, x, y);
-    return dims == 3 ? tn_cellular3(p, x, y, z) : tn_cellular2(p, x, y);
+    float c[4];
+    c[0] = x;
+    c[1] = y;
+    c[2] = g->z;
+    c[3] = g->w;
+    return tn_noise_point(p, k, g->dims, c, g->cell);
 }
 
 /* Every variant this CPU runs equals the point functions bit for bit, for simplex and for
@@ -366,9 +395,19 @@ START_TEST(batch_equals_points)
     g.z = c->z;
     for (v = 0; v < nv; v++) {
         ck_assert_int_eq(tn_isa_select(run[v]), TN_OK);
-        for (mode = 0; mode < 13; mode++) {
-            tn_noise_kind kind = mode == 0 ? TN_NOISE_SIMPLEX : TN_NOISE_CELLULAR;
-            p.period = mode == 0 ? 0 : c->period;
+        for (mode = 0; mode < 16; mode++) {
+            tn_noise_kind kind = mode == 0 || mode >= 13 ? TN_NOISE_SIMPLEX : TN_NOISE_CELLULAR;
+            int simplex = kind == TN_NOISE_SIMPLEX;
+            p.period = simplex ? 0 : c->period;
+            p.periods[1] = simplex || !c->period ? 0 : c->period + 1; /* per axis */
+            /* fractals over the kinds: plain fBm (summed in place) and ridged (buffered) */
+            p.fractal = mode == 13 || mode == 5 ? TN_FRACTAL_FBM
+                                                : (mode == 14 || mode == 6 ? TN_FRACTAL_RIDGED
+                                                                          : TN_FRACTAL_NONE);
+            p.octaves = 3;
+            p.lacunarity = 2.0f;
+            g.cell[0] = simplex ? 0 : (mode % 3) * 1000;
+            g.cell[1] = simplex ? 0 : -(mode % 2) * 77;
             p.cell_return = (tn_cell_return)((mode + 3) % 4);
             p.distance = (tn_distance)((mode + 2) / 4 % 3);
             p.jitter = mode % 2 ? 1.0f : 0.6875f;
@@ -376,7 +415,7 @@ START_TEST(batch_equals_points)
             for (j = 0; j < c->h; j++)
                 for (i = 0; i < c->w; i++) {
                     float x = g.x0 + (float)i * g.dx, y = g.y0 + (float)j * g.dy;
-                    float want = point(&p, kind, c->dims, x, y, g.z);
+                    float want = point(&p, kind, &g, x, y);
                     float got = out[j * c->w + i];
                     ck_assert_msg(to_bits(got) == to_bits(want),
                                   "%s: case %d mode %d at (%zu, %zu): %.9g != %.9g", run[v], _i,

@@ -35,13 +35,17 @@ def tea(v, k, rounds):
 
 
 def hash_n(c, k, r):
-    """The lattice hash of 2, 3 or 4 cell indices: word 2 of the key takes z, word 0 takes w."""
+    """The lattice hash of 2, 3 or 4 cell indices: word 2 of the key takes z, word 0 takes w;
+    TEA's second word, then h ^= h >> 16, h *= 0x7FEB352D, h ^= h >> 15."""
     k = list(k)
     if len(c) > 2:
         k[2] = (k[2] + c[2]) & M
     if len(c) > 3:
         k[0] = (k[0] + c[3]) & M
-    return tea((c[0], c[1]), k, r)[1]
+    h = tea((c[0], c[1]), k, r)[1]
+    h ^= h >> 16
+    h = (h * 0x7FEB352D) & M
+    return h ^ (h >> 15)
 
 
 def cell(fl):
@@ -148,7 +152,7 @@ def simplex(p, k, r, deriv=False):
             a = f32(a - f32(da * da))
         a = a if a > 0.0 else 0.0
         h = hash_n([(cells[ax] + step[ax]) & M for ax in range(n)], k, r)
-        g = gradient_of(n, (h * 0x9E3779B1) & M)  # gradients read the mixed hash
+        g = gradient_of(n, h)
         gd = dot(g, d)
         b = f32(a * a)
         b2 = f32(b * b)
