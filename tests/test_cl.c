@@ -821,7 +821,8 @@ START_TEST(noise_matches_core)
 END_TEST
 
 /* Simplex and cellular images equal tn_noise_fill (and so the point functions) bit for bit:
- * 2D and 3D, every cellular return and distance, jitter, tiling. */
+ * simplex 2D..4D, cellular 2D and 3D with every return and distance, jitter, per-axis tiling
+ * and cell offsets, a fractal over each. */
 START_TEST(simplex_cellular_match_core)
 {
     tn_noise_params p;
@@ -833,14 +834,22 @@ START_TEST(simplex_cellular_match_core)
     g.x0 = -2.3f;
     g.y0 = 4.9f;
     g.z = 1.7f;
-    for (mode = 0; mode < 13; mode++)
-        for (dims = 2; dims <= 3; dims++) {
-            tn_noise_kind kind = mode == 0 ? TN_NOISE_SIMPLEX : TN_NOISE_CELLULAR;
+    g.w = -0.6f;
+    for (mode = 0; mode < 14; mode++)
+        for (dims = 2; dims <= 4; dims++) {
+            tn_noise_kind kind = mode == 0 || mode == 13 ? TN_NOISE_SIMPLEX : TN_NOISE_CELLULAR;
+            int simplex = kind == TN_NOISE_SIMPLEX;
+            if (dims == 4 && !simplex)
+                continue;
             g.dims = dims;
+            g.cell[0] = simplex ? 0 : 4000000 * (mode % 2);
+            p.fractal = mode == 13 || mode == 12 ? TN_FRACTAL_RIDGED : TN_FRACTAL_NONE;
+            p.octaves = 3;
             p.cell_return = (tn_cell_return)((mode + 3) % 4);
             p.distance = (tn_distance)((mode + 2) / 4 % 3);
             p.jitter = mode % 2 ? 1.0f : 0.4375f;
-            p.period = mode > 6 ? 3 : 0;
+            p.period = mode > 6 && !simplex ? 3 : 0;
+            p.periods[2] = mode > 9 && !simplex ? 2 : 0;
             p.rounds = mode % 3 ? 4 : 6;
             ck_assert_int_eq(tn_noise_fill(&p, kind, &g, want, 0), TN_OK);
             memset(got, 0xFF, n * sizeof *got);
