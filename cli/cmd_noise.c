@@ -1,4 +1,4 @@
-/* cmd_noise.c - teagen noise: white, gradient or fBm noise images. */
+/* cmd_noise.c - teagen noise: noise images of every kind. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +13,7 @@ static void help(void)
            "                  [--pingpong S] [--warp AMP [--warp-scale F] [--warp-octaves N]]\n"
            "                  [--size WxH] [--scale F] [--x0 X] [--y0 Y] [--z Z] [--w W]\n"
            "                  [--period P|PxQ|PxQxR|PxQxRxS] [--derivative x|y|z] [--normalize]\n"
+           "                  [--cell-return R] [--distance D] [--jitter J]\n"
            "                  [--rounds N] [--key fixed|derived|HEX] [--seed S] [--device D]\n"
            "                  [--bits 8|16] [--threads T] [--backend B] [--devices L]\n"
            "                  [--format F] [--force] -o FILE|-\n\n"
@@ -32,8 +33,12 @@ static void help(void)
            "  --x0, --y0      the origin, any size: the integer part shifts the lattice\n"
            "  --z Z, --w W    3D noise at slice z; 4D noise at (z, w) (--w alone: z = 0)\n"
            "  --period P      tile every P lattice cells on every axis; PxQ[xR[xS]] per axis\n"
+           "                  (not simplex: its lattice is skewed)\n"
            "                  (seamless when W*scale and H*scale are whole periods)\n"
-           "  --derivative A  the analytic d/dA (x, y or z) of gradient noise or its fBm\n"
+           "  --derivative A  the analytic d/dA (x, y or z) of gradient or simplex noise (or fBm)\n"
+           "  --cell-return R cellular: f1 (default), f2, f2-f1 or value (of the nearest cell)\n"
+           "  --distance D    cellular: euclidean (default), manhattan or chebyshev\n"
+           "  --jitter J      cellular: feature point spread in its cell, 0..1 (default 1)\n"
            "  --normalize     stretch the image's min..max to [-1, 1] (for viewing)\n"
            "  --rounds N      TEA rounds per lattice hash, 1..64 (default 4, the paper's visual\n"
            "                  quality; 6 for white noise, whose values need 5 to be flat;\n"
@@ -63,6 +68,19 @@ static int parse_kind(const char *s, tn_noise_kind *k)
         }
     return -1;
 }
+
+/* A name's index in a NULL-terminated list, or -1. */
+static int name_index(const char *const *names, const char *s)
+{
+    int i;
+    for (i = 0; names[i]; i++)
+        if (strcmp(names[i], s) == 0)
+            return i;
+    return -1;
+}
+
+static const char *const cell_returns[] = {"f1", "f2", "f2-f1", "value", NULL};
+static const char *const distances[] = {"euclidean", "manhattan", "chebyshev", NULL};
 
 static int parse_fractal(const char *s, tn_fractal *f)
 {
@@ -139,7 +157,7 @@ int cmd_noise(int argc, char **argv)
     enum { O_SIZE = 256, O_SCALE, O_OCT, O_LAC, O_GAIN, O_ROUNDS, O_KEY, O_SEED, O_DEVICE,
            O_PERIOD, O_Z, O_W, O_X0, O_Y0, O_BITS, O_THREADS, O_BACKEND, O_DEVICES, O_FORMAT,
            O_FORCE, O_FRACTAL, O_WEIGHTED, O_PINGPONG, O_WARP, O_WARP_SCALE, O_WARP_OCT,
-           O_DERIV, O_NORMALIZE };
+           O_DERIV, O_NORMALIZE, O_CELLRET, O_DIST, O_JITTER };
     static const struct option opts[] = {
         {"size", required_argument, 0, O_SIZE},       {"scale", required_argument, 0, O_SCALE},
         {"octaves", required_argument, 0, O_OCT},     {"lacunarity", required_argument, 0, O_LAC},
@@ -159,6 +177,8 @@ int cmd_noise(int argc, char **argv)
         {"warp-octaves", required_argument, 0, O_WARP_OCT},
         {"derivative", required_argument, 0, O_DERIV},
         {"normalize", no_argument, 0, O_NORMALIZE},   {"help", no_argument, 0, 'h'},
+        {"cell-return", required_argument, 0, O_CELLRET},
+        {"distance", required_argument, 0, O_DIST},   {"jitter", required_argument, 0, O_JITTER},
         {0, 0, 0, 0}};
     tn_noise_params p;
     tn_noise_kind kind;
@@ -168,7 +188,8 @@ int cmd_noise(int argc, char **argv)
     float scale = 0.0f;
     double x0 = 0.0, y0 = 0.0, z = 0.0, w4 = 0.0;
     int have_scale = 0, have_z = 0, have_w = 0, have_rounds = 0, have_oct = 0, have_fr = 0;
-    int have_warp_opt = 0, nper = 0, normalize = 0, force = 0, c, rc, a;
+    int have_warp_opt = 0, nper = 0, normalize = 0, force = 0, c, rc, a, ix;
+    int have_cell = 0; /* a cellular option was given */
     unsigned bits = 8, threads = 0;
     const char *out = NULL, *backend = "auto", *devices = "all";
     tn_format fmt = TN_FORMAT_NONE;
@@ -302,6 +323,25 @@ int cmd_noise(int argc, char **argv)
                 return cli_usage("--format: expected png, exr, pgm, npy or raw, got '%s'", optarg);
             break;
         case O_FORCE: force = 1; break;
+        case O_CELLRET:
+            if ((ix = name_index(cell_returns, optarg)) < 0)
+                return cli_usage("--cell-return: expected f1, f2, f2-f1 or value, got '%s'",
+                                 optarg);
+            p.cell_return = (tn_cell_return)ix;
+            have_cell = 1;
+            break;
+        case O_DIST:
+            if ((ix = name_index(distances, optarg)) < 0)
+                return cli_usage("--distance: expected euclidean, manhattan or chebyshev, got '%s'",
+                                 optarg);
+            p.distance = (tn_distance)ix;
+            have_cell = 1;
+            break;
+        case O_JITTER:
+            if (cli_parse_float(optarg, &p.jitter) || !(p.jitter >= 0.0f && p.jitter <= 1.0f))
+                return cli_usage("--jitter: expected a number in 0..1, got '%s'", optarg);
+            have_cell = 1;
+            break;
         case 'o': out = optarg; break;
         case 'h': help(); return CLI_OK;
         default: return CLI_USAGE;
@@ -316,6 +356,12 @@ int cmd_noise(int argc, char **argv)
                          argv[optind]);
     if (optind + 1 < argc)
         return cli_usage("noise: unexpected argument '%s'", argv[optind + 1]);
+    if (kind == TN_NOISE_SIMPLEX && nper)
+        return cli_usage("--period: simplex noise does not tile (its lattice is skewed)");
+    if (kind != TN_NOISE_CELLULAR && have_cell)
+        return cli_usage("--cell-return, --distance and --jitter apply to cellular noise only");
+    if (kind == TN_NOISE_CELLULAR && have_w)
+        return cli_usage("--w: cellular noise is 2D or 3D");
     if (!out || !*out)
         return cli_usage("noise: give the output file with -o FILE.{png,exr,pgm,npy,raw}");
     if (strcmp(out, "-") == 0 && fmt == TN_FORMAT_NONE)
@@ -364,15 +410,22 @@ int cmd_noise(int argc, char **argv)
     g.dims = have_w ? 4 : have_z ? 3 : 2;
     if ((st = tn_grid_origin(&g, x0, y0, z, w4)) != TN_OK)
         return cli_status(st, "grid origin");
+    if (kind == TN_NOISE_SIMPLEX) {
+        /* A whole-cell shift is no lattice vector of the skewed simplex lattice: the origin
+         * stays in float (precise to 2^-24 of its size). */
+        g.x0 = (float)x0;
+        g.y0 = (float)y0;
+        g.z = (float)z;
+        g.w = (float)w4;
+        for (a = 0; a < 4; a++)
+            g.cell[a] = 0;
+    }
     {
         float probe[4] = {0.0f, 0.0f, 0.0f, 0.0f};
         if (isnan(tn_noise_point(&p, kind, g.dims, probe, NULL))) {
-            if (kind == TN_NOISE_SIMPLEX || kind == TN_NOISE_CELLULAR)
-                return cli_usage("noise: %s noise is not available in this build",
-                                 argv[optind]);
             if (p.derivative)
-                return cli_usage("--derivative: only gradient noise and its fBm (weighted 0, no "
-                                 "warp, 2D or 3D) have derivatives");
+                return cli_usage("--derivative: only gradient and simplex noise and their fBm "
+                                 "(weighted 0, no warp, 2D or 3D) have derivatives");
             return cli_usage("noise: these options do not go together");
         }
     }
