@@ -246,8 +246,8 @@ static double noise_rate(const tn_noise_params *p, tn_noise_kind kind, const tn_
     return (double)g->width * g->height / bench_median(t, reps) / 1e6;
 }
 
-/* Noise samples per second over a whole image: gradient (2D/3D, 1 and 6 octaves of fBm) and
- * value noise (2D/3D, 1 octave), by the vector variant in use and, in the same run, by the
+/* Noise samples per second over a whole image: gradient (2D/3D, 1 and 6 octaves of fBm),
+ * value (2D/3D, 1 octave), simplex and cellular noise (2D/3D), by the vector variant in use and, in the same run, by the
  * scalar reference (the point functions, sample by sample) on a smaller image. */
 static int table_noise(bench_ctx *b)
 {
@@ -263,6 +263,11 @@ static int table_noise(bench_ctx *b)
         {TN_NOISE_VALUE, 2, 1, "2D value, 1 octave", "value2d_1oct"},
         {TN_NOISE_VALUE, 3, 1, "3D value, 1 octave", "value3d_1oct"},
         {TN_NOISE_GRADIENT, 4, 1, "4D gradient, 1 octave", "gradient4d_1oct"},
+        {TN_NOISE_SIMPLEX, 2, 1, "2D simplex", "simplex2d"},
+        {TN_NOISE_SIMPLEX, 3, 1, "3D simplex", "simplex3d"},
+        {TN_NOISE_CELLULAR, 2, 1, "2D cellular (F1, Eucl.)", "cellular2d"},
+        {TN_NOISE_CELLULAR, 3, 1, "3D cellular (F1, Eucl.)", "cellular3d"},
+        {TN_NOISE_SIMPLEX, 4, 1, "4D simplex", "simplex4d"},
     };
     uint32_t side = b->quick ? 1024 : 2048, sside = b->quick ? 256 : 512;
     size_t n = (size_t)side * side, r;
@@ -381,7 +386,7 @@ static const struct {
 } tables[] = {
     {"sweep", "stream fill for rounds 1..32 against memset and a plain C loop", table_sweep},
     {"paper", "the paper's Table 2: 2048 x 1 MB calls, fixed against derived key", table_paper},
-    {"noise", "gradient (2D/3D/4D, 1 and 6 octaves) and value noise, against the scalar point functions", table_noise},
+    {"noise", "gradient (2D/3D/4D, 1 and 6 octaves), value, simplex and cellular noise, against the scalar point functions", table_noise},
     {"raw", "teagen raw > /dev/null against the core fill", table_raw},
     {"opencl", "per OpenCL device: Table 2, the rounds sweep against a store kernel, noise",
      bench_opencl},

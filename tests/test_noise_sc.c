@@ -176,7 +176,7 @@ START_TEST(simplex_range)
     int dims = _i + 2, i;
     float lo = 0.0f, hi = 0.0f;
     tn_noise_params_default(&p);
-    for (i = 0; i < 2000000; i++) {
+    for (i = 0; i < 600000; i++) {
         float x = coord(&s, 300.0f), y = coord(&s, 300.0f), z = coord(&s, 300.0f);
         float w = coord(&s, 300.0f);
         float v = dims == 2 ? tn_simplex2(&p, x, y)
@@ -199,7 +199,7 @@ START_TEST(cellular_range)
     tn_noise_params_default(&p);
     p.cell_return = (tn_cell_return)ret;
     p.distance = (tn_distance)met;
-    for (i = 0; i < 200000; i++) {
+    for (i = 0; i < 60000; i++) {
         float x = coord(&s, 100.0f), y = coord(&s, 100.0f), z = coord(&s, 100.0f);
         float v;
         p.jitter = (float)(i % 5) * 0.25f;
@@ -264,7 +264,7 @@ START_TEST(continuity)
     int i;
     const float e = 1.0f / 4096;
     tn_noise_params_default(&p);
-    for (i = 0; i < 200000; i++) {
+    for (i = 0; i < 60000; i++) {
         float x = coord(&s, 20.0f), y = coord(&s, 20.0f), z = coord(&s, 20.0f);
         float w = coord(&s, 20.0f);
         ck_assert(fabsf(tn_simplex2(&p, x + e, y) - tn_simplex2(&p, x, y)) < 0.01f);

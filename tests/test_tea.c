@@ -69,7 +69,9 @@ START_TEST(frozen_file_lines)
                                        /* distributions */
                                        "normal_f32 ", "normal_f64 ", "exponential_f32 ",
                                        "exponential_f64 ", "uniform_f32 ", "uniform_f64 ",
-                                       "integer_i32 ", "integer_i64 "};
+                                       "integer_i32 ", "integer_i64 ",
+                                       /* simplex and cellular noise */
+                                       "simplex ", "simplex_deriv ", "cellular "};
     enum { NTAGS = sizeof tags / sizeof tags[0] };
     FILE *f = tn_test_open_src("tests/kat/vectors.txt");
     char line[1024];
