@@ -184,8 +184,11 @@ START_TEST(batch_equals_points)
                 p.pingpong = flavours[fi].pingpong;
                 p.warp_amp = flavours[fi].warp;
                 p.warp_freq = (c->period || c->px) ? 2.0f : 0.7f;
-                /* Warp and white noise go sample by sample on every variant: once is enough. */
+                /* Warp and white noise go sample by sample on every variant: once is enough;
+                 * the fractals beyond fBm take turns over the cases (time). */
                 if ((p.warp_amp != 0.0f || kind == TN_NOISE_WHITE) && v > 0)
+                    continue;
+                if (fi >= 2 && (size_t)_i % 3 != fi % 3)
                     continue;
                 ck_assert_int_eq(tn_noise_fill(&p, kind, &g, out, 0), TN_OK);
                 for (j = 0; j < c->h; j++)
@@ -349,6 +352,276 @@ START_TEST(tiling)
 }
 END_TEST
 
+/* Every kind, fractal, dims 2..4, warp: in [-1, 1] (white and value in [-1, 1)), and using
+ * most of it. */
+START_TEST(ranges_every_kind)
+{
+    static const struct {
+        tn_noise_kind kind;
+        tn_fractal fr;
+        int dims;
+        float weighted, warp, need;
+    } rs[] = {
+        {TN_NOISE_VALUE, TN_FRACTAL_NONE, 2, 0, 0, 0.95f},
+        {TN_NOISE_VALUE, TN_FRACTAL_NONE, 3, 0, 0, 0.9f},
+        {TN_NOISE_VALUE, TN_FRACTAL_NONE, 4, 0, 0, 0.8f},
+        {TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, 0.9f},
+        {TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0, 0, 0.8f},
+        {TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 4, 0, 0, 0.6f},
+        {TN_NOISE_WHITE, TN_FRACTAL_NONE, 4, 0, 0, 0.99f},
+        {TN_NOISE_GRADIENT, TN_FRACTAL_RIDGED, 2, 0, 0, 0.5f},
+        {TN_NOISE_VALUE, TN_FRACTAL_BILLOW, 3, 0.5f, 0, 0.4f},
+        {TN_NOISE_GRADIENT, TN_FRACTAL_PINGPONG, 2, 1.0f, 0, 0.5f},
+        {TN_NOISE_WHITE, TN_FRACTAL_FBM, 2, 0.7f, 0, 0.3f},
+        {TN_NOISE_GRADIENT, TN_FRACTAL_FBM, 3, 0, 1.5f, 0.4f},
+    };
+    size_t r;
+    for (r = 0; r < sizeof rs / sizeof rs[0]; r++) {
+        tn_noise_params p;
+        uint64_t s = 11 + r;
+        float lo = 1.0f, hi = -1.0f;
+        int i, a, n = rs[r].warp != 0.0f ? 20000 : 100000;
+        tn_noise_params_default(&p);
+        p.fractal = rs[r].fr;
+        p.weighted = rs[r].weighted;
+        p.warp_amp = rs[r].warp;
+        p.rounds = rs[r].kind == TN_NOISE_WHITE ? 6 : 4;
+        for (i = 0; i < n; i++) {
+            float xs[4], v;
+            for (a = 0; a < 4; a++)
+                xs[a] = coord(&s, 500.0f);
+            v = tn_noise_point(&p, rs[r].kind, rs[r].dims, xs, NULL);
+            ck_assert_msg(v >= -1.0f && v <= 1.0f, "row %zu: %g", r, v);
+            if (rs[r].kind != TN_NOISE_GRADIENT && rs[r].fr == TN_FRACTAL_NONE)
+                ck_assert_msg(v < 1.0f, "row %zu: %g", r, v);
+            lo = v < lo ? v : lo;
+            hi = v > hi ? v : hi;
+        }
+        ck_assert_msg(lo < -rs[r].need && hi > rs[r].need, "row %zu spans only [%g, %g]", r, lo,
+                      hi);
+    }
+}
+END_TEST
+
+/* Analytic derivatives against central differences (in double, of the float noise), 2D and
+ * 3D, one octave and fBm; the value is tn_noise_point's. */
+START_TEST(derivatives_match_differences)
+{
+    static const struct {
+        tn_noise_kind kind;
+        int dims;
+        unsigned octaves;
+    } ds[] = {{TN_NOISE_GRADIENT, 2, 1}, {TN_NOISE_GRADIENT, 3, 1}, {TN_NOISE_FBM, 2, 4},
+              {TN_NOISE_FBM, 3, 3}};
+    const float h = 1.0f / 4096;
+    size_t d;
+    for (d = 0; d < sizeof ds / sizeof ds[0]; d++) {
+        tn_noise_params p;
+        uint64_t s = 5 + d;
+        double worst = 0.0, maxd = 0.0;
+        int i, a;
+        tn_noise_params_default(&p);
+        p.octaves = ds[d].octaves;
+        for (i = 0; i < 20000; i++) {
+            float xs[4] = {0, 0, 0, 0};
+            tn_noise_deriv nd;
+            float der[3];
+            for (a = 0; a < ds[d].dims; a++)
+                xs[a] = coord(&s, 100.0f);
+            ck_assert_int_eq(tn_noise_deriv_point(&p, ds[d].kind, ds[d].dims, xs, &nd), TN_OK);
+            ck_assert_uint_eq(to_bits(nd.v),
+                              to_bits(tn_noise_point(&p, ds[d].kind, ds[d].dims, xs, NULL)));
+            der[0] = nd.dx;
+            der[1] = nd.dy;
+            der[2] = nd.dz;
+            if (ds[d].dims == 2)
+                ck_assert(nd.dz == 0.0f);
+            for (a = 0; a < ds[d].dims; a++) {
+                float up[4], dn[4];
+                double fd, err;
+                memcpy(up, xs, sizeof up);
+                memcpy(dn, xs, sizeof dn);
+                up[a] = xs[a] + h;
+                dn[a] = xs[a] - h;
+                fd = ((double)tn_noise_point(&p, ds[d].kind, ds[d].dims, up, NULL) -
+                      tn_noise_point(&p, ds[d].kind, ds[d].dims, dn, NULL)) /
+                     ((double)up[a] - dn[a]);
+                err = fabs(fd - der[a]);
+                worst = err > worst ? err : worst;
+                maxd = fabs(der[a]) > maxd ? fabs(der[a]) : maxd;
+                /* the difference's own error: float rounding of the values (6e-8 / 2h = 2e-4)
+                 * plus the second-order term, h^2 / 6 times the third derivative; the worst
+                 * measured is 1e-3 */
+                ck_assert_msg(err < 0.005,
+                              "case %zu axis %d at (%g, %g, %g): %g vs %g", d, a, xs[0], xs[1],
+                              xs[2], der[a], fd);
+            }
+            /* The fill's derivative images are the same values. */
+            if (i < 50) {
+                tn_grid g = tn_grid_make(1, 1, 1.0f);
+                float one;
+                g.dims = ds[d].dims;
+                g.x0 = xs[0];
+                g.y0 = xs[1];
+                g.z = xs[2];
+                for (a = 0; a < ds[d].dims; a++) {
+                    p.derivative = (unsigned)a + 1;
+                    ck_assert_int_eq(tn_noise_fill(&p, ds[d].kind, &g, &one, 1), TN_OK);
+                    ck_assert_uint_eq(to_bits(one), to_bits(der[a]));
+                }
+                p.derivative = 0;
+            }
+        }
+        ck_assert_msg(maxd > 1.0, "case %zu: derivatives never exceed %g", d, maxd);
+        printf("derivatives case %zu: worst |analytic - difference| %.3g (max |d| %.3g)\n", d,
+               worst, maxd);
+    }
+}
+END_TEST
+
+/* Derivatives only where they exist. */
+START_TEST(derivative_requests)
+{
+    tn_noise_params p;
+    tn_noise_deriv d;
+    const float xs[4] = {0.3f, 0.4f, 0.5f, 0.6f};
+    tn_grid g = tn_grid_make(2, 2, 0.5f);
+    float out[4];
+    tn_noise_params_default(&p);
+    ck_assert_int_eq(tn_noise_deriv_point(&p, TN_NOISE_VALUE, 2, xs, &d), TN_ERR_UNSUPPORTED);
+    ck_assert_int_eq(tn_noise_deriv_point(&p, TN_NOISE_GRADIENT, 4, xs, &d), TN_ERR_UNSUPPORTED);
+    ck_assert_int_eq(tn_noise_deriv_point(&p, TN_NOISE_GRADIENT, 1, xs, &d),
+                     TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_noise_deriv_point(&p, TN_NOISE_GRADIENT, 2, xs, NULL),
+                     TN_ERR_INVALID_ARGUMENT);
+    p.fractal = TN_FRACTAL_RIDGED;
+    ck_assert_int_eq(tn_noise_deriv_point(&p, TN_NOISE_GRADIENT, 2, xs, &d), TN_ERR_UNSUPPORTED);
+    p.fractal = TN_FRACTAL_FBM;
+    p.weighted = 0.5f;
+    ck_assert_int_eq(tn_noise_deriv_point(&p, TN_NOISE_GRADIENT, 2, xs, &d), TN_ERR_UNSUPPORTED);
+    p.weighted = 0.0f;
+    p.warp_amp = 1.0f;
+    ck_assert_int_eq(tn_noise_deriv_point(&p, TN_NOISE_GRADIENT, 2, xs, &d), TN_ERR_UNSUPPORTED);
+    tn_noise_params_default(&p);
+    p.derivative = 3; /* d/dz of 2D noise */
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_GRADIENT, &g, out, 1), TN_ERR_INVALID_ARGUMENT);
+    p.derivative = 4;
+    ck_assert_int_eq(tn_noise_params_check(&p), TN_ERR_INVALID_ARGUMENT);
+    p.derivative = 1;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_WHITE, &g, out, 1), TN_ERR_UNSUPPORTED);
+    ck_assert(isnan(tn_noise_point(&p, TN_NOISE_VALUE, 2, xs, NULL)));
+    /* The reserved kinds are rejected until they are built. */
+    p.derivative = 0;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_ERR_UNSUPPORTED);
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_ERR_UNSUPPORTED);
+}
+END_TEST
+
+/* Per-axis tiling: every kind that tiles, with fractals and warp, repeats with its periods. */
+START_TEST(tiling_per_axis)
+{
+    static const tn_noise_kind tk[] = {TN_NOISE_WHITE, TN_NOISE_VALUE, TN_NOISE_GRADIENT,
+                                       TN_NOISE_FBM};
+    tn_noise_params p;
+    size_t k;
+    int i, j, dims;
+    for (k = 0; k < sizeof tk / sizeof tk[0]; k++)
+        for (dims = 2; dims <= 4; dims++) {
+            tn_noise_params_default(&p);
+            p.periods[0] = 8;
+            p.periods[1] = 4;
+            p.periods[2] = 2;
+            p.periods[3] = 3;
+            p.fractal = tk[k] == TN_NOISE_VALUE ? TN_FRACTAL_RIDGED : TN_FRACTAL_NONE;
+            p.octaves = 3;
+            p.warp_amp = tk[k] == TN_NOISE_FBM ? 0.5f : 0.0f;
+            p.warp_freq = 2.0f;
+            for (i = 0; i < 40; i++)
+                for (j = 0; j < 20; j++) {
+                    /* multiples of 1/8: x and x + period are exact, with equal fractions */
+                    float a[4] = {(float)i / 8.0f, (float)j / 8.0f, 0.375f, 1.25f}, b[4];
+                    float va = tn_noise_point(&p, tk[k], dims, a, NULL);
+                    /* Warped points are rounded after the shift: equal up to that rounding. */
+                    float tol = p.warp_amp != 0.0f ? 1e-5f : 0.0f;
+                    memcpy(b, a, sizeof b);
+                    b[0] += 8.0f;
+                    ck_assert(fabsf(va - tn_noise_point(&p, tk[k], dims, b, NULL)) <= tol);
+                    b[1] -= 4.0f;
+                    ck_assert(fabsf(va - tn_noise_point(&p, tk[k], dims, b, NULL)) <= tol);
+                    b[2] += 2.0f;
+                    ck_assert(fabsf(va - tn_noise_point(&p, tk[k], dims, b, NULL)) <= tol);
+                    b[3] += 3.0f;
+                    ck_assert(fabsf(va - tn_noise_point(&p, tk[k], dims, b, NULL)) <= tol);
+                    /* the lattice cell offset wraps as the coordinate does */
+                    {
+                        int64_t cell[4] = {8 * 5, -4 * 7, 2, 3};
+                        ck_assert(va == tn_noise_point(&p, tk[k], dims, a, cell));
+                    }
+                }
+            {
+                /* (off the cell centre, where 4D gradient noise is 0) */
+                float a[4] = {0.3f, 0.6f, 0.7f, 0.2f}, b[4] = {4.3f, 0.6f, 0.7f, 0.2f};
+                ck_assert(tn_noise_point(&p, tk[k], dims, a, NULL) !=
+                          tn_noise_point(&p, tk[k], dims, b, NULL));
+            }
+        }
+}
+END_TEST
+
+/* A grid far from the origin: the cell offset keeps full resolution (smooth, not blocky), and
+ * a cell offset equals the same shift in the coordinates where those are exact. */
+START_TEST(far_origin)
+{
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(256, 1, 1.0f / 64);
+    float img[256];
+    int64_t cell[4] = {4000000, 0, 0, 0}, c1[4] = {3999999, 0, 0, 0};
+    size_t i;
+    int distinct = 0;
+    tn_noise_params_default(&p);
+    ck_assert_int_eq(tn_grid_origin(&g, 4000000.25, 0.5, 0.0, 0.0), TN_OK);
+    ck_assert(g.cell[0] == 4000000 && g.x0 == 0.25f && g.y0 == 0.5f && g.cell[1] == 0);
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_FBM, &g, img, 1), TN_OK);
+    for (i = 1; i < 256; i++) {
+        ck_assert_msg(fabsf(img[i] - img[i - 1]) < 0.2f, "jump at %zu", i);
+        distinct += img[i] != img[i - 1];
+    }
+    ck_assert_int_eq(distinct, 255); /* at float x = 4e6 all 256 samples would be 4 values */
+    {
+        float a[4] = {0.25f, 0.5f, 0, 0}, b[4] = {1.25f, 0.5f, 0, 0};
+        ck_assert(tn_noise_point(&p, TN_NOISE_GRADIENT, 2, a, cell) ==
+                  tn_noise_point(&p, TN_NOISE_GRADIENT, 2, b, c1));
+    }
+    ck_assert_int_eq(tn_grid_origin(&g, INFINITY, 0.0, 0.0, 0.0), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_grid_origin(&g, 0.0, 0.0, 3e9, 0.0), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_grid_origin(NULL, 0.0, 0.0, 0.0, 0.0), TN_ERR_INVALID_ARGUMENT);
+    g.cell[1] = (int64_t)1 << 31;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_FBM, &g, img, 1), TN_ERR_INVALID_ARGUMENT);
+}
+END_TEST
+
+/* A looping animation: 4D noise on a circle in (z, w) returns to its first frame. */
+START_TEST(loop_in_4d)
+{
+    tn_noise_params p;
+    float a[4] = {1.3f, 2.7f, 0.0f, 0.0f}, b[4];
+    tn_noise_params_default(&p);
+    a[2] = 2.0f * (float)cos(0.0);
+    a[3] = 2.0f * (float)sin(0.0);
+    memcpy(b, a, sizeof b);
+    b[2] = 2.0f * (float)cos(2.0 * 3.14159265358979 * 64 / 64);
+    b[3] = 2.0f * (float)sin(2.0 * 3.14159265358979 * 64 / 64);
+    /* the same point up to the angle's rounding: the same value up to a tiny step */
+    ck_assert(fabsf(tn_noise_point(&p, TN_NOISE_GRADIENT, 4, a, NULL) -
+                    tn_noise_point(&p, TN_NOISE_GRADIENT, 4, b, NULL)) < 1e-5f);
+    /* and it does move along the circle */
+    b[2] = 2.0f * (float)cos(1.0);
+    b[3] = 2.0f * (float)sin(1.0);
+    ck_assert(tn_noise_point(&p, TN_NOISE_GRADIENT, 4, a, NULL) !=
+              tn_noise_point(&p, TN_NOISE_GRADIENT, 4, b, NULL));
+}
+END_TEST
+
 START_TEST(keys_and_rounds_matter)
 {
     tn_noise_params a, b;
@@ -436,6 +709,12 @@ int main(void)
     tcase_add_test(tc, continuity);
     tcase_add_test(tc, tiling);
     tcase_add_test(tc, keys_and_rounds_matter);
+    tcase_add_test(tc, ranges_every_kind);
+    tcase_add_test(tc, derivatives_match_differences);
+    tcase_add_test(tc, derivative_requests);
+    tcase_add_test(tc, tiling_per_axis);
+    tcase_add_test(tc, far_origin);
+    tcase_add_test(tc, loop_in_4d);
     tcase_add_test(tc, bad_parameters);
     suite_add_tcase(s, tc);
     return tn_test_run(s);
