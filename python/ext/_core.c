@@ -158,16 +158,23 @@ static PyObject *key_tuple(const tn_key *k)
                          (unsigned long)k->k[2], (unsigned long)k->k[3]);
 }
 
-/* Noise parameters: (key, rounds, octaves, lacunarity, gain, period), checked by the library. */
+/* Noise parameters: (key, rounds, octaves, lacunarity, gain, period, (px, py, pz, pw), fractal,
+ * weighted, pingpong, warp_amp, warp_freq, warp_octaves, derivative), checked by the library. */
 static int conv_params(PyObject *o, void *out)
 {
     tn_noise_params *p = out;
     tn_status st;
+    unsigned fractal;
     tn_noise_params_default(p);
-    if (!PyArg_ParseTuple(o, "O&O&O&ffO&;noise parameters", conv_key, &p->key, conv_uint,
-                          &p->rounds, conv_uint, &p->octaves, &p->lacunarity, &p->gain, conv_u32,
-                          &p->period))
+    if (!PyArg_ParseTuple(o, "O&O&O&ffO&(O&O&O&O&)O&ffffO&O&;noise parameters", conv_key,
+                          &p->key, conv_uint, &p->rounds, conv_uint, &p->octaves, &p->lacunarity,
+                          &p->gain, conv_u32, &p->period, conv_u32, &p->periods[0], conv_u32,
+                          &p->periods[1], conv_u32, &p->periods[2], conv_u32, &p->periods[3],
+                          conv_uint, &fractal, &p->weighted, &p->pingpong, &p->warp_amp,
+                          &p->warp_freq, conv_uint, &p->warp_octaves, conv_uint,
+                          &p->derivative))
         return 0;
+    p->fractal = (tn_fractal)(fractal > 4u ? 99u : fractal);
     st = tn_noise_params_check(p);
     if (st != TN_OK) {
         raise_status(st, "noise parameters");
@@ -176,12 +183,13 @@ static int conv_params(PyObject *o, void *out)
     return 1;
 }
 
+/* Any tn_noise_kind value; the library says which it computes (TN_ERR_UNSUPPORTED). */
 static int conv_kind(PyObject *o, void *out)
 {
     long v = PyLong_AsLong(o);
     if (v == -1 && PyErr_Occurred())
         return 0;
-    if (v != TN_NOISE_WHITE && v != TN_NOISE_GRADIENT && v != TN_NOISE_FBM) {
+    if (v < 0 || v >= TN_NOISE_KIND_COUNT) {
         PyErr_SetString(PyExc_ValueError, "unknown noise kind");
         return 0;
     }
@@ -550,15 +558,20 @@ static PyObject *py_fixed_key(PyObject *self, PyObject *unused)
 #define GRID_SIDE_MAX ((uint32_t)1 << 24)
 #define GRID_SAMPLES_MAX ((uint64_t)1 << 34)
 
+/* (kind, params, width, height, x0, y0, dx, dy, dims, z, w, threads, out): the origin (x0, y0,
+ * z, w) in double precision, split by tn_grid_origin into cell offsets and float remainders. */
 static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn_grid *g,
                      unsigned *threads, PyObject **out)
 {
-    if (!PyArg_ParseTuple(args, "O&O&O&O&ffffifO&O", conv_kind, kind, conv_params, p, conv_u32,
-                          &g->width, conv_u32, &g->height, &g->x0, &g->y0, &g->dx, &g->dy,
-                          &g->dims, &g->z, conv_uint, threads, out))
+    double x0, y0, z, w;
+    tn_status st;
+    *g = tn_grid_make(1, 1, 1.0f);
+    if (!PyArg_ParseTuple(args, "O&O&O&O&ddffiddO&O", conv_kind, kind, conv_params, p, conv_u32,
+                          &g->width, conv_u32, &g->height, &x0, &y0, &g->dx, &g->dy, &g->dims,
+                          &z, &w, conv_uint, threads, out))
         return 0;
-    if (g->dims != 2 && g->dims != 3) {
-        PyErr_SetString(PyExc_ValueError, "dims must be 2 or 3");
+    if (g->dims < 2 || g->dims > 4) {
+        PyErr_SetString(PyExc_ValueError, "dims must be 2, 3 or 4");
         return 0;
     }
     if (g->width == 0 || g->height == 0) {
@@ -568,6 +581,10 @@ static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn
     if (g->width > GRID_SIDE_MAX || g->height > GRID_SIDE_MAX ||
         (uint64_t)g->width * g->height > GRID_SAMPLES_MAX) {
         raise_status(TN_ERR_OVERFLOW, "noise_grid: at most 2**24 a side, 2**34 samples");
+        return 0;
+    }
+    if ((st = tn_grid_origin(g, x0, y0, z, w)) != TN_OK) {
+        raise_status(st, "noise_grid: the origin must be finite and within +-2**31");
         return 0;
     }
     return 1;
@@ -618,42 +635,50 @@ static PyObject *py_noise_fill(PyObject *self, PyObject *args)
     return (PyObject *)out;
 }
 
-typedef float (*point2_fn)(const tn_noise_params *, float, float);
-typedef float (*point3_fn)(const tn_noise_params *, float, float, float);
-
-/* The point functions over broadcast coordinate arrays (any real dtype, cast to float32 as C
- * would), into a new float32 array of the broadcast shape. */
+/* tn_noise_point over broadcast coordinate arrays x, y[, z[, w]] (any real dtype, cast to
+ * float32 as C would) with the lattice cell offsets `cell` (4 ints), into a new float32 array
+ * of the broadcast shape. */
 static PyObject *py_noise_points(PyObject *self, PyObject *args)
 {
     tn_noise_params p;
     tn_noise_kind kind;
-    PyObject *xo, *yo, *zo;
-    PyArrayObject *ops[4] = {NULL, NULL, NULL, NULL}, *result;
-    PyArray_Descr *dt[4];
-    npy_uint32 op_flags[4];
+    PyObject *xo, *yo, *zo, *wo;
+    PyArrayObject *ops[5] = {NULL, NULL, NULL, NULL, NULL}, *result;
+    PyArray_Descr *dt[5];
+    npy_uint32 op_flags[5];
     NpyIter *it;
     NpyIter_IterNextFunc *next;
     char **data;
     npy_intp *strides, *inner;
+    long long cl[4];
+    int64_t cell[4];
     int nops, dims, i;
-    point2_fn f2 = NULL;
-    point3_fn f3 = NULL;
+    float probe[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    tn_status st;
     NPY_BEGIN_THREADS_DEF;
     (void)self;
-    if (!PyArg_ParseTuple(args, "O&O&OOO", conv_kind, &kind, conv_params, &p, &xo, &yo, &zo))
+    if (!PyArg_ParseTuple(args, "O&O&OOOO(LLLL)", conv_kind, &kind, conv_params, &p, &xo, &yo,
+                          &zo, &wo, &cl[0], &cl[1], &cl[2], &cl[3]))
         return NULL;
-    dims = zo == Py_None ? 2 : 3;
-    if (dims == 2)
-        f2 = kind == TN_NOISE_WHITE      ? tn_white2
-             : kind == TN_NOISE_GRADIENT ? tn_gradient2
-                                         : tn_fbm2;
-    else
-        f3 = kind == TN_NOISE_WHITE      ? tn_white3
-             : kind == TN_NOISE_GRADIENT ? tn_gradient3
-                                         : tn_fbm3;
+    dims = wo != Py_None ? 4 : zo != Py_None ? 3 : 2;
+    for (i = 0; i < 4; i++) {
+        if (cl[i] <= -2147483648LL || cl[i] >= 2147483648LL) {
+            PyErr_SetString(PyExc_ValueError, "cell: offsets within +-2**31");
+            return NULL;
+        }
+        cell[i] = cl[i];
+    }
+    /* The same checks as a fill of these parameters (kind, dims, derivative). */
+    {
+        tn_grid g1 = tn_grid_make(1, 1, 1.0f);
+        g1.dims = dims;
+        st = tn_noise_fill(&p, kind, &g1, probe, 1);
+        if (st != TN_OK)
+            return raise_status(st, "noise");
+    }
     nops = dims + 1;
     for (i = 0; i < dims; i++) {
-        PyObject *o = i == 0 ? xo : i == 1 ? yo : zo;
+        PyObject *o = i == 0 ? xo : i == 1 ? yo : i == 2 ? zo : wo;
         ops[i] = (PyArrayObject *)PyArray_FROM_O(o);
         if (!ops[i])
             goto fail;
@@ -681,21 +706,19 @@ static PyObject *py_noise_points(PyObject *self, PyObject *args)
         if (!NpyIter_IterationNeedsAPI(it))
             NPY_BEGIN_THREADS;
         do {
-            char *px = data[0], *py = data[1], *pz = dims == 3 ? data[2] : NULL;
-            char *po = data[dims];
+            char *ptr[5];
             npy_intp k, n = *inner;
+            int a;
+            for (a = 0; a <= dims; a++)
+                ptr[a] = data[a];
             for (k = 0; k < n; k++) {
-                float v;
-                if (f2) {
-                    v = f2(&p, *(const float *)px, *(const float *)py);
-                } else {
-                    v = f3(&p, *(const float *)px, *(const float *)py, *(const float *)pz);
-                    pz += strides[2];
+                float xs[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+                for (a = 0; a < dims; a++) {
+                    xs[a] = *(const float *)ptr[a];
+                    ptr[a] += strides[a];
                 }
-                *(float *)po = v;
-                px += strides[0];
-                py += strides[1];
-                po += strides[dims];
+                *(float *)ptr[dims] = tn_noise_point(&p, kind, dims, xs, cell);
+                ptr[dims] += strides[dims];
             }
         } while (next(it));
         NPY_END_THREADS;
@@ -710,7 +733,7 @@ static PyObject *py_noise_points(PyObject *self, PyObject *args)
         Py_DECREF(ops[i]);
     return (PyObject *)result;
 fail:
-    for (i = 0; i < 3; i++)
+    for (i = 0; i < 5; i++)
         Py_XDECREF(ops[i]);
     return NULL;
 }
@@ -1199,7 +1222,7 @@ static PyMethodDef ClContext_methods[] = {
     {"fill_bytes", (PyCFunction)ClContext_fill_bytes, METH_VARARGS,
      "fill_bytes(device, key, rounds, counter, offset, n) -> bytes"},
     {"noise_fill", (PyCFunction)ClContext_noise_fill, METH_VARARGS,
-     "noise_fill(device, kind, params, w, h, x0, y0, dx, dy, dims, z, threads, out)"},
+     "noise_fill(device, kind, params, width, height, x0, y0, dx, dy, dims, z, w, threads, out)"},
 #if TN_PY_HAVE_DIST
     {"fill_dist", (PyCFunction)ClContext_fill_dist, METH_VARARGS,
      "fill_dist(device, key, rounds, counter, offset, kind, type, p0, p1, low, high, n)"},
@@ -1236,9 +1259,10 @@ static PyMethodDef module_methods[] = {
     {"key_format", py_key_format, METH_VARARGS, "key_format(words) -> 32 hex digits"},
     {"fixed_key", py_fixed_key, METH_NOARGS, "TN_KEY_FIXED as words"},
     {"noise_fill", py_noise_fill, METH_VARARGS,
-     "noise_fill(kind, params, w, h, x0, y0, dx, dy, dims, z, threads, out) -> float32 (h, w)"},
+     "noise_fill(kind, params, width, height, x0, y0, dx, dy, dims, z, w, threads, out) -> "
+     "float32 (h, w)"},
     {"noise_points", py_noise_points, METH_VARARGS,
-     "noise_points(kind, params, x, y, z or None) -> float32 array"},
+     "noise_points(kind, params, x, y, z or None, w or None, cell) -> float32 array"},
     {"write_image", py_write_image, METH_VARARGS, "write_image(path, array, format, bits)"},
 #if TN_PY_HAVE_DIST
     {"fill_dist", py_fill_dist, METH_VARARGS,

@@ -52,6 +52,32 @@ def test_noise_points():
         got = teanoise.noise(kind, f32(x), f32(y), zz, **kw)
         assert isinstance(got, np.float32)
         assert got.view(np.uint32) == h(want), (kind, dims, x, y, z)
-        # A 1x1 grid at the point samples exactly there.
-        img = teanoise.noise_grid(kind, 1, 1, x0=f32(x), y0=f32(y), z=zz, threads=1, **kw)
-        assert img.view(np.uint32)[0, 0] == h(want)
+        # A 1x1 grid at the point samples exactly there, where splitting the origin into its
+        # integer cell and the rest is exact in float (noise_grid's origin is a double) and,
+        # for fBm, the octaves' scaling stays exact (lacunarity 2; with another lacunarity the
+        # octaves scale the rest and the cells separately, which is not the same rounding).
+        coords = [f32(x), f32(y)] + ([zz] if zz is not None else [])
+        if (kind != "fbm" or f32(lac) == 2.0) and all(float(np.float32(float(c) - np.floor(float(c)))) == float(c) - np.floor(float(c))
+               for c in coords):
+            img = teanoise.noise_grid(kind, 1, 1, x0=f32(x), y0=f32(y), z=zz, threads=1, **kw)
+            assert img.view(np.uint32)[0, 0] == h(want)
+
+
+def test_noise_points_extended():
+    # Every kind, fractal, dims, per-axis period, cell offset, warp and derivative.
+    n = 0
+    for (kind, fractal, dims, r, k0, k1, k2, k3, p0, p1, p2, p3, c0, c1, c2, c3, octaves, lac,
+         gain, wgt, pp, wamp, wfreq, woct, deriv, x, y, z, w, want) in kat("noisex"):
+        d = int(dims)
+        pers = tuple(int(v) for v in (p0, p1, p2, p3))
+        kw = dict(key="".join((k0, k1, k2, k3)), rounds=int(r), octaves=int(octaves),
+                  lacunarity=f32(lac), gain=f32(gain), weighted=f32(wgt), pingpong=f32(pp),
+                  warp=f32(wamp), warp_scale=f32(wfreq), warp_octaves=int(woct),
+                  fractal=fractal, derivative=[None, "x", "y", "z"][int(deriv)],
+                  period=pers if any(pers) else None)
+        got = teanoise.noise(kind, f32(x), f32(y), f32(z) if d >= 3 else None,
+                             f32(w) if d == 4 else None,
+                             cell=tuple(int(v) for v in (c0, c1, c2, c3)), **kw)
+        assert got.view(np.uint32) == h(want), (kind, fractal, dims, x, y, z, w)
+        n += 1
+    assert n >= 100

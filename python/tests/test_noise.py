@@ -8,7 +8,7 @@ import pytest
 
 import teanoise
 
-KINDS = ["white", "gradient", "fbm"]
+KINDS = ["white", "gradient", "fbm", "value"]
 
 
 def grid_coords(w, h, x0, y0, scale):
@@ -24,11 +24,55 @@ def grid_coords(w, h, x0, y0, scale):
 def test_grid_equals_points(kind, z):
     w, h, x0, y0, scale = 131, 37, -5.5, 3.25, 0.0371
     img = teanoise.noise_grid(kind, w, h, scale=scale, x0=x0, y0=y0, z=z, octaves=5)
-    xs, ys = grid_coords(w, h, x0, y0, scale)
-    pts = teanoise.noise(kind, xs[None, :], ys[:, None], z, octaves=5)
+    # The origin's integer parts become the lattice's cell offsets (floor: -6 and 3).
+    xs, ys = grid_coords(w, h, 0.5, 0.25, scale)
+    cz = 0 if z is None else 1
+    zz = None if z is None else z - cz
+    pts = teanoise.noise(kind, xs[None, :], ys[:, None], zz, cell=(-6, 3, cz), octaves=5)
     assert pts.shape == (h, w) and pts.dtype == np.float32
     assert np.array_equal(img.view(np.uint32), pts.view(np.uint32))
     assert np.all(np.abs(img) <= 1.0)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("fractal", [None, "fbm", "ridged", "billow", "pingpong"])
+def test_every_kind_and_fractal(kind, fractal):
+    kw = dict(fractal=fractal, octaves=3, weighted=0.5, pingpong=1.5)
+    for z, w in ((None, None), (0.4, None), (0.4, 0.3)):  # origins in cell 0: no split
+        img = teanoise.noise_grid(kind, 40, 24, scale=0.07, x0=0.25, y0=0.5, z=z, w=w, **kw)
+        xs, ys = grid_coords(40, 24, 0.25, 0.5, 0.07)
+        pts = teanoise.noise(kind, xs[None, :], ys[:, None], z, w, **kw)
+        assert np.array_equal(img.view(np.uint32), pts.view(np.uint32))
+        assert np.all(np.abs(img) <= 1.0) and np.ptp(img) > 0.1
+
+
+def test_warp_period_derivative_and_far_origin():
+    # Domain warp, per-axis tiling (8 x 4 cells over a 64 x 32 image at 1/8: it tiles).
+    img = teanoise.noise_grid("gradient", 64, 32, scale=0.125, period=(8, 4), warp=0.7,
+                              warp_scale=2.0, warp_octaves=2)
+    twice = teanoise.noise_grid("gradient", 128, 64, scale=0.125, period=(8, 4), warp=0.7,
+                                warp_scale=2.0, warp_octaves=2)
+    assert np.allclose(twice[:32, 64:], img, atol=1e-5) and np.allclose(twice[32:, :64], img,
+                                                                         atol=1e-5)
+    # Analytic derivatives against differences of the image.
+    v = teanoise.noise_grid("gradient", 200, 3, scale=1 / 512)
+    dx = teanoise.noise_grid("gradient", 200, 3, scale=1 / 512, derivative="x")
+    fd = (v[1, 2:] - v[1, :-2]) * 256
+    assert np.max(np.abs(fd - dx[1, 1:-1])) < 0.01
+    # Far from the origin the image is as smooth as near it.
+    far = teanoise.noise_grid("fbm", 256, 2, scale=1 / 64, x0=4000000.0)
+    steps = np.diff(far[0])
+    assert np.count_nonzero(steps) == 255 and np.max(np.abs(steps)) < 0.2
+    with pytest.raises(NotImplementedError):  # TN_ERR_UNSUPPORTED: no derivatives there
+        teanoise.noise_grid("value", 4, 4, derivative="x")
+    with pytest.raises(ValueError):
+        teanoise.noise_grid("gradient", 4, 4, fractal="spiky")
+    with pytest.raises(ValueError):
+        teanoise.noise_grid("gradient", 4, 4, period=(8, 4, 2, 1, 1))
+    with pytest.raises(ValueError):
+        teanoise.noise_grid("gradient", 4, 4, x0=float("inf"))
+    with pytest.raises(ValueError):
+        teanoise.noise_grid("gradient", 4, 4, warp=float("nan"))
 
 
 def test_broadcasting_and_dtypes():

@@ -16,7 +16,7 @@ __version__: str
 FIXED_KEY: str
 
 _KeyLike = str | int | Sequence[int] | npt.NDArray[np.uint32]
-_Kind = Literal["white", "gradient", "fbm"]
+_Kind = Literal["white", "gradient", "fbm", "value", "simplex", "cellular"]
 _Backend = Literal["cpu", "opencl"]
 _Devices = Literal["all"] | int | Sequence[int]
 _SeedLike = None | int | Sequence[int] | np.random.SeedSequence | npt.ArrayLike
@@ -85,21 +85,32 @@ def integers(n: int, low: int, high: int, *, dtype: npt.DTypeLike = ..., key: _K
              devices: _Devices = ...) -> npt.NDArray[np.signedinteger[Any]]: ...
 def identity_d0(identity: str) -> int: ...
 def device_key(identity: str, seed: int) -> str: ...
+_Fractal = Literal["none", "fbm", "ridged", "billow", "pingpong"] | None
+_Period = int | tuple[int, ...] | None
+_Axis = Literal["x", "y", "z"] | None
 def noise_grid(kind: _Kind, width: int, height: int, *, scale: float | None = ...,
-               x0: float = ..., y0: float = ..., z: float | None = ..., octaves: int = ...,
-               lacunarity: float = ..., gain: float = ..., period: int | None = ...,
-               key: _KeyLike = ..., rounds: int | None = ..., threads: int = ...,
-               backend: _Backend = ...,
+               x0: float = ..., y0: float = ..., z: float | None = ..., w: float | None = ...,
+               octaves: int = ..., lacunarity: float = ..., gain: float = ...,
+               period: _Period = ..., fractal: _Fractal = ..., weighted: float = ...,
+               pingpong: float = ..., warp: float = ..., warp_scale: float = ...,
+               warp_octaves: int = ..., derivative: _Axis = ..., key: _KeyLike = ...,
+               rounds: int | None = ..., threads: int = ..., backend: _Backend = ...,
                devices: _Devices = ...,
                out: npt.NDArray[np.float32] | None = ...) -> npt.NDArray[np.float32]: ...
 @overload
-def noise(kind: _Kind, x: float, y: float, z: float | None = ..., *, octaves: int = ...,
-          lacunarity: float = ..., gain: float = ..., period: int | None = ...,
+def noise(kind: _Kind, x: float, y: float, z: float | None = ..., w: float | None = ..., *,
+          cell: tuple[int, ...] = ..., octaves: int = ..., lacunarity: float = ...,
+          gain: float = ..., period: _Period = ..., fractal: _Fractal = ...,
+          weighted: float = ..., pingpong: float = ..., warp: float = ...,
+          warp_scale: float = ..., warp_octaves: int = ..., derivative: _Axis = ...,
           key: _KeyLike = ..., rounds: int | None = ...) -> np.float32: ...
 @overload
-def noise(kind: _Kind, x: npt.ArrayLike, y: npt.ArrayLike, z: npt.ArrayLike | None = ..., *,
-          octaves: int = ..., lacunarity: float = ..., gain: float = ...,
-          period: int | None = ..., key: _KeyLike = ...,
+def noise(kind: _Kind, x: npt.ArrayLike, y: npt.ArrayLike, z: npt.ArrayLike | None = ...,
+          w: npt.ArrayLike | None = ..., *, cell: tuple[int, ...] = ..., octaves: int = ...,
+          lacunarity: float = ..., gain: float = ..., period: _Period = ...,
+          fractal: _Fractal = ..., weighted: float = ..., pingpong: float = ...,
+          warp: float = ..., warp_scale: float = ..., warp_octaves: int = ...,
+          derivative: _Axis = ..., key: _KeyLike = ...,
           rounds: int | None = ...) -> npt.NDArray[np.float32] | np.float32: ...
 def write_image(path: str | PathLike[str], image: npt.ArrayLike, *,
                 format: Literal["png", "exr", "pgm", "npy", "raw"] | None = ...,

@@ -11,7 +11,9 @@ import numpy as np
 from . import _core
 from ._keys import hex_of, rounds_of, threads_of, uint, words_of
 
-KINDS = {"white": 0, "gradient": 1, "fbm": 2}
+KINDS = {"white": 0, "gradient": 1, "fbm": 2, "value": 3, "simplex": 4, "cellular": 5}
+FRACTALS = {None: 0, "none": 0, "fbm": 1, "ridged": 2, "billow": 3, "pingpong": 4}
+DERIVATIVES = {None: 0, "x": 1, "y": 2, "z": 3}
 FORMATS = {"png": 1, "exr": 2, "pgm": 3, "npy": 4, "raw": 5}
 
 
@@ -141,37 +143,80 @@ def _kind(kind):
     try:
         return KINDS[kind]
     except (KeyError, TypeError):
-        raise ValueError("kind: expected 'white', 'gradient' or 'fbm', got %r" % (kind,)) from None
+        raise ValueError("kind: expected one of %s, got %r" % (", ".join(KINDS), kind)) from None
 
 
-def _params(kind, key, rounds, octaves, lacunarity, gain, period):
+def _choice(name, table, v):
+    try:
+        return table[v]
+    except (KeyError, TypeError):
+        raise ValueError("%s: expected one of %s, got %r" %
+                         (name, ", ".join(str(k) for k in table if k is not None), v)) from None
+
+
+def _periods(period):
+    """None (no tiling), one period for every axis, or one per axis (x, y[, z[, w]]; 0: that
+    axis does not tile)."""
+    if period is None:
+        return 0, (0, 0, 0, 0)
+    if isinstance(period, (tuple, list)):
+        if not 1 <= len(period) <= 4:
+            raise ValueError("period: one to four periods, got %r" % (period,))
+        per = [uint("period", v, 32) for v in period] + [0] * (4 - len(period))
+        return 0, tuple(per)  # 0: that axis does not tile
+    return uint("period", period, 32), (0, 0, 0, 0)
+
+
+def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, weighted=0.0,
+            pingpong=2.0, warp=0.0, warp_scale=1.0, warp_octaves=1, derivative=None):
     if rounds is None:  # teagen's defaults: white noise is used as values and wants more
         rounds = _core.ROUNDS_WHITE_DEFAULT if kind == KINDS["white"] else \
             _core.ROUNDS_NOISE_DEFAULT
+    per, pers = _periods(period)
     return (words_of(key), rounds_of(rounds), uint("octaves", octaves, 32), float(lacunarity),
-            float(gain), uint("period", 0 if period is None else period, 32))
+            float(gain), per, pers, _choice("fractal", FRACTALS, fractal), float(weighted),
+            float(pingpong), float(warp), float(warp_scale),
+            uint("warp_octaves", warp_octaves, 32),
+            _choice("derivative", DERIVATIVES, derivative))
 
 
-def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, octaves=6,
-               lacunarity=2.0, gain=0.5, period=None, key="fixed", rounds=None, threads=0,
-               backend="cpu", devices="all", out=None):
+_NOISE_OPTS_DOC = """
+    Options as ``teagen noise``: ``fractal`` None (fbm for kind "fbm"), "fbm", "ridged",
+    "billow" or "pingpong" over any kind, with ``octaves`` (1..32), ``lacunarity``, ``gain``,
+    ``weighted`` (weighted strength, 0..1) and ``pingpong`` (its strength); ``warp`` (domain
+    warp amplitude in lattice units, 0 = off) with ``warp_scale`` and ``warp_octaves``;
+    ``period`` None, one period for every axis, or a tuple per axis (8, 4) (the lacunarity
+    must then be an integer); ``derivative`` None or "x", "y", "z" (gradient noise and its fBm:
+    the analytic derivative instead of the value); ``key``, ``rounds``."""
+
+
+def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=None, octaves=6,
+               lacunarity=2.0, gain=0.5, period=None, fractal=None, weighted=0.0,
+               pingpong=2.0, warp=0.0, warp_scale=1.0, warp_octaves=1, derivative=None,
+               key="fixed", rounds=None, threads=0, backend="cpu", devices="all", out=None):
     """A float32 image of shape (height, width): pixel (j, i) is noise of ``kind`` ("white",
-    "gradient", "fbm") at ``(x0 + i*scale, y0 + j*scale)`` lattice units, and at ``z`` for 3D
-    noise when z is given, each step rounded to float as the library does. Equal to
-    ``teagen noise KIND --size WxH --scale ... -o x.npy`` and to ``noise()`` at those points.
+    "value", "gradient", "fbm"; "simplex" and "cellular" where the library has them) at
+    ``(x0 + i*scale, y0 + j*scale)`` lattice units, at ``z`` for 3D noise and ``(z, w)`` for 4D
+    (``w`` alone: z = 0). The origin is taken in double precision: its integer parts shift the
+    lattice (``tn_grid_origin``), so x0 = 4e6 stays smooth; sample coordinates are the
+    remainders plus i * scale, each step rounded to float as the library does. Equal to
+    ``teagen noise KIND --size WxH --scale ... -o x.npy`` and to ``noise()`` at those points
+    with ``cell`` the integer parts.
 
     Defaults are teagen's: scale 1 for white noise, 1/32 otherwise; 6 octaves, lacunarity 2,
-    gain 0.5 (fBm); no tiling (``period`` in lattice cells tiles seamlessly); the fixed key;
-    4 rounds, 6 for white noise (its values need 5 for a flat spectrum). ``threads`` 0 = every
-    core. ``out``: an existing C-contiguous float32 array of that shape to fill. ``backend="opencl"`` computes it on ``devices`` with the same bits.
+    gain 0.5; no tiling; the fixed key; 4 rounds, 6 for white noise (its values need 5 for a
+    flat spectrum). ``threads`` 0 = every core. ``out``: an existing C-contiguous float32 array
+    of that shape to fill. ``backend="opencl"`` computes it on ``devices`` with the same bits.
     The GIL is released while filling."""
     k = _kind(kind)
     if scale is None:
         scale = 1.0 if k == KINDS["white"] else 1.0 / 32.0
-    dims, zv = (2, 0.0) if z is None else (3, float(z))
-    args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period), uint("width", width, 32),
-            uint("height", height, 32), float(x0), float(y0), float(scale), float(scale), dims,
-            zv, threads_of(threads), out)
+    dims = 4 if w is not None else 3 if z is not None else 2
+    args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal, weighted,
+                       pingpong, warp, warp_scale, warp_octaves, derivative),
+            uint("width", width, 32), uint("height", height, 32), float(x0), float(y0),
+            float(scale), float(scale), dims, 0.0 if z is None else float(z),
+            0.0 if w is None else float(w), threads_of(threads), out)
     if backend == "cpu":
         return _core.noise_fill(*args)
     if backend == "opencl":
@@ -181,17 +226,29 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, octav
     raise ValueError("backend: expected 'cpu' or 'opencl', got %r" % (backend,))
 
 
-def noise(kind, x, y, z=None, *, octaves=6, lacunarity=2.0, gain=0.5, period=None, key="fixed",
-          rounds=None):
-    """Noise of ``kind`` at coordinates ``x``, ``y`` (and ``z`` for 3D), broadcast together,
-    cast to float32 as C would (same-kind casting: ints and floats, not complex): the C point
-    functions ``tn_white2/3``, ``tn_gradient2/3``, ``tn_fbm2/3`` at every element (rounds as
-    for ``noise_grid``: 4, or 6 for white noise). Returns a
-    float32 array of the broadcast shape (a numpy float32 for scalars). The GIL is released
-    while computing."""
+def noise(kind, x, y, z=None, w=None, *, cell=(0, 0, 0, 0), octaves=6, lacunarity=2.0,
+          gain=0.5, period=None, fractal=None, weighted=0.0, pingpong=2.0, warp=0.0,
+          warp_scale=1.0, warp_octaves=1, derivative=None, key="fixed", rounds=None):
+    """Noise of ``kind`` at coordinates ``x``, ``y`` (and ``z`` for 3D, ``z``, ``w`` for 4D),
+    broadcast together, cast to float32 as C would (same-kind casting: ints and floats, not
+    complex): the C point function ``tn_noise_point`` at every element, on the lattice shifted
+    by ``cell`` (up to four integer cell offsets, x first). Rounds as for ``noise_grid``: 4, or
+    6 for white noise. Returns a float32 array of the broadcast shape (a numpy float32 for
+    scalars). The GIL is released while computing."""
     k = _kind(kind)
-    r = _core.noise_points(k, _params(k, key, rounds, octaves, lacunarity, gain, period), x, y, z)
+    if w is not None and z is None:
+        z = 0.0
+    cells = tuple(int(c) for c in cell) + (0,) * (4 - len(cell))
+    if len(cells) != 4:
+        raise ValueError("cell: up to four offsets, got %r" % (cell,))
+    r = _core.noise_points(k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal,
+                                      weighted, pingpong, warp, warp_scale, warp_octaves,
+                                      derivative), x, y, z, w, cells)
     return r[()] if r.ndim == 0 else r
+
+
+noise_grid.__doc__ += _NOISE_OPTS_DOC
+noise.__doc__ += _NOISE_OPTS_DOC
 
 
 # ---- files -------------------------------------------------------------------------------
