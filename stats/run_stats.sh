@@ -4,6 +4,7 @@
 #   noise_spectra.md        white-noise flatness and gradient noise against a 16-round reference
 #   white_r4.* white_r8.* gradient_r4.*  single spectra: verdicts (.txt), profile (.csv, _profile.png),
 #                           log spectrum (_spectrum.png)
+#   anisotropy.md           the anisotropy (issue 15's measure), range and std of every noise kind
 #   stdin_check.txt         teagen raw | tn_stats --stdin must equal the library source's numbers
 #   summary.md              the two tables and the run time
 set -euo pipefail
@@ -29,6 +30,10 @@ stats/tn_spectrum --kind gradient --rounds 4 --csv "$out/gradient_r4.csv" \
     > "$out/gradient_r4.txt"
 cat "$out/gradient_r4.txt"
 
+echo "== anisotropy of every noise kind (4096^2 at scale 1/16; the goal for gradient noise: <= 1.08)"
+stats/tn_aniso --md "$out/anisotropy.md"
+cat "$out/anisotropy.md"
+
 echo "== standard input: teagen raw (8 rounds, fixed key) against the library source"
 "$teagen" raw --backend cpu --bytes 256M | stats/tn_stats --stdin --streams 64 --words 1M \
     > "$out/stdin_teagen.txt"
@@ -48,6 +53,8 @@ end=$(date +%s)
     cat "$out/table.md"
     echo
     cat "$out/noise_spectra.md"
+    echo
+    cat "$out/anisotropy.md"
     echo
     cat "$out/stdin_check.txt"
     echo

@@ -255,3 +255,46 @@ double st_power_below(const st_spectrum *s, double r)
         }
     return all > 0.0 ? in / all : 0.0;
 }
+
+void st_anisotropy_of(const st_spectrum *s, st_anisotropy *a)
+{
+    uint32_t n = s->n, h = n / 2, r, u, v, rmin = n / 64 > 2 ? n / 64 : 2, best = rmin;
+    double *mean = malloc(h * sizeof *mean), sum = 0.0;
+    size_t *count = malloc(h * sizeof *count), cnt[36];
+    int b;
+    memset(a, 0, sizeof *a);
+    if (!mean || !count) {
+        free(mean);
+        free(count);
+        a->ratio = NAN;
+        return;
+    }
+    st_radial_profile(s, mean, count);
+    for (r = rmin; r < h; r++)
+        if (mean[r] > mean[best])
+            best = r;
+    a->peak = best;
+    for (b = 0; b < 36; b++)
+        cnt[b] = 0;
+    for (v = 0; v < n; v++)
+        for (u = 0; u < n; u++) {
+            double kx = (double)u - h, ky = (double)v - h, k = sqrt(kx * kx + ky * ky), deg;
+            if (k < 0.5 * best || k > 2.0 * best)
+                continue;
+            deg = atan2(ky, kx) * (180.0 / 3.14159265358979323846);
+            deg = fmod(deg + 360.0, 180.0);
+            b = (int)(deg / 5.0);
+            b = b > 35 ? 35 : b;
+            a->bins[b] += s->power[(size_t)v * n + u];
+            cnt[b]++;
+        }
+    for (b = 0; b < 36; b++) {
+        a->bins[b] = cnt[b] ? a->bins[b] / (double)cnt[b] : 0.0;
+        sum += a->bins[b];
+        if (a->bins[b] > a->bins[a->max_bin])
+            a->max_bin = b;
+    }
+    a->ratio = a->bins[a->max_bin] / (sum / 36.0);
+    free(mean);
+    free(count);
+}

@@ -67,6 +67,21 @@ typedef struct st_compare {
 tn_status st_spectrum_compare(const st_spectrum *a, const st_spectrum *b, uint32_t rmax,
                               st_compare *c);
 
+/* Anisotropy (issue 15's measure): the spectral peak is the radius r >= n / 64 of the largest
+ * radial-profile mean (the floor keeps flat and low-pass spectra, white and value noise and the
+ * slices of 3D noise, out of the few coarse frequencies near 0, where 5-degree bins hold a
+ * handful of samples); over the frequencies with 0.5 peak <= |k| <= 2 peak, the mean power in
+ * each of 36 angle bins of 5 degrees (the angle of k modulo 180 degrees, a real field's
+ * spectrum being symmetric); ratio = the largest bin mean / the mean of the bin means (1 for an
+ * isotropic spectrum, plus the estimate's noise: about 1.03 for 4096^2 white noise). */
+typedef struct st_anisotropy {
+    uint32_t peak;   /* radius of the spectral peak, in frequency bins */
+    double bins[36]; /* mean power per angle bin, from 0 degrees (the x axis) */
+    double ratio;    /* max / mean */
+    int max_bin;
+} st_anisotropy;
+void st_anisotropy_of(const st_spectrum *s, st_anisotropy *a);
+
 /* Fraction of the power at radius < r (descriptive, for band-limited noise). */
 double st_power_below(const st_spectrum *s, double r);
 

@@ -1,6 +1,6 @@
 # stats/stats.mk - statistical quality checks: programs tn_stats (stream batteries, --stdin,
-# --table), tn_spectrum (FFTW spectra, flatness) and tn_figures (the paper's Figures 5-7), their
-# self-test tests/test_stats, and the targets
+# --table), tn_spectrum (FFTW spectra, flatness), tn_aniso (every noise kind's anisotropy) and
+# tn_figures (the paper's Figures 5-7), their self-test tests/test_stats, and the targets
 #   make stats            the results table, spectra and controls into results/stats (~2-3 min)
 #   make stats-dieharder  teagen raw | dieharder for chosen rounds and keys (long; see QUALITY.md)
 #   make figures          docs/img/fig5_*, fig6_*, fig7_* and the spectrum profiles
@@ -10,7 +10,7 @@ STATS_SRCS := stats/pvalue.c stats/rngtests.c stats/gen.c stats/battery.c stats/
 # teagen's number parsers (cli/cli_util.c, library calls only), so both tools parse alike.
 STATS_SRCS += cli/cli_util.c
 STATS_OBJS := $(patsubst %.c,$(OBJDIR)/%.o,$(STATS_SRCS))
-STATS_PROGS := stats/tn_stats stats/tn_spectrum stats/tn_figures
+STATS_PROGS := stats/tn_stats stats/tn_spectrum stats/tn_figures stats/tn_aniso
 STATS_OUT ?= results/stats
 
 # Not part of `make` or `make install` (they need FFTW): `make stats-progs`, and make check

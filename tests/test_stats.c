@@ -15,6 +15,7 @@
 #include "../stats/gen.h"
 #include "../stats/noisefig.h"
 #include "../stats/pvalue.h"
+#include "teanoise_core.h"
 #include "../stats/spectrum.h"
 #include "tn_test.h"
 
@@ -540,13 +541,14 @@ START_TEST(test_flatness_discriminates)
     tn_key k = TN_KEY_FIXED;
     float *f;
     size_t i;
-    /* The library's white noise at 8 rounds is flat; at 3 rounds it is not. */
+    /* The library's white noise at 8 rounds is flat; at 1 round it is not (since 0.2, with the
+     * lattice hash's final mix, 2 rounds are flat). */
     white_spectrum(8, &k, 512, &s);
     ck_assert_int_eq(st_flatness_test(&s, &fl), TN_OK);
     ck_assert_msg(fl.flat, "8 rounds: SFM p %g, bins p %g", fl.p_sfm, fl.p_bins);
     ck_assert(fabs(fl.sfm - 0.5615) < 0.005);
     st_spectrum_free(&s);
-    white_spectrum(3, &k, 512, &s);
+    white_spectrum(1, &k, 512, &s);
     ck_assert_int_eq(st_flatness_test(&s, &fl), TN_OK);
     ck_assert(!fl.flat && fl.p_sfm < 1e-6 && fl.p_bins < 1e-6);
     st_spectrum_free(&s);
@@ -609,6 +611,48 @@ START_TEST(test_radial_profile)
 }
 END_TEST
 
+/* The anisotropy measure tells the isotropic gradient noise from the classic one (axis
+ * streaks) and from stripes, on 2048^2 at scale 1/16 (the estimate's noise is about +-0.03). */
+START_TEST(test_anisotropy_discriminates)
+{
+    const uint32_t n = 2048;
+    float *f = malloc((size_t)n * n * sizeof *f);
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(n, n, 1.0f / 16);
+    tn_core_key k = tn_core_key_make(TN_CORE_FIXED_K0, TN_CORE_FIXED_K1, TN_CORE_FIXED_K2,
+                                     TN_CORE_FIXED_K3);
+    st_spectrum s;
+    st_anisotropy a;
+    uint32_t i, j;
+    ck_assert_ptr_nonnull(f);
+    tn_noise_params_default(&p);
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_GRADIENT, &g, f, 0), TN_OK);
+    ck_assert_int_eq(st_spectrum_compute(f, n, &s), TN_OK);
+    st_anisotropy_of(&s, &a);
+    st_spectrum_free(&s);
+    ck_assert_msg(a.ratio < 1.09, "isotropic gradient noise: %g", a.ratio);
+    ck_assert(a.peak > 50 && a.peak < 100); /* about 0.6 cycles per lattice cell */
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++)
+            f[(size_t)j * n + i] =
+                tn_core_gradient2_classic((float)i / 16, (float)j / 16, k, 4u, 0u);
+    ck_assert_int_eq(st_spectrum_compute(f, n, &s), TN_OK);
+    st_anisotropy_of(&s, &a);
+    st_spectrum_free(&s);
+    ck_assert_msg(a.ratio > 1.25, "classic gradient noise: %g", a.ratio);
+    /* Stripes (noise along x, constant along y): all the power in one angle bin. */
+    g.dy = 0.0f;
+    ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_GRADIENT, &g, f, 0), TN_OK);
+    for (i = 0; i < n; i++)
+        f[i] += 0.001f * (float)(i % 7); /* not exactly constant along y either */
+    ck_assert_int_eq(st_spectrum_compute(f, n, &s), TN_OK);
+    st_anisotropy_of(&s, &a);
+    st_spectrum_free(&s);
+    ck_assert_msg(a.ratio > 10.0 && a.max_bin == 0, "stripes: %g in bin %d", a.ratio, a.max_bin);
+    free(f);
+}
+END_TEST
+
 /* ---- drawing and the programs ---------------------------------------------------------- */
 
 START_TEST(test_font_and_canvas)
@@ -666,7 +710,8 @@ START_TEST(test_programs_reject_bad_usage)
         "tn_stats --rounds 0", "tn_stats --streams 5", "tn_stats --words 12x",
         "tn_stats --key nothex", "tn_stats --tests bytes,nope", "tn_stats extra",
         "tn_stats --table --gen lcg", "tn_spectrum --size 15", "tn_spectrum --kind pink",
-        "tn_spectrum --db 5,1", "tn_figures --only fig9"};
+        "tn_spectrum --db 5,1", "tn_figures --only fig9", "tn_aniso --size 15",
+        "tn_aniso --scale 0", "tn_aniso extra"};
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         snprintf(cmdbuf, sizeof cmdbuf, "%s/stats/%s", srcdir(), bad[i]);
@@ -734,6 +779,7 @@ int main(void)
     tcase_add_test(f, test_flatness_discriminates);
     tcase_add_test(f, test_compare_discriminates);
     tcase_add_test(f, test_radial_profile);
+    tcase_add_test(f, test_anisotropy_discriminates);
     tcase_set_timeout(f, 60);
     tcase_add_test(d, test_font_and_canvas);
     tcase_add_test(d, test_tn_stats_stdin_equals_library);
