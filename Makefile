@@ -19,6 +19,8 @@ VERSION_MAJOR := $(shell sed -n 's/^\#define TN_VERSION_MAJOR \([0-9]*\).*/\1/p'
 VERSION_MINOR := $(shell sed -n 's/^\#define TN_VERSION_MINOR \([0-9]*\).*/\1/p' include/teanoise.h)
 VERSION_PATCH := $(shell sed -n 's/^\#define TN_VERSION_PATCH \([0-9]*\).*/\1/p' include/teanoise.h)
 VERSION := $(VERSION_MAJOR).$(VERSION_MINOR).$(VERSION_PATCH)
+# The soname's number: TN_ABI_VERSION, which grows with every incompatible change of the ABI.
+ABI_VERSION := $(shell sed -n 's/^\#define TN_ABI_VERSION \([0-9]*\).*/\1/p' include/teanoise.h)
 
 PREFIX ?= /usr/local
 LIBDIR ?= $(PREFIX)/lib
@@ -96,7 +98,7 @@ BUILD := build
 OBJDIR := $(BUILD)/obj
 
 # Artifacts (defined before the parts, whose rules name them).
-SONAME := libteanoise.so.$(VERSION_MAJOR)
+SONAME := libteanoise.so.$(ABI_VERSION)
 STATIC_LIB := lib/libteanoise.a
 SHARED_LIB := lib/libteanoise.so.$(VERSION)
 TEAGEN := cli/teagen

@@ -57,6 +57,10 @@ extern "C" {
 #define TN_VERSION_MINOR 2
 #define TN_VERSION_PATCH 0
 #define TN_VERSION_NUMBER (TN_VERSION_MAJOR * 10000 + TN_VERSION_MINOR * 100 + TN_VERSION_PATCH)
+/* The binary interface's number, the shared library's soname (libteanoise.so.N): it grows with
+ * every change that breaks programs built against the previous one (0.1: 0; 0.2: 1, since
+ * tn_noise_params and tn_grid grew). */
+#define TN_ABI_VERSION 1
 
 /* The library's version as MAJOR*10000 + MINOR*100 + PATCH (may differ from the header's). */
 TN_API unsigned tn_version_number(void);

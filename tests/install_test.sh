@@ -14,8 +14,8 @@ passed=0
 fail() { echo "install: $*" >&2; echo "install: $passed passed, 1 failed"; exit 1; }
 [ -f "$stage/opt/teanoise/include/teanoise.h" ] || fail "header not installed"
 [ -x "$stage/opt/teanoise/bin/teagen" ] || fail "teagen not installed"
-[ "$(readlink "$lib/libteanoise.so")" = "$(readlink "$lib/libteanoise.so.0")" ] || fail "soname links"
-objdump -p "$lib/libteanoise.so" | grep -q 'SONAME *libteanoise.so.0' || fail "soname"
+[ "$(readlink "$lib/libteanoise.so")" = "$(readlink "$lib/libteanoise.so.1")" ] || fail "soname links"
+objdump -p "$lib/libteanoise.so" | grep -q 'SONAME *libteanoise.so.1' || fail "soname"
 passed=$((passed + 1))
 # The installed libraries export exactly what the installed headers declare TN_API.
 bash "$src/tests/exports_test.sh" "$stage/opt/teanoise" || fail "exported symbols (above)"
