@@ -40,10 +40,9 @@ enum { TN__PUT_STORE = 0, TN__PUT_FIRST = 1, TN__PUT_ADD = 2 };
 struct tn__dist;
 
 /* Simplex noise's lattice box for a tile: lattice point (i, j[, l]) at index (i - imin) +
- * (j - jmin) w + (l - lmin) w h; 2D its decoded gradients gx, gy, 3D its mixed hash m
- * (tn_core_smix). key and rounds for the samples the kernels leave to teanoise_core.h. */
+ * (j - jmin) w + (l - lmin) w h holds its lattice hash m (tn_core_lhash); key and rounds for
+ * the samples the kernels leave to teanoise_core.h. */
 typedef struct tn__sbox {
-    const float *gx, *gy;
     const tn_u32 *m;
     int32_t imin, jmin, lmin, w, h;
     tn_core_key key;

@@ -1,7 +1,7 @@
 /* noise_fill_sc.c - the batch fill's octave kernels of simplex (2D, 3D) and cellular noise
  * (2D, 3D) (noise_fill.h); 4D simplex goes sample by sample.
  *
- * The lattice hashes of a tile are made once per octave: simplex hashes (and decodes) every
+ * The lattice hashes of a tile are made once per octave: simplex hashes every
  * lattice point of the box its samples' simplices can touch, cellular the three (3D: nine)
  * lattice rows around each pixel row, per column of the row's span, again only when the pixel
  * row moves to another lattice row. The per-sample work is the vector row kernels of
@@ -67,7 +67,6 @@ static void put_row(float *dst, const float *v, size_t n, float amp, int mode)
 }
 
 typedef struct simplex_scratch {
-    float gx[BOX_MAX], gy[BOX_MAX];
     tn_u32 m[BOX_MAX];
     tn_u32 cellx[BOX_W_MAX + PAD], hrow[BOX_W_MAX + PAD];
     float xs[TN__TILE_W + PAD], row[TN__TILE_W + PAD];
@@ -133,17 +132,10 @@ int tn__octave_simplex(const tn__tile *t, tn_core_base b, float freq, float amp,
         kz.k2 += (tn_u32)(lo[2] + c);
         for (a = 0; a < h; a++) {
             tn_u32 *mrow = s->m + ((size_t)c * h + a) * w;
-            t->kv->hash_row(d3 ? mrow : s->hrow, s->cellx, w, (tn_u32)(lo[1] + a),
-                            d3 ? kz : b.key, b.rounds);
-            if (!d3)
-                for (q = 0; q < w; q++) {
-                    s->gx[a * w + q] = tn_core_sgrad2_x(s->hrow[q]);
-                    s->gy[a * w + q] = tn_core_sgrad2_y(s->hrow[q]);
-                }
+            t->kv->hash_row(mrow, s->cellx, w, (tn_u32)(lo[1] + a), d3 ? kz : b.key,
+                            b.rounds);
         }
     }
-    box.gx = s->gx;
-    box.gy = s->gy;
     box.m = s->m;
     box.imin = lo[0];
     box.jmin = lo[1];

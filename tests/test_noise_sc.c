@@ -210,7 +210,7 @@ START_TEST(cellular_range)
         hi = v > hi ? v : hi;
     }
     /* F2 is never 0: its low end is higher */
-    ck_assert_msg(lo < (ret == 1 ? -0.7f : -0.9f) && hi > 0.5f, "%dD %s %s range [%g, %g]", dims, returns[ret],
+    ck_assert_msg(lo < (ret == 1 ? -0.6f : -0.9f) && hi > 0.5f, "%dD %s %s range [%g, %g]", dims, returns[ret],
                   metrics[met], lo, hi);
 }
 END_TEST

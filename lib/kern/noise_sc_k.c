@@ -4,7 +4,7 @@
  * float operations in the same order, selects for the branches), so rows equal the point
  * functions bit for bit; a row's last n % TN_VL samples call teanoise_core.h itself. The
  * lattice data comes from tables the fill made once per tile (lib/noise_fill_sc.c): simplex
- * reads its corners' gradients from a box of lattice points by index, cellular its candidates
+ * gathers its corners' hashes from a box of lattice points by index and decodes them here, cellular its candidates
  * from per-column arrays of the lattice rows around the pixel row. Coordinates here are finite
  * and below 2^22 in magnitude (the fill checks), where float-to-int conversion is floor's. */
 #include "simd.h"
@@ -25,21 +25,6 @@ static inline tn_vf floorv(tn_vf v)
 static inline tn_vi toint(tn_vf v)
 {
     return __builtin_convertvector(v, tn_vi);
-}
-
-static inline tn_vf gatherf(const float *b, tn_vi idx)
-{
-#if defined(__AVX512F__) && TN_VL == 16
-    return (tn_vf)_mm512_i32gather_ps((__m512i)idx, b, 4);
-#elif defined(__AVX2__) && TN_VL == 8
-    return (tn_vf)_mm256_i32gather_ps(b, (__m256i)idx, 4);
-#else
-    tn_vf r = {0};
-    int l;
-    for (l = 0; l < TN_VL; l++)
-        r[l] = b[idx[l]];
-    return r;
-#endif
 }
 
 static inline tn_vu gatheru(const tn_u32 *b, tn_vi idx)
@@ -64,6 +49,39 @@ static inline tn_vf w0v(tn_vf a)
 
 /* ---- simplex --------------------------------------------------------------------------- */
 
+/* The 2D simplex gradient of hash h on every lane (tn_core_sgrad2_x/y): the steps' cosines
+ * picked from a table by lane, the quadrant's turn by swapping and sign bits. */
+static inline void sgrad2v(tn_vu h, tn_vf *gx, tn_vf *gy)
+{
+    const float tab[8] = {1.0f, 0.980785280f, 0.923879533f, 0.831469612f,
+                          0.707106781f, 0.555570233f, 0.382683432f, 0.195090322f};
+    tn_vi j = (tn_vi)((h >> 27) & 7u), q = (tn_vi)(h >> 30);
+    tn_vf c, s, a, b;
+#if TN_VL == 8
+    tn_vf t = tn_ldf(tab);
+    c = __builtin_shuffle(t, j);
+    s = __builtin_shuffle(t, (8 - j) & 7);
+#elif TN_VL == 16
+    float t16[16];
+    tn_vf t;
+    memcpy(t16, tab, sizeof tab);
+    memcpy(t16 + 8, tab, sizeof tab);
+    t = tn_ldf(t16);
+    c = __builtin_shuffle(t, j);
+    s = __builtin_shuffle(t, (8 - j) & 7);
+#else
+    tn_vf lo = tn_ldf(tab), hi = tn_ldf(tab + 4);
+    c = tn_pick2f(lo, hi, j);
+    s = tn_pick2f(lo, hi, (8 - j) & 7);
+#endif
+    s = tn_self(j == 0, tn_splatf(0.0f), s);
+    /* q odd: (x, y) = (s, c) before the signs, else (c, s); x negated for q 1, 2; y for 2, 3 */
+    a = tn_self((q & 1) != 0, s, c);
+    b = tn_self((q & 1) != 0, c, s);
+    *gx = (tn_vf)((tn_vu)a ^ ((tn_vu)((q == 1) | (q == 2)) & 0x80000000u));
+    *gy = (tn_vf)((tn_vu)b ^ ((tn_vu)(q >= 2) & 0x80000000u));
+}
+
 void TN_V(tn__simplex2_row)(float *out, const float *xs, size_t n, float y, const tn__sbox *b)
 {
     const float F2 = TN_CORE_SIMPLEX_F2, G2 = TN_CORE_SIMPLEX_G2, G22 = TN_CORE_SIMPLEX_G2 * 2.0f;
@@ -83,9 +101,13 @@ void TN_V(tn__simplex2_row)(float *out, const float *xs, size_t n, float y, cons
         tn_vf a0 = w0v((0.5f - x0 * x0) - y0 * y0), a1 = w0v((0.5f - x1 * x1) - y1 * y1);
         tn_vf a2 = w0v((0.5f - x2 * x2) - y2 * y2);
         tn_vf b0 = a0 * a0, b1 = a1 * a1, b2 = a2 * a2;
-        tn_vf n0 = (b0 * b0) * (gatherf(b->gx, q0) * x0 + gatherf(b->gy, q0) * y0);
-        tn_vf n1 = (b1 * b1) * (gatherf(b->gx, q1) * x1 + gatherf(b->gy, q1) * y1);
-        tn_vf n2 = (b2 * b2) * (gatherf(b->gx, q2) * x2 + gatherf(b->gy, q2) * y2);
+        tn_vf g0x, g0y, g1x, g1y, g2x, g2y, n0, n1, n2;
+        sgrad2v(gatheru(b->m, q0), &g0x, &g0y);
+        sgrad2v(gatheru(b->m, q1), &g1x, &g1y);
+        sgrad2v(gatheru(b->m, q2), &g2x, &g2y);
+        n0 = (b0 * b0) * (g0x * x0 + g0y * y0);
+        n1 = (b1 * b1) * (g1x * x1 + g1y * y1);
+        n2 = (b2 * b2) * (g2x * x2 + g2y * y2);
         tn_stf(out + i, (((0.0f + n0) + n1) + n2) * TN_CORE_SIMPLEX_S2);
     }
     for (; i < n; i++)
