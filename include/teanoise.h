@@ -235,15 +235,17 @@ typedef struct tn_progress {
  *   - white: value(h) of the sample's cell. In [-1, 1).
  *   - value: value(h) of the cell's corners, lerped with the fades along x, then y, z, w (the
  *     corners 0 before 1 on each axis). In [-1, 1).
- *   - gradient: per corner of the cell (4, 8, 16), d = t - corner (t - 1 on the corner's upper
- *     axes), d2 = dx*dx + dy*dy (+ dz*dz (+ dw*dw)), q = 1 - d2, 0 if not positive, q = q*q,
- *     q = q*q, term = q * (g . d). 2D: g by bits 31..28 of h: pair (a, b) = (0.980785251,
- *     0.195090324) or, bit 28 set, (0.831469595, 0.555570245); bit 29 swaps them to (b, a);
- *     bit 31 negates x, bit 30 y; g . d = gx*dx + gy*dy. 3D/4D: g . d = (+-dx) + (+-dy) +
- *     (+-dz) (+ (+-dw)), bit 31, 30, 29, 28 negating dx, dy, dz, dw. Sum (corner bits x = 1,
- *     y = 2, z = 4, w = 8): 2D ((00 + 10) + (01 + 11)) * 3.16049; 3D ((0 + 1) + (2 + 3)) +
- *     ((4 + 5) + (6 + 7)), times 2.49749; 4D the same for corners 0..7 and 8..15, added,
- *     times 2.32165. In [-1, 1]; 0 on lattice points.
+ *   - gradient, 2D (isotropic): per corner of the cell, d = t - corner (t - 1 on the corner's
+ *     upper axes), d2 = dx*dx + dy*dy, q = 1 - d2, 0 if not positive, q = q*q, q = q*q, term =
+ *     q * (gx*dx + gy*dy), g by bits 31..28 of h: pair (a, b) = (0.980785251, 0.195090324)
+ *     or, bit 28 set, (0.831469595, 0.555570245); bit 29 swaps them to (b, a); bit 31 negates
+ *     x, bit 30 y. Sum ((00 + 10) + (01 + 11)) * 3.16049 (corner bits x = 1, y = 2).
+ *   - gradient, 3D/4D: the corners' dot products g . d lerped with the fades along x, then y,
+ *     z, w (as value noise), times 0.9649 (3D) or 0.65079 (4D). 3D g: the edge pair p =
+ *     ((h >> 4) * 3) >> 28 (wrapping; 0: x, y; 1: y, z; 2: x, z), g . d = (+-first) +
+ *     (+-second), bit 31 and 30 negating; 4D g: zero axis (h >> 28) & 3, the other three
+ *     offsets in axis order negated by bits 31, 30, 29, summed (first + second) + third.
+ *     In [-1, 1]; 0 on lattice points.
  *   - Fractals over a base kind: sum = 0, amp = 1, freq = 1; octave o samples the base at
  *     (x, y, z, w) * freq (freq built by repeated float multiplication by the lacunarity) under
  *     the key with word 3 increased by o * 0x9E3779B9, the periods and cell offsets multiplied
@@ -256,15 +258,18 @@ typedef struct tn_progress {
  *     lacunarity and gain, weighted 0) under the key with word 1 increased by (a + 1) *
  *     0x6A09E667, periods times the warp frequency (an integer when tiling), offsets times it
  *     if it is an integer 1..65536 (else 1); every axis is displaced from the unwarped point.
- *   - Derivatives (gradient, 2D/3D): per corner q4 * g_a - (8 * q3 * (g . d)) * d_a, q3 = q*q*q
- *     of the unsquared q, summed as the value and times the scale; fBm: dsum += amp * (freq *
- *     dn), times norm.
+ *   - Derivatives (gradient, 2D/3D): 2D per corner q4 * g_a - (8 * (q*q*q) * (g . d)) * d_a
+ *     (q before squaring), summed as the value, times the scale; 3D by the chain rule of the
+ *     lerps: lerp(A, B, s) along axis k has derivative lerp(dA, dB, s) + s' * (B - A) on k,
+ *     lerp(dA, dB, s) on the others, s' = ((t*t) * 30) * ((t - 1) * (t - 1)), the corners'
+ *     derivatives their gradients, then the scale. fBm: dsum += amp * (freq * dn), times
+ *     norm.
  * The classic 0.1 noise (8 gradients, separable fade, no hash mix) stays in teanoise_core.h
  * for the fog renderer. */
 
 typedef enum tn_noise_kind {
     TN_NOISE_WHITE = 0,    /* one hash per integer cell, in [-1, 1) */
-    TN_NOISE_GRADIENT = 1, /* isotropic gradient noise, 2D/3D/4D, in [-1, 1] */
+    TN_NOISE_GRADIENT = 1, /* gradient noise 2D (isotropic), 3D, 4D, in [-1, 1] */
     TN_NOISE_FBM = 2,      /* gradient noise with the fBm fractal (fractal NONE means FBM) */
     TN_NOISE_VALUE = 3,    /* lattice values with the quintic fade, 2D/3D/4D, in [-1, 1) */
     TN_NOISE_SIMPLEX = 4,  /* simplex noise (reserved: TN_ERR_UNSUPPORTED until built) */

@@ -514,11 +514,11 @@ TN_CORE float tn_core_value_at(tn_u32 dims, float x, float y, float z, float w, 
     return tn_core_lerp(tn_core_lerp(r[0], r[1], s), tn_core_lerp(r[2], r[3], s), q);
 }
 
-/* ---- gradient noise: isotropic. Each lattice corner within distance 1 of the sample (the
- * cell's 4, 8 or 16 corners; no other lattice point is nearer than 1) adds q^4 (g . d), d the
- * sample minus the corner, q = 1 - (d . d) where positive (else 0), g the corner's gradient.
- * The radial falloff has no preferred axis, where the separable fade of classic noise has. The
- * sum is scaled by the reciprocal of its largest possible magnitude, so it lies in [-1, 1]. */
+/* ---- gradient noise. 2D is isotropic: each corner of the sample's cell (no other lattice
+ * point is nearer than 1) adds q^4 (g . d), d the sample minus the corner, q = 1 - (d . d)
+ * where positive (else 0), g the corner's gradient; the radial falloff has no preferred axis,
+ * where the separable fade of classic noise has. The sum is scaled by the reciprocal of its
+ * largest possible magnitude, so it lies in [-1, 1]. */
 
 /* 2D gradients: 16 unit vectors at 11.25 + 22.5 k degrees, from the top four bits of the hash:
  * bit 28 picks the pair (cos, sin) of 11.25 (0) or 33.75 degrees (1), bit 29 swaps the two,
@@ -548,11 +548,9 @@ TN_CORE float tn_core_falloff(float d2)
     return q * q;
 }
 
-/* The scale factors: 1 / max |sum| over the cell (81/256 in 2D, reached on an edge's middle;
- * 0.40040175 in 3D and 0.43072678 in 4D, numerically), rounded down. */
+/* The scale: 1 / max |sum| over the cell (81/256, reached on an edge's middle), rounded
+ * down. */
 #define TN_CORE_IGRAD2_SCALE 3.16049f
-#define TN_CORE_IGRAD3_SCALE 2.49749f
-#define TN_CORE_IGRAD4_SCALE 2.32165f
 
 /* One 2D corner's term, q^4 * (gx dx + gy dy), d2 = dx dx + dy dy. */
 TN_CORE float tn_core_igrad2_term(tn_u32 h, float dx, float dy)
@@ -571,39 +569,74 @@ TN_CORE float tn_core_gradient2_sum(tn_u32 h00, tn_u32 h10, tn_u32 h01, tn_u32 h
     return (a + c) * TN_CORE_IGRAD2_SCALE;
 }
 
-/* 3D and 4D gradients: the cube (tesseract) diagonals, (+-1, +-1, +-1[, +-1]), bit 31 - a of
- * the hash negating axis a; the dot product is the signed offsets summed in x, y, z, w order. */
+/* 3D and 4D gradient noise keep the separable form (the corners' dot products lerped with the
+ * fades, x first), because a radial falloff that ends at distance 1 leaves slices between
+ * lattice planes with a pattern of dots (their z terms, no longer interpolated away). */
+
 TN_CORE float tn_core_sgn(tn_u32 h, tn_u32 bit, float d)
 {
     return (h & bit) ? -d : d;
 }
 
-TN_CORE float tn_core_igrad3_term(tn_u32 h, float dx, float dy, float dz)
+/* 3D gradients: Perlin's twelve cube edges, each equally likely: the pair of axes p =
+ * ((h >> 4) * 3) >> 28 (0: x, y; 1: y, z; 2: x, z), bit 31 negating the pair's first offset,
+ * bit 30 the second; the dot product is first + second. */
+TN_CORE tn_u32 tn_core_edge3(tn_u32 h)
 {
-    float d2 = dx * dx + dy * dy + dz * dz;
-    float g = tn_core_sgn(h, 0x80000000u, dx) + tn_core_sgn(h, 0x40000000u, dy) +
-              tn_core_sgn(h, 0x20000000u, dz);
-    return tn_core_falloff(d2) * g;
+    return ((h >> 4) * 3u) >> 28;
 }
 
-TN_CORE float tn_core_igrad4_term(tn_u32 h, float dx, float dy, float dz, float dw)
+TN_CORE float tn_core_dot3e(tn_u32 h, float dx, float dy, float dz)
 {
-    float d2 = dx * dx + dy * dy + dz * dz + dw * dw;
-    float g = tn_core_sgn(h, 0x80000000u, dx) + tn_core_sgn(h, 0x40000000u, dy) +
-              tn_core_sgn(h, 0x20000000u, dz) + tn_core_sgn(h, 0x10000000u, dw);
-    return tn_core_falloff(d2) * g;
+    tn_u32 p = tn_core_edge3(h);
+    float u = p == 1u ? dy : dx;
+    float v = p == 0u ? dy : dz;
+    return tn_core_sgn(h, 0x80000000u, u) + tn_core_sgn(h, 0x40000000u, v);
 }
 
-/* 3D: the corners' terms summed in pairs along x, then y, then z:
- * ((000 + 100) + (010 + 110)) + ((001 + 101) + (011 + 111)), scaled. */
-TN_CORE float tn_core_gradient3_sum(const tn_u32 h[8], float tx, float ty, float tz)
+/* 4D gradients: the 32 vectors with one 0 and three +-1: the zero axis (h >> 28) & 3, bits 31,
+ * 30, 29 negating the other three offsets in x, y, z, w order; (first + second) + third. */
+TN_CORE float tn_core_dot4(tn_u32 h, float dx, float dy, float dz, float dw)
+{
+    tn_u32 z = (h >> 28) & 3u;
+    float a = z == 0u ? dy : dx;
+    float b = z <= 1u ? dz : dy;
+    float c = z <= 2u ? dw : dz;
+    return (tn_core_sgn(h, 0x80000000u, a) + tn_core_sgn(h, 0x40000000u, b)) +
+           tn_core_sgn(h, 0x20000000u, c);
+}
+
+/* 1 / the largest possible magnitude (numerically: 1.0363538 in 3D, 1.5365823 in 4D),
+ * rounded down, so both lie in [-1, 1]. */
+#define TN_CORE_GRAD3_SCALE 0.9649f
+#define TN_CORE_GRAD4_SCALE 0.65079f
+
+/* The 3D lerps from the eight corner hashes h[i] (corner bits x = 1, y = 2, z = 4), offsets
+ * and fades, unscaled; shared by point and batch code. */
+TN_CORE float tn_core_gradient3_lerp(const tn_u32 h[8], float tx, float ty, float tz, float u,
+                                     float v, float w)
 {
     float sx = tx - 1.0f, sy = ty - 1.0f, sz = tz - 1.0f;
-    float a = tn_core_igrad3_term(h[0], tx, ty, tz) + tn_core_igrad3_term(h[1], sx, ty, tz);
-    float b = tn_core_igrad3_term(h[2], tx, sy, tz) + tn_core_igrad3_term(h[3], sx, sy, tz);
-    float c = tn_core_igrad3_term(h[4], tx, ty, sz) + tn_core_igrad3_term(h[5], sx, ty, sz);
-    float d = tn_core_igrad3_term(h[6], tx, sy, sz) + tn_core_igrad3_term(h[7], sx, sy, sz);
-    return ((a + b) + (c + d)) * TN_CORE_IGRAD3_SCALE;
+    float a = tn_core_lerp(tn_core_dot3e(h[0], tx, ty, tz), tn_core_dot3e(h[1], sx, ty, tz), u);
+    float b = tn_core_lerp(tn_core_dot3e(h[2], tx, sy, tz), tn_core_dot3e(h[3], sx, sy, tz), u);
+    float c = tn_core_lerp(tn_core_dot3e(h[4], tx, ty, sz), tn_core_dot3e(h[5], sx, ty, sz), u);
+    float d = tn_core_lerp(tn_core_dot3e(h[6], tx, sy, sz), tn_core_dot3e(h[7], sx, sy, sz), u);
+    return tn_core_lerp(tn_core_lerp(a, b, v), tn_core_lerp(c, d, v), w);
+}
+
+TN_CORE float tn_core_gradient4_half(const tn_u32 h[8], float tx, float ty, float tz, float dw,
+                                     float u, float v, float w)
+{
+    float sx = tx - 1.0f, sy = ty - 1.0f, sz = tz - 1.0f;
+    float a = tn_core_lerp(tn_core_dot4(h[0], tx, ty, tz, dw), tn_core_dot4(h[1], sx, ty, tz, dw),
+                           u);
+    float b = tn_core_lerp(tn_core_dot4(h[2], tx, sy, tz, dw), tn_core_dot4(h[3], sx, sy, tz, dw),
+                           u);
+    float c = tn_core_lerp(tn_core_dot4(h[4], tx, ty, sz, dw), tn_core_dot4(h[5], sx, ty, sz, dw),
+                           u);
+    float d = tn_core_lerp(tn_core_dot4(h[6], tx, sy, sz, dw), tn_core_dot4(h[7], sx, sy, sz, dw),
+                           u);
+    return tn_core_lerp(tn_core_lerp(a, b, v), tn_core_lerp(c, d, v), w);
 }
 
 TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float w,
@@ -613,7 +646,7 @@ TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float 
     tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
     tn_core_axis az, aw;
     tn_u32 h[8];
-    float sum[2];
+    float half[2], u, v, fw;
     tn_u32 iw, i;
     if (dims == 2u)
         return tn_core_gradient2_sum(tn_core_lhash(ax.c0, ay.c0, 0u, 0u, b.key, b.rounds),
@@ -626,29 +659,19 @@ TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float 
     aw.t = 0.0f;
     if (dims >= 4u)
         aw = tn_core_axis_of(w, b.offset[3], b.period[3]);
+    u = tn_core_fade(ax.t);
+    v = tn_core_fade(ay.t);
+    fw = tn_core_fade(az.t);
     for (iw = 0u; iw < (dims >= 4u ? 2u : 1u); iw++) {
         tn_u32 cw = iw ? aw.c1 : aw.c0;
-        float dw = iw ? aw.t - 1.0f : aw.t;
         for (i = 0u; i < 8u; i++)
             h[i] = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
                                  (i & 4u) ? az.c1 : az.c0, cw, b.key, b.rounds);
         if (dims == 3u)
-            return tn_core_gradient3_sum(h, ax.t, ay.t, az.t);
-        {
-            float sx = ax.t - 1.0f, sy = ay.t - 1.0f, sz = az.t - 1.0f;
-            float t0 = tn_core_igrad4_term(h[0], ax.t, ay.t, az.t, dw) +
-                       tn_core_igrad4_term(h[1], sx, ay.t, az.t, dw);
-            float t1 = tn_core_igrad4_term(h[2], ax.t, sy, az.t, dw) +
-                       tn_core_igrad4_term(h[3], sx, sy, az.t, dw);
-            float t2 = tn_core_igrad4_term(h[4], ax.t, ay.t, sz, dw) +
-                       tn_core_igrad4_term(h[5], sx, ay.t, sz, dw);
-            float t3 = tn_core_igrad4_term(h[6], ax.t, sy, sz, dw) +
-                       tn_core_igrad4_term(h[7], sx, sy, sz, dw);
-            sum[iw] = (t0 + t1) + (t2 + t3);
-        }
+            return tn_core_gradient3_lerp(h, ax.t, ay.t, az.t, u, v, fw) * TN_CORE_GRAD3_SCALE;
+        half[iw] = tn_core_gradient4_half(h, ax.t, ay.t, az.t, iw ? aw.t - 1.0f : aw.t, u, v, fw);
     }
-    /* 4D: the w = 0 half plus the w = 1 half */
-    return (sum[0] + sum[1]) * TN_CORE_IGRAD4_SCALE;
+    return tn_core_lerp(half[0], half[1], tn_core_fade(aw.t)) * TN_CORE_GRAD4_SCALE;
 }
 
 TN_CORE float tn_core_gradient2(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
@@ -662,24 +685,34 @@ TN_CORE float tn_core_gradient3(float x, float y, float z, tn_core_key k, tn_u32
     return tn_core_gradient_at(3u, x, y, z, 0.0f, tn_core_base_make(k, rounds, period));
 }
 
-/* Analytic derivatives of gradient noise (2D and 3D): per corner, d/dx of q^4 (g . d) is
- * q^4 g_x - 8 q^3 d_x (g . d) (q as in tn_core_falloff, 0 beyond 1), summed over the corners in
- * the value's order and scaled by the same factor. The value is tn_core_gradient_at's, bit for
- * bit. */
-typedef struct tn_core_term_d {
-    float q3, q4, dot;
-} tn_core_term_d;
-
-TN_CORE tn_core_term_d tn_core_term_d_of(float d2, float dot)
+/* Analytic derivatives of gradient noise (2D and 3D); the value is tn_core_gradient_at's, bit
+ * for bit. 2D: per corner, d/dx of q^4 (g . d) is q^4 g_x - (8 q^3 (g . d)) d_x (q before
+ * squaring, 0 beyond 1), summed as the value and scaled by the same factor. 3D: the lerps'
+ * chain rule: each lerp(A, B, s) along axis k gives lerp(dA, dB, s) + s' (B - A) for d/dk and
+ * lerp(dA, dB, s) for the other axes (the corners' dot products have the gradient as their
+ * derivatives), s' = fade'(t) = ((t t) 30) ((t - 1) (t - 1)); then the scale. */
+TN_CORE float tn_core_fade_d(float t)
 {
-    tn_core_term_d t;
-    float q = 1.0f - d2, qq;
-    q = q > 0.0f ? q : 0.0f;
-    qq = q * q;
-    t.q4 = qq * qq;
-    t.q3 = qq * q;
-    t.dot = dot;
-    return t;
+    float s = t - 1.0f;
+    return ((t * t) * 30.0f) * (s * s);
+}
+
+/* One lerp with its derivatives: a value and d/dx, d/dy, d/dz. */
+TN_CORE tn_core_deriv tn_core_lerp_d(tn_core_deriv a, tn_core_deriv b, float s, float ds,
+                                     tn_u32 axis)
+{
+    tn_core_deriv r;
+    r.v = tn_core_lerp(a.v, b.v, s);
+    r.dx = tn_core_lerp(a.dx, b.dx, s);
+    r.dy = tn_core_lerp(a.dy, b.dy, s);
+    r.dz = tn_core_lerp(a.dz, b.dz, s);
+    if (axis == 0u)
+        r.dx = r.dx + ds * (b.v - a.v);
+    else if (axis == 1u)
+        r.dy = r.dy + ds * (b.v - a.v);
+    else
+        r.dz = r.dz + ds * (b.v - a.v);
+    return r;
 }
 
 TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z, tn_core_base b)
@@ -687,55 +720,63 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
     tn_core_axis ax = tn_core_axis_of(x, b.offset[0], b.period[0]);
     tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
     tn_core_axis az;
-    tn_core_deriv r;
-    float v[8], gx[8], gy[8], gz[8];
-    tn_u32 i, n = dims == 3u ? 8u : 4u;
-    float sc = dims == 3u ? TN_CORE_IGRAD3_SCALE : TN_CORE_IGRAD2_SCALE;
-    az.c0 = az.c1 = 0u;
-    az.t = 0.0f;
-    if (dims == 3u)
-        az = tn_core_axis_of(z, b.offset[2], b.period[2]);
-    for (i = 0u; i < n; i++) {
-        float dx = (i & 1u) ? ax.t - 1.0f : ax.t, dy = (i & 2u) ? ay.t - 1.0f : ay.t;
-        float dz = (i & 4u) ? az.t - 1.0f : az.t;
-        tn_u32 h = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
-                                 dims == 3u ? ((i & 4u) ? az.c1 : az.c0) : 0u, 0u, b.key,
-                                 b.rounds);
-        float ex, ey, ez, d2, dot, k;
-        tn_core_term_d t;
-        if (dims == 3u) {
-            ex = tn_core_sgn(h, 0x80000000u, 1.0f);
-            ey = tn_core_sgn(h, 0x40000000u, 1.0f);
-            ez = tn_core_sgn(h, 0x20000000u, 1.0f);
-            d2 = dx * dx + dy * dy + dz * dz;
-            dot = tn_core_sgn(h, 0x80000000u, dx) + tn_core_sgn(h, 0x40000000u, dy) +
-                  tn_core_sgn(h, 0x20000000u, dz);
-        } else {
-            ex = tn_core_igrad2_x(h);
-            ey = tn_core_igrad2_y(h);
-            ez = 0.0f;
-            d2 = dx * dx + dy * dy;
-            dot = ex * dx + ey * dy;
-        }
-        t = tn_core_term_d_of(d2, dot);
-        k = 8.0f * t.q3 * t.dot;
-        v[i] = t.q4 * t.dot;
-        gx[i] = t.q4 * ex - k * dx;
-        gy[i] = t.q4 * ey - k * dy;
-        gz[i] = t.q4 * ez - k * dz;
-    }
+    tn_core_deriv r, c[8];
+    tn_u32 i;
     if (dims == 3u) {
-        r.v = (((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]))) * sc;
-        r.dx = (((gx[0] + gx[1]) + (gx[2] + gx[3])) + ((gx[4] + gx[5]) + (gx[6] + gx[7]))) * sc;
-        r.dy = (((gy[0] + gy[1]) + (gy[2] + gy[3])) + ((gy[4] + gy[5]) + (gy[6] + gy[7]))) * sc;
-        r.dz = (((gz[0] + gz[1]) + (gz[2] + gz[3])) + ((gz[4] + gz[5]) + (gz[6] + gz[7]))) * sc;
-    } else {
-        r.v = ((v[0] + v[1]) + (v[2] + v[3])) * sc;
-        r.dx = ((gx[0] + gx[1]) + (gx[2] + gx[3])) * sc;
-        r.dy = ((gy[0] + gy[1]) + (gy[2] + gy[3])) * sc;
-        r.dz = 0.0f;
+        float u, v, w, du, dv, dw;
+        az = tn_core_axis_of(z, b.offset[2], b.period[2]);
+        for (i = 0u; i < 8u; i++) {
+            float dx = (i & 1u) ? ax.t - 1.0f : ax.t, dy = (i & 2u) ? ay.t - 1.0f : ay.t;
+            float dz = (i & 4u) ? az.t - 1.0f : az.t;
+            tn_u32 h = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
+                                     (i & 4u) ? az.c1 : az.c0, 0u, b.key, b.rounds);
+            tn_u32 p = tn_core_edge3(h);
+            float s1 = (h & 0x80000000u) ? -1.0f : 1.0f, s2 = (h & 0x40000000u) ? -1.0f : 1.0f;
+            c[i].v = tn_core_dot3e(h, dx, dy, dz);
+            c[i].dx = p == 1u ? 0.0f : s1;
+            c[i].dy = p == 0u ? s2 : (p == 1u ? s1 : 0.0f);
+            c[i].dz = p == 0u ? 0.0f : s2;
+        }
+        u = tn_core_fade(ax.t);
+        v = tn_core_fade(ay.t);
+        w = tn_core_fade(az.t);
+        du = tn_core_fade_d(ax.t);
+        dv = tn_core_fade_d(ay.t);
+        dw = tn_core_fade_d(az.t);
+        for (i = 0u; i < 4u; i++)
+            c[i] = tn_core_lerp_d(c[2u * i], c[2u * i + 1u], u, du, 0u);
+        for (i = 0u; i < 2u; i++)
+            c[i] = tn_core_lerp_d(c[2u * i], c[2u * i + 1u], v, dv, 1u);
+        r = tn_core_lerp_d(c[0], c[1], w, dw, 2u);
+        r.v = r.v * TN_CORE_GRAD3_SCALE;
+        r.dx = r.dx * TN_CORE_GRAD3_SCALE;
+        r.dy = r.dy * TN_CORE_GRAD3_SCALE;
+        r.dz = r.dz * TN_CORE_GRAD3_SCALE;
+        return r;
     }
-    return r;
+    {
+        float v[4], gx[4], gy[4];
+        for (i = 0u; i < 4u; i++) {
+            float dx = (i & 1u) ? ax.t - 1.0f : ax.t, dy = (i & 2u) ? ay.t - 1.0f : ay.t;
+            tn_u32 h = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0, 0u, 0u,
+                                     b.key, b.rounds);
+            float ex = tn_core_igrad2_x(h), ey = tn_core_igrad2_y(h);
+            float d2 = dx * dx + dy * dy, dot = ex * dx + ey * dy;
+            float q = 1.0f - d2, qq, q4, k;
+            q = q > 0.0f ? q : 0.0f;
+            qq = q * q;
+            q4 = qq * qq;
+            k = 8.0f * (qq * q) * dot;
+            v[i] = q4 * dot;
+            gx[i] = q4 * ex - k * dx;
+            gy[i] = q4 * ey - k * dy;
+        }
+        r.v = ((v[0] + v[1]) + (v[2] + v[3])) * TN_CORE_IGRAD2_SCALE;
+        r.dx = ((gx[0] + gx[1]) + (gx[2] + gx[3])) * TN_CORE_IGRAD2_SCALE;
+        r.dy = ((gy[0] + gy[1]) + (gy[2] + gy[3])) * TN_CORE_IGRAD2_SCALE;
+        r.dz = 0.0f;
+        return r;
+    }
 }
 
 /* ---- the dispatch ---- */

@@ -258,40 +258,37 @@ void TN_V(tn__grad2_row)(const tn__row *r, float *out, const float *const g[4], 
     }
 }
 
-/* One 3D corner: falloff((dx dx + dy dy) + dz dz) * ((+-dx) + (+-dy) + (+-dz)), the signs
- * from bits 31, 30, 29 of the hash. */
-static inline tn_vf term3v(tn_vu h, tn_vf dx, tn_vf x2, tn_vf dy, tn_vf y2, tn_vf dz, tn_vf z2)
+/* tn_core_dot3e on every lane: the edge's axis pair from ((h >> 4) * 3) >> 28, the signs
+ * from bits 31 and 30 (xor into the sign bit). */
+static inline tn_vf dot3v(tn_vu h, tn_vf dx, tn_vf dy, tn_vf dz)
 {
-    tn_vf g = (tn_vf)((tn_vu)dx ^ (h & 0x80000000u)) +
-              (tn_vf)((tn_vu)dy ^ ((h << 1) & 0x80000000u)) +
-              (tn_vf)((tn_vu)dz ^ ((h << 2) & 0x80000000u));
-    return falloffv((x2 + y2) + z2) * g;
+    tn_vi p = (tn_vi)(((h >> 4) * 3u) >> 28);
+    tn_vf u = tn_self(p == 1, dy, dx), v = tn_self(p == 0, dy, dz);
+    return (tn_vf)((tn_vu)u ^ (h & 0x80000000u)) + (tn_vf)((tn_vu)v ^ ((h << 1) & 0x80000000u));
 }
 
 void TN_V(tn__grad3_row)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty,
                          float tz, float amp, int mode)
 {
-    const float sy = ty - 1.0f, sz = tz - 1.0f;
-    const tn_vf vty = tn_splatf(ty), vsy = tn_splatf(sy), vtz = tn_splatf(tz),
-                vsz = tn_splatf(sz);
-    const tn_vf y2 = tn_splatf(ty * ty), s2 = tn_splatf(sy * sy), z2 = tn_splatf(tz * tz),
-                w2 = tn_splatf(sz * sz);
+    const float fv = tn_core_fade(ty), fw = tn_core_fade(tz);
+    const tn_vf vty = tn_splatf(ty), vsy = tn_splatf(ty - 1.0f), vtz = tn_splatf(tz),
+                vsz = tn_splatf(tz - 1.0f), vv = tn_splatf(fv), vw = tn_splatf(fw);
     size_t i = 0;
     for (; i + TN_VL <= r->n; i += TN_VL) {
         picks p = plan(r, i);
-        tn_vf tx = tn_ldf(r->tx + i), sx = tx - 1.0f;
-        tn_vf x2 = tn_ldf(r->tx2 + i), sx2 = tn_ldf(r->sx2 + i);
+        tn_vf tx = tn_ldf(r->tx + i), sx = tx - 1.0f, u = tn_ldf(r->u + i);
         tn_vu h000, h100, h010, h110, h001, h101, h011, h111;
         tn_vf a, b, c, d;
         fetchu(h[0], &p, &h000, &h100);
         fetchu(h[1], &p, &h010, &h110);
         fetchu(h[2], &p, &h001, &h101);
         fetchu(h[3], &p, &h011, &h111);
-        a = term3v(h000, tx, x2, vty, y2, vtz, z2) + term3v(h100, sx, sx2, vty, y2, vtz, z2);
-        b = term3v(h010, tx, x2, vsy, s2, vtz, z2) + term3v(h110, sx, sx2, vsy, s2, vtz, z2);
-        c = term3v(h001, tx, x2, vty, y2, vsz, w2) + term3v(h101, sx, sx2, vty, y2, vsz, w2);
-        d = term3v(h011, tx, x2, vsy, s2, vsz, w2) + term3v(h111, sx, sx2, vsy, s2, vsz, w2);
-        putv(out + i, ((a + b) + (c + d)) * TN_CORE_IGRAD3_SCALE, amp, mode);
+        a = lerpv(dot3v(h000, tx, vty, vtz), dot3v(h100, sx, vty, vtz), u);
+        b = lerpv(dot3v(h010, tx, vsy, vtz), dot3v(h110, sx, vsy, vtz), u);
+        c = lerpv(dot3v(h001, tx, vty, vsz), dot3v(h101, sx, vty, vsz), u);
+        d = lerpv(dot3v(h011, tx, vsy, vsz), dot3v(h111, sx, vsy, vsz), u);
+        putv(out + i, lerpv(lerpv(a, b, vv), lerpv(c, d, vv), vw) * TN_CORE_GRAD3_SCALE, amp,
+             mode);
     }
     for (; i < r->n; i++) {
         int32_t q = r->slot[i];
@@ -304,7 +301,9 @@ void TN_V(tn__grad3_row)(const tn__row *r, float *out, const tn_u32 *const h[4],
         hh[5] = h[2][q + 1];
         hh[6] = h[3][q];
         hh[7] = h[3][q + 1];
-        put1(out + i, tn_core_gradient3_sum(hh, r->tx[i], ty, tz), amp, mode);
+        put1(out + i,
+             tn_core_gradient3_lerp(hh, r->tx[i], ty, tz, r->u[i], fv, fw) * TN_CORE_GRAD3_SCALE,
+             amp, mode);
     }
 }
 

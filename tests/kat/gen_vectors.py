@@ -166,63 +166,91 @@ def value_k(p, dims, base):
 
 
 G2 = {0: (0.980785251, 0.195090324), 1: (0.831469595, 0.555570245)}
-SCALE = {2: f32(3.16049), 3: f32(2.49749), 4: f32(2.32165)}
+SCALE2 = f32(3.16049)
+SCALE34 = {3: f32(0.9649), 4: f32(0.65079)}
 
 
-def grad_vec(h, dims):
-    if dims == 2:
-        a, b = (f32(v) for v in G2[(h >> 28) & 1])
-        gx, gy = (b, a) if (h >> 29) & 1 else (a, b)
-        return [-gx if h >> 31 else gx, -gy if (h >> 30) & 1 else gy]
-    return [-1.0 if (h >> (31 - a)) & 1 else 1.0 for a in range(dims)]
+def grad2_vec(h):
+    a, b = (f32(v) for v in G2[(h >> 28) & 1])
+    gx, gy = (b, a) if (h >> 29) & 1 else (a, b)
+    return [-gx if h >> 31 else gx, -gy if (h >> 30) & 1 else gy]
 
 
-def corner_term(h, d, dims, want_deriv=False):
-    d2 = 0.0
-    for a in range(dims):
-        d2 = f32(d2 + f32(d[a] * d[a])) if a else f32(d[0] * d[0])
+def grad34_vec(h, dims):
+    """The gradient as a vector of -1, 0, 1, and the axes of its non-zero terms in the order
+    the dot product adds them."""
+    if dims == 3:
+        pair = [(0, 1), (1, 2), (0, 2)][((h >> 4) * 3 & M) >> 28]
+    else:
+        zero = (h >> 28) & 3
+        pair = [a for a in range(4) if a != zero]
+    g = [0.0] * dims
+    for j, a in enumerate(pair):
+        g[a] = -1.0 if (h >> (31 - j)) & 1 else 1.0
+    return g, pair
+
+
+def dot34(h, d, dims):
+    g, axes_ = grad34_vec(h, dims)
+    acc = None
+    for a in axes_:
+        t = -d[a] if g[a] < 0 else d[a]
+        acc = t if acc is None else f32(acc + t)
+    return acc
+
+
+def corner2(h, d, want_deriv=False):
+    d2 = f32(f32(d[0] * d[0]) + f32(d[1] * d[1]))
     q = f32(1.0 - d2)
     q = q if q > 0.0 else 0.0
     qq = f32(q * q)
     q4 = f32(qq * qq)
-    g = grad_vec(h, dims)
-    if dims == 2:
-        dot = f32(f32(g[0] * d[0]) + f32(g[1] * d[1]))
-    else:
-        dot = d[0] * g[0]
-        for a in range(1, dims):
-            dot = f32(dot + d[a] * g[a])
+    g = grad2_vec(h)
+    dot = f32(f32(g[0] * d[0]) + f32(g[1] * d[1]))
     if not want_deriv:
         return f32(q4 * dot)
-    q3 = f32(qq * q)
-    kk = f32(f32(8.0 * q3) * dot)
-    return f32(q4 * dot), [f32(f32(q4 * g[a]) - f32(kk * d[a])) for a in range(dims)]
+    kk = f32(f32(8.0 * f32(qq * q)) * dot)
+    return f32(q4 * dot), [f32(f32(q4 * g[a]) - f32(kk * d[a])) for a in range(2)]
 
 
-def tree_sum(v):
-    """((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)) ...: pairs, then pairs of pairs."""
-    while len(v) > 1:
-        v = [f32(v[2 * j] + v[2 * j + 1]) for j in range(len(v) // 2)]
-    return v[0]
+def fade_d(t):
+    s = f32(t - 1.0)
+    return f32(f32(f32(t * t) * 30.0) * f32(s * s))
 
 
 def gradient_k(p, dims, base, deriv=False):
     ax = axes(p, dims, base)
-    terms, dterms = [], []
-    for i in range(1 << dims):
-        d = [f32(ax[a][2] - 1.0) if (i >> a) & 1 else ax[a][2] for a in range(dims)]
-        h = lhash(corner_cells(ax, i), base['key'], base['rounds'])
-        t = corner_term(h, d, dims, deriv)
-        if deriv:
-            terms.append(t[0])
-            dterms.append(t[1])
-        else:
-            terms.append(t)
-    v = f32(tree_sum(terms) * SCALE[dims])
+    hs = [lhash(corner_cells(ax, i), base['key'], base['rounds']) for i in range(1 << dims)]
+    ds = [[f32(ax[a][2] - 1.0) if (i >> a) & 1 else ax[a][2] for a in range(dims)]
+          for i in range(1 << dims)]
+    if dims == 2:
+        terms = [corner2(hs[i], ds[i], deriv) for i in range(4)]
+        if not deriv:
+            return f32(f32(f32(terms[0] + terms[1]) + f32(terms[2] + terms[3])) * SCALE2)
+        v = f32(f32(f32(terms[0][0] + terms[1][0]) + f32(terms[2][0] + terms[3][0])) * SCALE2)
+        dd = [f32(f32(f32(terms[0][1][a] + terms[1][1][a]) +
+                      f32(terms[2][1][a] + terms[3][1][a])) * SCALE2) for a in range(2)]
+        return v, dd
+    fd = [fade(a[2]) for a in ax]
+    # the separable form: lerp along x (corner pairs differing in bit 0), then y, z, w
+    vals = [dot34(hs[i], ds[i], dims) for i in range(1 << dims)]
     if not deriv:
-        return v
-    ds = [f32(tree_sum([dt[a] for dt in dterms]) * SCALE[dims]) for a in range(dims)]
-    return v, ds
+        for a in range(dims):
+            vals = [lerp(vals[2 * j], vals[2 * j + 1], fd[a]) for j in range(len(vals) // 2)]
+        return f32(vals[0] * SCALE34[dims])
+    # derivatives (3D): each lerp(A, B, s) along axis k: lerp of the derivatives, plus
+    # s' (B - A) on axis k
+    cur = [(vals[i], grad34_vec(hs[i], 3)[0]) for i in range(8)]
+    for a in range(3):
+        nxt_ = []
+        for j in range(len(cur) // 2):
+            (va, da), (vb, db) = cur[2 * j], cur[2 * j + 1]
+            dv = [lerp(da[k], db[k], fd[a]) for k in range(3)]
+            dv[a] = f32(dv[a] + f32(fade_d(ax[a][2]) * f32(vb - va)))
+            nxt_.append((lerp(va, vb, fd[a]), dv))
+        cur = nxt_
+    v, dv = cur[0]
+    return f32(v * SCALE34[3]), [f32(c * SCALE34[3]) for c in dv]
 
 
 def base_k(kind, p, dims, base):
