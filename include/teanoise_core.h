@@ -646,7 +646,7 @@ TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float 
     tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
     tn_core_axis az, aw;
     tn_u32 h[8];
-    float half[2], u, v, fw;
+    float hw[2], u, v, fw;
     tn_u32 iw, i;
     if (dims == 2u)
         return tn_core_gradient2_sum(tn_core_lhash(ax.c0, ay.c0, 0u, 0u, b.key, b.rounds),
@@ -669,9 +669,9 @@ TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float 
                                  (i & 4u) ? az.c1 : az.c0, cw, b.key, b.rounds);
         if (dims == 3u)
             return tn_core_gradient3_lerp(h, ax.t, ay.t, az.t, u, v, fw) * TN_CORE_GRAD3_SCALE;
-        half[iw] = tn_core_gradient4_half(h, ax.t, ay.t, az.t, iw ? aw.t - 1.0f : aw.t, u, v, fw);
+        hw[iw] = tn_core_gradient4_half(h, ax.t, ay.t, az.t, iw ? aw.t - 1.0f : aw.t, u, v, fw);
     }
-    return tn_core_lerp(half[0], half[1], tn_core_fade(aw.t)) * TN_CORE_GRAD4_SCALE;
+    return tn_core_lerp(hw[0], hw[1], tn_core_fade(aw.t)) * TN_CORE_GRAD4_SCALE;
 }
 
 TN_CORE float tn_core_gradient2(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
