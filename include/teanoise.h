@@ -11,9 +11,11 @@
  *     are little-endian. Every fill function can start at any offset and uses any number of
  *     threads with identical results. Typical rounds: 8 for streams (TEA needs 6 to pass
  *     TestU01 Crush in counter mode), 4 for noise.
- *   - Noise: white (one hash per integer cell), 2D/3D gradient (Perlin-style improved noise with
- *     TEA-hashed gradients) and fBm. All values lie in [-1, 1]. Batch functions fill whole
- *     images and are the fast path.
+ *   - Noise: white (one hash per integer cell), value and gradient noise in 2D..4D (2D
+ *     gradient noise isotropic), from TEA-hashed lattice points; fractals over any kind (fBm,
+ *     ridged, billow, ping-pong), domain warp, derivatives, per-axis tiling, a double-precision
+ *     origin. All values lie in [-1, 1]. Batch functions fill whole images and are the fast
+ *     path; the point functions are the slow one.
  *   - Distributions: uniform, normal (Box-Muller), exponential and integer variates over a
  *     stream (tn_fill_dist and the typed tn_fill_normal_f32, ...), float or double, the same
  *     bits on every backend; value i depends only on (key, rounds, counter, i).

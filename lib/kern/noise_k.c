@@ -151,11 +151,11 @@ void TN_V(tn__value_decode)(float *v, const tn_u32 *h, int n)
         v[q] = tn_core_hash_value(h[q]);
 }
 
-/* tn_core_falloff on every lane. */
+/* tn_core_falloff on every lane; q > 0 ? q : 0 as a mask (q is never NaN: offsets are). */
 static inline tn_vf falloffv(tn_vf d2)
 {
     tn_vf q = 1.0f - d2;
-    q = tn_self(q > 0.0f, q, tn_splatf(0.0f));
+    q = (tn_vf)((tn_vi)q & (tn_vi)(q > 0.0f));
     q = q * q;
     return q * q;
 }
