@@ -82,7 +82,8 @@ int tn__octave_simplex(const tn__tile *t, tn_core_base b, float freq, float amp,
     simplex_scratch *s = t->scratch;
     const tn_grid *g = t->g;
     const int d3 = t->dims == 3u;
-    float xlo = 0.0f, xhi = 0.0f, ylo = sample_y(t, t->r0, freq), yhi = sample_y(t, t->r1 - 1, freq);
+    float xlo = 0.0f, xhi = 0.0f, ylo = sample_y(t, t->r0, freq);
+    float yhi = sample_y(t, t->r1 - 1, freq);
     float z = g->z * freq, tmp;
     int32_t lo[3] = {INT32_MAX, INT32_MAX, 0}, hi[3] = {INT32_MIN, INT32_MIN, 0};
     int32_t w, h, l, a, c, q;

@@ -148,7 +148,8 @@ START_TEST(frozen_cellular)
         p.periods[2] = pz;
         got = dims == 2 ? tn_cellular2(&p, from_bits(x), from_bits(y))
                         : tn_cellular3(&p, from_bits(x), from_bits(y), from_bits(z));
-        ck_assert_msg(to_bits(got) == want, "cellular %uD %s %s j=%g P=%u at (%g, %g, %g): %.9g != %.9g",
+        ck_assert_msg(to_bits(got) == want,
+                      "cellular %uD %s %s j=%g P=%u at (%g, %g, %g): %.9g != %.9g",
                       dims, ret, met, p.jitter, px, from_bits(x), from_bits(y), from_bits(z),
                       got, from_bits(want));
         ck_assert_uint_eq(to_bits(fill_one(&p, TN_NOISE_CELLULAR, (int)dims, from_bits(x),
@@ -210,7 +211,8 @@ START_TEST(cellular_range)
         hi = v > hi ? v : hi;
     }
     /* F2 is never 0: its low end is higher */
-    ck_assert_msg(lo < (ret == 1 ? -0.6f : -0.9f) && hi > 0.5f, "%dD %s %s range [%g, %g]", dims, returns[ret],
+    ck_assert_msg(lo < (ret == 1 ? -0.6f : -0.9f) && hi > 0.5f, "%dD %s %s range [%g, %g]",
+                  dims, returns[ret],
                   metrics[met], lo, hi);
 }
 END_TEST

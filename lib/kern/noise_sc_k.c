@@ -4,9 +4,10 @@
  * float operations in the same order, selects for the branches), so rows equal the point
  * functions bit for bit; a row's last n % TN_VL samples call teanoise_core.h itself. The
  * lattice data comes from tables the fill made once per tile (lib/noise_fill_sc.c): simplex
- * gathers its corners' hashes from a box of lattice points by index and decodes them here, cellular its candidates
- * from per-column arrays of the lattice rows around the pixel row. Coordinates here are finite
- * and below 2^22 in magnitude (the fill checks), where float-to-int conversion is floor's. */
+ * gathers its corners' hashes from a box of lattice points by index and decodes them here,
+ * cellular its candidates from per-column arrays of the lattice rows around the pixel row.
+ * Coordinates here are finite and below 2^22 in magnitude (the fill checks), where
+ * float-to-int conversion is floor's. */
 #include "simd.h"
 
 #if defined(__AVX2__) || defined(__AVX512F__)
