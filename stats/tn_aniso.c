@@ -32,6 +32,10 @@ static const row rows[] = {
     {"gradient 2D fBm, 6 octaves", TN_NOISE_GRADIENT, TN_FRACTAL_FBM, 2, 0, 0, 0},
     {"gradient 2D ridged, 6", TN_NOISE_GRADIENT, TN_FRACTAL_RIDGED, 2, 0, 0, 0},
     {"classic 2D gradient (0.1)", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, 1},
+    {"simplex 2D", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 2, 0, 0, 0},
+    {"simplex 3D, z = 0.3", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 0.3f, 0, 0},
+    {"simplex 4D, z = 0.3, w = 0.6", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 4, 0.3f, 0.6f, 0},
+    {"cellular 2D (F1, Euclidean)", TN_NOISE_CELLULAR, TN_FRACTAL_NONE, 2, 0, 0, 0},
 };
 
 static void help(void)
