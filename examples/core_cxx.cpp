@@ -16,22 +16,12 @@
 
 namespace {
 
-// fBm's norm as the library computes it: the octave amplitudes summed in float, one division.
-tn_core_fbm fbm_of(const tn_noise_params &p)
+// fBm as the library computes it (tn_fbm2/3): the fractal block, its norm the octave amplitudes
+// summed in float and one division, made on the host.
+tn_core_fractal fbm_of(const tn_noise_params &p)
 {
-    tn_core_fbm f;
-    float total = 0.0f, amp = 1.0f;
-    for (unsigned o = 0; o < p.octaves; o++) {
-        total += amp;
-        amp *= p.gain;
-    }
-    f.octaves = p.octaves;
-    f.lacunarity = p.lacunarity;
-    f.gain = p.gain;
-    f.norm = 1.0f / total;
-    f.period = p.period;
-    f.period_mul = p.period ? static_cast<tn_u32>(p.lacunarity) : 0u;
-    return f;
+    return tn_core_fractal_make(TN_CORE_FRACTAL_FBM, p.octaves, p.lacunarity, p.gain, p.weighted,
+                                p.pingpong);
 }
 
 tn_core_key core_key(const tn_key &k)
@@ -87,7 +77,8 @@ int main()
             c0 = 0xFFFFFFFFFFFF0000ull;
         }
         const tn_core_key k = core_key(np.key);
-        const tn_core_fbm f = fbm_of(np);
+        const tn_core_fractal f = fbm_of(np);
+        const tn_core_base b = tn_core_base_make(k, np.rounds, np.period);
         tn_stream s;
         s.key = np.key;
         s.rounds = np.rounds;
@@ -108,8 +99,10 @@ int main()
                                   tn_core_white3(x, y, z, k, np.rounds, np.period),
                                   tn_core_gradient2(x, y, k, np.rounds, np.period),
                                   tn_core_gradient3(x, y, z, k, np.rounds, np.period),
-                                  tn_core_fbm_eval(x, y, z, 2u, k, np.rounds, f),
-                                  tn_core_fbm_eval(x, y, z, 3u, k, np.rounds, f)};
+                                  tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, 2u, x, y, z,
+                                                       0.0f, b, f),
+                                  tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, 3u, x, y, z,
+                                                       0.0f, b, f)};
             const float want[6] = {tn_white2(&np, x, y),    tn_white3(&np, x, y, z),
                                    tn_gradient2(&np, x, y), tn_gradient3(&np, x, y, z),
                                    tn_fbm2(&np, x, y),      tn_fbm3(&np, x, y, z)};

@@ -46,7 +46,7 @@ __global__ void words_kernel(tn_u64 c0, tn_core_key k, tn_u32 rounds, tn_u32 n, 
 
 // The six noise values of point i: white, gradient and fBm, each 2D and 3D.
 __global__ void noise_kernel(const float *pts, tn_core_key k, tn_u32 rounds, tn_u32 period,
-                             tn_core_fbm f, tn_u32 n, float *out)
+                             tn_core_fractal f, tn_u32 n, float *out)
 {
     tn_u32 i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n)
@@ -57,29 +57,20 @@ __global__ void noise_kernel(const float *pts, tn_core_key k, tn_u32 rounds, tn_
     o[1] = tn_core_white3(x, y, z, k, rounds, period);
     o[2] = tn_core_gradient2(x, y, k, rounds, period);
     o[3] = tn_core_gradient3(x, y, z, k, rounds, period);
-    o[4] = tn_core_fbm_eval(x, y, z, 2u, k, rounds, f);
-    o[5] = tn_core_fbm_eval(x, y, z, 3u, k, rounds, f);
+    const tn_core_base b = tn_core_base_make(k, rounds, period);
+    o[4] = tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, 2u, x, y, z, 0.0f, b, f);
+    o[5] = tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, 3u, x, y, z, 0.0f, b, f);
 }
 
 namespace {
 
-// fBm's norm as the library computes it: the octave amplitudes summed in float, one division,
-// on the host (GPUs and OpenCL devices may divide differently).
-tn_core_fbm fbm_of(const tn_noise_params &p)
+// fBm as the library computes it (tn_fbm2/3): the fractal block with its norm, the octave
+// amplitudes summed in float and one division, on the host (GPUs and OpenCL devices may divide
+// differently).
+tn_core_fractal fbm_of(const tn_noise_params &p)
 {
-    tn_core_fbm f;
-    float total = 0.0f, amp = 1.0f;
-    for (unsigned o = 0; o < p.octaves; o++) {
-        total += amp;
-        amp *= p.gain;
-    }
-    f.octaves = p.octaves;
-    f.lacunarity = p.lacunarity;
-    f.gain = p.gain;
-    f.norm = 1.0f / total;
-    f.period = p.period;
-    f.period_mul = p.period ? static_cast<tn_u32>(p.lacunarity) : 0u;
-    return f;
+    return tn_core_fractal_make(TN_CORE_FRACTAL_FBM, p.octaves, p.lacunarity, p.gain, p.weighted,
+                                p.pingpong);
 }
 
 // Points: a spread over [-300, 300), lattice points, tiny and huge values, infinities and NaN.
@@ -143,7 +134,7 @@ int main()
             c0 = 0xFFFFFFFFFFFF0000ull;
         }
         const tn_core_key k = tn_core_key_make(np.key.k[0], np.key.k[1], np.key.k[2], np.key.k[3]);
-        const tn_core_fbm f = fbm_of(np);
+        const tn_core_fractal f = fbm_of(np);
         words_kernel<<<(nwords + block - 1) / block, block>>>(c0, k, np.rounds, nwords, d_words);
         CUDA_OK(cudaGetLastError());
         noise_kernel<<<(npoints + block - 1) / block, block>>>(d_pts, k, np.rounds, np.period, f,

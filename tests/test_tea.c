@@ -65,7 +65,7 @@ END_TEST
  * legend must name each kind's columns. */
 START_TEST(frozen_file_lines)
 {
-    static const char *const tags[] = {"tea ", "key ", "stream ", "noise ",
+    static const char *const tags[] = {"tea ", "key ", "stream ", "noise ", "noisex ",
                                        /* distributions */
                                        "normal_f32 ", "normal_f64 ", "exponential_f32 ",
                                        "exponential_f64 ", "uniform_f32 ", "uniform_f64 ",

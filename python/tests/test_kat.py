@@ -57,8 +57,9 @@ def test_noise_points():
         # for fBm, the octaves' scaling stays exact (lacunarity 2; with another lacunarity the
         # octaves scale the rest and the cells separately, which is not the same rounding).
         coords = [f32(x), f32(y)] + ([zz] if zz is not None else [])
-        if (kind != "fbm" or f32(lac) == 2.0) and all(float(np.float32(float(c) - np.floor(float(c)))) == float(c) - np.floor(float(c))
-               for c in coords):
+        exact = all(float(np.float32(float(c) - np.floor(float(c)))) ==
+                    float(c) - np.floor(float(c)) for c in coords)
+        if (kind != "fbm" or f32(lac) == 2.0) and exact:
             img = teanoise.noise_grid(kind, 1, 1, x0=f32(x), y0=f32(y), z=zz, threads=1, **kw)
             assert img.view(np.uint32)[0, 0] == h(want)
 
