@@ -247,8 +247,9 @@ static double noise_rate(const tn_noise_params *p, tn_noise_kind kind, const tn_
 }
 
 /* Noise samples per second over a whole image: gradient (2D/3D, 1 and 6 octaves of fBm),
- * value (2D/3D, 1 octave), simplex and cellular noise (2D/3D), by the vector variant in use and, in the same run, by the
- * scalar reference (the point functions, sample by sample) on a smaller image. */
+ * value (2D/3D, 1 octave), simplex and cellular noise (2D/3D), by the vector variant in use
+ * and, in the same run, by the scalar reference (the point functions, sample by sample) on a
+ * smaller image. */
 static int table_noise(bench_ctx *b)
 {
     static const struct {
@@ -386,7 +387,9 @@ static const struct {
 } tables[] = {
     {"sweep", "stream fill for rounds 1..32 against memset and a plain C loop", table_sweep},
     {"paper", "the paper's Table 2: 2048 x 1 MB calls, fixed against derived key", table_paper},
-    {"noise", "gradient (2D/3D/4D, 1 and 6 octaves), value, simplex and cellular noise, against the scalar point functions", table_noise},
+    {"noise", "gradient (2D/3D/4D, 1 and 6 octaves), value, simplex and cellular noise, against "
+              "the scalar points",
+     table_noise},
     {"raw", "teagen raw > /dev/null against the core fill", table_raw},
     {"opencl", "per OpenCL device: Table 2, the rounds sweep against a store kernel, noise",
      bench_opencl},
