@@ -47,7 +47,7 @@ typedef struct cli_noise_opts {
     cli_keyopt ko;
     tn_format fmt; /* resolved from the extension when not given */
     unsigned bits, threads;
-    int force;
+    int force, normalize; /* normalize: stretch the image's min..max onto [-1, 1] */
     const char *out, *backend, *devices;
 } cli_noise_opts;
 int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *extra);

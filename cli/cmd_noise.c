@@ -1,4 +1,4 @@
-/* cmd_noise.c - teagen noise: white, gradient or fBm noise images. */
+/* cmd_noise.c - teagen noise: noise images of every kind, fractal and warp. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,29 +8,61 @@
 
 static void help(void)
 {
-    printf("usage: teagen noise white|gradient|fbm [--size WxH] [--scale F] [--octaves N]\n"
-           "                  [--lacunarity L] [--gain G] [--rounds N] [--key fixed|derived|HEX]\n"
-           "                  [--seed S] [--device D] [--period P] [--z Z] [--x0 X] [--y0 Y]\n"
+    printf("usage: teagen noise white|value|gradient|simplex|cellular|fbm [--fractal F]\n"
+           "                  [--octaves N] [--lacunarity L] [--gain G] [--weighted W]\n"
+           "                  [--pingpong S] [--warp AMP [--warp-scale F] [--warp-octaves N]]\n"
+           "                  [--size WxH] [--scale F] [--x0 X] [--y0 Y] [--z Z] [--w W]\n"
+           "                  [--period P|PxQ|PxQxR|PxQxRxS] [--derivative x|y|z] [--normalize]\n"
+           "                  [--cell-return R] [--distance D] [--jitter J]\n"
+           "                  [--rounds N] [--key fixed|derived|HEX] [--seed S] [--device D]\n"
            "                  [--bits 8|16] [--threads T] [--backend B] [--devices L]\n"
            "                  [--format F] [--force] -o FILE|-\n\n"
            "Pixel (i, j) samples the noise at (x0 + i*scale, y0 + j*scale) lattice units (and z,\n"
-           "if given, for 3D noise). The format follows the extension, or --format: png and pgm\n"
+           "w if given: 3D, 4D noise). The format follows the extension, or --format: png and pgm\n"
            "map [-1, 1] to black..white; exr, npy (float32) and raw (float32 LE) keep values.\n\n"
+           "  kinds           white, value, gradient (isotropic), simplex, cellular; fbm is\n"
+           "                  gradient --fractal fbm\n"
+           "  --fractal F     none, fbm, ridged, billow or pingpong (default none; fbm for the\n"
+           "                  kind fbm or when --octaves is given)\n"
+           "  --octaves N     fractal octaves 1..32 (default 6); --lacunarity (2), --gain (0.5),\n"
+           "                  --weighted 0..1 (weighted strength, 0), --pingpong S (2)\n"
+           "  --warp AMP      domain warp by gradient fBm, AMP lattice units; --warp-scale F its\n"
+           "                  frequency (1), --warp-octaves N (1)\n"
            "  --size WxH      image size (default 512x512, at most 16777216 a side)\n"
            "  --scale F       lattice units per pixel (default 1 for white, 1/32 otherwise)\n"
-           "  --octaves N     fBm octaves 1..32 (default 6); --lacunarity (2), --gain (0.5)\n"
+           "  --x0, --y0      the origin, any size: the integer part shifts the lattice\n"
+           "  --z Z, --w W    3D noise at slice z; 4D noise at (z, w) (--w alone: z = 0)\n"
+           "  --period P      tile every P lattice cells on every axis; PxQ[xR[xS]] per axis\n"
+           "                  (not simplex: its lattice is skewed)\n"
+           "                  (seamless when W*scale and H*scale are whole periods)\n"
+           "  --derivative A  the analytic d/dA (x, y or z) of gradient or simplex noise (or fBm)\n"
+           "  --cell-return R cellular: f1 (default), f2, f2-f1 or value (of the nearest cell)\n"
+           "  --distance D    cellular: euclidean (default), manhattan or chebyshev\n"
+           "  --jitter J      cellular: feature point spread in its cell, 0..1 (default 1)\n"
+           "  --normalize     stretch the image's min..max to [-1, 1] (for viewing)\n"
            "  --rounds N      TEA rounds per lattice hash, 1..64 (default 4, the paper's visual\n"
            "                  quality; 6 for white noise, whose values need 5 to be flat;\n"
            "                  streams default to 8 because statistics need more)\n"
            "  --key K         fixed (default), derived, or 32 hex digits; --seed, --device\n"
-           "  --period P      tile every P lattice cells (seamless when W*scale = P)\n"
-           "  --z Z           3D noise: the slice z\n"
            "  --bits B        PNG/PGM grey depth, 8 (default) or 16\n"
            "  --backend B     cpu, opencl or auto (default auto); --devices as for raw\n"
            "  --format F      png, exr, pgm, npy or raw, whatever the extension; needed for -o -\n"
            "  -o FILE|-       the image: written whole, then renamed (links followed); devices,\n"
            "                  FIFOs and /dev/stdout written in place; - is stdout\n"
            "  --force         write to stdout even when it is a terminal\n");
+}
+
+/* Stretch min..max linearly onto [-1, 1] (a constant image becomes 0). */
+static void cli_normalize(float *v, size_t n)
+{
+    float lo = v[0], hi = v[0];
+    size_t i;
+    for (i = 1; i < n; i++) {
+        lo = v[i] < lo ? v[i] : lo;
+        hi = v[i] > hi ? v[i] : hi;
+    }
+    for (i = 0; i < n; i++)
+        v[i] = hi > lo ? (float)(((double)v[i] - lo) / ((double)hi - lo) * 2.0 - 1.0) : 0.0f;
 }
 
 int cmd_noise(int argc, char **argv)
@@ -89,6 +121,8 @@ int cmd_noise(int argc, char **argv)
         free(data);
         return cli_status(st, "generating noise");
     }
+    if (no.normalize)
+        cli_normalize(data, n);
     if (fmt == TN_FORMAT_PNG || fmt == TN_FORMAT_PGM)
         for (i = 0; i < n; i++)
             data[i] = data[i] * 0.5f + 0.5f;

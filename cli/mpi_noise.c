@@ -75,6 +75,8 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
         rc = mpi_cpu_only(o.backend, o.devices);
     if (rc == CLI_OK && strcmp(o.out, "-") == 0)
         rc = cli_usage("noise: the ranks write one file, not stdout: -o FILE.npy or FILE.raw");
+    if (rc == CLI_OK && o.normalize)
+        rc = cli_usage("noise: --normalize needs the whole image at once: use teagen noise");
     if (rc == CLI_OK && o.fmt != TN_FORMAT_NPY && o.fmt != TN_FORMAT_RAW)
         rc = cli_usage("noise: teagen-mpi writes .npy or .raw (float32 rows); teagen noise "
                        "writes png, exr and pgm");

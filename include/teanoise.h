@@ -11,9 +11,11 @@
  *     are little-endian. Every fill function can start at any offset and uses any number of
  *     threads with identical results. Typical rounds: 8 for streams (TEA needs 6 to pass
  *     TestU01 Crush in counter mode), 4 for noise.
- *   - Noise: white (one hash per integer cell), 2D/3D gradient (Perlin-style improved noise with
- *     TEA-hashed gradients) and fBm. All values lie in [-1, 1]. Batch functions fill whole
- *     images and are the fast path.
+ *   - Noise: white (one hash per integer cell), value and gradient noise in 2D..4D (2D
+ *     gradient noise isotropic), from TEA-hashed lattice points; fractals over any kind (fBm,
+ *     ridged, billow, ping-pong), domain warp, derivatives, per-axis tiling, a double-precision
+ *     origin. All values lie in [-1, 1]. Batch functions fill whole images and are the fast
+ *     path; the point functions are the slow one.
  *   - Distributions: uniform, normal (Box-Muller), exponential and integer variates over a
  *     stream (tn_fill_dist and the typed tn_fill_normal_f32, ...), float or double, the same
  *     bits on every backend; value i depends only on (key, rounds, counter, i).
@@ -54,9 +56,13 @@ extern "C" {
 /* ---- version ----------------------------------------------------------------------------- */
 
 #define TN_VERSION_MAJOR 0
-#define TN_VERSION_MINOR 1
+#define TN_VERSION_MINOR 2
 #define TN_VERSION_PATCH 0
 #define TN_VERSION_NUMBER (TN_VERSION_MAJOR * 10000 + TN_VERSION_MINOR * 100 + TN_VERSION_PATCH)
+/* The binary interface's number, the shared library's soname (libteanoise.so.N): it grows with
+ * every change that breaks programs built against the previous one (0.1: 0; 0.2: 1, since
+ * tn_noise_params and tn_grid grew). */
+#define TN_ABI_VERSION 1
 
 /* The library's version as MAJOR*10000 + MINOR*100 + PATCH (may differ from the header's). */
 TN_API unsigned tn_version_number(void);
@@ -223,56 +229,174 @@ typedef struct tn_progress {
 } tn_progress;
 
 /* ---- noise ------------------------------------------------------------------------------- */
-/* The noise, exactly (every backend computes this, in float, with these operations in this order;
- * lib/tn_core.h is the code):
- *   - cell c = floor(x) as a wrapping 32-bit integer (0 beyond +-2^62 or for NaN); with a tiling
- *     period P, c mod P (non-negative) and the right neighbour (c + 1) mod P. The offset t =
- *     x - floor(x), 0 if that is NaN (non-finite input). fade(t) = t*t*t*(t*(t*6 - 15) + 10).
- *   - lattice hash h(x, y) = the SECOND word of TEA((x, y), key, rounds); in 3D h(x, y, z) is
- *     the same with z added to key word 2.
- *   - white noise: (h >> 8) * 2^-24 * 2 - 1 at the sample's cell.
- *   - 2D gradients by h >> 29: (1,1) (-1,1) (1,-1) (-1,-1) (1,0) (-1,0) (0,1) (0,-1);
- *     3D gradients by h >> 28: Perlin's twelve cube edges, with (1,1,0) (0,-1,1) (-1,1,0)
- *     (0,-1,-1) repeated as entries 12..15; each dot product is g.x*dx + g.y*dy (+ g.z*dz) over
- *     the gradient's non-zero terms in x, y, z order (entries 12 and 14 take y first).
- *   - gradient noise: bilinear (trilinear) lerp a + t*(b - a) of the corner dot products with
- *     the faded offsets, x first; 3D is then multiplied by 2/3 (0.6666667f), so both lie in
- *     [-1, 1].
- *   - fBm: octave o samples gradient noise at (x, y[, z]) * lacunarity^o (the factor built by
- *     repeated float multiplication) under the key with word 3 increased by o * 0x9E3779B9 and,
- *     when tiling, period P * lacunarity^o; sum = 0; sum += gain^o * n_o; the result is
- *     sum * (1 / sum of gain^o), that reciprocal computed once in float on the host. */
+/* The noise, exactly (every backend computes this, in float, with these operations in this
+ * order, contraction off; include/teanoise_core.h is the code, "noise kinds"):
+ *   - Axis a (x, y, z, w) of a sample: fl = floor(coordinate), t = coordinate - fl (0 if that
+ *     is NaN: non-finite input); the lattice cell c = fl as a wrapping 32-bit integer (0 beyond
+ *     +-2^62 or for NaN) plus the axis's cell offset o (the grid origin's integer part); with a
+ *     tiling period P on the axis, c = ((c mod P, non-negative) + o) mod P with o < P, and the
+ *     upper neighbour is (c + 1) mod P, else c + 1. fade(t) = t*t*t*(t*(t*6 - 15) + 10);
+ *     lerp(a, b, t) = a + t*(b - a).
+ *   - Lattice hash h(x, y, z, w) = the SECOND word of TEA((x, y), key', rounds), key' = key
+ *     with z added to word 2 and w to word 0 (2D: z = w = 0), then h ^= h >> 16,
+ *     h *= 0x7FEB352D (wrapping), h ^= h >> 15. value(h) = (h >> 8) * 2^-24 * 2 - 1.
+ *   - white: value(h) of the sample's cell. In [-1, 1).
+ *   - value: value(h) of the cell's corners, lerped with the fades along x, then y, z, w (the
+ *     corners 0 before 1 on each axis). In [-1, 1).
+ *   - gradient, 2D (isotropic): per corner of the cell, d = t - corner (t - 1 on the corner's
+ *     upper axes), d2 = dx*dx + dy*dy, q = 1 - d2, 0 if not positive, q = q*q, q = q*q, term =
+ *     q * (gx*dx + gy*dy), g by bits 31..28 of h: pair (a, b) = (0.980785251, 0.195090324)
+ *     or, bit 28 set, (0.831469595, 0.555570245); bit 29 swaps them to (b, a); bit 31 negates
+ *     x, bit 30 y. Sum ((00 + 10) + (01 + 11)) * 3.16049 (corner bits x = 1, y = 2).
+ *   - gradient, 3D/4D: the corners' dot products g . d lerped with the fades along x, then y,
+ *     z, w (as value noise), times 0.9649 (3D) or 0.65079 (4D). 3D g: the edge pair p =
+ *     ((h >> 4) * 3) >> 28 (wrapping; 0: x, y; 1: y, z; 2: x, z), g . d = (+-first) +
+ *     (+-second), bit 31 and 30 negating; 4D g: zero axis (h >> 28) & 3, the other three
+ *     offsets in axis order negated by bits 31, 30, 29, summed (first + second) + third.
+ *     In [-1, 1]; 0 on lattice points.
+ *   - Fractals over a base kind: sum = 0, amp = 1, freq = 1; octave o samples the base at
+ *     (x, y, z, w) * freq (freq built by repeated float multiplication by the lacunarity) under
+ *     the key with word 3 increased by o * 0x9E3779B9, the periods and cell offsets multiplied
+ *     by mul^o (mul: the lacunarity if it is an integer 1..65536, else 1). term: fbm n, ridged
+ *     1 - 2|n|, billow 2|n| - 1, ping-pong (pp((n + 1) * s) - 0.5) * 2 with pp(t) = t - floor(t
+ *     * 0.5) * 2 reflected as 2 - t above 1; wt: (n + 1) * 0.5, 1 - |n|, |n|, pp(...). sum +=
+ *     amp * term; amp = (amp * (1 + weighted * (wt - 1))) * gain. Result sum * norm, norm =
+ *     1 / (the sum of gain^o in float) computed once in float on the host, clamped to [-1, 1].
+ *   - Domain warp: displacement a = warp amp * gradient fBm(p * warp freq) (warp octaves, the
+ *     lacunarity and gain, weighted 0) under the key with word 1 increased by (a + 1) *
+ *     0x6A09E667, periods times the warp frequency (an integer when tiling), offsets times it
+ *     if it is an integer 1..65536 (else 1); every axis is displaced from the unwarped point.
+ *   - Derivatives (gradient, 2D/3D): 2D per corner q4 * g_a - (8 * (q*q*q) * (g . d)) * d_a
+ *     (q before squaring), summed as the value, times the scale; 3D by the chain rule of the
+ *     lerps: lerp(A, B, s) along axis k has derivative lerp(dA, dB, s) + s' * (B - A) on k,
+ *     lerp(dA, dB, s) on the others, s' = ((t*t) * 30) * ((t - 1) * (t - 1)), the corners'
+ *     derivatives their gradients, then the scale. fBm: dsum += amp * (freq * dn), times
+ *     norm.
+ * The classic 0.1 noise (8 gradients, separable fade, no hash mix) stays in teanoise_core.h
+ * for the fog renderer. */
+
+/* Simplex and cellular noise, exactly (include/teanoise_core.h is the code; float constants are
+ * the decimal literals there, rounded once to float; every operation rounds to float):
+ *   - simplex, n = 2, 3, 4 axes: s = (sum of the coordinates, added in axis order) * F_n;
+ *     skewed p_a + s per axis a, cell floor of it (tn cell rule above), t_a its fraction; rank
+ *     of each axis: for the pairs xy xz yz (xw yw zw in 4D), in that order, the first axis
+ *     scores 1 if t_first > t_second, else the second does. Corner 0 is the cell, corner c
+ *     (1..n) adds 1 on every axis of rank >= n - c; u = (sum of t in axis order) * G_n, d0_a =
+ *     t_a - u, corner c's offset (d0_a - step_a) + G_n * c (G_n * c a float product; corner 0
+ *     has d0). Weight a = ((0.5 - d_x^2) - d_y^2) [- d_z^2] [- d_w^2], 0 if not > 0; the
+ *     corner's term ((a*a)*(a*a)) * (g . d). sum = 0, then sum = sum + term in corner order;
+ *     the value is sum * S_n. F2 0.366025403784, G2 0.211324865405, S2 99.15; F3 1/3
+ *     (0.333333333333), G3 0.166666666667, S3 76.84; F4 0.309016994375, G4 0.138196601125,
+ *     S4 62.74. Corner hashes: the lattice hash h(i, j[, l[, m]]) above. Periods and cell
+ *     offsets do not apply (the library rejects them for simplex).
+ *   - simplex gradients from the corner hash m. 2D:
+ *     g = m >> 27, q = g >> 3, j = g & 7, c = C[j], s = j ? C[8 - j] : 0 with C = cos(j *
+ *     11.25 deg) rounded (1, 0.980785280, 0.923879533, 0.831469612, 0.707106781, 0.555570233,
+ *     0.382683432, 0.195090322); (gx, gy) = (c, s), (-s, c), (-c, -s), (s, -c) for q = 0..3;
+ *     g . d = gx*dx + gy*dy. 3D: by m >> 28 the twelve cube edges and four repeats, and the
+ *     dot product, of gradient noise's 3D table above (simplex keeps its own copy). 4D:
+ *     g = m >> 27: axis g >> 3 is left out, the other three in axis order are negated where
+ *     bit 2, 1, 0 of g is set; g . d = (a + b) + c of those.
+ *   - simplex derivatives (2D, 3D): per corner b = a*a, t = ((b*a)*(g . d))*8, value part
+ *     (b*b)*(g . d), axis part (b*b)*g_axis - t*d_axis; each of v, dx, dy, dz summed from 0
+ *     in corner order and multiplied by S_n (v equals the noise; 2D dz = 0).
+ *   - cellular, 2D/3D: cell c of each axis as above (cell offset, period), t the fraction;
+ *     neighbours dz outer, dy, dx inner in -1, 0, 1: cell (c + d) with the period's wrap
+ *     (c - 1 of cell 0 is P - 1). Its lattice hash h (2D h(x, y), 3D h(x, y, z)) gives u per
+ *     axis (2D (h >> 16) and (h & 0xFFFF) times 2^-16; 3D (h >> 21) and ((h >> 10) & 0x7FF)
+ *     times 2^-11, (h & 0x3FF) times 2^-10), o = 0.5 + jitter * (u - 0.5), e = d + o,
+ *     difference e - t per axis; distance Euclidean dx*dx + (dy*dy [+ dz*dz]), Manhattan
+ *     |dx| + (|dy| [+ |dz|]) or Chebyshev max(|dx|, max(|dy|[, |dz|])). Per candidate
+ *     F2 = min(F2, max(F1, d)), F1 = min(F1, d) from 3e38; the nearest cell is the first
+ *     candidate with d < F1. Euclidean F1, F2 then become tn_core_sqrt_f32's (bit seed
+ *     0x5F375A86, two Newton steps, one correction: only +, -, *). F1, F2, F2 - F1: v * A - 1
+ *     clamped to [-1, 1], A = 2 / D from tn_core_cellular_scale's table; cell value: the
+ *     nearest cell's hash under the key with word 1 plus 0x9E3779B9, as white noise. */
 
 typedef enum tn_noise_kind {
     TN_NOISE_WHITE = 0,    /* one hash per integer cell, in [-1, 1) */
-    TN_NOISE_GRADIENT = 1, /* gradient noise, one octave, in [-1, 1] */
-    TN_NOISE_FBM = 2       /* fractional Brownian motion of gradient noise, in [-1, 1] */
+    TN_NOISE_GRADIENT = 1, /* gradient noise 2D (isotropic), 3D, 4D, in [-1, 1] */
+    TN_NOISE_FBM = 2,      /* gradient noise with the fBm fractal (fractal NONE means FBM) */
+    TN_NOISE_VALUE = 3,    /* lattice values with the quintic fade, 2D/3D/4D, in [-1, 1) */
+    TN_NOISE_SIMPLEX = 4,  /* simplex noise, 2D/3D/4D, in [-1, 1]; no tiling, no cell offsets */
+    TN_NOISE_CELLULAR = 5  /* cellular (Worley) noise, 2D/3D, in [-1, 1]; tiles */
 } tn_noise_kind;
+
+/* What cellular noise returns: the distance to the nearest feature point (F1), to the second
+ * nearest (F2), their difference, or a value per cell (the nearest point's cell). */
+typedef enum tn_cell_return {
+    TN_CELL_F1 = 0,
+    TN_CELL_F2 = 1,
+    TN_CELL_F2_F1 = 2,
+    TN_CELL_VALUE = 3
+} tn_cell_return;
+
+/* Cellular noise's distance. */
+typedef enum tn_distance {
+    TN_DIST_EUCLIDEAN = 0,
+    TN_DIST_MANHATTAN = 1,
+    TN_DIST_CHEBYSHEV = 2
+} tn_distance;
+#define TN_NOISE_KIND_COUNT 6
+
+/* Fractals over any kind (tn_noise_params.fractal). */
+typedef enum tn_fractal {
+    TN_FRACTAL_NONE = 0,    /* one octave of the kind */
+    TN_FRACTAL_FBM = 1,     /* fractional Brownian motion */
+    TN_FRACTAL_RIDGED = 2,  /* 1 - 2|n| per octave */
+    TN_FRACTAL_BILLOW = 3,  /* 2|n| - 1 per octave (turbulence) */
+    TN_FRACTAL_PINGPONG = 4 /* a triangle wave of the octave's value */
+} tn_fractal;
 
 /* Noise parameters. Start from tn_noise_params_default() and change what you need. */
 typedef struct tn_noise_params {
     tn_key key;       /* gradient/hash key; default TN_KEY_FIXED */
     unsigned rounds;  /* TEA rounds per lattice hash, 1..64; default 4 (white noise wants 6) */
-    unsigned octaves; /* fBm octaves, 1..32; default 6 */
-    float lacunarity; /* fBm frequency ratio per octave, > 0; default 2 */
-    float gain;       /* fBm amplitude ratio per octave, > 0; default 0.5 */
-    uint32_t period;  /* tiling period in lattice cells (octave 0), 0 = none; with tiling the
-                         lacunarity must be an integer and period * lacunarity^(octaves-1)
-                         must fit in 31 bits */
+    unsigned octaves; /* fractal octaves, 1..32; default 6 */
+    float lacunarity; /* frequency ratio per octave, > 0; default 2 */
+    float gain;       /* amplitude ratio per octave, > 0; default 0.5 */
+    uint32_t period;  /* tiling period in lattice cells (octave 0) of every axis whose
+                         periods[] entry is 0; 0 = none. With tiling the lacunarity must be an
+                         integer and period * lacunarity^(octaves-1) must fit in 31 bits */
+    /* since 0.2 */
+    uint32_t periods[4];   /* per-axis periods x, y, z, w (0: `period`) */
+    tn_fractal fractal;    /* default NONE (TN_NOISE_FBM: NONE means FBM) */
+    float weighted;        /* weighted strength in [0, 1]: octaves scaled by the previous
+                              octave's value; default 0 */
+    float pingpong;        /* ping-pong strength, > 0; default 2 */
+    float warp_amp;        /* domain warp amplitude in lattice units, 0 = off (default) */
+    float warp_freq;       /* the warp field's frequency, > 0; default 1 */
+    unsigned warp_octaves; /* fBm octaves of the warp field, 1..32; default 1 */
+    unsigned derivative;   /* fills: 0 the value (default), 1, 2, 3 its d/dx, d/dy, d/dz
+                              (gradient noise, 2D/3D, fractal NONE or FBM, weighted 0, no
+                              warp) */
+    /* cellular noise */
+    tn_cell_return cell_return; /* default TN_CELL_F1 */
+    tn_distance distance;       /* default TN_DIST_EUCLIDEAN */
+    float jitter;               /* feature point spread inside its cell, 0..1; default 1 */
 } tn_noise_params;
 
-/* The defaults: TN_KEY_FIXED, 4 rounds, 6 octaves, lacunarity 2, gain 0.5, no tiling. 4 rounds
- * suit gradient noise and fBm (indistinguishable from 16 there); white noise, whose hashes are
- * the values themselves, needs 5 for a flat spectrum and wants TN_ROUNDS_WHITE_DEFAULT (6),
- * which is what teagen noise white uses. */
+/* The defaults: TN_KEY_FIXED, 4 rounds, 6 octaves, lacunarity 2, gain 0.5, no tiling, no
+ * fractal, weighted 0, ping-pong 2, no warp (freq 1, 1 octave), the value. 4 rounds suit
+ * gradient, value noise and fractals; white noise, whose hashes are the values themselves,
+ * wants TN_ROUNDS_WHITE_DEFAULT (6), which is what teagen noise white uses. */
 TN_API void tn_noise_params_default(tn_noise_params *p);
 
 /* Check parameters; TN_OK or the reason they are unusable. */
 TN_API tn_status tn_noise_params_check(const tn_noise_params *p);
 
-/* Point functions. Parameters must pass tn_noise_params_check (they are not re-checked here;
- * out-of-range rounds are clamped into 1..64). Coordinates are lattice units: one integer cell
- * per unit. Accurate for |coordinate| < 2^20 (float resolution). */
+/* Which kinds tile: white, gradient, value, fBm and cellular tile on every axis with its own
+ * period; simplex does not (its lattice is skewed): a period, or a grid cell offset, with
+ * simplex noise is TN_ERR_UNSUPPORTED. Cellular noise is 2D or 3D (dims 4:
+ * TN_ERR_UNSUPPORTED); simplex has derivatives in 2D and 3D (tn_noise_deriv_point). */
+
+/* Point functions: the slow path (use tn_noise_fill for images). Parameters must pass
+ * tn_noise_params_check (they are not re-checked here; out-of-range rounds are clamped into
+ * 1..64). Coordinates are lattice units: one integer cell per unit. Float coordinates resolve
+ * 2^-24 of their magnitude: for |coordinate| beyond about 2^16 the noise turns blocky; put the
+ * large part in the grid's cell offset (tn_grid_origin) instead. tn_gradient2/3 and tn_fbm2/3
+ * ignore the fractal, warp and derivative fields (fBm is FBM with the octaves, lacunarity,
+ * gain and weighted strength); tn_noise_point honours every field. */
 TN_API float tn_white2(const tn_noise_params *p, float x, float y);
 TN_API float tn_white3(const tn_noise_params *p, float x, float y, float z);
 TN_API float tn_gradient2(const tn_noise_params *p, float x, float y);
@@ -280,14 +404,48 @@ TN_API float tn_gradient3(const tn_noise_params *p, float x, float y, float z);
 TN_API float tn_fbm2(const tn_noise_params *p, float x, float y);
 TN_API float tn_fbm3(const tn_noise_params *p, float x, float y, float z);
 
+/* Simplex noise (an OpenSimplex2-style skewed simplex lattice, 32 gradient directions in 2D)
+ * in [-1, 1], 2D, 3D and 4D; p's period is ignored (simplex noise does not tile). */
+TN_API float tn_simplex2(const tn_noise_params *p, float x, float y);
+TN_API float tn_simplex3(const tn_noise_params *p, float x, float y, float z);
+TN_API float tn_simplex4(const tn_noise_params *p, float x, float y, float z, float w);
+
+/* Cellular (Worley) noise in [-1, 1] with p->cell_return, p->distance and p->jitter; tiles
+ * with p's periods. */
+TN_API float tn_cellular2(const tn_noise_params *p, float x, float y);
+TN_API float tn_cellular3(const tn_noise_params *p, float x, float y, float z);
+
+/* Any kind, fractal, warp and derivative of p, in dims 2..4, at cell offset cell[a] (NULL:
+ * none) plus x[a] (x[0..dims-1] read): exactly what tn_noise_fill puts at a grid sample with
+ * those coordinates. NaN if kind, dims or the derivative request is unusable (see
+ * tn_noise_fill's statuses). */
+TN_API float tn_noise_point(const tn_noise_params *p, tn_noise_kind kind, int dims,
+                            const float x[4], const int64_t cell[4]);
+
+/* A value with its analytic derivatives. */
+typedef struct tn_noise_deriv {
+    float v, dx, dy, dz; /* dz 0 in 2D */
+} tn_noise_deriv;
+
+/* Gradient or simplex noise (kind GRADIENT or SIMPLEX, or FBM / fractal FBM with weighted 0)
+ * and its derivatives at
+ * (x, y[, z]) for dims 2 or 3; v equals tn_noise_point's value bit for bit. TN_ERR_INVALID_
+ * ARGUMENT / TN_ERR_UNSUPPORTED as tn_noise_fill with p->derivative set. */
+TN_API tn_status tn_noise_deriv_point(const tn_noise_params *p, tn_noise_kind kind, int dims,
+                                      const float x[3], tn_noise_deriv *out);
+
 /* A regular grid of sample positions: sample (i, j), 0 <= i < width, 0 <= j < height, is taken
- * at x = x0 + (float)i * dx, y = y0 + (float)j * dy and, for 3D noise, at z. Each operation is
- * rounded to float, in that order, on every backend. */
+ * at x = x0 + (float)i * dx, y = y0 + (float)j * dy and, for 3D and 4D noise, at z and w. Each
+ * operation is rounded to float, in that order, on every backend. The lattice is shifted by
+ * cell[a] whole cells per axis (x, y, z, w): the noise at sample (i, j) is the noise at
+ * (cell[0] + x, cell[1] + y, ...), so a tile far from the origin keeps full float resolution. */
 typedef struct tn_grid {
     uint32_t width, height;
     float x0, y0, dx, dy;
-    int dims; /* 2 or 3 */
-    float z;  /* the slice, for dims == 3 */
+    int dims;   /* 2, 3 or 4 */
+    float z;    /* the slice, for dims >= 3 */
+    float w;    /* the 4th coordinate, for dims 4 (since 0.2) */
+    int64_t cell[4]; /* lattice cell offsets (since 0.2), |cell| < 2^31 */
 } tn_grid;
 
 /* A grid of width x height samples, dx = dy = scale, from (0, 0); dims 2. */
@@ -298,9 +456,16 @@ TN_API tn_grid tn_grid_make(uint32_t width, uint32_t height, float scale);
 #define TN_GRID_SIDE_MAX ((uint32_t)1 << 24)    /* 2^24 */
 #define TN_GRID_SAMPLES_MAX ((uint64_t)1 << 34) /* 2^34 */
 
+/* Put the grid's origin at the double-precision point (x0, y0, z, w): the integer parts
+ * (floor) go to cell[], the remainders to x0, y0, z, w. TN_ERR_INVALID_ARGUMENT for a
+ * non-finite coordinate or one beyond +-2^31. */
+TN_API tn_status tn_grid_origin(tn_grid *g, double x0, double y0, double z, double w);
+
 /* Fill out[j * width + i] with noise of `kind` at grid sample (i, j). Equal, bit for bit, to
- * the point functions at the same coordinates; threads = 0 uses every core. Larger grids than
- * TN_GRID_SIDE_MAX per side or TN_GRID_SAMPLES_MAX in all give TN_ERR_OVERFLOW. */
+ * tn_noise_point at the same coordinates; threads = 0 uses every core. Larger grids than
+ * TN_GRID_SIDE_MAX per side or TN_GRID_SAMPLES_MAX in all give TN_ERR_OVERFLOW;
+ * TN_ERR_UNSUPPORTED for a kind this build lacks, or derivatives of a kind or fractal without
+ * them. */
 TN_API tn_status tn_noise_fill(const tn_noise_params *p, tn_noise_kind kind, const tn_grid *g,
                                float *out, unsigned threads);
 

@@ -65,11 +65,13 @@ END_TEST
  * legend must name each kind's columns. */
 START_TEST(frozen_file_lines)
 {
-    static const char *const tags[] = {"tea ", "key ", "stream ", "noise ",
+    static const char *const tags[] = {"tea ", "key ", "stream ", "noise ", "noisex ",
                                        /* distributions */
                                        "normal_f32 ", "normal_f64 ", "exponential_f32 ",
                                        "exponential_f64 ", "uniform_f32 ", "uniform_f64 ",
-                                       "integer_i32 ", "integer_i64 "};
+                                       "integer_i32 ", "integer_i64 ",
+                                       /* simplex and cellular noise */
+                                       "simplex ", "simplex_deriv ", "cellular "};
     enum { NTAGS = sizeof tags / sizeof tags[0] };
     FILE *f = tn_test_open_src("tests/kat/vectors.txt");
     char line[1024];
