@@ -22,7 +22,7 @@ ISAS=${ISAS:-avx512 avx2 baseline}
 } >"$out/cpu.txt" 2>&1
 
 # Every variant the CPU runs against the scalar reference, and the frozen vectors.
-has tests && for t in test_stream test_noise test_render test_dist; do
+has tests && for t in test_stream test_noise test_noise_sc test_render test_dist; do
     [ -x "$B/bin/$t" ] || { echo "$t: not in the bundle"; continue; }
     TN_SRCDIR=$PWD timeout 240 "$B/bin/$t" 2>&1 | grep -v '^[0-9]*%: Checks' | tail -8
     echo "$t exit status ${PIPESTATUS[0]}"
