@@ -333,9 +333,9 @@ typedef enum tn_cell_return {
 
 /* Cellular noise's distance. */
 typedef enum tn_distance {
-    TN_DIST_EUCLIDEAN = 0,
-    TN_DIST_MANHATTAN = 1,
-    TN_DIST_CHEBYSHEV = 2
+    TN_DISTANCE_EUCLIDEAN = 0,
+    TN_DISTANCE_MANHATTAN = 1,
+    TN_DISTANCE_CHEBYSHEV = 2
 } tn_distance;
 #define TN_NOISE_KIND_COUNT 6
 
@@ -372,7 +372,7 @@ typedef struct tn_noise_params {
                               warp) */
     /* cellular noise */
     tn_cell_return cell_return; /* default TN_CELL_F1 */
-    tn_distance distance;       /* default TN_DIST_EUCLIDEAN */
+    tn_distance distance;       /* default TN_DISTANCE_EUCLIDEAN */
     float jitter;               /* feature point spread inside its cell, 0..1; default 1 */
 } tn_noise_params;
 

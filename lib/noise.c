@@ -26,7 +26,7 @@ void tn_noise_params_default(tn_noise_params *p)
     p->warp_octaves = 1;
     p->derivative = 0;
     p->cell_return = TN_CELL_F1;
-    p->distance = TN_DIST_EUCLIDEAN;
+    p->distance = TN_DISTANCE_EUCLIDEAN;
     p->jitter = 1.0f;
 }
 

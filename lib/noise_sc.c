@@ -4,7 +4,7 @@
 
 tn_status tn__cellular_check(const tn_noise_params *p)
 {
-    if ((unsigned)p->cell_return > TN_CELL_VALUE || (unsigned)p->distance > TN_DIST_CHEBYSHEV)
+    if ((unsigned)p->cell_return > TN_CELL_VALUE || (unsigned)p->distance > TN_DISTANCE_CHEBYSHEV)
         return TN_ERR_INVALID_ARGUMENT;
     if (!(p->jitter >= 0.0f && p->jitter <= 1.0f))
         return TN_ERR_INVALID_ARGUMENT;

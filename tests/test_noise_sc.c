@@ -336,7 +336,7 @@ START_TEST(rejects)
     ck_assert_int_eq(tn_noise_params_check(&p), TN_OK);
     p.distance = (tn_distance)3;
     ck_assert_int_eq(tn_noise_params_check(&p), TN_ERR_INVALID_ARGUMENT);
-    p.distance = TN_DIST_CHEBYSHEV;
+    p.distance = TN_DISTANCE_CHEBYSHEV;
     p.cell_return = (tn_cell_return)4;
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_ERR_INVALID_ARGUMENT);
 }

@@ -159,22 +159,26 @@ static PyObject *key_tuple(const tn_key *k)
 }
 
 /* Noise parameters: (key, rounds, octaves, lacunarity, gain, period, (px, py, pz, pw), fractal,
- * weighted, pingpong, warp_amp, warp_freq, warp_octaves, derivative), checked by the library. */
+ * weighted, pingpong, warp_amp, warp_freq, warp_octaves, derivative, cell_return, distance,
+ * jitter), checked by the library. */
 static int conv_params(PyObject *o, void *out)
 {
     tn_noise_params *p = out;
     tn_status st;
-    unsigned fractal;
+    unsigned fractal, cell_return, distance;
     tn_noise_params_default(p);
-    if (!PyArg_ParseTuple(o, "O&O&O&ffO&(O&O&O&O&)O&ffffO&O&;noise parameters", conv_key,
+    if (!PyArg_ParseTuple(o, "O&O&O&ffO&(O&O&O&O&)O&ffffO&O&O&O&f;noise parameters", conv_key,
                           &p->key, conv_uint, &p->rounds, conv_uint, &p->octaves, &p->lacunarity,
                           &p->gain, conv_u32, &p->period, conv_u32, &p->periods[0], conv_u32,
                           &p->periods[1], conv_u32, &p->periods[2], conv_u32, &p->periods[3],
                           conv_uint, &fractal, &p->weighted, &p->pingpong, &p->warp_amp,
                           &p->warp_freq, conv_uint, &p->warp_octaves, conv_uint,
-                          &p->derivative))
+                          &p->derivative, conv_uint, &cell_return, conv_uint, &distance,
+                          &p->jitter))
         return 0;
     p->fractal = (tn_fractal)(fractal > 4u ? 99u : fractal);
+    p->cell_return = (tn_cell_return)(cell_return > 3u ? 99u : cell_return);
+    p->distance = (tn_distance)(distance > 2u ? 99u : distance);
     st = tn_noise_params_check(p);
     if (st != TN_OK) {
         raise_status(st, "noise parameters");

@@ -177,3 +177,27 @@ def test_bad_noise_arguments():
         teanoise.noise_grid("white", -1, 4)
     with pytest.raises(TypeError):
         teanoise.noise_grid("white", 4.0, 4)
+
+
+@pytest.mark.parametrize("ret", ["f1", "f2", "f2-f1", "value"])
+@pytest.mark.parametrize("dist", ["euclidean", "manhattan", "chebyshev"])
+def test_cellular_options_equal_teagen(teagen, tmp_path, ret, dist):
+    out = tmp_path / "c.npy"
+    teagen("noise", "cellular", "--size", "48x20", "--scale", "0.11", "--x0", "-2.5", "--z", "0.75",
+           "--cell-return", ret, "--distance", dist, "--jitter", "0.6", "-o", out)
+    want = np.load(out)
+    img = teanoise.noise_grid("cellular", 48, 20, scale=0.11, x0=-2.5, z=0.75, cell_return=ret,
+                              distance=dist, jitter=0.6)
+    assert np.array_equal(img.view(np.uint32), want.view(np.uint32))
+    assert np.all(np.abs(img) <= 1.0) and np.ptp(img) > 0.1
+    # The options reach the library: the default (f1, euclidean, jitter 1) differs.
+    if (ret, dist) != ("f1", "euclidean"):
+        assert not np.array_equal(img, teanoise.noise_grid("cellular", 48, 20, scale=0.11,
+                                                           x0=-2.5, z=0.75, jitter=0.6))
+
+
+def test_cellular_bad_options():
+    for kw in (dict(cell_return="f3"), dict(distance="cosine"), dict(jitter=1.5),
+               dict(jitter=float("nan"))):
+        with pytest.raises(ValueError):
+            teanoise.noise_grid("cellular", 8, 8, **kw)

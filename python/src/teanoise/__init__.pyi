@@ -88,12 +88,16 @@ def device_key(identity: str, seed: int) -> str: ...
 _Fractal = Literal["none", "fbm", "ridged", "billow", "pingpong"] | None
 _Period = int | tuple[int, ...] | None
 _Axis = Literal["x", "y", "z"] | None
+_CellReturn = Literal["f1", "f2", "f2-f1", "value"]
+_Distance = Literal["euclidean", "manhattan", "chebyshev"]
 def noise_grid(kind: _Kind, width: int, height: int, *, scale: float | None = ...,
                x0: float = ..., y0: float = ..., z: float | None = ..., w: float | None = ...,
                octaves: int = ..., lacunarity: float = ..., gain: float = ...,
                period: _Period = ..., fractal: _Fractal = ..., weighted: float = ...,
                pingpong: float = ..., warp: float = ..., warp_scale: float = ...,
-               warp_octaves: int = ..., derivative: _Axis = ..., key: _KeyLike = ...,
+               warp_octaves: int = ..., derivative: _Axis = ...,
+               cell_return: _CellReturn = ..., distance: _Distance = ..., jitter: float = ...,
+               key: _KeyLike = ...,
                rounds: int | None = ..., threads: int = ..., backend: _Backend = ...,
                devices: _Devices = ...,
                out: npt.NDArray[np.float32] | None = ...) -> npt.NDArray[np.float32]: ...
@@ -103,6 +107,7 @@ def noise(kind: _Kind, x: float, y: float, z: float | None = ..., w: float | Non
           gain: float = ..., period: _Period = ..., fractal: _Fractal = ...,
           weighted: float = ..., pingpong: float = ..., warp: float = ...,
           warp_scale: float = ..., warp_octaves: int = ..., derivative: _Axis = ...,
+          cell_return: _CellReturn = ..., distance: _Distance = ..., jitter: float = ...,
           key: _KeyLike = ..., rounds: int | None = ...) -> np.float32: ...
 @overload
 def noise(kind: _Kind, x: npt.ArrayLike, y: npt.ArrayLike, z: npt.ArrayLike | None = ...,
@@ -110,7 +115,8 @@ def noise(kind: _Kind, x: npt.ArrayLike, y: npt.ArrayLike, z: npt.ArrayLike | No
           lacunarity: float = ..., gain: float = ..., period: _Period = ...,
           fractal: _Fractal = ..., weighted: float = ..., pingpong: float = ...,
           warp: float = ..., warp_scale: float = ..., warp_octaves: int = ...,
-          derivative: _Axis = ..., key: _KeyLike = ...,
+          derivative: _Axis = ..., cell_return: _CellReturn = ..., distance: _Distance = ...,
+          jitter: float = ..., key: _KeyLike = ...,
           rounds: int | None = ...) -> npt.NDArray[np.float32] | np.float32: ...
 def write_image(path: str | PathLike[str], image: npt.ArrayLike, *,
                 format: Literal["png", "exr", "pgm", "npy", "raw"] | None = ...,

@@ -14,6 +14,8 @@ from ._keys import hex_of, rounds_of, threads_of, uint, words_of
 KINDS = {"white": 0, "gradient": 1, "fbm": 2, "value": 3, "simplex": 4, "cellular": 5}
 FRACTALS = {None: 0, "none": 0, "fbm": 1, "ridged": 2, "billow": 3, "pingpong": 4}
 DERIVATIVES = {None: 0, "x": 1, "y": 2, "z": 3}
+CELL_RETURNS = {"f1": 0, "f2": 1, "f2-f1": 2, "value": 3}
+DISTANCES = {"euclidean": 0, "manhattan": 1, "chebyshev": 2}
 FORMATS = {"png": 1, "exr": 2, "pgm": 3, "npy": 4, "raw": 5}
 
 
@@ -167,7 +169,8 @@ def _periods(period):
 
 
 def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, weighted=0.0,
-            pingpong=2.0, warp=0.0, warp_scale=1.0, warp_octaves=1, derivative=None):
+            pingpong=2.0, warp=0.0, warp_scale=1.0, warp_octaves=1, derivative=None,
+            cell_return="f1", distance="euclidean", jitter=1.0):
     if rounds is None:  # teagen's defaults: white noise is used as values and wants more
         rounds = _core.ROUNDS_WHITE_DEFAULT if kind == KINDS["white"] else \
             _core.ROUNDS_NOISE_DEFAULT
@@ -176,7 +179,9 @@ def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, 
             float(gain), per, pers, _choice("fractal", FRACTALS, fractal), float(weighted),
             float(pingpong), float(warp), float(warp_scale),
             uint("warp_octaves", warp_octaves, 32),
-            _choice("derivative", DERIVATIVES, derivative))
+            _choice("derivative", DERIVATIVES, derivative),
+            _choice("cell_return", CELL_RETURNS, cell_return),
+            _choice("distance", DISTANCES, distance), float(jitter))
 
 
 _NOISE_OPTS_DOC = """
@@ -186,12 +191,15 @@ _NOISE_OPTS_DOC = """
     warp amplitude in lattice units, 0 = off) with ``warp_scale`` and ``warp_octaves``;
     ``period`` None, one period for every axis, or a tuple per axis (8, 4) (the lacunarity
     must then be an integer); ``derivative`` None or "x", "y", "z" (gradient noise and its fBm:
-    the analytic derivative instead of the value); ``key``, ``rounds``."""
+    the analytic derivative instead of the value); for cellular noise ``cell_return`` "f1",
+    "f2", "f2-f1" or "value", ``distance`` "euclidean", "manhattan" or "chebyshev" and
+    ``jitter`` (0..1, the feature points' spread in their cells); ``key``, ``rounds``."""
 
 
 def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=None, octaves=6,
                lacunarity=2.0, gain=0.5, period=None, fractal=None, weighted=0.0,
                pingpong=2.0, warp=0.0, warp_scale=1.0, warp_octaves=1, derivative=None,
+               cell_return="f1", distance="euclidean", jitter=1.0,
                key="fixed", rounds=None, threads=0, backend="cpu", devices="all", out=None):
     """A float32 image of shape (height, width): pixel (j, i) is noise of ``kind`` ("white",
     "value", "gradient", "fbm"; "simplex" and "cellular" where the library has them) at
@@ -212,7 +220,8 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
         scale = 1.0 if k == KINDS["white"] else 1.0 / 32.0
     dims = 4 if w is not None else 3 if z is not None else 2
     args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal, weighted,
-                       pingpong, warp, warp_scale, warp_octaves, derivative),
+                       pingpong, warp, warp_scale, warp_octaves, derivative, cell_return,
+                       distance, jitter),
             uint("width", width, 32), uint("height", height, 32), float(x0), float(y0),
             float(scale), float(scale), dims, 0.0 if z is None else float(z),
             0.0 if w is None else float(w), threads_of(threads), out)
@@ -227,7 +236,8 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
 
 def noise(kind, x, y, z=None, w=None, *, cell=(0, 0, 0, 0), octaves=6, lacunarity=2.0,
           gain=0.5, period=None, fractal=None, weighted=0.0, pingpong=2.0, warp=0.0,
-          warp_scale=1.0, warp_octaves=1, derivative=None, key="fixed", rounds=None):
+          warp_scale=1.0, warp_octaves=1, derivative=None, cell_return="f1",
+          distance="euclidean", jitter=1.0, key="fixed", rounds=None):
     """Noise of ``kind`` at coordinates ``x``, ``y`` (and ``z`` for 3D, ``z``, ``w`` for 4D),
     broadcast together, cast to float32 as C would (same-kind casting: ints and floats, not
     complex): the C point function ``tn_noise_point`` at every element, on the lattice shifted
@@ -242,7 +252,8 @@ def noise(kind, x, y, z=None, w=None, *, cell=(0, 0, 0, 0), octaves=6, lacunarit
         raise ValueError("cell: up to four offsets, got %r" % (cell,))
     r = _core.noise_points(k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal,
                                       weighted, pingpong, warp, warp_scale, warp_octaves,
-                                      derivative), x, y, z, w, cells)
+                                      derivative, cell_return, distance, jitter),
+                       x, y, z, w, cells)
     return r[()] if r.ndim == 0 else r
 
 
