@@ -54,15 +54,23 @@ def report(title, times, work, unit, base, goal=None):
 
 
 class NoiseParams(ctypes.Structure):
+    # tn_noise_params of teanoise.h (0.2).
     _fields_ = [("key", ctypes.c_uint32 * 4), ("rounds", ctypes.c_uint), ("octaves", ctypes.c_uint),
                 ("lacunarity", ctypes.c_float), ("gain", ctypes.c_float),
-                ("period", ctypes.c_uint32)]
+                ("period", ctypes.c_uint32), ("periods", ctypes.c_uint32 * 4),
+                ("fractal", ctypes.c_int), ("weighted", ctypes.c_float),
+                ("pingpong", ctypes.c_float), ("warp_amp", ctypes.c_float),
+                ("warp_freq", ctypes.c_float), ("warp_octaves", ctypes.c_uint),
+                ("derivative", ctypes.c_uint), ("cell_return", ctypes.c_int),
+                ("distance", ctypes.c_int), ("jitter", ctypes.c_float)]
 
 
 class Grid(ctypes.Structure):
+    # tn_grid of teanoise.h (0.2).
     _fields_ = [("width", ctypes.c_uint32), ("height", ctypes.c_uint32), ("x0", ctypes.c_float),
                 ("y0", ctypes.c_float), ("dx", ctypes.c_float), ("dy", ctypes.c_float),
-                ("dims", ctypes.c_int), ("z", ctypes.c_float)]
+                ("dims", ctypes.c_int), ("z", ctypes.c_float), ("w", ctypes.c_float),
+                ("cell", ctypes.c_int64 * 4)]
 
 
 def c_core(path):
@@ -126,7 +134,7 @@ def main():
         p = NoiseParams()
         lib.tn_noise_params_default(ctypes.byref(p))
         p.octaves = octaves
-        g = Grid(side, side, 0.0, 0.0, 1 / 37, 1 / 37, 2 if z is None else 3, z or 0.0)
+        g = Grid(side, side, 0.0, 0.0, 1 / 37, 1 / 37, 2 if z is None else 3, z or 0.0, 0.0)
         k = teanoise._api.KINDS[kind]
         ref = np.empty_like(img)
 
