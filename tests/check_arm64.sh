@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # make check-arm64: cross-build the core library (streams, keys, noise, distributions and their
 # NEON kernels) and its TEA, stream, noise (every kind) and distribution suites for AArch64, and
-# the fog marcher of the render library (the part that needs no Embree: parameters, the portable marcher
-# and its NEON kernels) with test_march, and run them under qemu's user mode. The suites check
-# the frozen known-answer vectors, which were made on x86-64, and compare every variant with the
-# scalar reference (test_march: the marcher's NEON kernels with its portable path, and its noise
-# with the classic fBm), so passing means the same bits on both architectures.
+# the fog marcher of the render library (the part that needs no Embree: parameters, the portable
+# marcher and its NEON kernels) with test_march, and run them under qemu's user mode. The suites
+# check the frozen known-answer vectors, which were made on x86-64, and compare every variant with
+# the scalar reference (test_march: the marcher's NEON kernels with its portable path, and its
+# noise with the classic fBm), so passing means the same bits on both architectures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cc=${ARM64_CC:-aarch64-linux-gnu-gcc}
