@@ -40,10 +40,12 @@ enum { TN__PUT_STORE = 0, TN__PUT_FIRST = 1, TN__PUT_ADD = 2 };
 struct tn__dist;
 
 /* Simplex noise's lattice box for a tile: lattice point (i, j[, l]) at index (i - imin) +
- * (j - jmin) w + (l - lmin) w h holds its lattice hash m (tn_core_lhash); key and rounds for
- * the samples the kernels leave to teanoise_core.h. */
+ * (j - jmin) w + (l - lmin) w h holds its lattice hash m (tn_core_lhash) and, in 2D, its
+ * gradient gx, gy (tn_core_sgrad2_x/y of m); key and rounds for the samples the kernels leave
+ * to teanoise_core.h. */
 typedef struct tn__sbox {
     const tn_u32 *m;
+    const float *gx, *gy;
     int32_t imin, jmin, lmin, w, h;
     tn_core_key key;
     tn_u32 rounds;

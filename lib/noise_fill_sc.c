@@ -68,6 +68,7 @@ static void put_row(float *dst, const float *v, size_t n, float amp, int mode)
 
 typedef struct simplex_scratch {
     tn_u32 m[BOX_MAX];
+    float gx[BOX_MAX + PAD], gy[BOX_MAX + PAD];
     tn_u32 cellx[BOX_W_MAX + PAD], hrow[BOX_W_MAX + PAD];
     float xs[TN__TILE_W + PAD], row[TN__TILE_W + PAD];
 } simplex_scratch;
@@ -137,7 +138,17 @@ int tn__octave_simplex(const tn__tile *t, tn_core_base b, float freq, float amp,
                             b.rounds);
         }
     }
+    if (!d3)
+        for (q = 0; q < w * h; q++) {
+            s->gx[q] = tn_core_sgrad2_x(s->m[q]);
+            s->gy[q] = tn_core_sgrad2_y(s->m[q]);
+        }
+    /* the kernels' vector loads may reach past the box's last point */
+    for (q = w * h; q < w * h + PAD; q++)
+        s->gx[q] = s->gy[q] = 0.0f;
     box.m = s->m;
+    box.gx = s->gx;
+    box.gy = s->gy;
     box.imin = lo[0];
     box.jmin = lo[1];
     box.lmin = lo[2];

@@ -4,7 +4,7 @@
  * float operations in the same order, selects for the branches), so rows equal the point
  * functions bit for bit; a row's last n % TN_VL samples call teanoise_core.h itself. The
  * lattice data comes from tables the fill made once per tile (lib/noise_fill_sc.c): simplex
- * gathers its corners' hashes from a box of lattice points by index and decodes them here,
+ * reads its corners' gradients (2D) or hashes (3D, decoded here) from a box of lattice points,
  * cellular its candidates from per-column arrays of the lattice rows around the pixel row.
  * Coordinates here are finite and below 2^22 in magnitude (the fill checks), where
  * float-to-int conversion is floor's. */
@@ -50,65 +50,83 @@ static inline tn_vf w0v(tn_vf a)
 
 /* ---- simplex --------------------------------------------------------------------------- */
 
-/* The 2D simplex gradient of hash h on every lane (tn_core_sgrad2_x/y): the steps' cosines
- * picked from a table by lane, the quadrant's turn by swapping and sign bits. */
-static inline void sgrad2v(tn_vu h, tn_vf *gx, tn_vf *gy)
+/* Whether any lane of m is nonzero. */
+static inline int anyv(tn_vi m)
 {
-    const float tab[8] = {1.0f, 0.980785280f, 0.923879533f, 0.831469612f,
-                          0.707106781f, 0.555570233f, 0.382683432f, 0.195090322f};
-    tn_vi j = (tn_vi)((h >> 27) & 7u), q = (tn_vi)(h >> 30);
-    tn_vf c, s, a, b;
-#if TN_VL == 8
-    tn_vf t = tn_ldf(tab);
-    c = __builtin_shuffle(t, j);
-    s = __builtin_shuffle(t, (8 - j) & 7);
-#elif TN_VL == 16
-    float t16[16];
-    tn_vf t;
-    memcpy(t16, tab, sizeof tab);
-    memcpy(t16 + 8, tab, sizeof tab);
-    t = tn_ldf(t16);
-    c = __builtin_shuffle(t, j);
-    s = __builtin_shuffle(t, (8 - j) & 7);
+#if defined(__AVX512F__) && TN_VL == 16
+    return _mm512_test_epi32_mask((__m512i)m, (__m512i)m) != 0;
+#elif defined(__AVX2__) && TN_VL == 8
+    return !_mm256_testz_si256((__m256i)m, (__m256i)m);
 #else
-    tn_vf lo = tn_ldf(tab), hi = tn_ldf(tab + 4);
-    c = tn_pick2f(lo, hi, j);
-    s = tn_pick2f(lo, hi, (8 - j) & 7);
+    int l, r = 0;
+    for (l = 0; l < TN_VL; l++)
+        r |= m[l] != 0;
+    return r;
 #endif
-    s = tn_self(j == 0, tn_splatf(0.0f), s);
-    /* q odd: (x, y) = (s, c) before the signs, else (c, s); x negated for q 1, 2; y for 2, 3 */
-    a = tn_self((q & 1) != 0, s, c);
-    b = tn_self((q & 1) != 0, c, s);
-    *gx = (tn_vf)((tn_vu)a ^ ((tn_vu)((q == 1) | (q == 2)) & 0x80000000u));
-    *gy = (tn_vf)((tn_vu)b ^ ((tn_vu)(q >= 2) & 0x80000000u));
+}
+
+static inline tn_vf pickf(tn_vf v, tn_vi idx)
+{
+    return __builtin_shuffle(v, idx);
+}
+
+/* The three corners' gradients of every lane from the box's gradient tables. Near: the
+ * lanes' cells (ci, cj) lie in columns base .. base + TN_VL - 2 of lattice rows j0, j0 + 1,
+ * so every corner is in one vector loaded from rows j0 .. j0 + 2 at column base, picked by
+ * lane (the usual case: a vector of samples spans a fraction of a cell); else by gathers. */
+static inline void sgrad2_corners(const tn__sbox *b, tn_vi ci, tn_vi cj, tn_vi m1, tn_vf g[6])
+{
+    const tn_vi W = (tn_vi){0} + b->w;
+    int32_t i0 = ci[0] < ci[TN_VL - 1] ? ci[0] : ci[TN_VL - 1];
+    int32_t j0 = cj[0] < cj[TN_VL - 1] ? cj[0] : cj[TN_VL - 1];
+    tn_vi r = ci - i0, dj = cj - j0;
+    if (!anyv(((tn_vu)r > tn_splatu(TN_VL - 2)) | ((tn_vu)dj > 1u))) {
+        size_t o = (size_t)(i0 - b->imin) + (size_t)(j0 - b->jmin) * (size_t)b->w;
+        tn_vi mj = dj != 0, r1 = r + 1;
+        int c;
+        for (c = 0; c < 2; c++) {
+            const float *t = (c ? b->gy : b->gx) + o;
+            tn_vf l0 = tn_ldf(t), l1 = tn_ldf(t + b->w), l2 = tn_ldf(t + 2 * (size_t)b->w);
+            tn_vf p0a = pickf(l0, r), p1a = pickf(l1, r), p2a = pickf(l2, r);
+            tn_vf p0b = pickf(l0, r1), p1b = pickf(l1, r1), p2b = pickf(l2, r1);
+            /* corner 0 (ci, cj), corner 1 (ci + 1, cj) or (ci, cj + 1), corner 2 (ci + 1, cj + 1) */
+            g[c] = tn_self(mj, p1a, p0a);
+            g[2 + c] = tn_self(m1, tn_self(mj, p1b, p0b), tn_self(mj, p2a, p1a));
+            g[4 + c] = tn_self(mj, p2b, p1b);
+        }
+    } else {
+        tn_vi q0 = (ci - b->imin) + (cj - b->jmin) * W;
+        tn_vi q1 = q0 + ((m1 & 1) | (~m1 & W)), q2 = q0 + W + 1;
+        g[0] = (tn_vf)gatheru((const tn_u32 *)b->gx, q0);
+        g[1] = (tn_vf)gatheru((const tn_u32 *)b->gy, q0);
+        g[2] = (tn_vf)gatheru((const tn_u32 *)b->gx, q1);
+        g[3] = (tn_vf)gatheru((const tn_u32 *)b->gy, q1);
+        g[4] = (tn_vf)gatheru((const tn_u32 *)b->gx, q2);
+        g[5] = (tn_vf)gatheru((const tn_u32 *)b->gy, q2);
+    }
 }
 
 void TN_V(tn__simplex2_row)(float *out, const float *xs, size_t n, float y, const tn__sbox *b)
 {
     const float F2 = TN_CORE_SIMPLEX_F2, G2 = TN_CORE_SIMPLEX_G2, G22 = TN_CORE_SIMPLEX_G2 * 2.0f;
-    const tn_vi W = (tn_vi){0} + b->w;
     size_t i = 0;
     for (; i + TN_VL <= n; i += TN_VL) {
         tn_vf x = tn_ldf(xs + i), s = (x + y) * F2, sx = x + s, sy = y + s;
         tn_vf fx = floorv(sx), fy = floorv(sy), tx = sx - fx, ty = sy - fy;
-        tn_vi q0 = (toint(fx) - b->imin) + (toint(fy) - b->jmin) * W;
         tn_vi m1 = tx > ty;
         tn_vf i1 = tn_self(m1, tn_splatf(1.0f), tn_splatf(0.0f));
         tn_vf j1 = tn_self(m1, tn_splatf(0.0f), tn_splatf(1.0f));
         tn_vf u = (tx + ty) * G2, x0 = tx - u, y0 = ty - u;
         tn_vf x1 = (x0 - i1) + G2, y1 = (y0 - j1) + G2;
         tn_vf x2 = (x0 - 1.0f) + G22, y2 = (y0 - 1.0f) + G22;
-        tn_vi q1 = q0 + ((m1 & 1) | (~m1 & W)), q2 = q0 + W + 1;
         tn_vf a0 = w0v((0.5f - x0 * x0) - y0 * y0), a1 = w0v((0.5f - x1 * x1) - y1 * y1);
         tn_vf a2 = w0v((0.5f - x2 * x2) - y2 * y2);
         tn_vf b0 = a0 * a0, b1 = a1 * a1, b2 = a2 * a2;
-        tn_vf g0x, g0y, g1x, g1y, g2x, g2y, n0, n1, n2;
-        sgrad2v(gatheru(b->m, q0), &g0x, &g0y);
-        sgrad2v(gatheru(b->m, q1), &g1x, &g1y);
-        sgrad2v(gatheru(b->m, q2), &g2x, &g2y);
-        n0 = (b0 * b0) * (g0x * x0 + g0y * y0);
-        n1 = (b1 * b1) * (g1x * x1 + g1y * y1);
-        n2 = (b2 * b2) * (g2x * x2 + g2y * y2);
+        tn_vf g[6], n0, n1, n2;
+        sgrad2_corners(b, toint(fx), toint(fy), m1, g);
+        n0 = (b0 * b0) * (g[0] * x0 + g[1] * y0);
+        n1 = (b1 * b1) * (g[2] * x1 + g[3] * y1);
+        n2 = (b2 * b2) * (g[4] * x2 + g[5] * y2);
         tn_stf(out + i, (((0.0f + n0) + n1) + n2) * TN_CORE_SIMPLEX_S2);
     }
     for (; i < n; i++)
