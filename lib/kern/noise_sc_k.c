@@ -89,7 +89,7 @@ static inline void sgrad2_corners(const tn__sbox *b, tn_vi ci, tn_vi cj, tn_vi m
             tn_vf l0 = tn_ldf(t), l1 = tn_ldf(t + b->w), l2 = tn_ldf(t + 2 * (size_t)b->w);
             tn_vf p0a = pickf(l0, r), p1a = pickf(l1, r), p2a = pickf(l2, r);
             tn_vf p0b = pickf(l0, r1), p1b = pickf(l1, r1), p2b = pickf(l2, r1);
-            /* corner 0 (ci, cj), corner 1 (ci + 1, cj) or (ci, cj + 1), corner 2 (ci + 1, cj + 1) */
+            /* corners: 0 (ci, cj), 1 (ci + 1, cj) or (ci, cj + 1), 2 (ci + 1, cj + 1) */
             g[c] = tn_self(mj, p1a, p0a);
             g[2 + c] = tn_self(m1, tn_self(mj, p1b, p0b), tn_self(mj, p2a, p1a));
             g[4 + c] = tn_self(mj, p2b, p1b);
