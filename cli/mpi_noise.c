@@ -8,7 +8,7 @@
 
 static void help(void)
 {
-    printf("usage: mpirun [-n R] teagen-mpi noise white|gradient|fbm -o FILE.npy|FILE.raw\n"
+    printf("usage: mpirun [-n R] teagen-mpi noise KIND -o FILE.npy|FILE.raw\n"
            "                                      [teagen noise's options] [--stats]\n\n"
            "The image of `teagen noise` with the same options, byte for byte: rank r computes\n"
            "its contiguous share of the rows (tn_mpi_share, tn_noise_fill_rows) and writes them\n"
@@ -17,17 +17,6 @@ static void help(void)
            "  --threads T     threads per rank (default: this rank's share of the node's cores)\n"
            "  --stats         print the slowest rank's compute and write times\n"
            "  --backend B     cpu or auto (the ranks run the C core)\n");
-}
-
-enum { X_STATS = CLI_EXTRA_FIRST };
-
-static int take(void *ctx, int val, const char *arg)
-{
-    (void)arg;
-    if (val != X_STATS)
-        return CLI_USAGE;
-    *(int *)ctx = 1;
-    return CLI_OK;
 }
 
 typedef struct noise_job {
@@ -50,8 +39,6 @@ static int make_rows(void *ctx, uint64_t first, size_t n, void *buf)
 
 int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
 {
-    static const struct option extra_opts[] = {{"stats", no_argument, 0, X_STATS},
-                                               {0, 0, 0, 0}};
     cli_noise_opts o;
     cli_extra extra;
     noise_job j;
@@ -62,9 +49,7 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     size_t hl = 0;
     double t0, t1;
     int rc, wrc, stats = 0, os_seed = 0;
-    extra.opts = extra_opts;
-    extra.take = take;
-    extra.ctx = &stats;
+    extra = mpi_stats_extra(&stats);
     rc = cli_noise_parse(argc, argv, &o, &extra);
     if (rc == CLI_HELP) {
         if (m->rank == 0)

@@ -18,17 +18,6 @@ static void help(void)
            "  --backend B     cpu or auto (the ranks run the C core)\n");
 }
 
-enum { X_STATS = CLI_EXTRA_FIRST };
-
-static int take(void *ctx, int val, const char *arg)
-{
-    (void)arg;
-    if (val != X_STATS)
-        return CLI_USAGE;
-    *(int *)ctx = 1;
-    return CLI_OK;
-}
-
 typedef struct sample_job {
     const cli_sample_opts *o;
     unsigned threads;
@@ -46,8 +35,6 @@ static int make_values(void *ctx, uint64_t first, size_t n, void *buf)
 
 int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
 {
-    static const struct option extra_opts[] = {{"stats", no_argument, 0, X_STATS},
-                                               {0, 0, 0, 0}};
     static const char *const descr[] = {"<f4", "<f8", "<i4", "<i8"};
     cli_sample_opts o;
     cli_extra extra;
@@ -59,9 +46,7 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     size_t hl = 0, size;
     double t0, t1;
     int rc, wrc, stats = 0, os_seed = 0;
-    extra.opts = extra_opts;
-    extra.take = take;
-    extra.ctx = &stats;
+    extra = mpi_stats_extra(&stats);
     rc = cli_sample_parse(argc, argv, &o, &extra);
     if (rc == CLI_HELP) {
         if (m->rank == 0)

@@ -217,3 +217,22 @@ void mpi_print_times(mpi_ctx *m, const char *what, const mpi_times *t, double to
                  "%.3f s in all, %.1f MB/s", what, m->size, m->threads, worst[0], worst[1],
                  worst[2], worst[2] > 0.0 ? (double)bytes / worst[2] * 1e-6 : 0.0);
 }
+
+static int take_stats(void *ctx, int val, const char *arg)
+{
+    (void)arg;
+    if (val != CLI_EXTRA_FIRST) /* --stats, the table's only entry */
+        return CLI_USAGE;
+    *(int *)ctx = 1;
+    return CLI_OK;
+}
+
+cli_extra mpi_stats_extra(int *stats)
+{
+    static const struct option opts[] = {{"stats", no_argument, 0, CLI_EXTRA_FIRST}, {0, 0, 0, 0}};
+    cli_extra x;
+    x.opts = opts;
+    x.take = take_stats;
+    x.ctx = stats;
+    return x;
+}

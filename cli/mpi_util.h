@@ -39,6 +39,9 @@ void mpi_announce(const mpi_ctx *m, const cli_keyopt *ko, int os_seed);
 /* --backend and --devices: teagen-mpi's ranks run the C core. 0 or 2 after the message. */
 int mpi_cpu_only(const char *backend, const char *devices);
 
+/* The extra option --stats alone (teagen-mpi noise and sample): sets *stats to 1. */
+cli_extra mpi_stats_extra(int *stats);
+
 /* What every rank computes and writes at a time: 4 MiB (the fill's buffer stays in the cache
  * until it is written: larger rounds computed slower here), or $TEAGEN_MPI_CHUNK (64K..1G),
  * for fewer collective rounds on a large job. */
