@@ -3,7 +3,8 @@
 # tn_figures (the paper's Figures 5-7), their self-test tests/test_stats, and the targets
 #   make stats            the results table, spectra and controls into results/stats (~2-3 min)
 #   make stats-dieharder  teagen raw | dieharder for chosen rounds and keys (long; see QUALITY.md)
-#   make figures          docs/img/fig5_*, fig6_*, fig7_* and the spectrum profiles
+#   make figures          docs/img/fig5_*, fig6_*, fig7_*, the spectrum profiles and kinds_*
+#                         (every noise kind's spectrum and anisotropy)
 STATS_SRCS := stats/pvalue.c stats/rngtests.c stats/gen.c stats/battery.c stats/opts.c \
               stats/table.c stats/spectrum.c stats/canvas.c stats/font.c stats/plot.c \
               stats/noisefig.c

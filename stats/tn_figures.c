@@ -5,6 +5,9 @@
  *   fig7_white_spectrum.png   log power spectra of 1024x1024 white noise, rounds 2, 4, 5, 8
  *   fig7_gradient_spectrum.png  log power spectrum of 1024x1024 gradient noise, 4 rounds
  *   fig7_profile_white.png, fig7_profile_gradient.png  radially averaged spectra (and .csv)
+ *   kinds_spectra.png         log power spectra of every 0.2 noise kind, Fig. 7 style
+ *   kinds_anisotropy.png      their power per 5-degree angle bin over the mean (issue 15's
+ *                             measure, tn_aniso's), one line per kind
  * The derived key is tn_device_key(device, seed), device 0 and seed 1 unless given. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -36,8 +39,9 @@ typedef struct layout {
     const char *title;
     int rows, cols;
     const char *const *row_label; /* rows entries, or NULL */
-    const char *const *col_label; /* cols entries */
+    const char *const *col_label; /* cols entries, or NULL */
     long pw, ph;
+    const char *const *panel_label; /* rows x cols heads, one above each panel, or NULL */
 } layout;
 
 static int path_of(char *buf, size_t cap, const char *name)
@@ -57,7 +61,7 @@ static int lines_of(const char *s)
 static int compose(const layout *l, const float *const *img, const uint32_t *iw, int zoom,
                    const char *name)
 {
-    long lw = 0, head = 1, top, x, y, w;
+    long lw = 0, head = 1, phead = 0, top, x, y, w;
     st_canvas c;
     char path[4096];
     tn_status st;
@@ -68,28 +72,36 @@ static int compose(const layout *l, const float *const *img, const uint32_t *iw,
                 lw = st_text_width(l->row_label[r], TS) + 2 * GAP;
     if (lw == 0)
         lw = GAP;
-    for (k = 0; k < l->cols; k++)
+    for (k = 0; l->col_label && k < l->cols; k++)
         if (lines_of(l->col_label[k]) > head)
             head = lines_of(l->col_label[k]);
-    /* Title line, then the column heads (20 px a line), then the panels. */
-    top = 16 + 20 * lines_of(l->title) + 10 + 20 * head;
+    for (k = 0; l->panel_label && k < l->rows * l->cols; k++)
+        if (20 * lines_of(l->panel_label[k]) + 6 > phead)
+            phead = 20 * lines_of(l->panel_label[k]) + 6;
+    /* Title line, then the column heads (20 px a line), then the panels, each under its own
+     * head when there are panel heads. */
+    top = 16 + 20 * lines_of(l->title) + 10 + (l->col_label ? 20 * head : 0);
     w = lw + l->cols * (l->pw + GAP);
     if (st_text_width(l->title, TS) + 2 * GAP > w)
         w = st_text_width(l->title, TS) + 2 * GAP;
-    if ((st = st_canvas_init(&c, (uint32_t)w, (uint32_t)(top + l->rows * (l->ph + GAP)),
-                             white)) != TN_OK)
+    if ((st = st_canvas_init(&c, (uint32_t)w,
+                             (uint32_t)(top + l->rows * (phead + l->ph + GAP)), white)) != TN_OK)
         return st_fail("%s: %s", name, tn_strerror(st));
     st_canvas_text(&c, GAP, 16, l->title, TS, black);
-    for (k = 0; k < l->cols; k++)
+    for (k = 0; l->col_label && k < l->cols; k++)
         st_canvas_text(&c, lw + k * (l->pw + GAP) + (l->pw - st_text_width(l->col_label[k], TS)) / 2,
                        top - 6 - 20 * lines_of(l->col_label[k]), l->col_label[k], TS, black);
     for (r = 0; r < l->rows; r++) {
-        y = top + r * (l->ph + GAP);
+        y = top + r * (phead + l->ph + GAP) + phead;
         if (l->row_label)
             st_canvas_text(&c, GAP, y + l->ph / 2 - 10 * lines_of(l->row_label[r]),
                            l->row_label[r], TS, black);
         for (k = 0; k < l->cols; k++) {
+            const char *pl = l->panel_label ? l->panel_label[r * l->cols + k] : NULL;
             x = lw + k * (l->pw + GAP);
+            if (pl)
+                st_canvas_text(&c, x + (l->pw - st_text_width(pl, TS)) / 2, y - phead + 2, pl,
+                               TS, black);
             st_canvas_gray(&c, x, y, img[r * l->cols + k], iw[r * l->cols + k],
                            iw[r * l->cols + k], zoom);
         }
@@ -133,7 +145,7 @@ static int fig5(void)
     float *img[10] = {0};
     uint32_t iw[10];
     layout l = {"FIG. 5: 64X64 WHITE NOISE, ONE TEA HASH PER PIXEL (3X ZOOM)", 2, 5, NULL, cols,
-                192, 192};
+                192, 192, NULL};
     int r, k, rc = 0;
     l.row_label = rows;
     for (r = 0; r < 2 && rc == 0; r++)
@@ -156,9 +168,9 @@ static int fig6(void)
     float *img[8] = {0};
     uint32_t iw[8] = {256, 256, 256, 256, 256, 256, 256, 256};
     layout one = {"FIG. 6: GRADIENT NOISE 256X256,\nONE OCTAVE, 4 ROUNDS, 16 CELLS", 1, 2, NULL,
-                  NULL, 256, 256};
+                  NULL, 256, 256, NULL};
     layout many = {"GRADIENT NOISE 256X256, ONE OCTAVE, AT 2, 3, 4 AND 8 ROUNDS", 2, 4, NULL, cols4,
-                   256, 256};
+                   256, 256, NULL};
     const float *pair[2];
     int r, k, rc = 0;
     one.col_label = cols2;
@@ -264,9 +276,9 @@ static int fig7(void)
     float *img[8] = {0};
     uint32_t iw[8] = {256, 256, 256, 256, 256, 256, 256, 256}, iw2[2] = {512, 512};
     layout lw = {"FIG. 7: LOG POWER SPECTRUM OF 1024X1024 WHITE NOISE (4X4 MEANS, -6..+6 DB)", 2,
-                 4, NULL, cols4, 256, 256};
+                 4, NULL, cols4, 256, 256, NULL};
     layout lg = {"FIG. 7: LOG POWER SPECTRUM OF 1024X1024 GRADIENT NOISE, 4 ROUNDS (-60..+40 DB)",
-                 1, 2, NULL, NULL, 512, 512};
+                 1, 2, NULL, NULL, 512, 512, NULL};
     st_spectrum s;
     int r, k, rc = 0;
     lw.row_label = rows;
@@ -329,10 +341,128 @@ static int fig7(void)
     return rc;
 }
 
+/* ---- every noise kind: its spectrum and its power by angle (--only kinds) ------------------ */
+
+/* The kinds shown, 4 rounds, the fixed key (tn_aniso measures the same slices). */
+typedef struct kind_row {
+    const char *label; /* panel head and legend */
+    tn_noise_kind kind;
+    int dims;
+    float z, w;
+    st_rgb color;
+} kind_row;
+
+static const kind_row kind_rows[] = {
+    {"VALUE 2D", TN_NOISE_VALUE, 2, 0.0f, 0.0f, {0.55f, 0.55f, 0.55f}},
+    {"GRADIENT 2D", TN_NOISE_GRADIENT, 2, 0.0f, 0.0f, {0.85f, 0.2f, 0.1f}},
+    {"GRADIENT 3D\nZ 0.3", TN_NOISE_GRADIENT, 3, 0.3f, 0.0f, {0.95f, 0.6f, 0.1f}},
+    {"GRADIENT 4D\nZ 0.3, W 0.6", TN_NOISE_GRADIENT, 4, 0.3f, 0.6f, {0.6f, 0.35f, 0.1f}},
+    {"SIMPLEX 2D", TN_NOISE_SIMPLEX, 2, 0.0f, 0.0f, {0.1f, 0.3f, 0.85f}},
+    {"SIMPLEX 3D\nZ 0.3", TN_NOISE_SIMPLEX, 3, 0.3f, 0.0f, {0.3f, 0.7f, 0.95f}},
+    {"SIMPLEX 4D\nZ 0.3, W 0.6", TN_NOISE_SIMPLEX, 4, 0.3f, 0.6f, {0.5f, 0.2f, 0.7f}},
+    {"CELLULAR F1 2D", TN_NOISE_CELLULAR, 2, 0.0f, 0.0f, {0.1f, 0.65f, 0.3f}},
+    {"CELLULAR F1 3D\nZ 0.3", TN_NOISE_CELLULAR, 3, 0.3f, 0.0f, {0.5f, 0.8f, 0.2f}},
+};
+#define KINDS (sizeof kind_rows / sizeof kind_rows[0])
+#define KIND_N 4096u /* tn_aniso's size and scale, so the figure shows its numbers */
+
+static int kind_spectrum(const kind_row *k, st_spectrum *s)
+{
+    tn_noise_params p;
+    tn_grid g = tn_grid_make(KIND_N, KIND_N, 1.0f / 16.0f);
+    float *f = malloc((size_t)KIND_N * KIND_N * sizeof *f);
+    tn_status st;
+    if (!f)
+        return st_fail("out of memory");
+    tn_noise_params_default(&p);
+    g.dims = k->dims;
+    g.z = k->z;
+    g.w = k->w;
+    st = tn_noise_fill(&p, k->kind, &g, f, 0);
+    if (st == TN_OK)
+        st = st_spectrum_compute(f, KIND_N, s);
+    free(f);
+    if (st != TN_OK)
+        return st_fail("%s: %s", k->label, tn_strerror(st));
+    return 0;
+}
+
+static int fig_kinds(void)
+{
+    const char *cols[KINDS];
+    float *img[KINDS] = {0};
+    uint32_t iw[KINDS];
+    double x[36], y[KINDS][36];
+    char legend[KINDS][64];
+    st_series se[KINDS];
+    st_plot pl;
+    char path[4096];
+    layout l = {"LOG POWER SPECTRA OF 4096X4096 NOISE, 16 PIXELS PER CELL, 4 ROUNDS\n"
+                "(16X16 MEANS, -60..+40 DB). THE CROSS ON THE AXES IS THE IMAGES' BORDERS",
+                3, 3, NULL, NULL, 256, 256, NULL};
+    size_t k, b;
+    int rc = 0;
+    tn_status st;
+    for (k = 0; k < KINDS && rc == 0; k++) {
+        st_spectrum s;
+        st_anisotropy a;
+        double mean = 0.0;
+        cols[k] = kind_rows[k].label;
+        iw[k] = KIND_N / 16u;
+        if ((rc = kind_spectrum(&kind_rows[k], &s)) != 0)
+            break;
+        st_anisotropy_of(&s, &a);
+        img[k] = malloc((size_t)iw[k] * iw[k] * sizeof(float));
+        if (!img[k])
+            rc = st_fail("out of memory");
+        else
+            st_spectrum_picture(&s, 16, -60.0, 40.0, img[k]);
+        st_spectrum_free(&s);
+        for (b = 0; b < 36; b++)
+            mean += a.bins[b] / 36.0;
+        for (b = 0; b < 36; b++) {
+            x[b] = 5.0 * (double)b + 2.5;
+            y[k][b] = a.bins[b] / mean;
+        }
+        snprintf(legend[k], sizeof legend[k], "%s: MAX/MEAN %.3f", kind_rows[k].label, a.ratio);
+        for (b = 0; legend[k][b]; b++) /* the panel heads' line breaks */
+            if (legend[k][b] == '\n')
+                legend[k][b] = ' ';
+        se[k].x = x;
+        se[k].y = y[k];
+        se[k].n = 36;
+        se[k].color = kind_rows[k].color;
+        se[k].label = legend[k];
+    }
+    l.panel_label = cols;
+    if (rc == 0)
+        rc = compose(&l, (const float *const *)img, iw, 1, "kinds_spectra.png");
+    free_all(img, (int)KINDS);
+    if (rc != 0)
+        return rc;
+    pl.title = "ANISOTROPY: POWER BY ANGLE / MEAN, RADII 0.5-2X THE PEAK";
+    pl.xlabel = "ANGLE OF THE FREQUENCY (DEGREES, 5-DEGREE BINS)";
+    pl.ylabel = "BIN POWER / MEAN";
+    pl.xmin = 0.0;
+    pl.xmax = 180.0;
+    pl.ymin = 0.8;
+    pl.ymax = 1.7;
+    pl.series = se;
+    pl.nseries = KINDS;
+    pl.hline = 1.0;
+    if (path_of(path, sizeof path, "kinds_anisotropy.png") != 0)
+        return st_fail("kinds_anisotropy.png: output path too long");
+    if ((st = st_plot_write(&pl, path)) != TN_OK)
+        return st_fail("writing %s: %s", path, tn_strerror(st));
+    printf("wrote %s\n", path);
+    return 0;
+}
+
 static void help(void)
 {
-    printf("usage: tn_figures [--out DIR] [--only fig5|fig6|fig7] [--device D] [--seed S]\n\n"
-           "Writes the paper's Figures 5-7 (fixed key beside derived key) into DIR\n"
+    printf("usage: tn_figures [--out DIR] [--only fig5|fig6|fig7|kinds] [--device D] [--seed S]\n\n"
+           "Writes the paper's Figures 5-7 (fixed key beside derived key) and the spectra and\n"
+           "anisotropy of every noise kind (kinds_*.png, fixed key) into DIR\n"
            "(default docs/img). The derived key is tn_device_key(D, S), default D 0, S 1.\n\n"
            "exit status: 0 success, 1 runtime failure, 2 usage error\n");
 }
@@ -353,8 +483,9 @@ int main(int argc, char **argv)
         switch (opt) {
         case 'o': outdir = optarg; break;
         case 'y':
-            if (strcmp(optarg, "fig5") && strcmp(optarg, "fig6") && strcmp(optarg, "fig7"))
-                return st_usage("--only must be fig5, fig6 or fig7, not '%s'", optarg);
+            if (strcmp(optarg, "fig5") && strcmp(optarg, "fig6") && strcmp(optarg, "fig7") &&
+                strcmp(optarg, "kinds"))
+                return st_usage("--only must be fig5, fig6, fig7 or kinds, not '%s'", optarg);
             only = optarg;
             break;
         case 'd':
@@ -393,6 +524,8 @@ int main(int argc, char **argv)
         rc = fig6();
     if (rc == 0 && (!only || strcmp(only, "fig7") == 0))
         rc = fig7();
+    if (rc == 0 && (!only || strcmp(only, "kinds") == 0))
+        rc = fig_kinds();
     if (fflush(stdout) != 0 && rc == 0)
         rc = st_fail("writing standard output: %s", strerror(errno));
     return rc;
