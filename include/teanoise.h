@@ -293,8 +293,10 @@ typedef struct tn_progress {
  *     g = m >> 27, q = g >> 3, j = g & 7, c = C[j], s = j ? C[8 - j] : 0 with C = cos(j *
  *     11.25 deg) rounded (1, 0.980785280, 0.923879533, 0.831469612, 0.707106781, 0.555570233,
  *     0.382683432, 0.195090322); (gx, gy) = (c, s), (-s, c), (-c, -s), (s, -c) for q = 0..3;
- *     g . d = gx*dx + gy*dy. 3D: by m >> 28 the twelve cube edges and four repeats, and the
- *     dot product, of gradient noise's 3D table above (simplex keeps its own copy). 4D:
+ *     g . d = gx*dx + gy*dy. 3D: the twelve cube edges, equally likely, by g = ((m >> 16) *
+ *     12) >> 16: g < 4 (+-1, +-1, 0), g < 8 (+-1, 0, +-1), else (0, +-1, +-1), the first
+ *     non-zero axis negated where bit 0 of g is set, the second where bit 1 is; g . d the sum
+ *     of the two signed offsets. 4D:
  *     g = m >> 27: axis g >> 3 is left out, the other three in axis order are negated where
  *     bit 2, 1, 0 of g is set; g . d = (a + b) + c of those.
  *   - simplex derivatives (2D, 3D): per corner b = a*a, t = ((b*a)*(g . d))*8, value part

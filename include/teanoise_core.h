@@ -851,8 +851,9 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
  * would line up the gradients otherwise). Coordinates are skewed to s = p + (p.1) F, the cell is
  * floor(s), the corners are ordered by ranking the fractional parts, and each corner's offset
  * d is unskewed back. Gradients come from the corners' lattice hashes: 2D 32 unit directions
- * (every 11.25 degrees: no axis bias), 3D the twelve cube edges (tn_core_sdot3), 4D the 32
- * tesseract edges (+-1, +-1, +-1, 0). The sum is scaled into [-1, 1] by TN_CORE_SIMPLEX_S*,
+ * (every 11.25 degrees: no axis bias), 3D the twelve cube edges, equally likely
+ * (tn_core_sdot3), 4D the 32 tesseract edges (+-1, +-1, +-1, 0): in each dimension the
+ * gradients' covariance is a multiple of the identity, so the power spectrum is isotropic. The sum is scaled into [-1, 1] by TN_CORE_SIMPLEX_S*,
  * 0.9995 / (the largest possible sum: every corner's gradient the best aligned one, found by
  * numerical maximisation over the simplex). The skewed lattice does not tile with a period per
  * axis, and a whole-cell offset of the grid is no lattice vector of it, so simplex noise takes
@@ -910,14 +911,19 @@ TN_CORE float tn_core_sdot4(tn_u32 h, float dx, float dy, float dz, float dw)
     return (a + b) + c;
 }
 
-/* The 3D simplex gradient of (mixed) hash h: the twelve cube edges of improved noise with four
- * repeated, by h >> 28, as gradient noise's 3D table had them when simplex noise was written
- * (kept here so that simplex noise does not change with gradient noise's table). */
+/* The 3D simplex gradient of (mixed) hash h: one of the twelve cube edges, each equally likely,
+ * g = ((h >> 16) * 12) >> 16 in 0..11 (each edge takes 5461 or 5462 of the 65536 values):
+ * g < 4 (+-1, +-1, 0), g < 8 (+-1, 0, +-1), else (0, +-1, +-1), the first of the two axes
+ * negated where bit 0 of g is set, the second where bit 1 is. An equal share per edge makes the
+ * gradients' covariance a multiple of the identity, which is what makes the noise's power
+ * spectrum isotropic (in 3D and in every plane slice): with four edges repeated (a 16-entry
+ * table by h >> 28), y had 12/10 the power of x and z, and xy slices measured anisotropy
+ * 1.06-1.08 (stats/tn_aniso). */
 TN_CORE float tn_core_sdot3(tn_u32 h, float dx, float dy, float dz)
 {
-    tn_u32 g = h >> 28;
+    tn_u32 g = ((h >> 16) * 12u) >> 16;
     float u = (g < 8u) ? dx : dy;
-    float v = (g < 4u) ? dy : ((g == 12u || g == 14u) ? dx : dz);
+    float v = (g < 4u) ? dy : dz;
     return ((g & 1u) ? -u : u) + ((g & 2u) ? -v : v);
 }
 

@@ -136,11 +136,12 @@ void TN_V(tn__simplex2_row)(float *out, const float *xs, size_t n, float y, cons
 /* tn_core_sdot3 on every lane. */
 static inline tn_vf sdot3v(tn_vu h, tn_vf dx, tn_vf dy, tn_vf dz)
 {
-    tn_vi g = (tn_vi)(h >> 28);
+    tn_vu gu = ((h >> 16) * 12u) >> 16;
+    tn_vi g = (tn_vi)gu;
     tn_vf u = tn_self(g < 8, dx, dy);
-    tn_vf v = tn_self(g < 4, dy, tn_self((g == 12) | (g == 14), dx, dz));
-    u = (tn_vf)((tn_vu)u ^ ((h << 3) & 0x80000000u));
-    v = (tn_vf)((tn_vu)v ^ ((h << 2) & 0x80000000u));
+    tn_vf v = tn_self(g < 4, dy, dz);
+    u = (tn_vf)((tn_vu)u ^ (gu << 31));
+    v = (tn_vf)((tn_vu)v ^ ((gu & 2u) << 30));
     return u + v;
 }
 

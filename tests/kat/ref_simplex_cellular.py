@@ -79,10 +79,9 @@ SKEW = {2: (c32('0.366025403784'), c32('0.211324865405'), c32('99.15')),
         4: (c32('0.309016994375'), c32('0.138196601125'), c32('62.74'))}
 COS32 = [c32(v) for v in ('1.0', '0.980785280', '0.923879533', '0.831469612', '0.707106781',
                           '0.555570233', '0.382683432', '0.195090322')]
-# 3D: the gradient noise table (Perlin's twelve edges and four repeats), entries by h >> 28.
+# 3D: the twelve cube edges, entry ((h >> 16) * 12) >> 16 (each edge equally likely).
 GRAD3 = [(1, 1, 0), (-1, 1, 0), (1, -1, 0), (-1, -1, 0), (1, 0, 1), (-1, 0, 1), (1, 0, -1),
-         (-1, 0, -1), (0, 1, 1), (0, -1, 1), (0, 1, -1), (0, -1, -1), (1, 1, 0), (0, -1, 1),
-         (-1, 1, 0), (0, -1, -1)]
+         (-1, 0, -1), (0, 1, 1), (0, -1, 1), (0, 1, -1), (0, -1, -1)]
 
 
 def grad2(h):
@@ -111,13 +110,13 @@ def gradient_of(n, h):
     if n == 2:
         return list(grad2(h))
     if n == 3:
-        return [float(v) for v in GRAD3[h >> 28]]
+        return [float(v) for v in GRAD3[((h >> 16) * 12) >> 16]]
     return grad4(h)
 
 
 def dot(g, d):
     """g . d over the gradient's non-zero terms in axis order (a sum of two terms is the same
-    in either order, so the 3D table's y-first entries need no care)."""
+    in either order)."""
     terms = [f32(gi * di) for gi, di in zip(g, d) if gi != 0.0]
     if len(g) == 2:  # 2D: gx*dx + gy*dy, both terms always
         return f32(f32(g[0] * d[0]) + f32(g[1] * d[1]))
