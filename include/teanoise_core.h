@@ -853,7 +853,9 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
  * d is unskewed back. Gradients come from the corners' lattice hashes: 2D 32 unit directions
  * (every 11.25 degrees: no axis bias), 3D the twelve cube edges, equally likely
  * (tn_core_sdot3), 4D the 32 tesseract edges (+-1, +-1, +-1, 0): in each dimension the
- * gradients' covariance is a multiple of the identity, so the power spectrum is isotropic. The sum is scaled into [-1, 1] by TN_CORE_SIMPLEX_S*,
+ * gradients' covariance is a multiple of the identity, so the power spectrum is isotropic (in
+ * every slice too; the kernel is radial and the gradients independent, so the lattice's
+ * orientation does not enter it). The sum is scaled into [-1, 1] by TN_CORE_SIMPLEX_S*,
  * 0.9995 / (the largest possible sum: every corner's gradient the best aligned one, found by
  * numerical maximisation over the simplex). The skewed lattice does not tile with a period per
  * axis, and a whole-cell offset of the grid is no lattice vector of it, so simplex noise takes

@@ -258,14 +258,13 @@ double st_power_below(const st_spectrum *s, double r)
 
 void st_anisotropy_of(const st_spectrum *s, st_anisotropy *a)
 {
-    uint32_t n = s->n, h = n / 2, r, u, v, rmin = n / 64 > 2 ? n / 64 : 2, best = rmin;
-    double *mean = malloc(h * sizeof *mean), sum = 0.0;
-    size_t *count = malloc(h * sizeof *count), cnt[36];
-    int b;
-    memset(a, 0, sizeof *a);
+    uint32_t n = s->n, h = n / 2, r, rmin = n / 64 > 2 ? n / 64 : 2, best = rmin;
+    double *mean = malloc(h * sizeof *mean);
+    size_t *count = malloc(h * sizeof *count);
     if (!mean || !count) {
         free(mean);
         free(count);
+        memset(a, 0, sizeof *a);
         a->ratio = NAN;
         return;
     }
@@ -273,13 +272,25 @@ void st_anisotropy_of(const st_spectrum *s, st_anisotropy *a)
     for (r = rmin; r < h; r++)
         if (mean[r] > mean[best])
             best = r;
-    a->peak = best;
+    free(mean);
+    free(count);
+    st_anisotropy_at(s, best, a);
+}
+
+void st_anisotropy_at(const st_spectrum *s, uint32_t peak, st_anisotropy *a)
+{
+    uint32_t n = s->n, h = n / 2, u, v;
+    double sum = 0.0;
+    size_t cnt[36];
+    int b;
+    memset(a, 0, sizeof *a);
+    a->peak = peak;
     for (b = 0; b < 36; b++)
         cnt[b] = 0;
     for (v = 0; v < n; v++)
         for (u = 0; u < n; u++) {
             double kx = (double)u - h, ky = (double)v - h, k = sqrt(kx * kx + ky * ky), deg;
-            if (k < 0.5 * best || k > 2.0 * best)
+            if (k < 0.5 * peak || k > 2.0 * peak)
                 continue;
             deg = atan2(ky, kx) * (180.0 / 3.14159265358979323846);
             deg = fmod(deg + 360.0, 180.0);
@@ -295,6 +306,4 @@ void st_anisotropy_of(const st_spectrum *s, st_anisotropy *a)
             a->max_bin = b;
     }
     a->ratio = a->bins[a->max_bin] / (sum / 36.0);
-    free(mean);
-    free(count);
 }

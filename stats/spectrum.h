@@ -81,6 +81,8 @@ typedef struct st_anisotropy {
     int max_bin;
 } st_anisotropy;
 void st_anisotropy_of(const st_spectrum *s, st_anisotropy *a);
+/* The same measure with the annulus around a given peak radius (bins). */
+void st_anisotropy_at(const st_spectrum *s, uint32_t peak, st_anisotropy *a);
 
 /* Fraction of the power at radius < r (descriptive, for band-limited noise). */
 double st_power_below(const st_spectrum *s, double r);

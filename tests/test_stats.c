@@ -711,7 +711,7 @@ START_TEST(test_programs_reject_bad_usage)
         "tn_stats --key nothex", "tn_stats --tests bytes,nope", "tn_stats extra",
         "tn_stats --table --gen lcg", "tn_spectrum --size 15", "tn_spectrum --kind pink",
         "tn_spectrum --db 5,1", "tn_figures --only fig9", "tn_aniso --size 15",
-        "tn_aniso --scale 0", "tn_aniso extra"};
+        "tn_aniso --scale 0", "tn_aniso extra", "tn_aniso --keys 0", "tn_aniso --draws 65"};
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         snprintf(cmdbuf, sizeof cmdbuf, "%s/stats/%s", srcdir(), bad[i]);
