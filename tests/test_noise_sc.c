@@ -1,10 +1,12 @@
-/* test_noise_sc.c - simplex and cellular noise: frozen vectors, ranges, derivatives against
- * finite differences, continuity, tiling, batch == point on every vector variant. */
+/* test_noise_sc.c - simplex and cellular noise: frozen vectors, 3D simplex's gradient balance,
+ * ranges, derivatives against finite differences, continuity, tiling, batch == point on every
+ * vector variant. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "teanoise.h"
+#include "teanoise_core.h"
 #include "tn_test.h"
 
 static float from_bits(uint32_t b)
@@ -170,6 +172,47 @@ static float coord(uint32_t *s, float r)
 }
 
 /* Simplex noise stays in [-1, 1] and reaches beyond +-0.85 both ways (not washed out). */
+/* 3D simplex's gradients: over every value of the hash's top 16 bits (all that picks one), the
+ * twelve cube edges, each 5461 or 5462 times, so their covariance is a multiple of the identity
+ * (the isotropy of every slice's spectrum rests on it) and their mean is 0, to a few counts in
+ * 65536. */
+START_TEST(simplex3_gradients_balanced)
+{
+    long sum[3] = {0, 0, 0}, cov[3][3] = {{0}};
+    int count[27] = {0}, t, a, b, edges = 0;
+    for (t = 0; t < 65536; t++) {
+        tn_u32 h = (tn_u32)t << 16;
+        int g[3];
+        g[0] = (int)tn_core_sdot3(h, 1.0f, 0.0f, 0.0f);
+        g[1] = (int)tn_core_sdot3(h, 0.0f, 1.0f, 0.0f);
+        g[2] = (int)tn_core_sdot3(h, 0.0f, 0.0f, 1.0f);
+        ck_assert_int_eq(abs(g[0]) + abs(g[1]) + abs(g[2]), 2);
+        /* the low 16 bits do not matter */
+        ck_assert(tn_core_sdot3(h | 0xFFFFu, 0.25f, 0.5f, 1.0f) ==
+                  tn_core_sdot3(h, 0.25f, 0.5f, 1.0f));
+        count[(g[0] + 1) * 9 + (g[1] + 1) * 3 + (g[2] + 1)]++;
+        for (a = 0; a < 3; a++) {
+            sum[a] += g[a];
+            for (b = 0; b < 3; b++)
+                cov[a][b] += g[a] * g[b];
+        }
+    }
+    for (t = 0; t < 27; t++)
+        if (count[t]) {
+            edges++;
+            ck_assert_msg(count[t] == 5461 || count[t] == 5462, "edge %d: %d", t, count[t]);
+        }
+    ck_assert_int_eq(edges, 12);
+    for (a = 0; a < 3; a++) {
+        ck_assert_msg(labs(sum[a]) <= 8, "mean %d: %ld", a, sum[a]);
+        ck_assert_msg(labs(cov[a][a] - 65536L * 2 / 3) <= 8, "var %d: %ld", a, cov[a][a]);
+        for (b = 0; b < 3; b++)
+            if (a != b)
+                ck_assert_msg(labs(cov[a][b]) <= 8, "cov %d %d: %ld", a, b, cov[a][b]);
+    }
+}
+END_TEST
+
 START_TEST(simplex_range)
 {
     tn_noise_params p;
@@ -464,6 +507,7 @@ int main(void)
     tcase_add_test(tc, frozen_simplex);
     tcase_add_test(tc, frozen_simplex_deriv);
     tcase_add_test(tc, frozen_cellular);
+    tcase_add_test(tc, simplex3_gradients_balanced);
     tcase_add_loop_test(tc, simplex_range, 0, 3);
     tcase_add_loop_test(tc, cellular_range, 0, 24);
     tcase_add_loop_test(tc, simplex_derivatives, 0, 2);
