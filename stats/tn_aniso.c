@@ -27,8 +27,11 @@ typedef struct row {
     tn_fractal fractal;
     int dims;
     float z, w;
-    int classic; /* the 0.1 gradient noise, from teanoise_core.h */
+    int src; /* FILL, or CLASSIC: the 0.1 gradient noise from teanoise_core.h, or XZ / YZ: 3D
+              * point functions on the xz (yz) plane, z the fixed y (x) */
 } row;
+
+enum { FILL, CLASSIC, XZ, YZ };
 
 static const row rows[] = {
     {"white", TN_NOISE_WHITE, TN_FRACTAL_NONE, 2, 0, 0, 0},
@@ -40,11 +43,13 @@ static const row rows[] = {
     {"gradient 4D, z = w = 0", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 4, 0.0f, 0.0f, 0},
     {"gradient 2D fBm, 6 octaves", TN_NOISE_GRADIENT, TN_FRACTAL_FBM, 2, 0, 0, 0},
     {"gradient 2D ridged, 6", TN_NOISE_GRADIENT, TN_FRACTAL_RIDGED, 2, 0, 0, 0},
-    {"classic 2D gradient (0.1)", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, 1},
+    {"classic 2D gradient (0.1)", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, CLASSIC},
     {"simplex 2D", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 2, 0, 0, 0},
     {"simplex 3D, z = 0", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 0.0f, 0, 0},
     {"simplex 3D, z = 0.3", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 0.3f, 0, 0},
     {"simplex 3D, z = 1.7", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 1.7f, 0, 0},
+    {"simplex 3D, xz slice, y = 0.3", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 0.3f, 0, XZ},
+    {"simplex 3D, yz slice, x = 0.3", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 0.3f, 0, YZ},
     {"simplex 4D, z = w = 0", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 4, 0.0f, 0.0f, 0},
     {"simplex 4D, z = 0.3, w = 0.6", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 4, 0.3f, 0.6f, 0},
     {"cellular 2D (F1, Euclidean)", TN_NOISE_CELLULAR, TN_FRACTAL_NONE, 2, 0, 0, 0},
@@ -73,13 +78,24 @@ static tn_status field(const row *r, uint32_t n, float scale, uint32_t key_add, 
     tn_grid g = tn_grid_make(n, n, scale);
     tn_noise_params_default(&p);
     p.key.k[3] += key_add;
-    if (r->classic) {
+    if (r->src == CLASSIC) {
         tn_core_key k = tn_core_key_make(p.key.k[0], p.key.k[1], p.key.k[2], p.key.k[3]);
         uint32_t i, j;
         for (j = 0; j < n; j++)
             for (i = 0; i < n; i++)
                 out[(size_t)j * n + i] =
                     tn_core_gradient2_classic((float)i * scale, (float)j * scale, k, 4u, 0u);
+        return TN_OK;
+    }
+    if (r->src == XZ || r->src == YZ) {
+        uint32_t i, j;
+        p.rounds = TN_ROUNDS_NOISE_DEFAULT;
+        for (j = 0; j < n; j++)
+            for (i = 0; i < n; i++) {
+                float a = (float)i * scale, b = (float)j * scale;
+                out[(size_t)j * n + i] = r->src == XZ ? tn_simplex3(&p, a, r->z, b)
+                                                      : tn_simplex3(&p, r->z, a, b);
+            }
         return TN_OK;
     }
     p.fractal = r->fractal;
