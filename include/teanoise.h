@@ -277,6 +277,9 @@ typedef struct tn_progress {
 
 /* Simplex and cellular noise, exactly (include/teanoise_core.h is the code; float constants are
  * the decimal literals there, rounded once to float; every operation rounds to float):
+ *   - simplex 4D first turns (x, y, z, w) into the lattice's frame: with A 0.601500955008,
+ *     B 0.371748034460, C 0.707106781187, X = (A*y + C*z) + B*w, Y = (C*x + B*y) - A*w,
+ *     Z = (C*x - B*y) + A*w, W = (C*z - A*y) - B*w, and goes on with (X, Y, Z, W).
  *   - simplex, n = 2, 3, 4 axes: s = (sum of the coordinates, added in axis order) * F_n;
  *     skewed p_a + s per axis a, cell floor of it (tn cell rule above), t_a its fraction; rank
  *     of each axis: for the pairs xy xz yz (xw yw zw in 4D), in that order, the first axis

@@ -1122,10 +1122,33 @@ TN_CORE tn_core_deriv tn_core_simplex3_deriv(float x, float y, float z, tn_core_
     return r;
 }
 
-/* 4D simplex noise in [-1, 1] (the 3D scheme with four axes: pairs xy xz xw yz yw zw ranked,
- * corner offsets (d0 - step) + c G4 with c G4 = G4 * c as float products), times S4. */
-TN_CORE float tn_core_simplex4(float x, float y, float z, float w, tn_core_key k, tn_u32 rounds)
+/* 4D simplex noise's frame. The lattice holds vectors such as (0, 0, 1, -1) in the coordinate
+ * planes, so an xy slice at (z, w) meets lattice points at distances that depend on z - w: the
+ * slices' standard deviation went from 0.30 (z = w) to 0.17 (z - w = 1/2), and a loop (z, w) on
+ * a circle pulsed in contrast. The input (x, y, z, w) is therefore turned into the lattice's
+ * frame by a fixed rotation whose xy plane is one of the two planes that the lattice's 5-fold
+ * symmetry (the cycle of the five vertex directions of its simplices) turns by 72 degrees, and
+ * zw the other (144 degrees); the lattice's projection on either plane is dense, so every xy
+ * slice, and every zw slice, is statistically the same (std 0.25), and each is 5-fold symmetric
+ * on average. With A = sqrt((5 + sqrt(5)) / 20), B = sqrt((5 - sqrt(5)) / 20), C = sqrt(1/2),
+ * the lattice frame's coordinates are
+ *   X = (A y + C z) + B w,   Y = (C x + B y) - A w,
+ *   Z = (C x - B y) + A w,   W = (C z - A y) - B w
+ * (each product rounded, then added left to right). The noise's largest value does not change
+ * under a rotation, so S4 stays. */
+#define TN_CORE_SIMPLEX_RA 0.601500955008f /* sqrt((5 + sqrt(5)) / 20) */
+#define TN_CORE_SIMPLEX_RB 0.371748034460f /* sqrt((5 - sqrt(5)) / 20) */
+#define TN_CORE_SIMPLEX_RC 0.707106781187f /* sqrt(1 / 2) */
+
+/* 4D simplex noise in [-1, 1]: the input turned into the lattice's frame (above), then the 3D
+ * scheme with four axes (pairs xy xz xw yz yw zw ranked, corner offsets (d0 - step) + c G4 with
+ * c G4 = G4 * c as float products), times S4. */
+TN_CORE float tn_core_simplex4(float ux, float uy, float uz, float uw, tn_core_key k,
+                               tn_u32 rounds)
 {
+    const float A = TN_CORE_SIMPLEX_RA, B = TN_CORE_SIMPLEX_RB, C = TN_CORE_SIMPLEX_RC;
+    float x = (A * uy + C * uz) + B * uw, y = (C * ux + B * uy) - A * uw;
+    float z = (C * ux - B * uy) + A * uw, w = (C * uz - A * uy) - B * uw;
     float s = (((x + y) + z) + w) * TN_CORE_SIMPLEX_F4;
     float sx = x + s, sy = y + s, sz = z + s, sw = w + s;
     float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy);

@@ -1,5 +1,5 @@
 /* test_noise_sc.c - simplex and cellular noise: frozen vectors, 3D simplex's gradient balance,
- * ranges, derivatives against finite differences, continuity, tiling, batch == point on every
+ * 4D simplex's slices alike, ranges, derivatives against finite differences, continuity, tiling, batch == point on every
  * vector variant. */
 #include <math.h>
 #include <stdlib.h>
@@ -210,6 +210,33 @@ START_TEST(simplex3_gradients_balanced)
             if (a != b)
                 ck_assert_msg(labs(cov[a][b]) <= 8, "cov %d %d: %ld", a, b, cov[a][b]);
     }
+}
+END_TEST
+
+/* 4D simplex's xy slices are alike wherever they cut (z, w): in the lattice's own axes the
+ * slice at z - w = 1/2 had 0.57 times the standard deviation of the one at z = w. */
+START_TEST(simplex4_slices_alike)
+{
+    static const float zw[4][2] = {{0.0f, 0.0f}, {0.5f, 0.0f}, {0.25f, 0.75f}, {1.3f, 0.2f}};
+    tn_noise_params p;
+    double sd[4], lo = 1e9, hi = 0.0;
+    int q, i, j, n = 256;
+    tn_noise_params_default(&p);
+    for (q = 0; q < 4; q++) {
+        double m = 0.0, v = 0.0;
+        for (j = 0; j < n; j++)
+            for (i = 0; i < n; i++) {
+                double f = tn_simplex4(&p, (float)i * 0.125f, (float)j * 0.125f, zw[q][0],
+                                       zw[q][1]);
+                m += f;
+                v += f * f;
+            }
+        m /= (double)n * n;
+        sd[q] = sqrt(v / ((double)n * n) - m * m);
+        lo = sd[q] < lo ? sd[q] : lo;
+        hi = sd[q] > hi ? sd[q] : hi;
+    }
+    ck_assert_msg(hi / lo < 1.1, "std %.3f %.3f %.3f %.3f", sd[0], sd[1], sd[2], sd[3]);
 }
 END_TEST
 
@@ -508,6 +535,7 @@ int main(void)
     tcase_add_test(tc, frozen_simplex_deriv);
     tcase_add_test(tc, frozen_cellular);
     tcase_add_test(tc, simplex3_gradients_balanced);
+    tcase_add_test(tc, simplex4_slices_alike);
     tcase_add_loop_test(tc, simplex_range, 0, 3);
     tcase_add_loop_test(tc, cellular_range, 0, 24);
     tcase_add_loop_test(tc, simplex_derivatives, 0, 2);

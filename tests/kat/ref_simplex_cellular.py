@@ -123,8 +123,23 @@ def dot(g, d):
     return add_seq(terms)
 
 
+# 4D: the input turned into the lattice's frame first; per output axis the nonzero entries
+# (input axis, coefficient) in input-axis order, products rounded, summed left to right.
+ROT_A, ROT_B, ROT_C = c32('0.601500955008'), c32('0.371748034460'), c32('0.707106781187')
+ROT4 = [[(1, ROT_A), (2, ROT_C), (3, ROT_B)],
+        [(0, ROT_C), (1, ROT_B), (3, -ROT_A)],
+        [(0, ROT_C), (1, -ROT_B), (3, ROT_A)],
+        [(1, -ROT_A), (2, ROT_C), (3, -ROT_B)]]
+
+
+def rotate4(p):
+    return [add_seq([f32(c * p[a]) for a, c in row]) for row in ROT4]
+
+
 def simplex(p, k, r, deriv=False):
     n = len(p)
+    if n == 4:
+        p = rotate4(p)
     F, G, S = SKEW[n]
     s = f32(add_seq(list(p)) * F)
     cells, t = [], []
