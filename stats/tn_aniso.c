@@ -52,6 +52,7 @@ static const row rows[] = {
     {"simplex 3D, yz slice, x = 0.3", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 0.3f, 0, YZ},
     {"simplex 4D, z = w = 0", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 4, 0.0f, 0.0f, 0},
     {"simplex 4D, z = 0.3, w = 0.6", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 4, 0.3f, 0.6f, 0},
+    {"simplex 4D, z = 0.5, w = 0", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 4, 0.5f, 0.0f, 0},
     {"cellular 2D (F1, Euclidean)", TN_NOISE_CELLULAR, TN_FRACTAL_NONE, 2, 0, 0, 0},
 };
 
