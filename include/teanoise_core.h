@@ -851,8 +851,11 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
  * would line up the gradients otherwise). Coordinates are skewed to s = p + (p.1) F, the cell is
  * floor(s), the corners are ordered by ranking the fractional parts, and each corner's offset
  * d is unskewed back. Gradients come from the corners' lattice hashes: 2D 32 unit directions
- * (every 11.25 degrees: no axis bias), 3D the twelve cube edges (tn_core_sdot3), 4D the 32
- * tesseract edges (+-1, +-1, +-1, 0). The sum is scaled into [-1, 1] by TN_CORE_SIMPLEX_S*,
+ * (every 11.25 degrees: no axis bias), 3D the twelve cube edges, equally likely
+ * (tn_core_sdot3), 4D the 32 tesseract edges (+-1, +-1, +-1, 0): in each dimension the
+ * gradients' covariance is a multiple of the identity, so the power spectrum is isotropic (in
+ * every slice too; the kernel is radial and the gradients independent, so the lattice's
+ * orientation does not enter it). The sum is scaled into [-1, 1] by TN_CORE_SIMPLEX_S*,
  * 0.9995 / (the largest possible sum: every corner's gradient the best aligned one, found by
  * numerical maximisation over the simplex). The skewed lattice does not tile with a period per
  * axis, and a whole-cell offset of the grid is no lattice vector of it, so simplex noise takes
@@ -910,14 +913,19 @@ TN_CORE float tn_core_sdot4(tn_u32 h, float dx, float dy, float dz, float dw)
     return (a + b) + c;
 }
 
-/* The 3D simplex gradient of (mixed) hash h: the twelve cube edges of improved noise with four
- * repeated, by h >> 28, as gradient noise's 3D table had them when simplex noise was written
- * (kept here so that simplex noise does not change with gradient noise's table). */
+/* The 3D simplex gradient of (mixed) hash h: one of the twelve cube edges, each equally likely,
+ * g = ((h >> 16) * 12) >> 16 in 0..11 (each edge takes 5461 or 5462 of the 65536 values):
+ * g < 4 (+-1, +-1, 0), g < 8 (+-1, 0, +-1), else (0, +-1, +-1), the first of the two axes
+ * negated where bit 0 of g is set, the second where bit 1 is. An equal share per edge makes the
+ * gradients' covariance a multiple of the identity, which is what makes the noise's power
+ * spectrum isotropic (in 3D and in every plane slice): with four edges repeated (a 16-entry
+ * table by h >> 28), y had 12/10 the power of x and z, and xy slices measured anisotropy
+ * 1.06-1.08 (stats/tn_aniso). */
 TN_CORE float tn_core_sdot3(tn_u32 h, float dx, float dy, float dz)
 {
-    tn_u32 g = h >> 28;
+    tn_u32 g = ((h >> 16) * 12u) >> 16;
     float u = (g < 8u) ? dx : dy;
-    float v = (g < 4u) ? dy : ((g == 12u || g == 14u) ? dx : dz);
+    float v = (g < 4u) ? dy : dz;
     return ((g & 1u) ? -u : u) + ((g & 2u) ? -v : v);
 }
 
@@ -1114,10 +1122,33 @@ TN_CORE tn_core_deriv tn_core_simplex3_deriv(float x, float y, float z, tn_core_
     return r;
 }
 
-/* 4D simplex noise in [-1, 1] (the 3D scheme with four axes: pairs xy xz xw yz yw zw ranked,
- * corner offsets (d0 - step) + c G4 with c G4 = G4 * c as float products), times S4. */
-TN_CORE float tn_core_simplex4(float x, float y, float z, float w, tn_core_key k, tn_u32 rounds)
+/* 4D simplex noise's frame. The lattice holds vectors such as (0, 0, 1, -1) in the coordinate
+ * planes, so an xy slice at (z, w) meets lattice points at distances that depend on z - w: the
+ * slices' standard deviation went from 0.30 (z = w) to 0.17 (z - w = 1/2), and a loop (z, w) on
+ * a circle pulsed in contrast. The input (x, y, z, w) is therefore turned into the lattice's
+ * frame by a fixed rotation whose xy plane is one of the two planes that the lattice's 5-fold
+ * symmetry (the cycle of the five vertex directions of its simplices) turns by 72 degrees, and
+ * zw the other (144 degrees); the lattice's projection on either plane is dense, so every xy
+ * slice, and every zw slice, is statistically the same (std 0.25), and each is 5-fold symmetric
+ * on average. With A = sqrt((5 + sqrt(5)) / 20), B = sqrt((5 - sqrt(5)) / 20), C = sqrt(1/2),
+ * the lattice frame's coordinates are
+ *   X = (A y + C z) + B w,   Y = (C x + B y) - A w,
+ *   Z = (C x - B y) + A w,   W = (C z - A y) - B w
+ * (each product rounded, then added left to right). The noise's largest value does not change
+ * under a rotation, so S4 stays. */
+#define TN_CORE_SIMPLEX_RA 0.601500955008f /* sqrt((5 + sqrt(5)) / 20) */
+#define TN_CORE_SIMPLEX_RB 0.371748034460f /* sqrt((5 - sqrt(5)) / 20) */
+#define TN_CORE_SIMPLEX_RC 0.707106781187f /* sqrt(1 / 2) */
+
+/* 4D simplex noise in [-1, 1]: the input turned into the lattice's frame (above), then the 3D
+ * scheme with four axes (pairs xy xz xw yz yw zw ranked, corner offsets (d0 - step) + c G4 with
+ * c G4 = G4 * c as float products), times S4. */
+TN_CORE float tn_core_simplex4(float ux, float uy, float uz, float uw, tn_core_key k,
+                               tn_u32 rounds)
 {
+    const float A = TN_CORE_SIMPLEX_RA, B = TN_CORE_SIMPLEX_RB, C = TN_CORE_SIMPLEX_RC;
+    float x = (A * uy + C * uz) + B * uw, y = (C * ux + B * uy) - A * uw;
+    float z = (C * ux - B * uy) + A * uw, w = (C * uz - A * uy) - B * uw;
     float s = (((x + y) + z) + w) * TN_CORE_SIMPLEX_F4;
     float sx = x + s, sy = y + s, sz = z + s, sw = w + s;
     float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy);
