@@ -238,7 +238,8 @@ static void words_to_blocks(uint64_t *b, size_t n)
  * A pointer that runs up to end keeps the per-value path to a load, a compare and a store of
  * state, with no stack frame (the refill is a tail call): numpy calls it once per value.
  * has_uint32 / uinteger follow numpy's own bit generators: a 32-bit draw takes word x of a
- * fresh block and keeps y for the next one. */
+ * fresh block and keeps y for the next one. buf is the 64-byte-aligned start of store, so
+ * that the vector fill's stores never split a cache line. */
 typedef struct TeaCore {
     PyObject_HEAD
     const uint64_t *next, *end;
@@ -248,7 +249,8 @@ typedef struct TeaCore {
     uint32_t uinteger;
     bitgen_t bitgen;
     PyObject *capsule;
-    uint64_t buf[TEA_BUF];
+    uint64_t *buf;
+    uint64_t store[TEA_BUF + 8];
 } TeaCore;
 
 static uint64_t tea_counter(const TeaCore *t)
@@ -256,12 +258,17 @@ static uint64_t tea_counter(const TeaCore *t)
     return t->s.counter + (uint64_t)(t->next - t->buf);
 }
 
+/* TN_LINE: a per-value function starts a 64-byte line, so that the whole leaf (under 64
+ * bytes) is one instruction-fetch line; left to the linker, tea_next_double straddled two, and
+ * numpy's loop ran slower by an amount that changed from build to build. */
 #if defined(__GNUC__)
 #define TN_COLD __attribute__((noinline, cold))
 #define TN_LIKELY(x) __builtin_expect(!!(x), 1)
+#define TN_LINE __attribute__((aligned(64)))
 #else
 #define TN_COLD
 #define TN_LIKELY(x) (x)
+#define TN_LINE
 #endif
 
 /* The next TEA_BUF blocks into buf; the first of them is returned and consumed. Rounds are
@@ -290,7 +297,7 @@ static TN_COLD double tea_refill_double(TeaCore *t)
     return block_double(tea_refill(t));
 }
 
-static uint64_t tea_next64(void *st)
+TN_LINE static uint64_t tea_next64(void *st)
 {
     TeaCore *t = st;
     const uint64_t *p = t->next;
@@ -301,7 +308,7 @@ static uint64_t tea_next64(void *st)
     return tea_refill(t);
 }
 
-static double tea_next_double(void *st)
+TN_LINE static double tea_next_double(void *st)
 {
     TeaCore *t = st;
     const uint64_t *p = t->next;
@@ -312,7 +319,7 @@ static double tea_next_double(void *st)
     return tea_refill_double(t);
 }
 
-static uint32_t tea_next32(void *st)
+TN_LINE static uint32_t tea_next32(void *st)
 {
     TeaCore *t = st;
     uint64_t v;
@@ -363,6 +370,7 @@ static PyObject *TeaCore_new(PyTypeObject *type, PyObject *args, PyObject *kw)
         return NULL;
     t->s.key = TN_KEY_FIXED;
     t->s.rounds = TN_ROUNDS_STREAM_DEFAULT;
+    t->buf = t->store + ((64 - ((uintptr_t)t->store & 63)) & 63) / sizeof *t->store;
     t->next = t->end = t->buf;
     t->bitgen.state = t;
     t->bitgen.next_uint64 = tea_next64;
