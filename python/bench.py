@@ -170,7 +170,7 @@ def main():
                     fns["TEA fill alone"] = lambda: tf._core.fill_raw(raw, 1)
                 print("\n" + load())
                 t = interleaved(fns, rounds)
-                report("Generator.random(2**%d%s), M doubles/s" % (
+                report("Generator.random(2**%d%s, M doubles/s" % (
                     n.bit_length() - 1, ") into a new array" if fresh else ", out=buf)"), t,
                     n / 1e6, "M/s", "Generator(PCG64()).random", ">= 0.8x PCG64")
         print(load())
