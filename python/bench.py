@@ -33,7 +33,11 @@ import numpy as np
 import teanoise
 
 
-def interleaved(fns, reps, order=random.Random(16)):
+# The rounds' orders: one fixed sequence, so that two runs of the script run alike.
+ORDER = random.Random(16)
+
+
+def interleaved(fns, reps, order=ORDER):
     """Per contender the list of its times; within each round the contenders run once each, in
     a shuffled order."""
     times = {name: [] for name in fns}
@@ -128,11 +132,14 @@ def main():
     a = ap.parse_args()
     reps = 3 if a.quick else a.reps
     parts = set(a.only.split(","))
-    cpu = a.cpu if a.cpu is not None else max(os.sched_getaffinity(0))
-    os.sched_setaffinity(0, {cpu})
-    print("teanoise %s, vector variant %s, numpy %s, Python %s; %s; one thread on CPU %d, "
-          "%d rounds" % (teanoise.__version__, teanoise.isa(), np.__version__,
-                         sys.version.split()[0], cpu_model(), cpu, reps))
+    where = "not pinned (no sched_setaffinity here)"
+    if hasattr(os, "sched_setaffinity"):
+        cpu = a.cpu if a.cpu is not None else max(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {cpu})
+        where = "on CPU %d" % cpu
+    print("teanoise %s, vector variant %s, numpy %s, Python %s; %s; one thread %s, %d rounds" %
+          (teanoise.__version__, teanoise.isa(), np.__version__, sys.version.split()[0],
+           cpu_model(), where, reps))
 
     if "raw" in parts:
         n = 1 << 23
