@@ -631,21 +631,45 @@ TN_CORE float tn_core_gradient2_sum(tn_u32 h00, tn_u32 h10, tn_u32 h01, tn_u32 h
     return (a + c) * TN_CORE_IGRAD2_SCALE;
 }
 
-/* 3D and 4D gradient noise keep the separable form (the corners' dot products lerped with the
- * fades, x first), because a radial falloff that ends at distance 1 leaves slices between
- * lattice planes with a pattern of dots (their z terms, no longer interpolated away). */
+/* 3D and 4D gradient noise: each corner of the cell adds W (g . d), W = f(dx) f(dy) f(dz)
+ * (f(dw) too in 4D), f(t) = (1 - t^2)^3 (1 + 1.5 t^4). The product of f is nearly radial:
+ * ln f(t) = -3 t^2 + O(t^6), so W is a Gaussian exp(-3 |d|^2) up to sixth order and to the
+ * cut-off, and the noise's power spectrum is isotropic in 3D itself, not only in xy slices
+ * (issue 15's measure: <= 1.08 in xy, xz and diagonal slices, where the separable fade of
+ * classic noise measures 1.2-1.3). f vanishes with its first two derivatives at |t| = 1, so a
+ * corner that leaves the sample's cell has faded out to second order (C2 noise), and f > 0
+ * inside, so mid-cell samples (|d| = 0.87 in 3D, 1 in 4D) still see every corner: a radial
+ * falloff that ends at distance 1 would leave dead spots there. The windows are per axis, so
+ * batch code makes them once per column, row or slice. */
 
 TN_CORE float tn_core_sgn(tn_u32 h, tn_u32 bit, float d)
 {
     return (h & bit) ? -d : d;
 }
 
-/* 3D gradients: Perlin's twelve cube edges, each equally likely: the pair of axes p =
- * ((h >> 4) * 3) >> 28 (0: x, y; 1: y, z; 2: x, z), bit 31 negating the pair's first offset,
- * bit 30 the second; the dot product is first + second. */
+/* The window f(t) of an offset from its square d2 = t * t: o = 1 - d2,
+ * ((o * o) * o) * (1 + 1.5 (d2 * d2)). */
+TN_CORE float tn_core_win(float d2)
+{
+    float o = 1.0f - d2;
+    return ((o * o) * o) * (1.0f + 1.5f * (d2 * d2));
+}
+
+/* f'(t) = -6 t (1 - t^2)^2 (1 - t^2 + 2.5 t^4): ((-6 t) (o * o)) (o + 2.5 (d2 * d2)). */
+TN_CORE float tn_core_win_d(float t)
+{
+    float d2 = t * t, o = 1.0f - d2;
+    return ((-6.0f * t) * (o * o)) * (o + 2.5f * (d2 * d2));
+}
+
+/* 3D gradients: Perlin's twelve cube edges, each equally likely and independent of the signs:
+ * the pair of axes p = ((h & 0x0FFFFFFF) * 3) >> 28 (0: x, y; 1: y, z; 2: x, z), bit 31
+ * negating the pair's first offset, bit 30 the second; the dot product is first + second. The
+ * mean gradient is 0 and the second moments are equal and uncorrelated, all the spectrum asks
+ * of a gradient set. */
 TN_CORE tn_u32 tn_core_edge3(tn_u32 h)
 {
-    return ((h >> 4) * 3u) >> 28;
+    return ((h & 0x0FFFFFFFu) * 3u) >> 28;
 }
 
 TN_CORE float tn_core_dot3e(tn_u32 h, float dx, float dy, float dz)
@@ -656,11 +680,11 @@ TN_CORE float tn_core_dot3e(tn_u32 h, float dx, float dy, float dz)
     return tn_core_sgn(h, 0x80000000u, u) + tn_core_sgn(h, 0x40000000u, v);
 }
 
-/* 4D gradients: the 32 vectors with one 0 and three +-1: the zero axis (h >> 28) & 3, bits 31,
+/* 4D gradients: the 32 vectors with one 0 and three +-1: the zero axis (h >> 27) & 3, bits 31,
  * 30, 29 negating the other three offsets in x, y, z, w order; (first + second) + third. */
 TN_CORE float tn_core_dot4(tn_u32 h, float dx, float dy, float dz, float dw)
 {
-    tn_u32 z = (h >> 28) & 3u;
+    tn_u32 z = (h >> 27) & 3u;
     float a = z == 0u ? dy : dx;
     float b = z <= 1u ? dz : dy;
     float c = z <= 2u ? dw : dz;
@@ -668,37 +692,48 @@ TN_CORE float tn_core_dot4(tn_u32 h, float dx, float dy, float dz, float dw)
            tn_core_sgn(h, 0x20000000u, c);
 }
 
-/* 1 / the largest possible magnitude (numerically: 1.0363538 in 3D, 1.5365823 in 4D),
- * rounded down, so both lie in [-1, 1]. */
-#define TN_CORE_GRAD3_SCALE 0.9649f
-#define TN_CORE_GRAD4_SCALE 0.65079f
+/* 1 / the largest possible magnitude, rounded down, so both lie in [-1, 1]: every corner's
+ * gradient the best aligned one, the sum of W (the two, in 4D three, largest |d| components)
+ * over the corners, largest on an edge's middle (0, 1/2, 1/2): 0.8516550 in 3D, at
+ * (0, 1/2, 1/2, 1/2) 1.1789267 in 4D. */
+#define TN_CORE_GRAD3_SCALE 1.17417f
+#define TN_CORE_GRAD4_SCALE 0.84822f
 
-/* The 3D lerps from the eight corner hashes h[i] (corner bits x = 1, y = 2, z = 4), offsets
- * and fades, unscaled; shared by point and batch code. */
-TN_CORE float tn_core_gradient3_lerp(const tn_u32 h[8], float tx, float ty, float tz, float u,
-                                     float v, float w)
+/* The windows of one axis: w0 = f(t) for the lower corner, w1 = f(t - 1) for the upper. */
+typedef struct tn_core_wins {
+    float w0, w1;
+} tn_core_wins;
+
+TN_CORE tn_core_wins tn_core_wins_of(float t)
 {
-    float sx = tx - 1.0f, sy = ty - 1.0f, sz = tz - 1.0f;
-    float a = tn_core_lerp(tn_core_dot3e(h[0], tx, ty, tz), tn_core_dot3e(h[1], sx, ty, tz), u);
-    float b = tn_core_lerp(tn_core_dot3e(h[2], tx, sy, tz), tn_core_dot3e(h[3], sx, sy, tz), u);
-    float c = tn_core_lerp(tn_core_dot3e(h[4], tx, ty, sz), tn_core_dot3e(h[5], sx, ty, sz), u);
-    float d = tn_core_lerp(tn_core_dot3e(h[6], tx, sy, sz), tn_core_dot3e(h[7], sx, sy, sz), u);
-    return tn_core_lerp(tn_core_lerp(a, b, v), tn_core_lerp(c, d, v), w);
+    tn_core_wins r;
+    float s = t - 1.0f;
+    r.w0 = tn_core_win(t * t);
+    r.w1 = tn_core_win(s * s);
+    return r;
 }
 
-TN_CORE float tn_core_gradient4_half(const tn_u32 h[8], float tx, float ty, float tz, float dw,
-                                     float u, float v, float w)
+/* The 3D sum from the eight corner hashes h[i] (corner bits x = 1, y = 2, z = 4), the offsets,
+ * the windows of each axis, unscaled; shared by point and batch code. With d4 set it is one
+ * half of the 4D sum (the corners' w offset dw, 4D gradients). Along x a = x0 * d000 + x1 * d100 (b, c, d for the other three x edges), then
+ * e = y0 * a + y1 * b, f = y0 * c + y1 * d, then z0 * e + z1 * f. */
+TN_CORE float tn_core_gradient3_wsum(const tn_u32 h[8], float tx, float ty, float tz,
+                                     tn_core_wins x, tn_core_wins y, tn_core_wins z, tn_u32 d4,
+                                     float dw)
 {
-    float sx = tx - 1.0f, sy = ty - 1.0f, sz = tz - 1.0f;
-    float a = tn_core_lerp(tn_core_dot4(h[0], tx, ty, tz, dw), tn_core_dot4(h[1], sx, ty, tz, dw),
-                           u);
-    float b = tn_core_lerp(tn_core_dot4(h[2], tx, sy, tz, dw), tn_core_dot4(h[3], sx, sy, tz, dw),
-                           u);
-    float c = tn_core_lerp(tn_core_dot4(h[4], tx, ty, sz, dw), tn_core_dot4(h[5], sx, ty, sz, dw),
-                           u);
-    float d = tn_core_lerp(tn_core_dot4(h[6], tx, sy, sz, dw), tn_core_dot4(h[7], sx, sy, sz, dw),
-                           u);
-    return tn_core_lerp(tn_core_lerp(a, b, v), tn_core_lerp(c, d, v), w);
+    float sx = tx - 1.0f, sy = ty - 1.0f, sz = tz - 1.0f, a, b, c, d;
+    if (!d4) {
+        a = x.w0 * tn_core_dot3e(h[0], tx, ty, tz) + x.w1 * tn_core_dot3e(h[1], sx, ty, tz);
+        b = x.w0 * tn_core_dot3e(h[2], tx, sy, tz) + x.w1 * tn_core_dot3e(h[3], sx, sy, tz);
+        c = x.w0 * tn_core_dot3e(h[4], tx, ty, sz) + x.w1 * tn_core_dot3e(h[5], sx, ty, sz);
+        d = x.w0 * tn_core_dot3e(h[6], tx, sy, sz) + x.w1 * tn_core_dot3e(h[7], sx, sy, sz);
+    } else {
+        a = x.w0 * tn_core_dot4(h[0], tx, ty, tz, dw) + x.w1 * tn_core_dot4(h[1], sx, ty, tz, dw);
+        b = x.w0 * tn_core_dot4(h[2], tx, sy, tz, dw) + x.w1 * tn_core_dot4(h[3], sx, sy, tz, dw);
+        c = x.w0 * tn_core_dot4(h[4], tx, ty, sz, dw) + x.w1 * tn_core_dot4(h[5], sx, ty, sz, dw);
+        d = x.w0 * tn_core_dot4(h[6], tx, sy, sz, dw) + x.w1 * tn_core_dot4(h[7], sx, sy, sz, dw);
+    }
+    return z.w0 * (y.w0 * a + y.w1 * b) + z.w1 * (y.w0 * c + y.w1 * d);
 }
 
 TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float w,
@@ -707,8 +742,9 @@ TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float 
     tn_core_axis ax = tn_core_axis_of(x, b.offset[0], b.period[0]);
     tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
     tn_core_axis az, aw;
+    tn_core_wins wx, wy, wz, ww;
     tn_u32 h[8];
-    float hw[2], u, v, fw;
+    float hw[2];
     tn_u32 iw, i;
     if (dims == 2u)
         return tn_core_gradient2_sum(tn_core_lhash(ax.c0, ay.c0, 0u, 0u, b.key, b.rounds),
@@ -721,19 +757,22 @@ TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float 
     aw.t = 0.0f;
     if (dims >= 4u)
         aw = tn_core_axis_of(w, b.offset[3], b.period[3]);
-    u = tn_core_fade(ax.t);
-    v = tn_core_fade(ay.t);
-    fw = tn_core_fade(az.t);
+    wx = tn_core_wins_of(ax.t);
+    wy = tn_core_wins_of(ay.t);
+    wz = tn_core_wins_of(az.t);
     for (iw = 0u; iw < (dims >= 4u ? 2u : 1u); iw++) {
         tn_u32 cw = iw ? aw.c1 : aw.c0;
         for (i = 0u; i < 8u; i++)
             h[i] = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
                                  (i & 4u) ? az.c1 : az.c0, cw, b.key, b.rounds);
         if (dims == 3u)
-            return tn_core_gradient3_lerp(h, ax.t, ay.t, az.t, u, v, fw) * TN_CORE_GRAD3_SCALE;
-        hw[iw] = tn_core_gradient4_half(h, ax.t, ay.t, az.t, iw ? aw.t - 1.0f : aw.t, u, v, fw);
+            return tn_core_gradient3_wsum(h, ax.t, ay.t, az.t, wx, wy, wz, 0u, 0.0f) *
+                   TN_CORE_GRAD3_SCALE;
+        hw[iw] = tn_core_gradient3_wsum(h, ax.t, ay.t, az.t, wx, wy, wz, 1u,
+                                        iw ? aw.t - 1.0f : aw.t);
     }
-    return tn_core_lerp(hw[0], hw[1], tn_core_fade(aw.t)) * TN_CORE_GRAD4_SCALE;
+    ww = tn_core_wins_of(aw.t);
+    return (ww.w0 * hw[0] + ww.w1 * hw[1]) * TN_CORE_GRAD4_SCALE;
 }
 
 TN_CORE float tn_core_gradient2(float x, float y, tn_core_key k, tn_u32 rounds, tn_u32 period)
@@ -749,31 +788,36 @@ TN_CORE float tn_core_gradient3(float x, float y, float z, tn_core_key k, tn_u32
 
 /* Analytic derivatives of gradient noise (2D and 3D); the value is tn_core_gradient_at's, bit
  * for bit. 2D: per corner, d/dx of q^4 (g . d) is q^4 g_x - (8 q^3 (g . d)) d_x (q before
- * squaring, 0 beyond 1), summed as the value and scaled by the same factor. 3D: the lerps'
- * chain rule: each lerp(A, B, s) along axis k gives lerp(dA, dB, s) + s' (B - A) for d/dk and
- * lerp(dA, dB, s) for the other axes (the corners' dot products have the gradient as their
- * derivatives), s' = fade'(t) = ((t t) 30) ((t - 1) (t - 1)); then the scale. */
-TN_CORE float tn_core_fade_d(float t)
-{
-    float s = t - 1.0f;
-    return ((t * t) * 30.0f) * (s * s);
-}
+ * squaring, 0 beyond 1), summed as the value and scaled by the same factor. 3D: the product
+ * rule along the sums of tn_core_gradient3_wsum: each step w0 A + w1 B along axis k gives
+ * w0 dA + w1 dB + (w0' A + w1' B) for d/dk and w0 dA + w1 dB for the other axes (the corners'
+ * dot products have the gradient as their derivatives), w' = tn_core_win_d of the corner's
+ * offset; then the scale. */
 
-/* One lerp with its derivatives: a value and d/dx, d/dy, d/dz. */
-TN_CORE tn_core_deriv tn_core_lerp_d(tn_core_deriv a, tn_core_deriv b, float s, float ds,
-                                     tn_u32 axis)
+/* One windowed step with its derivatives: a value and d/dx, d/dy, d/dz. */
+TN_CORE tn_core_deriv tn_core_wsum_d(tn_core_deriv a, tn_core_deriv b, tn_core_wins w,
+                                     tn_core_wins dw, tn_u32 axis)
 {
     tn_core_deriv r;
-    r.v = tn_core_lerp(a.v, b.v, s);
-    r.dx = tn_core_lerp(a.dx, b.dx, s);
-    r.dy = tn_core_lerp(a.dy, b.dy, s);
-    r.dz = tn_core_lerp(a.dz, b.dz, s);
+    float e = dw.w0 * a.v + dw.w1 * b.v;
+    r.v = w.w0 * a.v + w.w1 * b.v;
+    r.dx = w.w0 * a.dx + w.w1 * b.dx;
+    r.dy = w.w0 * a.dy + w.w1 * b.dy;
+    r.dz = w.w0 * a.dz + w.w1 * b.dz;
     if (axis == 0u)
-        r.dx = r.dx + ds * (b.v - a.v);
+        r.dx = r.dx + e;
     else if (axis == 1u)
-        r.dy = r.dy + ds * (b.v - a.v);
+        r.dy = r.dy + e;
     else
-        r.dz = r.dz + ds * (b.v - a.v);
+        r.dz = r.dz + e;
+    return r;
+}
+
+TN_CORE tn_core_wins tn_core_wins_d(float t)
+{
+    tn_core_wins r;
+    r.w0 = tn_core_win_d(t);
+    r.w1 = tn_core_win_d(t - 1.0f);
     return r;
 }
 
@@ -785,7 +829,6 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
     tn_core_deriv r, c[8];
     tn_u32 i;
     if (dims == 3u) {
-        float u, v, w, du, dv, dw;
         az = tn_core_axis_of(z, b.offset[2], b.period[2]);
         for (i = 0u; i < 8u; i++) {
             float dx = (i & 1u) ? ax.t - 1.0f : ax.t, dy = (i & 2u) ? ay.t - 1.0f : ay.t;
@@ -799,17 +842,13 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
             c[i].dy = p == 0u ? s2 : (p == 1u ? s1 : 0.0f);
             c[i].dz = p == 0u ? 0.0f : s2;
         }
-        u = tn_core_fade(ax.t);
-        v = tn_core_fade(ay.t);
-        w = tn_core_fade(az.t);
-        du = tn_core_fade_d(ax.t);
-        dv = tn_core_fade_d(ay.t);
-        dw = tn_core_fade_d(az.t);
         for (i = 0u; i < 4u; i++)
-            c[i] = tn_core_lerp_d(c[2u * i], c[2u * i + 1u], u, du, 0u);
+            c[i] = tn_core_wsum_d(c[2u * i], c[2u * i + 1u], tn_core_wins_of(ax.t),
+                                  tn_core_wins_d(ax.t), 0u);
         for (i = 0u; i < 2u; i++)
-            c[i] = tn_core_lerp_d(c[2u * i], c[2u * i + 1u], v, dv, 1u);
-        r = tn_core_lerp_d(c[0], c[1], w, dw, 2u);
+            c[i] = tn_core_wsum_d(c[2u * i], c[2u * i + 1u], tn_core_wins_of(ay.t),
+                                  tn_core_wins_d(ay.t), 1u);
+        r = tn_core_wsum_d(c[0], c[1], tn_core_wins_of(az.t), tn_core_wins_d(az.t), 2u);
         r.v = r.v * TN_CORE_GRAD3_SCALE;
         r.dx = r.dx * TN_CORE_GRAD3_SCALE;
         r.dy = r.dy * TN_CORE_GRAD3_SCALE;

@@ -97,7 +97,7 @@ typedef struct tn__kern {
                        float amp, int mode);
     void (*grad2_row)(const tn__row *r, float *out, const float *const g[4], float ty,
                       float amp, int mode);
-    /* A row of 3D gradient noise (tn_core_gradient3_lerp, scaled) from the hash rows h[0]
+    /* A row of 3D gradient noise (tn_core_gradient3_wsum, scaled) from the hash rows h[0]
      * (y0, z0), h[1] (y1, z0), h[2] (y0, z1), h[3] (y1, z1). */
     void (*grad3_row)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty,
                       float tz, float amp, int mode);

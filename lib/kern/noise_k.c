@@ -258,37 +258,46 @@ void TN_V(tn__grad2_row)(const tn__row *r, float *out, const float *const g[4], 
     }
 }
 
-/* tn_core_dot3e on every lane: the edge's axis pair from ((h >> 4) * 3) >> 28, the signs
- * from bits 31 and 30 (xor into the sign bit). */
+/* tn_core_dot3e on every lane: the edge's axis pair from ((h & 0x0FFFFFFF) * 3) >> 28, the
+ * signs from bits 31 and 30 (xor into the sign bit). */
 static inline tn_vf dot3v(tn_vu h, tn_vf dx, tn_vf dy, tn_vf dz)
 {
-    tn_vi p = (tn_vi)(((h >> 4) * 3u) >> 28);
+    tn_vi p = (tn_vi)(((h & 0x0FFFFFFFu) * 3u) >> 28);
     tn_vf u = tn_self(p == 1, dy, dx), v = tn_self(p == 0, dy, dz);
     return (tn_vf)((tn_vu)u ^ (h & 0x80000000u)) + (tn_vf)((tn_vu)v ^ ((h << 1) & 0x80000000u));
+}
+
+/* tn_core_win on every lane. */
+static inline tn_vf winv(tn_vf d2)
+{
+    tn_vf o = 1.0f - d2;
+    return ((o * o) * o) * (1.0f + 1.5f * (d2 * d2));
 }
 
 void TN_V(tn__grad3_row)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty,
                          float tz, float amp, int mode)
 {
-    const float fv = tn_core_fade(ty), fw = tn_core_fade(tz);
+    const tn_core_wins wy = tn_core_wins_of(ty), wz = tn_core_wins_of(tz);
     const tn_vf vty = tn_splatf(ty), vsy = tn_splatf(ty - 1.0f), vtz = tn_splatf(tz),
-                vsz = tn_splatf(tz - 1.0f), vv = tn_splatf(fv), vw = tn_splatf(fw);
+                vsz = tn_splatf(tz - 1.0f), y0 = tn_splatf(wy.w0), y1 = tn_splatf(wy.w1),
+                z0 = tn_splatf(wz.w0), z1 = tn_splatf(wz.w1);
     size_t i = 0;
     for (; i + TN_VL <= r->n; i += TN_VL) {
         picks p = plan(r, i);
-        tn_vf tx = tn_ldf(r->tx + i), sx = tx - 1.0f, u = tn_ldf(r->u + i);
+        tn_vf tx = tn_ldf(r->tx + i), sx = tx - 1.0f;
+        tn_vf x0 = winv(tn_ldf(r->tx2 + i)), x1 = winv(tn_ldf(r->sx2 + i));
         tn_vu h000, h100, h010, h110, h001, h101, h011, h111;
         tn_vf a, b, c, d;
         fetchu(h[0], &p, &h000, &h100);
         fetchu(h[1], &p, &h010, &h110);
         fetchu(h[2], &p, &h001, &h101);
         fetchu(h[3], &p, &h011, &h111);
-        a = lerpv(dot3v(h000, tx, vty, vtz), dot3v(h100, sx, vty, vtz), u);
-        b = lerpv(dot3v(h010, tx, vsy, vtz), dot3v(h110, sx, vsy, vtz), u);
-        c = lerpv(dot3v(h001, tx, vty, vsz), dot3v(h101, sx, vty, vsz), u);
-        d = lerpv(dot3v(h011, tx, vsy, vsz), dot3v(h111, sx, vsy, vsz), u);
-        putv(out + i, lerpv(lerpv(a, b, vv), lerpv(c, d, vv), vw) * TN_CORE_GRAD3_SCALE, amp,
-             mode);
+        a = x0 * dot3v(h000, tx, vty, vtz) + x1 * dot3v(h100, sx, vty, vtz);
+        b = x0 * dot3v(h010, tx, vsy, vtz) + x1 * dot3v(h110, sx, vsy, vtz);
+        c = x0 * dot3v(h001, tx, vty, vsz) + x1 * dot3v(h101, sx, vty, vsz);
+        d = x0 * dot3v(h011, tx, vsy, vsz) + x1 * dot3v(h111, sx, vsy, vsz);
+        putv(out + i, (z0 * (y0 * a + y1 * b) + z1 * (y0 * c + y1 * d)) * TN_CORE_GRAD3_SCALE,
+             amp, mode);
     }
     for (; i < r->n; i++) {
         int32_t q = r->slot[i];
@@ -302,7 +311,9 @@ void TN_V(tn__grad3_row)(const tn__row *r, float *out, const tn_u32 *const h[4],
         hh[6] = h[3][q];
         hh[7] = h[3][q + 1];
         put1(out + i,
-             tn_core_gradient3_lerp(hh, r->tx[i], ty, tz, r->u[i], fv, fw) * TN_CORE_GRAD3_SCALE,
+             tn_core_gradient3_wsum(hh, r->tx[i], ty, tz, tn_core_wins_of(r->tx[i]), wy, wz, 0u,
+                                    0.0f) *
+                 TN_CORE_GRAD3_SCALE,
              amp, mode);
     }
 }
