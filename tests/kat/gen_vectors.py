@@ -169,7 +169,7 @@ def value_k(p, dims, base):
 
 G2 = {0: (0.980785251, 0.195090324), 1: (0.831469595, 0.555570245)}
 SCALE2 = f32(3.16049)
-SCALE34 = {3: f32(0.9649), 4: f32(0.65079)}
+SCALE34 = {3: f32(1.17417), 4: f32(0.84822)}
 
 
 def grad2_vec(h):
@@ -182,9 +182,9 @@ def grad34_vec(h, dims):
     """The gradient as a vector of -1, 0, 1, and the axes of its non-zero terms in the order
     the dot product adds them."""
     if dims == 3:
-        pair = [(0, 1), (1, 2), (0, 2)][((h >> 4) * 3 & M) >> 28]
+        pair = [(0, 1), (1, 2), (0, 2)][((h & 0x0FFFFFFF) * 3 & M) >> 28]
     else:
-        zero = (h >> 28) & 3
+        zero = (h >> 27) & 3
         pair = [a for a in range(4) if a != zero]
     g = [0.0] * dims
     for j, a in enumerate(pair):
@@ -215,9 +215,17 @@ def corner2(h, d, want_deriv=False):
     return f32(q4 * dot), [f32(f32(q4 * g[a]) - f32(kk * d[a])) for a in range(2)]
 
 
-def fade_d(t):
-    s = f32(t - 1.0)
-    return f32(f32(f32(t * t) * 30.0) * f32(s * s))
+def win(t):
+    """The window f(t) = (1 - t^2)^3 (1 + 1.5 t^4) from d2 = t*t, in the documented order."""
+    d2 = f32(t * t)
+    o = f32(1.0 - d2)
+    return f32(f32(f32(o * o) * o) * f32(1.0 + f32(1.5 * f32(d2 * d2))))
+
+
+def win_d(t):
+    d2 = f32(t * t)
+    o = f32(1.0 - d2)
+    return f32(f32(f32(-6.0 * t) * f32(o * o)) * f32(o + f32(2.5 * f32(d2 * d2))))
 
 
 def gradient_k(p, dims, base, deriv=False):
@@ -233,23 +241,29 @@ def gradient_k(p, dims, base, deriv=False):
         dd = [f32(f32(f32(terms[0][1][a] + terms[1][1][a]) +
                       f32(terms[2][1][a] + terms[3][1][a])) * SCALE2) for a in range(2)]
         return v, dd
-    fd = [fade(a[2]) for a in ax]
-    # the separable form: lerp along x (corner pairs differing in bit 0), then y, z, w
+    # windows of each axis: the lower corner's f(t), the upper's f(t - 1)
+    ws = [(win(a[2]), win(f32(a[2] - 1.0))) for a in ax]
+    # per corner W (g . d), W the product of the windows, summed along x (corner pairs
+    # differing in bit 0) as w0 * A + w1 * B, then along y, z, w
     vals = [dot34(hs[i], ds[i], dims) for i in range(1 << dims)]
     if not deriv:
         for a in range(dims):
-            vals = [lerp(vals[2 * j], vals[2 * j + 1], fd[a]) for j in range(len(vals) // 2)]
+            w0, w1 = ws[a]
+            vals = [f32(f32(w0 * vals[2 * j]) + f32(w1 * vals[2 * j + 1]))
+                    for j in range(len(vals) // 2)]
         return f32(vals[0] * SCALE34[dims])
-    # derivatives (3D): each lerp(A, B, s) along axis k: lerp of the derivatives, plus
-    # s' (B - A) on axis k
+    # derivatives (3D): each step w0 A + w1 B along axis k: the same sum of the derivatives,
+    # plus w0' A + w1' B on axis k
     cur = [(vals[i], grad34_vec(hs[i], 3)[0]) for i in range(8)]
     for a in range(3):
+        w0, w1 = ws[a]
+        e0, e1 = win_d(ax[a][2]), win_d(f32(ax[a][2] - 1.0))
         nxt_ = []
         for j in range(len(cur) // 2):
             (va, da), (vb, db) = cur[2 * j], cur[2 * j + 1]
-            dv = [lerp(da[k], db[k], fd[a]) for k in range(3)]
-            dv[a] = f32(dv[a] + f32(fade_d(ax[a][2]) * f32(vb - va)))
-            nxt_.append((lerp(va, vb, fd[a]), dv))
+            dv = [f32(f32(w0 * da[k]) + f32(w1 * db[k])) for k in range(3)]
+            dv[a] = f32(dv[a] + f32(f32(e0 * va) + f32(e1 * vb)))
+            nxt_.append((f32(f32(w0 * va) + f32(w1 * vb)), dv))
         cur = nxt_
     v, dv = cur[0]
     return f32(v * SCALE34[3]), [f32(c * SCALE34[3]) for c in dv]
