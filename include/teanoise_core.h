@@ -632,15 +632,16 @@ TN_CORE float tn_core_gradient2_sum(tn_u32 h00, tn_u32 h10, tn_u32 h01, tn_u32 h
 }
 
 /* 3D and 4D gradient noise: each corner of the cell adds W (g . d), W = f(dx) f(dy) f(dz)
- * (f(dw) too in 4D), f(t) = (1 - t^2)^3 (1 + 1.5 t^4). The product of f is nearly radial:
- * ln f(t) = -3 t^2 + O(t^6), so W is a Gaussian exp(-3 |d|^2) up to sixth order and to the
- * cut-off, and the noise's power spectrum is isotropic in 3D itself, not only in xy slices
+ * (f(dw) too in 4D), f(t) = (1 - t^2)^3 (1 - 2 t^2 + 3.5 t^4). The product of f is nearly
+ * radial: ln f(t) = -5 t^2 + O(t^6), so W is the Gaussian exp(-5 |d|^2) up to sixth order and
+ * the cut-off, and the noise's power spectrum is isotropic in 3D itself, not only in xy slices
  * (issue 15's measure: <= 1.08 in xy, xz and diagonal slices, where the separable fade of
  * classic noise measures 1.2-1.3). f vanishes with its first two derivatives at |t| = 1, so a
  * corner that leaves the sample's cell has faded out to second order (C2 noise), and f > 0
- * inside, so mid-cell samples (|d| = 0.87 in 3D, 1 in 4D) still see every corner: a radial
- * falloff that ends at distance 1 would leave dead spots there. The windows are per axis, so
- * batch code makes them once per column, row or slice. */
+ * inside, so mid-cell samples (|d| = 0.87 in 3D, 1 in 4D) still see every corner (W = 0.028
+ * in 3D, 0.0084 in 4D there), where a radial falloff that ends at distance 1 leaves dead spots
+ * (0.0039 in 3D, 0 in 4D). The windows are per axis, so batch code makes them once per
+ * column, row or slice. */
 
 TN_CORE float tn_core_sgn(tn_u32 h, tn_u32 bit, float d)
 {
@@ -648,18 +649,20 @@ TN_CORE float tn_core_sgn(tn_u32 h, tn_u32 bit, float d)
 }
 
 /* The window f(t) of an offset from its square d2 = t * t: o = 1 - d2,
- * ((o * o) * o) * (1 + 1.5 (d2 * d2)). */
+ * ((o * o) * o) * ((3.5 d2 - 2) d2 + 1). */
 TN_CORE float tn_core_win(float d2)
 {
     float o = 1.0f - d2;
-    return ((o * o) * o) * (1.0f + 1.5f * (d2 * d2));
+    return ((o * o) * o) * ((3.5f * d2 - 2.0f) * d2 + 1.0f);
 }
 
-/* f'(t) = -6 t (1 - t^2)^2 (1 - t^2 + 2.5 t^4): ((-6 t) (o * o)) (o + 2.5 (d2 * d2)). */
+/* f'(t) = 2 t (1 - t^2)^2 ((1 - t^2) (7 t^2 - 2) - 3 P), P = (3.5 t^2 - 2) t^2 + 1:
+ * ((2 t) (o * o)) (o (7 d2 - 2) - 3 P). */
 TN_CORE float tn_core_win_d(float t)
 {
     float d2 = t * t, o = 1.0f - d2;
-    return ((-6.0f * t) * (o * o)) * (o + 2.5f * (d2 * d2));
+    float p = (3.5f * d2 - 2.0f) * d2 + 1.0f;
+    return ((2.0f * t) * (o * o)) * (o * (7.0f * d2 - 2.0f) - 3.0f * p);
 }
 
 /* 3D gradients: Perlin's twelve cube edges, each equally likely and independent of the signs:
@@ -692,12 +695,21 @@ TN_CORE float tn_core_dot4(tn_u32 h, float dx, float dy, float dz, float dw)
            tn_core_sgn(h, 0x20000000u, c);
 }
 
+/* The corner hash of 3D and 4D gradient noise: the 2D lattice hash of (x, y ^ z' ^ w'),
+ * z' = z * 0x9E3779B9 and w' = w * 0x85EBCA6B (wrapping). z and w go into TEA's input, not
+ * into its key as tn_core_lhash has them: at 4 rounds the hashes under neighbouring keys are
+ * correlated, which showed as streaks along z (anisotropy 1.15 in an xz plane, 1.07 here). */
+TN_CORE tn_u32 tn_core_ghash(tn_u32 x, tn_u32 y, tn_u32 z, tn_u32 w, tn_core_base b)
+{
+    return tn_core_lhash(x, y ^ (z * 0x9E3779B9u) ^ (w * 0x85EBCA6Bu), 0u, 0u, b.key, b.rounds);
+}
+
 /* 1 / the largest possible magnitude, rounded down, so both lie in [-1, 1]: every corner's
- * gradient the best aligned one, the sum of W (the two, in 4D three, largest |d| components)
- * over the corners, largest on an edge's middle (0, 1/2, 1/2): 0.8516550 in 3D, at
- * (0, 1/2, 1/2, 1/2) 1.1789267 in 4D. */
-#define TN_CORE_GRAD3_SCALE 1.17417f
-#define TN_CORE_GRAD4_SCALE 0.84822f
+ * gradient the best aligned one, the largest sum of W (the two, in 4D three, largest |d|
+ * components) over the corners, found numerically: 0.4093740 at (0, 0.2992, 0.2992) in 3D,
+ * 0.4879306 at (0, 0.2403, 0.2403, 0.2403) in 4D (and their mirror images). */
+#define TN_CORE_GRAD3_SCALE 2.4427f
+#define TN_CORE_GRAD4_SCALE 2.0494f
 
 /* The windows of one axis: w0 = f(t) for the lower corner, w1 = f(t - 1) for the upper. */
 typedef struct tn_core_wins {
@@ -763,8 +775,8 @@ TN_CORE float tn_core_gradient_at(tn_u32 dims, float x, float y, float z, float 
     for (iw = 0u; iw < (dims >= 4u ? 2u : 1u); iw++) {
         tn_u32 cw = iw ? aw.c1 : aw.c0;
         for (i = 0u; i < 8u; i++)
-            h[i] = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
-                                 (i & 4u) ? az.c1 : az.c0, cw, b.key, b.rounds);
+            h[i] = tn_core_ghash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
+                                 (i & 4u) ? az.c1 : az.c0, cw, b);
         if (dims == 3u)
             return tn_core_gradient3_wsum(h, ax.t, ay.t, az.t, wx, wy, wz, 0u, 0.0f) *
                    TN_CORE_GRAD3_SCALE;
@@ -833,8 +845,8 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
         for (i = 0u; i < 8u; i++) {
             float dx = (i & 1u) ? ax.t - 1.0f : ax.t, dy = (i & 2u) ? ay.t - 1.0f : ay.t;
             float dz = (i & 4u) ? az.t - 1.0f : az.t;
-            tn_u32 h = tn_core_lhash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
-                                     (i & 4u) ? az.c1 : az.c0, 0u, b.key, b.rounds);
+            tn_u32 h = tn_core_ghash((i & 1u) ? ax.c1 : ax.c0, (i & 2u) ? ay.c1 : ay.c0,
+                                     (i & 4u) ? az.c1 : az.c0, 0u, b);
             tn_u32 p = tn_core_edge3(h);
             float s1 = (h & 0x80000000u) ? -1.0f : 1.0f, s2 = (h & 0x40000000u) ? -1.0f : 1.0f;
             c[i].v = tn_core_dot3e(h, dx, dy, dz);

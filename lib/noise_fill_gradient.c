@@ -30,7 +30,8 @@ int tn__octave_gradient(const tn__tile *t, tn_core_base b, float freq, float amp
     /* Per-column terms pay off when several pixel rows share a lattice row. */
     int direct = !(fabsf(g->dy * freq) < 0.5f);
     tn_u32 cy0 = 0, cy1 = 0;
-    tn_core_key k = b.key, kz1 = b.key;
+    tn_u32 z0 = 0, z1 = 0; /* tn_core_ghash's z terms, xored into the row's y */
+    tn_core_key k = b.key;
     float tz = 0.0f;
     float *const c[8] = {s->c[0], s->c[1], s->c[2], s->c[3], s->c[4], s->c[5], s->c[6], s->c[7]};
     size_t r;
@@ -42,9 +43,8 @@ int tn__octave_gradient(const tn__tile *t, tn_core_base b, float freq, float amp
     if (d3) {
         tn_core_axis az = tn_core_axis_of(g->z * freq, b.offset[2], b.period[2]);
         tz = az.t;
-        /* tn_core_lhash adds z to the key's third word: fold it in once per slice. */
-        kz1.k2 += az.c1;
-        k.k2 += az.c0;
+        z0 = az.c0 * 0x9E3779B9u;
+        z1 = az.c1 * 0x9E3779B9u;
     }
     for (r = t->r0; r < t->r1; r++) {
         tn_core_axis ay = tn__lattice_row(t, r, freq, b.offset[1], b.period[1]);
@@ -56,15 +56,15 @@ int tn__octave_gradient(const tn__tile *t, tn_core_base b, float freq, float amp
                 lo = hi;
                 hi = tmp;
             } else {
-                kv->hash_row(s->h[lo], s->cols.cellx, span, ay.c0, k, b.rounds);
+                kv->hash_row(s->h[lo], s->cols.cellx, span, ay.c0 ^ z0, k, b.rounds);
                 if (d3)
-                    kv->hash_row(s->h[lo + 2], s->cols.cellx, span, ay.c0, kz1, b.rounds);
+                    kv->hash_row(s->h[lo + 2], s->cols.cellx, span, ay.c0 ^ z1, k, b.rounds);
                 else
                     kv->grad2_decode(s->gx[lo], s->gy[lo], s->h[lo], span);
             }
-            kv->hash_row(s->h[hi], s->cols.cellx, span, ay.c1, k, b.rounds);
+            kv->hash_row(s->h[hi], s->cols.cellx, span, ay.c1 ^ z0, k, b.rounds);
             if (d3)
-                kv->hash_row(s->h[hi + 2], s->cols.cellx, span, ay.c1, kz1, b.rounds);
+                kv->hash_row(s->h[hi + 2], s->cols.cellx, span, ay.c1 ^ z1, k, b.rounds);
             else
                 kv->grad2_decode(s->gx[hi], s->gy[hi], s->h[hi], span);
             gr[0] = s->gx[lo];

@@ -1,7 +1,9 @@
 /* tn_aniso - the anisotropy of every noise kind (issue 15's measure, st_anisotropy_of): an
  * N x N image at S lattice cells per pixel (default 4096, 1/16), its periodogram, the power in
  * 36 angle bins of 5 degrees at radii 0.5-2x the spectral peak, max / mean. Also each image's
- * range and standard deviation, and the classic (0.1) 2D gradient noise for comparison. */
+ * range and standard deviation, and the classic (0.1) 2D gradient noise for comparison. 3D
+ * gradient noise is also measured off the xy planes: an xz plane and a plane across the
+ * lattice's diagonal (normal (1, 1, 1)), sampled point by point. */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -19,23 +21,30 @@ typedef struct row {
     int dims;
     float z, w;
     int classic; /* the 0.1 gradient noise, from teanoise_core.h */
+    int plane;   /* 0: the xy plane at (z, w); 1: the xz plane at y = z; 2: the plane through
+                    (z, z, z) with normal (1, 1, 1) */
 } row;
 
 static const row rows[] = {
-    {"white", TN_NOISE_WHITE, TN_FRACTAL_NONE, 2, 0, 0, 0},
-    {"value 2D", TN_NOISE_VALUE, TN_FRACTAL_NONE, 2, 0, 0, 0},
-    {"value 3D, z = 0.5", TN_NOISE_VALUE, TN_FRACTAL_NONE, 3, 0.5f, 0, 0},
-    {"gradient 2D", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, 0},
-    {"gradient 3D, z = 0", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.0f, 0, 0},
-    {"gradient 3D, z = 0.3", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.3f, 0, 0},
-    {"gradient 4D, z = w = 0", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 4, 0.0f, 0.0f, 0},
-    {"gradient 2D fBm, 6 octaves", TN_NOISE_GRADIENT, TN_FRACTAL_FBM, 2, 0, 0, 0},
-    {"gradient 2D ridged, 6", TN_NOISE_GRADIENT, TN_FRACTAL_RIDGED, 2, 0, 0, 0},
-    {"classic 2D gradient (0.1)", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, 1},
-    {"simplex 2D", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 2, 0, 0, 0},
-    {"simplex 3D, z = 0.3", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 0.3f, 0, 0},
-    {"simplex 4D, z = 0.3, w = 0.6", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 4, 0.3f, 0.6f, 0},
-    {"cellular 2D (F1, Euclidean)", TN_NOISE_CELLULAR, TN_FRACTAL_NONE, 2, 0, 0, 0},
+    {"white", TN_NOISE_WHITE, TN_FRACTAL_NONE, 2, 0, 0, 0, 0},
+    {"value 2D", TN_NOISE_VALUE, TN_FRACTAL_NONE, 2, 0, 0, 0, 0},
+    {"value 3D, z = 0.5", TN_NOISE_VALUE, TN_FRACTAL_NONE, 3, 0.5f, 0, 0, 0},
+    {"gradient 2D", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, 0, 0},
+    {"gradient 3D, z = 0", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.0f, 0, 0, 0},
+    {"gradient 3D, z = 0.3", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.3f, 0, 0, 0},
+    {"gradient 3D, z = 0.5", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.5f, 0, 0, 0},
+    {"gradient 3D, xz plane, y = 0.3", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.3f, 0, 0, 1},
+    {"gradient 3D, diagonal plane (normal 1,1,1)", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.3f,
+     0, 0, 2},
+    {"gradient 4D, z = w = 0", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 4, 0.0f, 0.0f, 0, 0},
+    {"gradient 4D, z = 0.3, w = 0.6", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 4, 0.3f, 0.6f, 0, 0},
+    {"gradient 2D fBm, 6 octaves", TN_NOISE_GRADIENT, TN_FRACTAL_FBM, 2, 0, 0, 0, 0},
+    {"gradient 2D ridged, 6", TN_NOISE_GRADIENT, TN_FRACTAL_RIDGED, 2, 0, 0, 0, 0},
+    {"classic 2D gradient (0.1)", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, 1, 0},
+    {"simplex 2D", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 2, 0, 0, 0, 0},
+    {"simplex 3D, z = 0.3", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 3, 0.3f, 0, 0, 0},
+    {"simplex 4D, z = 0.3, w = 0.6", TN_NOISE_SIMPLEX, TN_FRACTAL_NONE, 4, 0.3f, 0.6f, 0, 0},
+    {"cellular 2D (F1, Euclidean)", TN_NOISE_CELLULAR, TN_FRACTAL_NONE, 2, 0, 0, 0, 0},
 };
 
 static void help(void)
@@ -65,6 +74,23 @@ static tn_status field(const row *r, uint32_t n, float scale, float *out)
     }
     p.fractal = r->fractal;
     p.rounds = r->kind == TN_NOISE_WHITE ? TN_ROUNDS_WHITE_DEFAULT : TN_ROUNDS_NOISE_DEFAULT;
+    if (r->plane) {
+        /* Unit vectors of the diagonal plane: (1, -1, 0) / sqrt 2 and (1, 1, -2) / sqrt 6. */
+        const double e1 = 0.70710678118654752, e2 = 0.40824829046386302;
+        uint32_t i, j;
+        for (j = 0; j < n; j++)
+            for (i = 0; i < n; i++) {
+                double u = (double)i * scale, v = (double)j * scale;
+                float x[4] = {(float)u, r->z, (float)v, 0.0f};
+                if (r->plane == 2) {
+                    x[0] = (float)(r->z + u * e1 + v * e2);
+                    x[1] = (float)(r->z - u * e1 + v * e2);
+                    x[2] = (float)(r->z - 2.0 * v * e2);
+                }
+                out[(size_t)j * n + i] = tn_noise_point(&p, r->kind, 3, x, NULL);
+            }
+        return TN_OK;
+    }
     g.dims = r->dims;
     g.z = r->z;
     g.w = r->w;

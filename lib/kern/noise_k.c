@@ -271,7 +271,7 @@ static inline tn_vf dot3v(tn_vu h, tn_vf dx, tn_vf dy, tn_vf dz)
 static inline tn_vf winv(tn_vf d2)
 {
     tn_vf o = 1.0f - d2;
-    return ((o * o) * o) * (1.0f + 1.5f * (d2 * d2));
+    return ((o * o) * o) * ((3.5f * d2 - 2.0f) * d2 + 1.0f);
 }
 
 void TN_V(tn__grad3_row)(const tn__row *r, float *out, const tn_u32 *const h[4], float ty,

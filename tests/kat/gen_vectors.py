@@ -169,7 +169,7 @@ def value_k(p, dims, base):
 
 G2 = {0: (0.980785251, 0.195090324), 1: (0.831469595, 0.555570245)}
 SCALE2 = f32(3.16049)
-SCALE34 = {3: f32(1.17417), 4: f32(0.84822)}
+SCALE34 = {3: f32(2.4427), 4: f32(2.0494)}
 
 
 def grad2_vec(h):
@@ -216,21 +216,35 @@ def corner2(h, d, want_deriv=False):
 
 
 def win(t):
-    """The window f(t) = (1 - t^2)^3 (1 + 1.5 t^4) from d2 = t*t, in the documented order."""
+    """The window f(t) = (1 - t^2)^3 (1 - 2 t^2 + 3.5 t^4) from d2 = t*t, in the documented
+    order."""
     d2 = f32(t * t)
     o = f32(1.0 - d2)
-    return f32(f32(f32(o * o) * o) * f32(1.0 + f32(1.5 * f32(d2 * d2))))
+    return f32(f32(f32(o * o) * o) * f32(f32(f32(f32(3.5 * d2) - 2.0) * d2) + 1.0))
 
 
 def win_d(t):
     d2 = f32(t * t)
     o = f32(1.0 - d2)
-    return f32(f32(f32(-6.0 * t) * f32(o * o)) * f32(o + f32(2.5 * f32(d2 * d2))))
+    p = f32(f32(f32(f32(3.5 * d2) - 2.0) * d2) + 1.0)
+    return f32(f32(f32(2.0 * t) * f32(o * o)) *
+               f32(f32(o * f32(f32(7.0 * d2) - 2.0)) - f32(3.0 * p)))
+
+
+def ghash(c, k, r):
+    """3D/4D gradient noise's corner hash: the 2D hash of (x, y ^ z * 0x9E3779B9 ^ w *
+    0x85EBCA6B), products wrapping."""
+    if len(c) == 2:
+        return lhash(c, k, r)
+    y = c[1] ^ ((c[2] * 0x9E3779B9) & M)
+    if len(c) > 3:
+        y ^= (c[3] * 0x85EBCA6B) & M
+    return lhash([c[0], y], k, r)
 
 
 def gradient_k(p, dims, base, deriv=False):
     ax = axes(p, dims, base)
-    hs = [lhash(corner_cells(ax, i), base['key'], base['rounds']) for i in range(1 << dims)]
+    hs = [ghash(corner_cells(ax, i), base['key'], base['rounds']) for i in range(1 << dims)]
     ds = [[f32(ax[a][2] - 1.0) if (i >> a) & 1 else ax[a][2] for a in range(dims)]
           for i in range(1 << dims)]
     if dims == 2:
