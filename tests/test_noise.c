@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "teanoise.h"
+#include "teanoise_core.h"
 #include "tn_test.h"
 
 static float from_bits(uint32_t b)
@@ -329,6 +330,72 @@ START_TEST(ranges)
                       hi[k]);
     }
     ck_assert(lo[0] < -0.99f && hi[0] > 0.99f);
+}
+END_TEST
+
+/* The 3D and 4D gradient scales are 1 / the exact largest magnitude: over a fine grid of the
+ * cell, every corner's best aligned gradient (|g . d| = the sum of the two, in 4D three, largest
+ * |d| components) weighted by the corner's window W, summed, times the scale, stays <= 1 and
+ * reaches 0.9999 (a loose scale would waste range, a small one overflow it). */
+static float best_dot(const float *d, int dims)
+{
+    float a[4], s = 0.0f;
+    int i, j;
+    for (i = 0; i < dims; i++)
+        a[i] = fabsf(d[i]);
+    for (i = 0; i < dims; i++) /* sort descending */
+        for (j = i + 1; j < dims; j++)
+            if (a[j] > a[i]) {
+                float t = a[i];
+                a[i] = a[j];
+                a[j] = t;
+            }
+    for (i = 0; i < dims - 1; i++)
+        s += a[i];
+    return s;
+}
+
+static float bound_at(const float *t, int dims)
+{
+    float sum = 0.0f;
+    int c, a;
+    for (c = 0; c < (1 << dims); c++) {
+        float d[4], w = 1.0f;
+        for (a = 0; a < dims; a++) {
+            d[a] = (c >> a & 1) ? t[a] - 1.0f : t[a];
+            w *= tn_core_win(d[a] * d[a]);
+        }
+        sum += w * best_dot(d, dims);
+    }
+    return sum;
+}
+
+START_TEST(gradient_scales_are_exact)
+{
+    int dims;
+    for (dims = 3; dims <= 4; dims++) {
+        int n = dims == 3 ? 60 : 24, idx[4] = {0, 0, 0, 0}, a;
+        float scale = dims == 3 ? TN_CORE_GRAD3_SCALE : TN_CORE_GRAD4_SCALE, worst = 0.0f;
+        for (;;) {
+            float t[4], b;
+            for (a = 0; a < dims; a++)
+                t[a] = (float)idx[a] / (float)n;
+            b = bound_at(t, dims) * scale;
+            worst = b > worst ? b : worst;
+            for (a = 0; a < dims && ++idx[a] > n; a++)
+                idx[a] = 0;
+            if (a == dims)
+                break;
+        }
+        ck_assert_msg(worst <= 1.0f, "%dD: bound %.7f > 1", dims, worst);
+        {
+            /* the maxima found numerically (teanoise_core.h) */
+            float m3[3] = {0.0f, 0.29915f, 0.29915f}, m4[4] = {0.0f, 0.24034f, 0.24034f, 0.24034f};
+            float peak = bound_at(dims == 3 ? m3 : m4, dims) * scale;
+            ck_assert_msg(peak <= 1.0f && peak > 0.9999f, "%dD: peak %.7f", dims, peak);
+            ck_assert(worst <= peak);
+        }
+    }
 }
 END_TEST
 
@@ -747,6 +814,7 @@ int main(void)
     tcase_add_test(tc, rows_equal_whole);
     tcase_add_test(tc, ranges);
     tcase_add_test(tc, zero_on_lattice);
+    tcase_add_test(tc, gradient_scales_are_exact);
     tcase_add_test(tc, continuity);
     tcase_add_test(tc, tiling);
     tcase_add_test(tc, keys_and_rounds_matter);
