@@ -248,12 +248,15 @@ typedef struct tn_progress {
  *     q * (gx*dx + gy*dy), g by bits 31..28 of h: pair (a, b) = (0.980785251, 0.195090324)
  *     or, bit 28 set, (0.831469595, 0.555570245); bit 29 swaps them to (b, a); bit 31 negates
  *     x, bit 30 y. Sum ((00 + 10) + (01 + 11)) * 3.16049 (corner bits x = 1, y = 2).
- *   - gradient, 3D/4D: the corners' dot products g . d lerped with the fades along x, then y,
- *     z, w (as value noise), times 0.9649 (3D) or 0.65079 (4D). 3D g: the edge pair p =
- *     ((h >> 4) * 3) >> 28 (wrapping; 0: x, y; 1: y, z; 2: x, z), g . d = (+-first) +
- *     (+-second), bit 31 and 30 negating; 4D g: zero axis (h >> 28) & 3, the other three
- *     offsets in axis order negated by bits 31, 30, 29, summed (first + second) + third.
- *     In [-1, 1]; 0 on lattice points.
+ *   - gradient, 3D/4D: corner hash hg = h(x, y ^ (z * 0x9E3779B9) ^ (w * 0x85EBCA6B), 0, 0)
+ *     (products wrapping; 3D: w = 0). Windows per axis: win(t) = ((o*o)*o) * ((3.5*d2 - 2)*d2
+ *     + 1) with d2 = t*t, o = 1 - d2; w0 = win(t) for the lower corner, w1 = win(t - 1) for
+ *     the upper. Each corner's g . d (below) is summed along x as w0*A + w1*B (A the corner
+ *     with x bit 0), then the results along y, z, w the same way with those axes' windows;
+ *     times 2.4427 (3D) or 2.0494 (4D). 3D g: the edge pair p = ((hg & 0x0FFFFFFF) * 3) >> 28
+ *     (wrapping; 0: x, y; 1: y, z; 2: x, z), g . d = (+-first) + (+-second), bit 31 and 30
+ *     negating; 4D g: zero axis (hg >> 27) & 3, the other three offsets in axis order negated
+ *     by bits 31, 30, 29, summed (first + second) + third. In [-1, 1]; 0 on lattice points.
  *   - Fractals over a base kind: sum = 0, amp = 1, freq = 1; octave o samples the base at
  *     (x, y, z, w) * freq (freq built by repeated float multiplication by the lacunarity) under
  *     the key with word 3 increased by o * 0x9E3779B9, the periods and cell offsets multiplied
@@ -267,11 +270,11 @@ typedef struct tn_progress {
  *     0x6A09E667, periods times the warp frequency (an integer when tiling), offsets times it
  *     if it is an integer 1..65536 (else 1); every axis is displaced from the unwarped point.
  *   - Derivatives (gradient, 2D/3D): 2D per corner q4 * g_a - (8 * (q*q*q) * (g . d)) * d_a
- *     (q before squaring), summed as the value, times the scale; 3D by the chain rule of the
- *     lerps: lerp(A, B, s) along axis k has derivative lerp(dA, dB, s) + s' * (B - A) on k,
- *     lerp(dA, dB, s) on the others, s' = ((t*t) * 30) * ((t - 1) * (t - 1)), the corners'
- *     derivatives their gradients, then the scale. fBm: dsum += amp * (freq * dn), times
- *     norm.
+ *     (q before squaring), summed as the value, times the scale; 3D by the product rule along
+ *     the sums: w0*A + w1*B along axis k has derivative (w0*dA + w1*dB) + (w0'*A + w1'*B) on
+ *     k, w0*dA + w1*dB on the others, w' = ((2*t) * (o*o)) * (o * (7*d2 - 2) - 3 * ((3.5*d2 -
+ *     2)*d2 + 1)) of the corner's offset t (t, t - 1), the corners' derivatives their
+ *     gradients, then the scale. fBm: dsum += amp * (freq * dn), times norm.
  * The classic 0.1 noise (8 gradients, separable fade, no hash mix) stays in teanoise_core.h
  * for the fog renderer. */
 
@@ -293,8 +296,10 @@ typedef struct tn_progress {
  *     g = m >> 27, q = g >> 3, j = g & 7, c = C[j], s = j ? C[8 - j] : 0 with C = cos(j *
  *     11.25 deg) rounded (1, 0.980785280, 0.923879533, 0.831469612, 0.707106781, 0.555570233,
  *     0.382683432, 0.195090322); (gx, gy) = (c, s), (-s, c), (-c, -s), (s, -c) for q = 0..3;
- *     g . d = gx*dx + gy*dy. 3D: by m >> 28 the twelve cube edges and four repeats, and the
- *     dot product, of gradient noise's 3D table above (simplex keeps its own copy). 4D:
+ *     g . d = gx*dx + gy*dy. 3D: entry m >> 28 of improved noise's sixteen gradients (1,1,0),
+ *     (-1,1,0), (1,-1,0), (-1,-1,0), (1,0,1), (-1,0,1), (1,0,-1), (-1,0,-1), (0,1,1), (0,-1,1),
+ *     (0,1,-1), (0,-1,-1), (1,1,0), (0,-1,1), (-1,1,0), (0,-1,-1), g . d over its two non-zero
+ *     terms (simplex keeps the table 0.2 first had for gradient noise too). 4D:
  *     g = m >> 27: axis g >> 3 is left out, the other three in axis order are negated where
  *     bit 2, 1, 0 of g is set; g . d = (a + b) + c of those.
  *   - simplex derivatives (2D, 3D): per corner b = a*a, t = ((b*a)*(g . d))*8, value part

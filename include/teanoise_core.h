@@ -727,8 +727,9 @@ TN_CORE tn_core_wins tn_core_wins_of(float t)
 
 /* The 3D sum from the eight corner hashes h[i] (corner bits x = 1, y = 2, z = 4), the offsets,
  * the windows of each axis, unscaled; shared by point and batch code. With d4 set it is one
- * half of the 4D sum (the corners' w offset dw, 4D gradients). Along x a = x0 * d000 + x1 * d100 (b, c, d for the other three x edges), then
- * e = y0 * a + y1 * b, f = y0 * c + y1 * d, then z0 * e + z1 * f. */
+ * half of the 4D sum (the corners' w offset dw, 4D gradients). Along x a = x0 * d000 +
+ * x1 * d100 (b, c, d for the other three x edges), then e = y0 * a + y1 * b,
+ * f = y0 * c + y1 * d, then z0 * e + z1 * f. */
 TN_CORE float tn_core_gradient3_wsum(const tn_u32 h[8], float tx, float ty, float tz,
                                      tn_core_wins x, tn_core_wins y, tn_core_wins z, tn_u32 d4,
                                      float dw)
