@@ -1,7 +1,9 @@
 /* tn_aniso - the anisotropy of every noise kind (issue 15's measure, st_anisotropy_of): an
  * N x N image at S lattice cells per pixel (default 4096, 1/16), its periodogram, the power in
  * 36 angle bins of 5 degrees at radii 0.5-2x the spectral peak, max / mean. Also each image's
- * range and standard deviation, and the classic (0.1) 2D gradient noise for comparison.
+ * range and standard deviation, and the classic (0.1) 2D gradient noise for comparison. 3D
+ * noise is also measured off the xy planes (xz, yz and a plane across the lattice's diagonal,
+ * normal (1, 1, 1)), sampled point by point.
  *
  * The measure's own noise grows as the spectral peak moves in: the annulus holds fewer
  * frequencies, so each bin's mean is noisier and the largest of 36 is further above 1 (slices
@@ -27,11 +29,12 @@ typedef struct row {
     tn_fractal fractal;
     int dims;
     float z, w;
-    int src; /* FILL, or CLASSIC: the 0.1 gradient noise from teanoise_core.h, or XZ / YZ: 3D
-              * point functions on the xz (yz) plane, z the fixed y (x) */
+    int src; /* FILL, or CLASSIC: the 0.1 gradient noise from teanoise_core.h, or XZ / YZ / DIAG:
+              * point functions on the xz (yz) plane, z the fixed y (x), or on the plane through
+              * (z, z, z) with normal (1, 1, 1) */
 } row;
 
-enum { FILL, CLASSIC, XZ, YZ };
+enum { FILL, CLASSIC, XZ, YZ, DIAG };
 
 static const row rows[] = {
     {"white", TN_NOISE_WHITE, TN_FRACTAL_NONE, 2, 0, 0, 0},
@@ -40,7 +43,12 @@ static const row rows[] = {
     {"gradient 2D", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, 0},
     {"gradient 3D, z = 0", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.0f, 0, 0},
     {"gradient 3D, z = 0.3", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.3f, 0, 0},
+    {"gradient 3D, z = 0.5", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.5f, 0, 0},
+    {"gradient 3D, xz plane, y = 0.3", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.3f, 0, XZ},
+    {"gradient 3D, diagonal plane (normal 1,1,1)", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 3, 0.3f, 0,
+     DIAG},
     {"gradient 4D, z = w = 0", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 4, 0.0f, 0.0f, 0},
+    {"gradient 4D, z = 0.3, w = 0.6", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 4, 0.3f, 0.6f, 0},
     {"gradient 2D fBm, 6 octaves", TN_NOISE_GRADIENT, TN_FRACTAL_FBM, 2, 0, 0, 0},
     {"gradient 2D ridged, 6", TN_NOISE_GRADIENT, TN_FRACTAL_RIDGED, 2, 0, 0, 0},
     {"classic 2D gradient (0.1)", TN_NOISE_GRADIENT, TN_FRACTAL_NONE, 2, 0, 0, CLASSIC},
@@ -88,19 +96,28 @@ static tn_status field(const row *r, uint32_t n, float scale, uint32_t key_add, 
                     tn_core_gradient2_classic((float)i * scale, (float)j * scale, k, 4u, 0u);
         return TN_OK;
     }
-    if (r->src == XZ || r->src == YZ) {
+    p.rounds = r->kind == TN_NOISE_WHITE ? TN_ROUNDS_WHITE_DEFAULT : TN_ROUNDS_NOISE_DEFAULT;
+    if (r->src == XZ || r->src == YZ || r->src == DIAG) {
+        /* The diagonal plane's unit vectors: (1, -1, 0) / sqrt 2 and (1, 1, -2) / sqrt 6. */
+        const double e1 = 0.70710678118654752, e2 = 0.40824829046386302;
         uint32_t i, j;
-        p.rounds = TN_ROUNDS_NOISE_DEFAULT;
         for (j = 0; j < n; j++)
             for (i = 0; i < n; i++) {
-                float a = (float)i * scale, b = (float)j * scale;
-                out[(size_t)j * n + i] = r->src == XZ ? tn_simplex3(&p, a, r->z, b)
-                                                      : tn_simplex3(&p, r->z, a, b);
+                double u = (double)i * scale, v = (double)j * scale;
+                float x[4] = {(float)u, r->z, (float)v, 0.0f};
+                if (r->src == YZ) {
+                    x[0] = r->z;
+                    x[1] = (float)u;
+                } else if (r->src == DIAG) {
+                    x[0] = (float)(r->z + u * e1 + v * e2);
+                    x[1] = (float)(r->z - u * e1 + v * e2);
+                    x[2] = (float)(r->z - 2.0 * v * e2);
+                }
+                out[(size_t)j * n + i] = tn_noise_point(&p, r->kind, 3, x, NULL);
             }
         return TN_OK;
     }
     p.fractal = r->fractal;
-    p.rounds = r->kind == TN_NOISE_WHITE ? TN_ROUNDS_WHITE_DEFAULT : TN_ROUNDS_NOISE_DEFAULT;
     g.dims = r->dims;
     g.z = r->z;
     g.w = r->w;
