@@ -1,34 +1,43 @@
 #!/usr/bin/env bash
 # teagen-mpi raw on one machine (make bench-mpi): the stream's compute time with 1 and 2 ranks,
-# and the MPI-IO write against teagen raw -o into the same folder, the same bytes. Compute and
-# write are measured apart (--stats: the slowest rank's time in tn_fill_bytes and in
-# MPI_File_write_at_all), because writes from several ranks into one file meet at its inode
-# lock on a local file system. Each figure is the best of REPS runs; runs alternate, so the
-# ratios come from the same minutes of a shared machine. Ranks are not bound (--bind-to none),
-# so that one rank's threads may use every core.
-# The 2-rank write is also timed with Open MPI's "individual" collective module (each rank
-# writes its own part: the parts are contiguous, so the default two-phase exchange only adds a
-# copy between the ranks on one machine).
-#   bash bench/mpi_bench.sh TEAGEN TEAGEN_MPI     env: BYTES (1G), REPS (3), DIR (a folder on
-#                                                 the file system to test; default /dev/shm,
-#                                                 tmpfs, else /tmp)
+# and the MPI-IO write against teagen raw -o into the same folder (DIR, the file system under
+# test), the same bytes. Compute and write are measured apart (--stats: the slowest rank's time
+# in tn_fill_bytes, and in creating and reserving the file, MPI_File_write_at_all, the sync,
+# close and rename), because writes from several ranks into one file meet at its inode lock on
+# a local file system. teagen's write is its run into the file less its run into /dev/null: the
+# creation, the buffered writes, the fsync and the rename of tn_output_commit, so both sides
+# count the same steps.
+# Runs alternate (teagen first in even repetitions, teagen-mpi first in odd ones), so each
+# repetition's ratio comes from the same minute of a shared machine; the ratios printed are the
+# median of the repetitions' ratios, with their range. Every target is removed before its run
+# and the disk given PAUSE seconds, so that no run pays for freeing an earlier run's file (its
+# page cache, and on ext4 its extents) or for its writeback. Ranks are not bound (--bind-to
+# none), so that one rank's threads may use every core.
+#   bash bench/mpi_bench.sh TEAGEN TEAGEN_MPI    env: BYTES (1G), REPS (5), PAUSE (2, seconds),
+#                                                DIR (a folder on the file system to test;
+#                                                default /dev/shm, tmpfs, else /tmp)
 set -euo pipefail
 teagen=${1:?usage: mpi_bench.sh TEAGEN TEAGEN_MPI}
 tmpi=${2:?usage: mpi_bench.sh TEAGEN TEAGEN_MPI}
 bytes=${BYTES:-1G}
-reps=${REPS:-3}
+reps=${REPS:-5}
+pause=${PAUSE:-2}
 base=${DIR:-$([ -w /dev/shm ] && echo /dev/shm || echo /tmp)}
 dir=$(mktemp -d "$base/mpi_bench.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader
 cores=$(nproc)
+load() { cut -d' ' -f1-3 /proc/loadavg; }
+load0=$(load)
 
-# "compute write all" seconds of one teagen-mpi run (its --stats line).
+# "compute write all" seconds of one teagen-mpi run (its --stats line), into a new file.
 mpi_run() { # RANKS, then options
   local n=$1
   shift
-  mpirun -q --oversubscribe --bind-to none -n "$n" "$tmpi" raw --bytes "$bytes" -o "$dir/mpi.bin" --stats "$@" \
-    2>&1 >/dev/null |
+  rm -f "$dir/mpi.bin"
+  sleep "$pause"
+  mpirun -q --oversubscribe --bind-to none -n "$n" "$tmpi" raw --bytes "$bytes" -o "$dir/mpi.bin" \
+    --stats "$@" 2>&1 >/dev/null |
     sed -n 's/.*compute \([0-9.]*\) s, write \([0-9.]*\) s.*, \([0-9.]*\) s in all.*/\1 \2 \3/p'
 }
 # Seconds of a command.
@@ -39,37 +48,53 @@ secs() {
   t1=$(date +%s.%N)
   echo "$t1 - $t0" | bc -l
 }
-min() { sort -g | head -1; }
-
-declare -A best
-keep() { # NAME VALUE: the smallest value seen
-  if [ -z "${best[$1]:-}" ] || [ "$(echo "$2 < ${best[$1]}" | bc -l)" = 1 ]; then best[$1]=$2; fi
+# teagen raw into a new file, and into /dev/null (its compute alone): "all null".
+teagen_run() {
+  local all
+  rm -f "$dir/teagen.bin"
+  sleep "$pause"
+  all=$(secs "$teagen" raw --bytes "$bytes" --backend cpu -o "$dir/teagen.bin")
+  echo "$all $(secs "$teagen" raw --bytes "$bytes" --backend cpu -o /dev/null)"
 }
+div() { echo "$1 / $2" | bc -l; }
+median() { sort -g | awk '{v[NR] = $1} END {print NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
+range() { sort -g | awk 'NR == 1 {lo = $1} {hi = $1} END {printf "%.2f-%.2f", lo, hi}'; }
+
+declare -A col # NAME: one value per repetition, a line each
+add() { col[$1]+="$2"$'\n'; }
+echo "rep  teagen: all null write | 1 rank: compute write all | 2 ranks: compute write | ratios"
 for ((i = 0; i < reps; i++)); do
-  read -r c w a < <(mpi_run 1 --threads 1); keep c1t1 "$c"
-  read -r c w a < <(mpi_run 2 --threads 1); keep c2t1 "$c"
-  read -r c w a < <(mpi_run 1); keep c1 "$c"; keep w1 "$w"; keep a1 "$a"
-  read -r c w a < <(mpi_run 2); keep c2 "$c"; keep w2d "$w"
-  read -r c w a < <(OMPI_MCA_fcoll=individual mpi_run 2); keep w2i "$w"
-  # teagen raw: into the file, and into /dev/null (its compute alone); the difference is its
-  # write (and commit: sync and rename, as teagen-mpi's includes MPI_File_sync and the rename).
-  keep tfile "$(secs "$teagen" raw --bytes "$bytes" --backend cpu -o "$dir/teagen.bin")"
-  keep tnull "$(secs "$teagen" raw --bytes "$bytes" --backend cpu -o /dev/null)"
+  if ((i % 2 == 0)); then read -r tall tnull < <(teagen_run); fi
+  read -r c1 w1 a1 < <(mpi_run 1)
+  read -r c2 w2 a2 < <(mpi_run 2)
+  if ((i % 2 == 1)); then read -r tall tnull < <(teagen_run); fi
   cmp -s "$dir/teagen.bin" "$dir/mpi.bin" || { echo "mpi_bench: the files differ" >&2; exit 1; }
+  # Compute scaling, one thread a rank (no file of interest: compute only is read).
+  read -r k1 _ _ < <(mpi_run 1 --threads 1)
+  read -r k2 _ _ < <(mpi_run 2 --threads 1)
+  tw=$(echo "$tall - $tnull" | bc -l)
+  add tw "$tw"; add tall "$tall"; add w1 "$w1"; add a1 "$a1"; add w2 "$w2"; add c1 "$c1"
+  add c2 "$c2"; add k1 "$k1"; add k2 "$k2"
+  add r1 "$(div "$w1" "$tw")"; add r2 "$(div "$w2" "$tw")"; add ra "$(div "$a1" "$tall")"
+  add rk "$(div "$k1" "$k2")"; add rt "$(div "$k1" "$c1")"
+  printf '%3d  %.3f %.3f %.3f | %.3f %.3f %.3f | %.3f %.3f | %.2f %.2f\n' "$i" "$tall" "$tnull" \
+    "$tw" "$c1" "$w1" "$a1" "$c2" "$w2" "$(div "$w1" "$tw")" "$(div "$w2" "$tw")"
 done
-ratio() { printf '%.2f' "$(echo "$1 / $2" | bc -l)"; }
-tw=$(echo "${best[tfile]} - ${best[tnull]}" | bc -l)
+med() { printf '%s' "${col[$1]}" | median; }
+rng() { printf '%s' "${col[$1]}" | range; }
 fs=$(df -T "$dir" | awk 'NR == 2 {print $2}')
-echo "teagen-mpi raw --bytes $bytes, $cores cores, best of $reps, in $base ($fs)"
-printf '  compute, 1 thread a rank:  1 rank %.3f s, 2 ranks %.3f s: %sx\n' \
-  "${best[c1t1]}" "${best[c2t1]}" "$(ratio "${best[c1t1]}" "${best[c2t1]}")"
-printf '  compute, the cores shared: 1 rank %.3f s (%d threads), 2 ranks %.3f s: %sx\n' \
-  "${best[c1]}" "$cores" "${best[c2]}" "$(ratio "${best[c1]}" "${best[c2]}")"
+cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)
+echo "teagen-mpi raw --bytes $bytes into $base ($fs), $cores cores ($cpu), $reps repetitions,"
+echo "load average $load0 before, $(load) after; medians (each ratio's range over the repetitions)"
+printf '  compute, 1 thread a rank:  1 rank %.3f s, 2 ranks %.3f s: %.2fx (%s)\n' \
+  "$(med k1)" "$(med k2)" "$(med rk)" "$(rng rk)"
+printf '  compute, the cores shared: 1 rank %.3f s (%d threads), 2 ranks %.3f s\n' \
+  "$(med c1)" "$cores" "$(med c2)"
 # What a second core gives at all right now: threads in one process, the same runs.
-printf '  control, 1 rank, %d threads against 1: %sx\n' "$cores" "$(ratio "${best[c1t1]}" "${best[c1]}")"
-printf '  write (open, write_at_all, sync, close, rename): 1 rank %.3f s; 2 ranks %.3f s, %.3f s %s\n' \
-  "${best[w1]}" "${best[w2d]}" "${best[w2i]}" "(fcoll individual)"
-printf '  teagen raw -o: %.3f s in all, %.3f s to /dev/null: its write %.3f s\n' \
-  "${best[tfile]}" "${best[tnull]}" "$tw"
-printf '  MPI-IO write / teagen write (1 rank): %s; teagen-mpi / teagen in all: %s\n' \
-  "$(ratio "${best[w1]}" "$tw")" "$(ratio "${best[a1]}" "${best[tfile]}")"
+printf '  control, 1 rank, %d threads against 1: %.2fx (%s)\n' "$cores" "$(med rt)" "$(rng rt)"
+printf '  write (create, reserve, write_at_all, sync, close, rename): 1 rank %.3f s, 2 ranks %.3f s\n' \
+  "$(med w1)" "$(med w2)"
+printf '  teagen raw -o write (create, write, fsync, rename): %.3f s\n' "$(med tw)"
+printf '  MPI-IO write / teagen write in %s: 1 rank %.2f (%s), 2 ranks %.2f (%s)\n' "$fs" \
+  "$(med r1)" "$(rng r1)" "$(med r2)" "$(rng r2)"
+printf '  teagen-mpi / teagen in all, 1 rank: %.2f (%s)\n' "$(med ra)" "$(rng ra)"
