@@ -13,7 +13,11 @@
 # and the disk given PAUSE seconds, so that no run pays for freeing an earlier run's file (its
 # page cache, and on ext4 its extents) or for its writeback. Ranks are not bound (--bind-to
 # none), so that one rank's threads may use every core.
-#   bash bench/mpi_bench.sh TEAGEN TEAGEN_MPI    env: BYTES (1G), REPS (5), PAUSE (2, seconds),
+# Two controls say what the file system makes of where the writes fall: teagen-mpi writes its
+# 4 MiB rounds at 4 MiB boundaries, teagen's stdio writes fall 4 KiB off them (after the first);
+# so plain dd from /dev/zero writes the same bytes in 4 MiB blocks at and 4 KiB off the
+# boundaries, and one teagen-mpi rank runs with 4100 KiB rounds (TEAGEN_MPI_CHUNK=4100K).
+#   bash bench/mpi_bench.sh TEAGEN TEAGEN_MPI    env: BYTES (1G), REPS (5), PAUSE (3, seconds),
 #                                                DIR (a folder on the file system to test;
 #                                                default /dev/shm, tmpfs, else /tmp)
 set -euo pipefail
@@ -21,7 +25,7 @@ teagen=${1:?usage: mpi_bench.sh TEAGEN TEAGEN_MPI}
 tmpi=${2:?usage: mpi_bench.sh TEAGEN TEAGEN_MPI}
 bytes=${BYTES:-1G}
 reps=${REPS:-5}
-pause=${PAUSE:-2}
+pause=${PAUSE:-3}
 base=${DIR:-$([ -w /dev/shm ] && echo /dev/shm || echo /tmp)}
 dir=$(mktemp -d "$base/mpi_bench.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
@@ -56,19 +60,31 @@ teagen_run() {
   all=$(secs "$teagen" raw --bytes "$bytes" --backend cpu -o "$dir/teagen.bin")
   echo "$all $(secs "$teagen" raw --bytes "$bytes" --backend cpu -o /dev/null)"
 }
+# dd of the same bytes from /dev/zero, 4 MiB blocks, at offset 0 or 4 KiB, synced: seconds.
+dd_run() { # SEEK_BYTES
+  rm -f "$dir/dd.bin"
+  sleep "$pause"
+  secs dd if=/dev/zero of="$dir/dd.bin" bs=4M count="$blocks4m" seek="$1" oflag=seek_bytes \
+    conv=fsync status=none
+}
+blocks4m=$(( ($(numfmt --from=iec "$bytes") + (4 << 20) - 1) / (4 << 20) ))
 div() { echo "$1 / $2" | bc -l; }
 median() { sort -g | awk '{v[NR] = $1} END {print NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
 range() { sort -g | awk 'NR == 1 {lo = $1} {hi = $1} END {printf "%.2f-%.2f", lo, hi}'; }
 
 declare -A col # NAME: one value per repetition, a line each
 add() { col[$1]+="$2"$'\n'; }
-echo "rep  teagen: all null write | 1 rank: compute write all | 2 ranks: compute write | ratios"
+echo "rep  teagen: all null write | 1 rank: compute write all | 2 ranks: compute write |" \
+  "1 rank, 4100K rounds: write | dd: at, off | ratios"
 for ((i = 0; i < reps; i++)); do
   if ((i % 2 == 0)); then read -r tall tnull < <(teagen_run); fi
   read -r c1 w1 a1 < <(mpi_run 1)
   read -r c2 w2 a2 < <(mpi_run 2)
   if ((i % 2 == 1)); then read -r tall tnull < <(teagen_run); fi
   cmp -s "$dir/teagen.bin" "$dir/mpi.bin" || { echo "mpi_bench: the files differ" >&2; exit 1; }
+  read -r _ w1o _ < <(TEAGEN_MPI_CHUNK=4100K mpi_run 1)
+  dda=$(dd_run 0)
+  ddo=$(dd_run 4096)
   # Compute scaling, one thread a rank (no file of interest: compute only is read).
   read -r k1 _ _ < <(mpi_run 1 --threads 1)
   read -r k2 _ _ < <(mpi_run 2 --threads 1)
@@ -77,8 +93,11 @@ for ((i = 0; i < reps; i++)); do
   add c2 "$c2"; add k1 "$k1"; add k2 "$k2"
   add r1 "$(div "$w1" "$tw")"; add r2 "$(div "$w2" "$tw")"; add ra "$(div "$a1" "$tall")"
   add rk "$(div "$k1" "$k2")"; add rt "$(div "$k1" "$c1")"
-  printf '%3d  %.3f %.3f %.3f | %.3f %.3f %.3f | %.3f %.3f | %.2f %.2f\n' "$i" "$tall" "$tnull" \
-    "$tw" "$c1" "$w1" "$a1" "$c2" "$w2" "$(div "$w1" "$tw")" "$(div "$w2" "$tw")"
+  add w1o "$w1o"; add r1o "$(div "$w1o" "$tw")"; add dda "$dda"; add ddo "$ddo"
+  add rdd "$(div "$dda" "$ddo")"
+  printf '%3d  %.3f %.3f %.3f | %.3f %.3f %.3f | %.3f %.3f | %.3f | %.3f %.3f | %.2f %.2f %.2f\n' \
+    "$i" "$tall" "$tnull" "$tw" "$c1" "$w1" "$a1" "$c2" "$w2" "$w1o" "$dda" "$ddo" \
+    "$(div "$w1" "$tw")" "$(div "$w2" "$tw")" "$(div "$w1o" "$tw")"
 done
 med() { printf '%s' "${col[$1]}" | median; }
 rng() { printf '%s' "${col[$1]}" | range; }
@@ -98,3 +117,7 @@ printf '  teagen raw -o write (create, write, fsync, rename): %.3f s\n' "$(med t
 printf '  MPI-IO write / teagen write in %s: 1 rank %.2f (%s), 2 ranks %.2f (%s)\n' "$fs" \
   "$(med r1)" "$(rng r1)" "$(med r2)" "$(rng r2)"
 printf '  teagen-mpi / teagen in all, 1 rank: %.2f (%s)\n' "$(med ra)" "$(rng ra)"
+printf '  controls: 1 rank in 4100 KiB rounds (off the 4 MiB boundaries) %.3f s, / teagen %.2f (%s);\n' \
+  "$(med w1o)" "$(med r1o)" "$(rng r1o)"
+printf '            dd 4 MiB blocks at the boundaries %.3f s, 4 KiB off %.3f s: %.2f (%s)\n' \
+  "$(med dda)" "$(med ddo)" "$(med rdd)" "$(rng rdd)"

@@ -96,6 +96,7 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     rc = mpi_out_close(m, &f, rc, hl + shape[0] * w * sizeof(float));
     t.write += mpi_now() - t1;
     if (rc == CLI_OK && stats)
-        mpi_print_times(m, "noise", &t, mpi_now() - t0, hl + shape[0] * w * sizeof(float));
+        mpi_print_times(m, "noise", j.threads, &t, mpi_now() - t0,
+                        hl + shape[0] * w * sizeof(float));
     return rc;
 }

@@ -97,7 +97,7 @@ static int one_file(mpi_ctx *m, const cli_raw_opts *ro, const raw_extra *x, int 
     rc = mpi_out_close(m, &f, rc, ro->bytes);
     t.write += mpi_now() - t1;
     if (rc == CLI_OK && x->stats)
-        mpi_print_times(m, "raw", &t, mpi_now() - t0, ro->bytes);
+        mpi_print_times(m, "raw", j.threads, &t, mpi_now() - t0, ro->bytes);
     return rc;
 }
 

@@ -84,6 +84,6 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     rc = mpi_out_close(m, &f, rc, hl + o.count * size);
     t.write += mpi_now() - t1;
     if (rc == CLI_OK && stats)
-        mpi_print_times(m, "sample", &t, mpi_now() - t0, hl + o.count * size);
+        mpi_print_times(m, "sample", j.threads, &t, mpi_now() - t0, hl + o.count * size);
     return rc;
 }

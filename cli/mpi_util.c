@@ -203,8 +203,8 @@ double mpi_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-void mpi_print_times(mpi_ctx *m, const char *what, const mpi_times *t, double total,
-                     uint64_t bytes)
+void mpi_print_times(mpi_ctx *m, const char *what, unsigned threads, const mpi_times *t,
+                     double total, uint64_t bytes)
 {
     double mine[3], worst[3] = {0.0, 0.0, 0.0};
     mine[0] = t->compute;
@@ -214,7 +214,7 @@ void mpi_print_times(mpi_ctx *m, const char *what, const mpi_times *t, double to
         return; /* statistics only */
     if (m->rank == 0)
         cli_note("%s: %d ranks x %u threads: compute %.3f s, write %.3f s (slowest rank), "
-                 "%.3f s in all, %.1f MB/s", what, m->size, m->threads, worst[0], worst[1],
+                 "%.3f s in all, %.1f MB/s", what, m->size, threads, worst[0], worst[1],
                  worst[2], worst[2] > 0.0 ? (double)bytes / worst[2] * 1e-6 : 0.0);
 }
 

@@ -54,9 +54,10 @@ typedef struct mpi_times {
     double compute, write;
 } mpi_times;
 double mpi_now(void);
-/* Collective: rank 0 prints the slowest rank's compute and write times and the whole time. */
-void mpi_print_times(mpi_ctx *m, const char *what, const mpi_times *t, double total,
-                     uint64_t bytes);
+/* Collective: rank 0 prints the slowest rank's compute and write times and the whole time, and
+ * the threads each rank ran. */
+void mpi_print_times(mpi_ctx *m, const char *what, unsigned threads, const mpi_times *t,
+                     double total, uint64_t bytes);
 
 /* ---- mpi_out.c ---- */
 
