@@ -176,20 +176,39 @@ int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc, uint64_t size)
     return rc != CLI_OK ? rc : r3;
 }
 
+/* Round r's outcome everywhere: *any is 1 when some rank failed (or the agreement did). */
+static int round_wait(MPI_Request *req, const int *any, int *rc)
+{
+    if (*req == MPI_REQUEST_NULL)
+        return 0;
+    if (mpi_failed(MPI_Wait(req, MPI_STATUS_IGNORE), "MPI_Wait")) {
+        *req = MPI_REQUEST_NULL;
+        if (*rc == CLI_OK)
+            *rc = CLI_FAIL;
+        return 1;
+    }
+    return *any;
+}
+
 int mpi_write_units(mpi_ctx *m, mpi_out *f, uint64_t base, size_t size, uint64_t first,
                     uint64_t count, size_t chunk, mpi_make_fn make, void *ctx, mpi_times *t)
 {
     uint64_t rounds = (count + chunk - 1) / chunk, most = 0, r, done = 0;
     unsigned char *buf = NULL;
-    int rc = CLI_OK, wrc, bad, any = 0;
+    MPI_Request req = MPI_REQUEST_NULL;
+    int rc = CLI_OK, wrc, bad = 0, any = 0, stop = 0;
+    double tw;
     if (mpi_failed(MPI_Allreduce(&rounds, &most, 1, MPI_UINT64_T, MPI_MAX, m->comm),
                    "MPI_Allreduce"))
         return CLI_FAIL; /* every rank fails here alike */
     if (count > 0 && !(buf = malloc(chunk * size)))
         rc = cli_fail("out of memory for %lu bytes", (unsigned long)(chunk * size));
-    for (r = 0; r < most; r++) {
+    for (r = 0; r < most && !stop; r++) {
         size_t n = 0;
         double t0 = mpi_now(), t1;
+        /* The chunk is computed while the other ranks may still be writing the last round (a
+         * rank's own buffer is free again once its collective write has returned): on one node
+         * one rank computes while another copies into the file. */
         if (rc == CLI_OK && done < count) {
             n = count - done < chunk ? (size_t)(count - done) : chunk;
             if ((rc = make(ctx, first + done, n, buf)) != CLI_OK)
@@ -197,20 +216,31 @@ int mpi_write_units(mpi_ctx *m, mpi_out *f, uint64_t base, size_t size, uint64_t
         }
         t1 = mpi_now();
         t->compute += t1 - t0;
+        /* A collective write that failed on one rank may leave the others' next one without a
+         * partner: no rank starts round r until every rank's round r - 1 is known to have
+         * succeeded. */
+        if (round_wait(&req, &any, &rc)) {
+            t->write += mpi_now() - t1;
+            break;
+        }
         /* Every rank takes part in every round, with nothing once it has failed. */
         wrc = mpi_out_write_all(f, base + (first + done) * size, buf, rc == CLI_OK ? n * size : 0);
         if (rc == CLI_OK)
             rc = wrc;
         done += n;
-        /* A collective write that failed on one rank may leave the others' next one without a
-         * partner: after a failure anywhere, no rank starts another round. */
         bad = rc != CLI_OK;
-        if (mpi_failed(MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, m->comm), "MPI_Allreduce"))
-            any = 1, rc = rc != CLI_OK ? rc : CLI_FAIL;
+        if (mpi_failed(MPI_Iallreduce(&bad, &any, 1, MPI_INT, MPI_MAX, m->comm, &req),
+                       "MPI_Iallreduce")) {
+            req = MPI_REQUEST_NULL;
+            rc = rc != CLI_OK ? rc : CLI_FAIL;
+            stop = 1;
+        }
         t->write += mpi_now() - t1;
-        if (any)
-            break;
     }
+    /* The last round's outcome (mpi_out_close agrees on it). */
+    tw = mpi_now();
+    round_wait(&req, &any, &rc);
+    t->write += mpi_now() - tw;
     free(buf);
     return rc;
 }

@@ -89,7 +89,9 @@ int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc, uint64_t size);
 /* Collective: units [first, first + count) of one size each, at base + unit * size of f, a
  * chunk of at most chunk units at a time: make() computes one (0, or an exit code after a
  * message), every rank writes its chunk with MPI_File_write_at_all, as many rounds as the
- * largest share needs. Times add up in t. Returns 0 or a local exit code (agree afterwards). */
+ * largest share needs; round r's outcome is agreed (MPI_Iallreduce) while round r + 1 is
+ * computed, and no rank writes round r + 1 after a failure in round r anywhere. Times add up in
+ * t. Returns 0 or a local exit code (agree afterwards). */
 typedef int (*mpi_make_fn)(void *ctx, uint64_t first, size_t n, void *buf);
 int mpi_write_units(mpi_ctx *m, mpi_out *f, uint64_t base, size_t size, uint64_t first,
                     uint64_t count, size_t chunk, mpi_make_fn make, void *ctx, mpi_times *t);
