@@ -69,7 +69,10 @@ dd_run() { # SEEK_BYTES
 }
 blocks4m=$(( ($(numfmt --from=iec "$bytes") + (4 << 20) - 1) / (4 << 20) ))
 div() { echo "$1 / $2" | bc -l; }
-median() { sort -g | awk '{v[NR] = $1} END {print NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
+median() {
+  sort -g | awk '{v[NR] = $1}
+    END {print NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'
+}
 range() { sort -g | awk 'NR == 1 {lo = $1} {hi = $1} END {printf "%.2f-%.2f", lo, hi}'; }
 
 declare -A col # NAME: one value per repetition, a line each
@@ -111,13 +114,13 @@ printf '  compute, the cores shared: 1 rank %.3f s (%d threads), 2 ranks %.3f s\
   "$(med c1)" "$cores" "$(med c2)"
 # What a second core gives at all right now: threads in one process, the same runs.
 printf '  control, 1 rank, %d threads against 1: %.2fx (%s)\n' "$cores" "$(med rt)" "$(rng rt)"
-printf '  write (create, reserve, write_at_all, sync, close, rename): 1 rank %.3f s, 2 ranks %.3f s\n' \
-  "$(med w1)" "$(med w2)"
+printf '  write (create, reserve, write_at_all, sync, close, rename): 1 rank %.3f s,' "$(med w1)"
+printf ' 2 ranks %.3f s\n' "$(med w2)"
 printf '  teagen raw -o write (create, write, fsync, rename): %.3f s\n' "$(med tw)"
 printf '  MPI-IO write / teagen write in %s: 1 rank %.2f (%s), 2 ranks %.2f (%s)\n' "$fs" \
   "$(med r1)" "$(rng r1)" "$(med r2)" "$(rng r2)"
 printf '  teagen-mpi / teagen in all, 1 rank: %.2f (%s)\n' "$(med ra)" "$(rng ra)"
-printf '  controls: 1 rank in 4100 KiB rounds (off the 4 MiB boundaries) %.3f s, / teagen %.2f (%s);\n' \
-  "$(med w1o)" "$(med r1o)" "$(rng r1o)"
+printf '  controls: 1 rank in 4100 KiB rounds (off the 4 MiB boundaries) %.3f s,' "$(med w1o)"
+printf ' / teagen %.2f (%s);\n' "$(med r1o)" "$(rng r1o)"
 printf '            dd 4 MiB blocks at the boundaries %.3f s, 4 KiB off %.3f s: %.2f (%s)\n' \
   "$(med dda)" "$(med ddo)" "$(med rdd)" "$(rng rdd)"

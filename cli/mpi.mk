@@ -2,7 +2,8 @@
 # tests, built when mpicc is found (WITH_MPI=0 skips them). teagen itself never links MPI: the
 # MPI sources are compiled with mpicc's flags here only.
 #   make check-mpi      the MPI tests (part of make check when mpirun is found)
-#   make bench-mpi      bench/mpi_bench.sh: ranks 1 and 2, compute and write apart
+#   make bench-mpi      bench/mpi_bench.sh: ranks 1 and 2, compute and write apart, the write
+#                       against teagen raw -o in DIR (default /dev/shm: DIR=/tmp for the disk)
 MPICC ?= mpicc
 MPIRUN ?= mpirun
 WITH_MPI ?= $(shell command -v $(MPICC) >/dev/null 2>&1 && echo 1 || echo 0)
