@@ -104,20 +104,7 @@ void tn__camera16(const tn__shade_ops *ops, const tn__camera *c, uint32_t bx, ui
     }
     for (i = 0; i < 16; i++) {
         tn__camera_ray(c, bx + (i & 3u), by + (i >> 2), k, need_jit, &jit[i], &dirs[i]);
-        rh->ray.org_x[i] = c->eye.x;
-        rh->ray.org_y[i] = c->eye.y;
-        rh->ray.org_z[i] = c->eye.z;
-        rh->ray.dir_x[i] = dirs[i].x;
-        rh->ray.dir_y[i] = dirs[i].y;
-        rh->ray.dir_z[i] = dirs[i].z;
-        rh->ray.tnear[i] = 0.0f;
-        rh->ray.tfar[i] = INFINITY;
-        rh->ray.time[i] = 0.0f;
-        rh->ray.mask[i] = 0xFFFFFFFFu;
-        rh->ray.id[i] = i;
-        rh->ray.flags[i] = 0;
-        rh->hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        rh->hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        tn__rayhit16_lane(rh, i, c->eye, dirs[i]);
     }
 }
 

@@ -85,6 +85,33 @@ static inline v3 v3_lerp(v3 a, v3 b, float t) { return v3_add(a, v3_scale(v3_sub
 /* a + b * s */
 static inline v3 v3_madd(v3 a, v3 b, float s) { return v3_add(a, v3_scale(b, s)); }
 
+/* ---- Embree packets ---------------------------------------------------------------------- */
+
+/* Lane i of a packet: the ray o + t d for t in [0, tfar], time 0, every mask bit, id i. */
+static inline void tn__ray16_lane(struct RTCRay16 *r, unsigned i, v3 o, v3 d, float tfar)
+{
+    r->org_x[i] = o.x;
+    r->org_y[i] = o.y;
+    r->org_z[i] = o.z;
+    r->dir_x[i] = d.x;
+    r->dir_y[i] = d.y;
+    r->dir_z[i] = d.z;
+    r->tnear[i] = 0.0f;
+    r->tfar[i] = tfar;
+    r->time[i] = 0.0f;
+    r->mask[i] = 0xFFFFFFFFu;
+    r->id[i] = i;
+    r->flags[i] = 0;
+}
+
+/* Lane i of an intersection packet: the ray o + t d, t >= 0, and no hit yet. */
+static inline void tn__rayhit16_lane(struct RTCRayHit16 *r, unsigned i, v3 o, v3 d)
+{
+    tn__ray16_lane(&r->ray, i, o, d, INFINITY);
+    r->hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    r->hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+}
+
 static inline float clampf(float x, float lo, float hi) { return x < lo ? lo : x > hi ? hi : x; }
 static inline float smoothstepf(float a, float b, float x)
 {

@@ -650,20 +650,7 @@ static void wave_trace(tn__tracer *t, tn__wave *w)
         for (i = 0; i < 16; i++) {
             const wnode *x = &w->n[w->queue[w->head + (i < n ? i : 0)]];
             rv[i] = i < n ? -1 : 0;
-            r.ray.org_x[i] = x->o.x;
-            r.ray.org_y[i] = x->o.y;
-            r.ray.org_z[i] = x->o.z;
-            r.ray.dir_x[i] = x->d.x;
-            r.ray.dir_y[i] = x->d.y;
-            r.ray.dir_z[i] = x->d.z;
-            r.ray.tnear[i] = 0.0f;
-            r.ray.tfar[i] = INFINITY;
-            r.ray.time[i] = 0.0f;
-            r.ray.mask[i] = 0xFFFFFFFFu;
-            r.ray.id[i] = i;
-            r.ray.flags[i] = 0;
-            r.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-            r.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+            tn__rayhit16_lane(&r, i, x->o, x->d);
         }
         rtcIntersect16(rv, t->sc->all, &t->ictx, &r);
         for (i = 0; i < n; i++) {
@@ -693,18 +680,7 @@ static void wave_shadows(tn__tracer *t, tn__wave *w)
         for (i = 0; i < 16; i++) {
             const light_q *q = &w->n[w->shadow[s0 + (i < n ? i : 0)]].q;
             sv[i] = i < n ? -1 : 0;
-            sh.org_x[i] = q->o.x;
-            sh.org_y[i] = q->o.y;
-            sh.org_z[i] = q->o.z;
-            sh.dir_x[i] = q->l.x;
-            sh.dir_y[i] = q->l.y;
-            sh.dir_z[i] = q->l.z;
-            sh.tnear[i] = 0.0f;
-            sh.tfar[i] = q->dist;
-            sh.time[i] = 0.0f;
-            sh.mask[i] = 0xFFFFFFFFu;
-            sh.id[i] = i;
-            sh.flags[i] = 0;
+            tn__ray16_lane(&sh, i, q->o, q->l, q->dist);
         }
         rtcOccluded16(sv, t->sc->opaque, &t->ictx, &sh);
         for (i = 0; i < n; i++) {
@@ -1004,20 +980,9 @@ unsigned tn__box16(tn__tracer *t, v3 eye, const struct RTCRayHit16 *rh, const in
         for (i = 0; i < 16; i++) {
             const int on = refl >> i & 1u;
             rv[i] = on ? -1 : 0;
-            r.ray.org_x[i] = on ? ro[0][i] : 0.0f;
-            r.ray.org_y[i] = on ? ro[1][i] : 0.0f;
-            r.ray.org_z[i] = on ? ro[2][i] : 0.0f;
-            r.ray.dir_x[i] = on ? rd[0][i] : 0.0f;
-            r.ray.dir_y[i] = on ? rd[1][i] : 0.0f;
-            r.ray.dir_z[i] = on ? rd[2][i] : 1.0f;
-            r.ray.tnear[i] = 0.0f;
-            r.ray.tfar[i] = INFINITY;
-            r.ray.time[i] = 0.0f;
-            r.ray.mask[i] = 0xFFFFFFFFu;
-            r.ray.id[i] = i;
-            r.ray.flags[i] = 0;
-            r.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-            r.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+            tn__rayhit16_lane(&r, i,
+                              on ? v3_make(ro[0][i], ro[1][i], ro[2][i]) : v3_make(0.0f, 0.0f, 0.0f),
+                              on ? v3_make(rd[0][i], rd[1][i], rd[2][i]) : v3_make(0.0f, 0.0f, 1.0f));
         }
         rtcIntersect16(rv, t->sc->all, &t->ictx, &r);
         for (i = 0; i < 16; i++)
@@ -1249,18 +1214,7 @@ static void prelight(tn__tracer *t, const float *ox, const float *oy, const floa
                 t->rays++;
             }
         }
-        sh.org_x[i] = o.x;
-        sh.org_y[i] = o.y;
-        sh.org_z[i] = o.z;
-        sh.dir_x[i] = l.x;
-        sh.dir_y[i] = l.y;
-        sh.dir_z[i] = l.z;
-        sh.tnear[i] = 0.0f;
-        sh.tfar[i] = dist;
-        sh.time[i] = 0.0f;
-        sh.mask[i] = 0xFFFFFFFFu;
-        sh.id[i] = i;
-        sh.flags[i] = 0;
+        tn__ray16_lane(&sh, i, o, l, dist);
     }
     if (!any)
         return;
