@@ -842,6 +842,7 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
     tn_core_deriv r, c[8];
     tn_u32 i;
     if (dims == 3u) {
+        tn_core_wins ws, wd; /* one axis's windows and their derivatives */
         az = tn_core_axis_of(z, b.offset[2], b.period[2]);
         for (i = 0u; i < 8u; i++) {
             float dx = (i & 1u) ? ax.t - 1.0f : ax.t, dy = (i & 2u) ? ay.t - 1.0f : ay.t;
@@ -855,12 +856,14 @@ TN_CORE tn_core_deriv tn_core_gradient_d(tn_u32 dims, float x, float y, float z,
             c[i].dy = p == 0u ? s2 : (p == 1u ? s1 : 0.0f);
             c[i].dz = p == 0u ? 0.0f : s2;
         }
+        ws = tn_core_wins_of(ax.t);
+        wd = tn_core_wins_d(ax.t);
         for (i = 0u; i < 4u; i++)
-            c[i] = tn_core_wsum_d(c[2u * i], c[2u * i + 1u], tn_core_wins_of(ax.t),
-                                  tn_core_wins_d(ax.t), 0u);
+            c[i] = tn_core_wsum_d(c[2u * i], c[2u * i + 1u], ws, wd, 0u);
+        ws = tn_core_wins_of(ay.t);
+        wd = tn_core_wins_d(ay.t);
         for (i = 0u; i < 2u; i++)
-            c[i] = tn_core_wsum_d(c[2u * i], c[2u * i + 1u], tn_core_wins_of(ay.t),
-                                  tn_core_wins_d(ay.t), 1u);
+            c[i] = tn_core_wsum_d(c[2u * i], c[2u * i + 1u], ws, wd, 1u);
         r = tn_core_wsum_d(c[0], c[1], tn_core_wins_of(az.t), tn_core_wins_d(az.t), 2u);
         r.v = r.v * TN_CORE_GRAD3_SCALE;
         r.dx = r.dx * TN_CORE_GRAD3_SCALE;
