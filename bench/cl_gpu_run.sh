@@ -63,15 +63,42 @@ has exact && {
             echo "raw $args --bytes $RAW_BYTES: DIFFERENT"
         fi
     done
-    for kind in white gradient fbm; do
-        for z in "" "--z 0.37"; do
-            # shellcheck disable=SC2086
-            "$T" noise $kind --backend opencl --devices "$gpu" --size $IMG --x0 -100.25 --y0 7.5 $z -o "$tmp/cl.npy" &&
-                "$T" noise $kind --backend cpu --size $IMG --x0 -100.25 --y0 7.5 $z -o "$tmp/cpu.npy" &&
-                cmp "$tmp/cl.npy" "$tmp/cpu.npy" && echo "noise $kind $IMG $z: opencl = cpu" ||
-                echo "noise $kind $IMG $z: DIFFERENT"
-        done
-    done
+    # Every kind, fractal, dimension, derivative and cell option the CLI offers (issue 15).
+    while read -r kind opts; do
+        # shellcheck disable=SC2086
+        "$T" noise $kind --backend opencl --devices "$gpu" --size $IMG --x0 -100.25 --y0 7.5 $opts -o "$tmp/cl.npy" &&
+            "$T" noise $kind --backend cpu --size $IMG --x0 -100.25 --y0 7.5 $opts -o "$tmp/cpu.npy" &&
+            cmp "$tmp/cl.npy" "$tmp/cpu.npy" && echo "noise $kind $IMG $opts: opencl = cpu" ||
+            echo "noise $kind $IMG $opts: DIFFERENT"
+    done <<'KINDS'
+white
+white --z 0.37
+fbm
+fbm --z 0.37
+gradient
+gradient --z 0.37
+gradient --z 0.37 --w 1.25
+gradient --derivative x
+gradient --z 0.37 --derivative z
+gradient --fractal ridged --octaves 5
+gradient --fractal billow --octaves 4 --period 64
+gradient --fractal pingpong --octaves 3
+gradient --warp 2.5 --warp-scale 0.5 --warp-octaves 2
+value
+value --z 0.37
+value --fractal fbm --octaves 6
+simplex
+simplex --z 0.37
+simplex --z 0.37 --w 1.25
+simplex --derivative y
+simplex --z 0.37 --derivative x
+simplex --fractal fbm --octaves 6
+cellular
+cellular --cell-return f2 --distance manhattan
+cellular --cell-return f2-f1 --distance chebyshev
+cellular --cell-return value --z 0.37
+cellular --z 0.37 --fractal fbm --octaves 3
+KINDS
 } >"$out/exact.txt" 2>&1
 
 # Kernel-only throughput: one 2048 MiB launch against the store kernel, per blocks-per-work-item.
