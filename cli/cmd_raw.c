@@ -13,7 +13,9 @@ static void help(void)
 {
     printf("usage: teagen raw [--rounds N] [--key fixed|derived|HEX] [--seed S] [--device D]\n"
            "                  [--counter C] [--bytes N] [--threads T] [-o FILE|-]\n"
-           "                  [--backend cpu|opencl|auto] [--devices all|LIST] [--force]\n\n"
+           "                  [--backend cpu|opencl|auto] [--devices all|LIST] [--force]\n"
+           "       teagen raw --per-device PREFIX --bytes N [--seed S] [--key HEX] [--rounds N]\n"
+           "                  [--counter C] [--devices all|LIST]\n\n"
            "Write the TEA counter-mode stream: block c = TEA((c mod 2^32, c div 2^32), key) gives\n"
            "two little-endian 32-bit words. Without --bytes it streams until the reader stops,\n"
            "e.g. teagen raw | dieharder -g 200 -a; a reader that stops ends it with status 0.\n\n"

@@ -20,7 +20,8 @@ static void help(const tn_render_params *p)
     tn_render_get_key(p, NULL, &rounds);
     tn_render_get_camera(p, eye, at, &fov);
     printf("usage: teagen render [--width W --height H] [--step S | --no-fog] [--rounds N]\n"
-           "                   [--seed S] [--eye X,Y,Z --at X,Y,Z] [--fov DEG] [--frames N]\n"
+           "                   [--key fixed|derived|HEX] [--seed S] [--device D]\n"
+           "                   [--eye X,Y,Z --at X,Y,Z] [--fov DEG] [--frames N]\n"
            "                   [--spp N] [--noise gradient|fbm] [--octaves N] [--density D]\n"
            "                   [--no-jitter] [--fog-shadows] [--threads T] [--stats]\n"
            "                   [--format F] [--force] -o FILE.{png,exr,npy,raw}|-\n\n"

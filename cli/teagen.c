@@ -17,7 +17,7 @@ static const command commands[] = {
     {"devices", cmd_devices, "list OpenCL devices with their identities and derived keys"},
     {"bench", cmd_bench, "run the speed tables (make bench)"},
 #if TN_WITH_EMBREE
-    {"render", cmd_render, "ray trace the paper's fog scene (png, exr)"},
+    {"render", cmd_render, "ray trace the paper's fog scene (png, exr, npy, raw)"},
 #endif
     {"sample", cmd_sample, "write normal, exponential, uniform or integer variates (npy, raw)"},
 };

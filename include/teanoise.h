@@ -81,7 +81,9 @@ typedef enum tn_status {
     TN_ERR_IO = 5,               /* a file could not be opened, written or renamed */
     TN_ERR_FORMAT = 6,           /* an unknown or unsupported file format */
     TN_ERR_THREAD = 7,           /* a thread could not be started */
-    TN_ERR_UNSUPPORTED = 8,      /* the feature was not built into this library */
+    TN_ERR_UNSUPPORTED = 8,      /* the feature was not built into this library, or a request
+                                    it does not compute (simplex noise with a period, 4D
+                                    cellular noise, derivatives of other kinds) */
     TN_ERR_OPENCL = 9,           /* an OpenCL call failed (see tn_cl_last_error) */
     TN_ERR_CL_BUILD = 10,        /* an OpenCL program failed to build (log available) */
     TN_ERR_NO_DEVICE = 11,       /* no OpenCL platform or device matched */

@@ -7,6 +7,9 @@
 #   - every function and data object that the headers below declare TN_API, and every static
 #     inline function of the header-only ones, is named in their page: man/teanoise.3, and
 #     man/teanoise_render.3 for the renderer's header;
+#   - every long option that `teagen CMD --help` describes is in its usage lines, and the
+#     choices of its usage line (teagen noise white|value|...) are those of the SYNOPSIS lines of
+#     CMD in man/teagen.1 and man/teagen-mpi.1;
 #   - given TEAGEN_MPI, the same of `teagen-mpi` and man/teagen-mpi.1 (its tables in
 #     cli/mpi_CMD.c; run under MPI as a singleton).
 #   bash tests/man_test.sh SRCDIR TEAGEN [TEAGEN_MPI]
@@ -76,6 +79,38 @@ $(grep -oE '\{"[a-z0-9-]+", *(no|required|optional)_argument' "$f" |
   passed=$((passed + 1))
 }
 check_page "$teagen" teagen "$src/man/teagen.1" cli/cmd_CMD.c cli/opt_CMD.c
+
+# The pages' SYNOPSIS lines "CMD a|b|c" (noise kinds, sample distributions), as CMD and its
+# alternatives joined by '|', one per line.
+synopsis_choices() {
+  awk '/^\.SH SYNOPSIS/ {on = 1; next} on && /^\.SH/ {exit}
+       on && /^\.B / {n = split($0, w, " "); cmd = w[n]; next}
+       on && /^\.BR [a-z0-9-]+ \| / {alt = ""; for (i = 2; i <= NF; i++) alt = alt $i; print cmd, alt}' "$1" |
+    sed 's/\\-/-/g'
+}
+# teagen's --help texts: every long option that a command's --help describes appears in its
+# usage lines too, and the choices its usage line gives (teagen noise white|value|...) are
+# those of every SYNOPSIS line of that command in teagen.1 and teagen-mpi.1.
+missing=""
+for cmd in $(awk '/^commands:/ {on = 1; next} on && /^  [a-z]/ {print $1} on && /^$/ {exit}' \
+             <<< "$("$teagen" --help)"); do
+  help=$("$teagen" "$cmd" --help)
+  usage=$(awk '/^$/ {exit} {print}' <<< "$help")
+  for o in $(awk 'body && /^ +-/ {print} /^$/ {body = 1}' <<< "$help" | long_opts); do
+    has_opt "$o" <<< "$usage" || missing="$missing $cmd:$o"
+  done
+  choices=$(awk 'NR == 1 && $4 ~ /\|/ && $4 !~ /^[[-]/ {print $4}' <<< "$usage")
+  [ -n "$choices" ] || continue
+  for page in "$src/man/teagen.1" "$src/man/teagen-mpi.1"; do
+    [ -f "$page" ] || continue
+    while read -r c alt; do
+      [ "$c" != "$cmd" ] || [ "$alt" = "$choices" ] ||
+        missing="$missing ${page#"$src"/}:'$cmd $alt'(not $choices)"
+    done < <(synopsis_choices "$page")
+  done
+done
+[ -z "$missing" ] || fail "the --help usage lines or the SYNOPSIS lack:$missing"
+passed=$((passed + 1))
 if [ -n "${3:-}" ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader
   check_page "$3" teagen-mpi "$src/man/teagen-mpi.1" cli/mpi_CMD.c
