@@ -136,7 +136,7 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
     if (o->no_fog && o->have_step)
         return cli_usage("render: --step and --no-fog exclude each other");
     if (!o->out || !*o->out)
-        return cli_usage("render: give the output file with -o FILE.png or -o FILE.exr");
+        return cli_usage("render: give the output file with -o FILE.{png,exr,npy,raw}");
     if (strcmp(o->out, "-") == 0 && o->format == TN_FORMAT_NONE)
         return cli_usage("render: -o - (stdout) needs --format png|exr|npy|raw");
     if (o->format == TN_FORMAT_NONE)

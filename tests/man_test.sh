@@ -10,6 +10,7 @@
 #   - every long option that `teagen CMD --help` describes is in its usage lines, and the
 #     choices of its usage line (teagen noise white|value|...) are those of the SYNOPSIS lines of
 #     CMD in man/teagen.1 and man/teagen-mpi.1;
+#   - README.md names every page of man/;
 #   - given TEAGEN_MPI, the same of `teagen-mpi` and man/teagen-mpi.1 (its tables in
 #     cli/mpi_CMD.c; run under MPI as a singleton).
 #   bash tests/man_test.sh SRCDIR TEAGEN [TEAGEN_MPI]
@@ -137,5 +138,12 @@ for pair in "${man3_inline_pages[@]}"; do
   done
 done
 [ -z "$missing" ] || fail "the section 3 pages do not name:$missing"
+passed=$((passed + 1))
+
+# The README's layout names every page there is.
+for f in "$src"/man/*.[0-9]; do
+  grep -qF "\`${f##*/}\`" "$src/README.md" || missing="$missing ${f##*/}"
+done
+[ -z "$missing" ] || fail "README.md does not name the pages:$missing"
 passed=$((passed + 1))
 echo "man: $passed passed, 0 failed"
