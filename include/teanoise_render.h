@@ -7,7 +7,8 @@
  * The paper's scene (Sebald, after the OptiX SDK tutorial), ray traced on CPUs with Embree 3: a
  * tiled floor, a reflective rusty box, a glass crystal, a point light with shadows and a
  * procedural sky. Fog fills the floor's extent from y = 0 to 2; its density is 2D TEA gradient
- * noise or fBm in XZ (bit-identical to tn_fbm2()) times a linear falloff in y, ray marched
+ * noise or fBm in XZ (teanoise 0.1's, which teanoise_core.h keeps as tn_core_fbm_eval(), so
+ * frames stay as they were; not tn_fbm2()) times a linear falloff in y, ray marched
  * (emission-absorption) with a given step. Output is linear RGB; the same parameters give the
  * same bits for any thread count and any vector variant (tn_isa_select() picks the variant of
  * both libraries). docs/RENDER.md has the details; man teanoise_render is the manual.
