@@ -97,7 +97,7 @@ def test_isa():
 
 def test_bad_arguments():
     T = teanoise.TEA
-    with pytest.raises(ValueError, match="rounds must be between 1 and 64"):
+    with pytest.raises(ValueError, match="^rounds must be between 1 and 64, got 0$"):
         T(rounds=0)
     with pytest.raises(ValueError):
         T(rounds=65)

@@ -64,7 +64,7 @@ def uint(name, value, bits):
 def rounds_of(rounds):
     r = uint("rounds", rounds, 32)
     if not _core.ROUNDS_MIN <= r <= _core.ROUNDS_MAX:
-        raise ValueError("rounds: %s, got %d" % (_core.strerror(2), r))
+        raise ValueError("%s, got %d" % (_core.strerror(2), r))
     return r
 
 
