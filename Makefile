@@ -9,7 +9,8 @@
 #   make stats | figures    statistics and the paper's figures
 #   make fuzz [FUZZ_TIME=s] libFuzzer runs of the parsers (clang; not part of check)
 #   make deps               install the Debian packages the build needs (needs root)
-#   make install/uninstall  honour DESTDIR, PREFIX (and LIBDIR, INCLUDEDIR, PKGCONFIGDIR, MANDIR)
+#   make install/uninstall  honour DESTDIR, PREFIX (and LIBDIR, INCLUDEDIR, BINDIR, PKGCONFIGDIR,
+#                           CMAKEDIR, MANDIR)
 #   WITH_OPENCL=0 / WITH_EMBREE=0 build without those parts (default: on when found)
 
 .DEFAULT_GOAL := all

@@ -387,8 +387,8 @@ static const struct {
 } tables[] = {
     {"sweep", "stream fill for rounds 1..32 against memset and a plain C loop", table_sweep},
     {"paper", "the paper's Table 2: 2048 x 1 MB calls, fixed against derived key", table_paper},
-    {"noise", "gradient (2D/3D/4D, 1 and 6 octaves), value, simplex and cellular noise, against "
-              "the scalar points",
+    {"noise", "gradient (2D/3D/4D, 1 and 6 octaves), value, simplex and cellular\n"
+              "          noise, against the scalar points",
      table_noise},
     {"raw", "teagen raw > /dev/null against the core fill", table_raw},
     {"opencl", "per OpenCL device: Table 2, the rounds sweep against a store kernel, noise",

@@ -7,9 +7,9 @@
 #   - every function and data object that the headers below declare TN_API, and every static
 #     inline function of the header-only ones, is named in their page: man/teanoise.3, and
 #     man/teanoise_render.3 for the renderer's header;
-#   - every long option that `teagen CMD --help` describes is in its usage lines, and the
-#     choices of its usage line (teagen noise white|value|...) are those of the SYNOPSIS lines of
-#     CMD in man/teagen.1 and man/teagen-mpi.1;
+#   - `teagen CMD --help` has no line wider than 88 columns, every long option it describes
+#     is in its usage lines, and the choices of its usage line (teagen noise white|value|...)
+#     are those of the SYNOPSIS lines of CMD in man/teagen.1 and man/teagen-mpi.1;
 #   - README.md names every page of man/;
 #   - given TEAGEN_MPI, the same of `teagen-mpi` and man/teagen-mpi.1 (its tables in
 #     cli/mpi_CMD.c; run under MPI as a singleton).
@@ -89,13 +89,15 @@ synopsis_choices() {
        on && /^\.BR [a-z0-9-]+ \| / {alt = ""; for (i = 2; i <= NF; i++) alt = alt $i; print cmd, alt}' "$1" |
     sed 's/\\-/-/g'
 }
-# teagen's --help texts: every long option that a command's --help describes appears in its
-# usage lines too, and the choices its usage line gives (teagen noise white|value|...) are
+# teagen's --help texts: no line wider than 88 columns, every long option that a command's
+# --help describes appears in its usage lines too, and the choices its usage line gives (teagen noise white|value|...) are
 # those of every SYNOPSIS line of that command in teagen.1 and teagen-mpi.1.
 missing=""
 for cmd in $(awk '/^commands:/ {on = 1; next} on && /^  [a-z]/ {print $1} on && /^$/ {exit}' \
              <<< "$("$teagen" --help)"); do
   help=$("$teagen" "$cmd" --help)
+  wide=$(awk 'length > 88 {print length; exit}' <<< "$help")
+  [ -z "$wide" ] || missing="$missing $cmd:a-line-of-$wide-columns"
   usage=$(awk '/^$/ {exit} {print}' <<< "$help")
   for o in $(awk 'body && /^ +-/ {print} /^$/ {body = 1}' <<< "$help" | long_opts); do
     has_opt "$o" <<< "$usage" || missing="$missing $cmd:$o"
