@@ -25,7 +25,7 @@ const char *tn_strerror(tn_status status)
     case TN_ERR_IO: return "input/output error";
     case TN_ERR_FORMAT: return "unknown or unsupported file format";
     case TN_ERR_THREAD: return "could not start a thread";
-    case TN_ERR_UNSUPPORTED: return "not supported by this build";
+    case TN_ERR_UNSUPPORTED: return "not supported by this build or for these parameters";
     case TN_ERR_OPENCL: return "OpenCL call failed";
     case TN_ERR_CL_BUILD: return "OpenCL program build failed";
     case TN_ERR_NO_DEVICE: return "no OpenCL device found";
