@@ -162,6 +162,18 @@ def test_bad_noise_arguments():
         with pytest.raises(ValueError) as e:
             teanoise.noise_grid("fbm", 4, 4, **kw)
         assert getattr(e.value, "status", 2) in (1, 2)  # from the library, or checked first
+    # A bad value of a named option says which option, as teagen does.
+    for name, bad in (("octaves", 0), ("octaves", 33), ("warp_octaves", 0), ("lacunarity", 0.0),
+                      ("lacunarity", float("nan")), ("gain", -1.0), ("gain", float("inf")),
+                      ("weighted", 1.5), ("weighted", -0.1), ("pingpong", 0.0),
+                      ("pingpong", 2e6), ("warp", float("inf")), ("warp_scale", 0.0),
+                      ("jitter", 1.5), ("jitter", float("nan"))):
+        for call in (lambda kw: teanoise.noise_grid("cellular", 4, 4, **kw),
+                     lambda kw: teanoise.noise("cellular", 0.5, 0.5, **kw)):
+            with pytest.raises(ValueError, match="^%s: expected " % name):
+                call({name: bad})
+    # The edges are allowed.
+    teanoise.noise_grid("cellular", 4, 4, octaves=32, weighted=1.0, jitter=0.0, pingpong=1e6)
     with pytest.raises(ValueError, match="rounds must be between 1 and 64"):
         teanoise.noise("fbm", 0.0, 0.0, rounds=99)
     with pytest.raises(ValueError, match="invalid argument"):

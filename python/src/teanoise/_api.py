@@ -175,13 +175,41 @@ def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, 
         rounds = _core.ROUNDS_WHITE_DEFAULT if kind == KINDS["white"] else \
             _core.ROUNDS_NOISE_DEFAULT
     per, pers = _periods(period)
-    return (words_of(key), rounds_of(rounds), uint("octaves", octaves, 32), float(lacunarity),
-            float(gain), per, pers, _choice("fractal", FRACTALS, fractal), float(weighted),
-            float(pingpong), float(warp), float(warp_scale),
-            uint("warp_octaves", warp_octaves, 32),
+    return (words_of(key), rounds_of(rounds), _count("octaves", octaves),
+            _real("lacunarity", lacunarity, 0.0), _real("gain", gain, 0.0), per, pers,
+            _choice("fractal", FRACTALS, fractal), _real("weighted", weighted, 0.0, 1.0, True),
+            _real("pingpong", pingpong, 0.0, 1e6), _real("warp", warp),
+            _real("warp_scale", warp_scale, 0.0), _count("warp_octaves", warp_octaves),
             _choice("derivative", DERIVATIVES, derivative),
             _choice("cell_return", CELL_RETURNS, cell_return),
-            _choice("distance", DISTANCES, distance), float(jitter))
+            _choice("distance", DISTANCES, distance), _real("jitter", jitter, 0.0, 1.0, True))
+
+
+# The library's own limits (tn_noise_params_check), checked here first so that the message
+# names the argument; the library checks again.
+def _count(name, value):
+    v = uint(name, value, 32)
+    if not 1 <= v <= 32:
+        raise ValueError("%s: expected 1..32, got %d" % (name, v))
+    return v
+
+
+def _real(name, value, lo=None, hi=None, closed=False):
+    """value as a finite float, above lo (at least lo if closed) and at most hi."""
+    v = float(value)
+    ok = v == v and abs(v) != float("inf")
+    if ok and lo is not None:
+        ok = v >= lo if closed else v > lo
+    if ok and hi is not None:
+        ok = v <= hi
+    if not ok:
+        want = "a finite number"
+        if lo is not None and hi is not None:
+            want += " in %s%g, %g]" % ("[" if closed else "(", lo, hi)
+        elif lo is not None:
+            want += " above %g" % lo
+        raise ValueError("%s: expected %s, got %r" % (name, want, value))
+    return v
 
 
 _NOISE_OPTS_DOC = """
