@@ -12,12 +12,16 @@
 
 #include "isa.h"
 
+/* The width in bytes: the hardware's, unless the includer set another (the fog kernels' test
+ * builds, lib/fog/kern/fog_simd.h), which then has to run on portable code paths. */
+#ifndef TN_VW
 #if defined(__AVX512F__)
 #define TN_VW 64
 #elif defined(__AVX2__)
 #define TN_VW 32
 #else
 #define TN_VW 16
+#endif
 #endif
 #define TN_VL (TN_VW / 4) /* lanes */
 
@@ -61,6 +65,11 @@ static inline void tn_stf(void *p, tn_vf v)
     memcpy(p, &v, sizeof v);
 }
 
+static inline void tn_sti(void *p, tn_vi v)
+{
+    memcpy(p, &v, sizeof v);
+}
+
 static inline tn_vu tn_splatu(uint32_t x)
 {
     return (tn_vu){0} + x;
@@ -71,20 +80,53 @@ static inline tn_vf tn_splatf(float x)
     return (tn_vf){0} + x;
 }
 
-/* Lane numbers 0, 1, 2, ... */
-static inline tn_vu tn_iota(void)
+static inline tn_vi tn_splati(int32_t x)
 {
-    tn_vu v;
-    unsigned i;
-    for (i = 0; i < TN_VL; i++)
-        v[i] = i;
-    return v;
+    return (tn_vi){0} + x;
 }
 
-/* Bitwise select: lanes of a where m is all ones, of b where it is zero. */
+/* Lane numbers 0, 1, 2, ...: tn_iota unsigned, tn_iotai signed. Each fills its own type (a
+ * conversion of the one into the other made GCC schedule the kernels around it differently). */
+#define TN_IOTA_FN(name, vtype, itype)                                                          \
+    static inline vtype name(void)                                                             \
+    {                                                                                          \
+        vtype v;                                                                               \
+        itype i;                                                                               \
+        for (i = 0; i < TN_VL; i++)                                                            \
+            v[i] = i;                                                                          \
+        return v;                                                                              \
+    }
+TN_IOTA_FN(tn_iota, tn_vu, unsigned)
+TN_IOTA_FN(tn_iotai, tn_vi, int)
+#undef TN_IOTA_FN
+
+/* Bitwise select: lanes of a where m is all ones, of b where it is zero (m from a comparison:
+ * GCC makes a blend of it). */
 static inline tn_vf tn_self(tn_vi m, tn_vf a, tn_vf b)
 {
     return (tn_vf)((m & (tn_vi)a) | (~m & (tn_vi)b));
+}
+
+static inline tn_vi tn_seli(tn_vi m, tn_vi a, tn_vi b)
+{
+    return (m & a) | (~m & b);
+}
+
+/* Exact int-to-float conversion on every lane. */
+static inline tn_vf tn_cvtf(tn_vi v)
+{
+    return __builtin_convertvector(v, tn_vf);
+}
+
+/* Truncation toward zero, as the scalar (int32_t) cast (in range). */
+static inline tn_vi tn_cvti(tn_vf v)
+{
+    return __builtin_convertvector(v, tn_vi);
+}
+
+static inline tn_vf tn_absf(tn_vf v)
+{
+    return (tn_vf)((tn_vi)v & 0x7FFFFFFF);
 }
 
 /* One TEA half-round on every lane: x += ((y << 4) + ka) ^ (y + sum) ^ ((y >> 5) + kb). */

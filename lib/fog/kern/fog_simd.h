@@ -1,6 +1,6 @@
 /* fog_simd.h - the vector layer of the fog kernels (lib/fog/kern/): GCC vector extensions whose
  * width follows the variant's instruction set, as in lib/kern/simd.h, with what the fog needs
- * besides: a 16-lane packet or block is TN_FNB vectors of TN_FL lanes (GCC compiles operations
+ * besides: a 16-lane packet or block is TN_FNB vectors of TN_VL lanes (GCC compiles operations
  * on wider types than the hardware's well, but compares and variable shuffles of them lane by
  * lane), floor, sqrt, an exact multiply-add, lane masks and gathers.
  *
@@ -16,17 +16,16 @@
 #include <stdint.h>
 #include <string.h>
 
+/* The vector types, loads, stores, splats and selects are lib/kern/simd.h's, at TN_FOG_VW bytes
+ * where that is set. */
+#ifdef TN_FOG_VW
+#define TN_VW TN_FOG_VW
+#endif
 #include "kern/simd.h"
-
 #ifndef TN_FOG_VW
 #define TN_FOG_VW TN_VW
 #endif
-#define TN_FL (TN_FOG_VW / 4) /* lanes per vector */
-#define TN_FNB (16 / TN_FL)   /* vectors per 16 lanes */
-
-typedef float tn_fv __attribute__((vector_size(TN_FOG_VW)));
-typedef int32_t tn_fi __attribute__((vector_size(TN_FOG_VW)));
-typedef uint32_t tn_fu __attribute__((vector_size(TN_FOG_VW)));
+#define TN_FNB (16 / TN_VL) /* vectors per 16 lanes */
 
 /* Which native shim applies: the hardware's width only. */
 #if TN_FOG_VW == 64 && defined(__AVX512F__)
@@ -53,127 +52,48 @@ typedef uint32_t tn_fu __attribute__((vector_size(TN_FOG_VW)));
 /* Variable permutes within a vector are single instructions with AVX (vpermilps, vpermps,
  * vpermd) and NEON (tbl), not with SSE2, where GCC would go lane by lane through memory: there
  * the kernels look entries up lane by lane themselves. */
-#if TN_FL >= 8 || defined(__AVX__) || TN_FOG_NEON
+#if TN_VL >= 8 || defined(__AVX__) || TN_FOG_NEON
 #define TN_FOG_PERMUTES 1
 #else
 #define TN_FOG_PERMUTES 0
 #endif
 
-static inline tn_fv tn_fldf(const void *p)
-{
-    tn_fv v;
-    memcpy(&v, p, sizeof v);
-    return v;
-}
-
-static inline tn_fi tn_fldi(const void *p)
-{
-    tn_fi v;
-    memcpy(&v, p, sizeof v);
-    return v;
-}
-
-static inline tn_fu tn_fldu(const void *p)
-{
-    tn_fu v;
-    memcpy(&v, p, sizeof v);
-    return v;
-}
-
-static inline void tn_fstf(void *p, tn_fv v)
-{
-    memcpy(p, &v, sizeof v);
-}
-
-static inline void tn_fsti(void *p, tn_fi v)
-{
-    memcpy(p, &v, sizeof v);
-}
-
-static inline tn_fv tn_fsplat(float x)
-{
-    return (tn_fv){0} + x;
-}
-
-static inline tn_fi tn_fspliti(int32_t x)
-{
-    return (tn_fi){0} + x;
-}
-
-/* Lane numbers 0, 1, 2, ... */
-static inline tn_fi tn_fiota(void)
-{
-    tn_fi v;
-    int i;
-    for (i = 0; i < TN_FL; i++)
-        v[i] = i;
-    return v;
-}
-
-/* Lanes of a where m is all ones, of b where it is zero (m from a comparison: GCC makes a
- * blend of it). */
-static inline tn_fv tn_fself(tn_fi m, tn_fv a, tn_fv b)
-{
-    return (tn_fv)((m & (tn_fi)a) | (~m & (tn_fi)b));
-}
-
-static inline tn_fi tn_fseli(tn_fi m, tn_fi a, tn_fi b)
-{
-    return (m & a) | (~m & b);
-}
-
-static inline tn_fv tn_fcvt(tn_fi v)
-{
-    return __builtin_convertvector(v, tn_fv);
-}
-
-/* Truncation toward zero, as the scalar (int32_t) cast (in range). */
-static inline tn_fi tn_fcvti(tn_fv v)
-{
-    return __builtin_convertvector(v, tn_fi);
-}
-
-static inline tn_fv tn_fabs(tn_fv v)
-{
-    return (tn_fv)((tn_fi)v & 0x7FFFFFFF);
-}
-
 /* ---- the per-instruction-set shim --------------------------------------------------------- */
 
 /* floorf on every lane, bit for bit (-0 stays -0). */
-static inline tn_fv tn_ffloor(tn_fv x)
+static inline tn_vf tn_ffloor(tn_vf x)
 {
 #if TN_FOG_X86 == 64
-    return (tn_fv)_mm512_roundscale_ps((__m512)x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    return (tn_vf)_mm512_roundscale_ps((__m512)x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
 #elif TN_FOG_X86 == 32
-    return (tn_fv)_mm256_floor_ps((__m256)x);
+    return (tn_vf)_mm256_floor_ps((__m256)x);
 #elif TN_FOG_X86 == 16 && defined(__SSE4_1__)
-    return (tn_fv)_mm_floor_ps((__m128)x);
+    return (tn_vf)_mm_floor_ps((__m128)x);
 #elif TN_FOG_NEON
-    return (tn_fv)vrndmq_f32((float32x4_t)x);
+    return (tn_vf)vrndmq_f32((float32x4_t)x);
 #else
     /* Truncate, step down where that rounded up; |x| >= 2^23 is integral already. */
-    tn_fv t = tn_fcvt(tn_fcvti(x));
-    tn_fi big = ~(tn_fabs(x) < 0x1p23f); /* and NaN */
-    t = t - (tn_fv)((t > x) & (tn_fi)tn_fsplat(1.0f));
-    t = (tn_fv)((tn_fi)t | ((tn_fi)x & (int32_t)0x80000000 & (t == 0.0f))); /* -0 */
-    return tn_fself(big, x, t);
+    tn_vf t = tn_cvtf(tn_cvti(x));
+    tn_vi big = ~(tn_absf(x) < 0x1p23f); /* and NaN */
+    t = t - (tn_vf)((t > x) & (tn_vi)tn_splatf(1.0f));
+    t = (tn_vf)((tn_vi)t | ((tn_vi)x & (int32_t)0x80000000 & (t == 0.0f))); /* -0 */
+    return tn_self(big, x, t);
 #endif
 }
 
-static inline tn_fv tn_fsqrt(tn_fv x)
+static inline tn_vf tn_fsqrt(tn_vf x)
 {
 #if TN_FOG_X86 == 64
-    return (tn_fv)_mm512_sqrt_ps((__m512)x);
+    return (tn_vf)_mm512_sqrt_ps((__m512)x);
 #elif TN_FOG_X86 == 32
-    return (tn_fv)_mm256_sqrt_ps((__m256)x);
+    return (tn_vf)_mm256_sqrt_ps((__m256)x);
 #elif TN_FOG_X86 == 16
-    return (tn_fv)_mm_sqrt_ps((__m128)x);
+    return (tn_vf)_mm_sqrt_ps((__m128)x);
 #elif TN_FOG_NEON
-    return (tn_fv)vsqrtq_f32((float32x4_t)x);
+    return (tn_vf)vsqrtq_f32((float32x4_t)x);
 #else
     int i;
-    for (i = 0; i < TN_FL; i++)
+    for (i = 0; i < TN_VL; i++)
         x[i] = sqrtf(x[i]);
     return x;
 #endif
@@ -181,21 +101,21 @@ static inline tn_fv tn_fsqrt(tn_fv x)
 
 /* a * b + c for an a whose products are exact (lanes of -1, 0 or 1): one rounding, as the
  * separate product and sum would give, so a fused multiply-add may do it. */
-static inline tn_fv tn_fmadd_exact(tn_fv a, tn_fv b, tn_fv c)
+static inline tn_vf tn_fmadd_exact(tn_vf a, tn_vf b, tn_vf c)
 {
 #if TN_FOG_X86 == 64
-    return (tn_fv)_mm512_fmadd_ps((__m512)a, (__m512)b, (__m512)c);
+    return (tn_vf)_mm512_fmadd_ps((__m512)a, (__m512)b, (__m512)c);
 #elif TN_FOG_X86 == 32
-    return (tn_fv)_mm256_fmadd_ps((__m256)a, (__m256)b, (__m256)c);
+    return (tn_vf)_mm256_fmadd_ps((__m256)a, (__m256)b, (__m256)c);
 #elif TN_FOG_NEON
-    return (tn_fv)vfmaq_f32((float32x4_t)c, (float32x4_t)a, (float32x4_t)b);
+    return (tn_vf)vfmaq_f32((float32x4_t)c, (float32x4_t)a, (float32x4_t)b);
 #else
     return a * b + c;
 #endif
 }
 
 /* Bit l set where lane l of m (a comparison's result) is true. */
-static inline unsigned tn_fbits(tn_fi m)
+static inline unsigned tn_fbits(tn_vi m)
 {
 #if TN_FOG_X86 == 64
     return (unsigned)_mm512_movepi32_mask((__m512i)m);
@@ -206,23 +126,23 @@ static inline unsigned tn_fbits(tn_fi m)
 #else
     unsigned b = 0;
     int i;
-    for (i = 0; i < TN_FL; i++)
+    for (i = 0; i < TN_VL; i++)
         b |= (unsigned)(m[i] != 0) << i;
     return b;
 #endif
 }
 
 /* t[idx[l]] for every lane. */
-static inline tn_fu tn_fgather(const uint32_t *t, tn_fi idx)
+static inline tn_vu tn_fgather(const uint32_t *t, tn_vi idx)
 {
 #if TN_FOG_X86 == 64
-    return (tn_fu)_mm512_i32gather_epi32((__m512i)idx, (const void *)t, 4);
+    return (tn_vu)_mm512_i32gather_epi32((__m512i)idx, (const void *)t, 4);
 #elif TN_FOG_X86 == 32
-    return (tn_fu)_mm256_i32gather_epi32((const int *)t, (__m256i)idx, 4);
+    return (tn_vu)_mm256_i32gather_epi32((const int *)t, (__m256i)idx, 4);
 #else
-    tn_fu r;
+    tn_vu r;
     int i;
-    for (i = 0; i < TN_FL; i++)
+    for (i = 0; i < TN_VL; i++)
         r[i] = t[idx[i]];
     return r;
 #endif

@@ -30,13 +30,13 @@ static const int shape_lr[NSHAPES] = {1, 1, 2, 1, 2, 2};
 static int shape_ok(int s)
 {
     int k = 1 << (shape_lw[s] + shape_lr[s]);
-    return TN_FOG_PERMUTES && k >= TN_FL && k <= 4 * TN_FL;
+    return TN_FOG_PERMUTES && k >= TN_VL && k <= 4 * TN_VL;
 }
 
 /* The shapes in order of cost: with 16 lanes a row of 16 is one load, and two rows one
  * two-source permute, while narrower rows cost an insert each; with fewer lanes the fewer
  * vectors a window fills the better. */
-#if TN_FL >= 16
+#if TN_VL >= 16
 static const int shape_order[NSHAPES] = {3, 1, 4, 2, 5, 0};
 #else
 static const int shape_order[NSHAPES] = {0, 1, 2, 3, 4, 5};
@@ -110,23 +110,23 @@ static void TN_V(prepare)(const tn__fog_kern *k, tn__fog_kseg *a, uint32_t total
                  a->mode, a->offx, a->offz);
 }
 
-#if TN_FL == 8
+#if TN_VL == 8
 typedef uint32_t tn_fu_half __attribute__((vector_size(16)));
-#elif TN_FL == 16
+#elif TN_VL == 16
 typedef uint32_t tn_fu_quarter __attribute__((vector_size(16)));
 typedef uint32_t tn_fu_half __attribute__((vector_size(32)));
 #endif
 
-/* One vector of TN_FL / w rows of w < TN_FL entries each, rows `row` apart. */
-INLINE tn_fu rows_vec(const uint32_t *r, size_t row, int w)
+/* One vector of TN_VL / w rows of w < TN_VL entries each, rows `row` apart. */
+INLINE tn_vu rows_vec(const uint32_t *r, size_t row, int w)
 {
-#if TN_FL == 8
+#if TN_VL == 8
     tn_fu_half a, b;
     (void)w; /* 4 */
     memcpy(&a, r, sizeof a);
     memcpy(&b, r + row, sizeof b);
     return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
-#elif TN_FL == 16
+#elif TN_VL == 16
     if (w == 8) {
         tn_fu_half a, b;
         memcpy(&a, r, sizeof a);
@@ -145,33 +145,33 @@ INLINE tn_fu rows_vec(const uint32_t *r, size_t row, int w)
     }
 #else
     (void)row, (void)w;
-    return tn_fldu(r); /* not reached: every window row is at least a vector */
+    return tn_ldu(r); /* not reached: every window row is at least a vector */
 #endif
 }
 
 /* The corner codes of window shape (lw, lr) from r (rows `row` apart) for lanes idx = column
- * + (row << lw): entry e of the window is lane e % TN_FL of vector e / TN_FL. */
-INLINE tn_fu window_pick(const uint32_t *r, size_t row, const int lw, const int lr, tn_fi idx)
+ * + (row << lw): entry e of the window is lane e % TN_VL of vector e / TN_VL. */
+INLINE tn_vu window_pick(const uint32_t *r, size_t row, const int lw, const int lr, tn_vi idx)
 {
-    const int w = 1 << lw, rows = 1 << lr, nv = w * rows / TN_FL;
-    tn_fu v[4];
+    const int w = 1 << lw, rows = 1 << lr, nv = w * rows / TN_VL;
+    tn_vu v[4];
     int i, j;
     if (nv < 1 || nv > 4) /* a shape this variant does not use (window_mode) */
-        return (tn_fu){0};
-    if (w >= TN_FL) {
+        return (tn_vu){0};
+    if (w >= TN_VL) {
         for (i = 0; i < rows; i++)
-            for (j = 0; j < w / TN_FL; j++)
-                v[i * (w / TN_FL) + j] = tn_fldu(r + (size_t)i * row + (size_t)j * TN_FL);
+            for (j = 0; j < w / TN_VL; j++)
+                v[i * (w / TN_VL) + j] = tn_ldu(r + (size_t)i * row + (size_t)j * TN_VL);
     } else {
         for (i = 0; i < nv; i++)
-            v[i] = rows_vec(r + (size_t)i * (size_t)(TN_FL / w) * row, row, w);
+            v[i] = rows_vec(r + (size_t)i * (size_t)(TN_VL / w) * row, row, w);
     }
     if (nv == 1)
         return __builtin_shuffle(v[0], idx);
     if (nv == 2)
         return __builtin_shuffle(v[0], v[1], idx);
-    return (tn_fu)tn_fseli((idx & (2 * TN_FL)) != 0, (tn_fi)__builtin_shuffle(v[2], v[3], idx),
-                           (tn_fi)__builtin_shuffle(v[0], v[1], idx));
+    return (tn_vu)tn_seli((idx & (2 * TN_VL)) != 0, (tn_vi)__builtin_shuffle(v[2], v[3], idx),
+                           (tn_vi)__builtin_shuffle(v[0], v[1], idx));
 }
 
 /* A block's windows, octave by octave: where each starts (the table entry, and its column and
@@ -189,7 +189,7 @@ typedef struct windows {
  * entries of padding before their first cell too, so a window may start up to 15 cells and 3
  * rows before it. */
 INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int32_t offz,
-                 tn_fi ix, tn_fi iz, tn_fu *c, windows *w, int first)
+                 tn_vi ix, tn_vi iz, tn_vu *c, windows *w, int first)
 {
     const int32_t lo = k->lo[o];
     const int shift = k->shift[o];
@@ -197,7 +197,7 @@ INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int3
     if (TN_FOG_PERMUTES && mode != GATHER) {
         const int s = (mode - 1) >> 1, tr = (mode - 1) & 1;
         const uint32_t *r;
-        tn_fi col = tr ? iz : ix, row = tr ? ix : iz;
+        tn_vi col = tr ? iz : ix, row = tr ? ix : iz;
         int32_t bc, br;
         if (first) {
             /* lane 0's cell, less the span where the ray runs down */
@@ -213,7 +213,7 @@ INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int3
         /* the window index column + (row << lw), relative to the window's corner */
 #define PICK(lw, lr)                                                                          \
     *c = window_pick(r, (size_t)1 << shift, lw, lr,                                           \
-                     (tn_fi)(((tn_fu)col + ((tn_fu)row << (lw))) -                            \
+                     (tn_vi)(((tn_vu)col + ((tn_vu)row << (lw))) -                            \
                              ((uint32_t)bc + ((uint32_t)br << (lw)))))
         if (s == 0) { /* the usual one at small steps */
             PICK(2, 1);
@@ -230,14 +230,14 @@ INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int3
         return 1;
     }
     {
-        const tn_fu n = (tn_fu){0} + (uint32_t)k->n[o];
-        tn_fu jx = (tn_fu)(ix - lo), jz = (tn_fu)(iz - lo);
+        const tn_vu n = (tn_vu){0} + (uint32_t)k->n[o];
+        tn_vu jx = (tn_vu)(ix - lo), jz = (tn_vu)(iz - lo);
         /* out-of-range conversions (0x80000000) fail this test too */
-        if (tn_fbits((jx < n) & (jz < n)) != (1u << TN_FL) - 1u) {
-            *c = (tn_fu){0};
+        if (tn_fbits((jx < n) & (jz < n)) != (1u << TN_VL) - 1u) {
+            *c = (tn_vu){0};
             return 0;
         }
-        *c = tn_fgather(k->tab[o], (tn_fi)((jz << shift) + jx));
+        *c = tn_fgather(k->tab[o], (tn_vi)((jz << shift) + jx));
         return 1;
     }
 }
@@ -245,12 +245,12 @@ INLINE int codes(const tn__fog_kern *k, unsigned o, int mode, int32_t offx, int3
 /* ---- the noise of one lattice cell per lane ---------------------------------------------- */
 
 /* t * t * t * (t * (t * 6 - 15) + 10), in tn_core_fade()'s order */
-INLINE tn_fv fade(tn_fv t)
+INLINE tn_vf fade(tn_vf t)
 {
     return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f);
 }
 
-INLINE tn_fv lerp(tn_fv a, tn_fv b, tn_fv t)
+INLINE tn_vf lerp(tn_vf a, tn_vf b, tn_vf t)
 {
     return a + t * (b - a);
 }
@@ -261,92 +261,92 @@ INLINE tn_fv lerp(tn_fv a, tn_fv b, tn_fv t)
  * unmasked). g_x * dx is the multiplier of a
  * fused multiply-add: it is exact (g_x is -1, 0 or 1), so one rounding gives what rounding the
  * product and the sum does. */
-INLINE tn_fv dot(const tn__fog_kern *k, tn_fu c, tn_fv dx, tn_fv dz)
+INLINE tn_vf dot(const tn__fog_kern *k, tn_vu c, tn_vf dx, tn_vf dz)
 {
-    tn_fu g;
-#if TN_FL == 16
+    tn_vu g;
+#if TN_VL == 16
     /* one-uop permutes here: two of them beat one and the unpacking */
     (void)g;
-    return tn_fmadd_exact(__builtin_shuffle(tn_fldf(k->gx16), (tn_fi)c), dx,
-                          __builtin_shuffle(tn_fldf(k->gz16), (tn_fi)c) * dz);
-#elif TN_FL == 8
-    g = __builtin_shuffle(tn_fldu(k->gxz16), (tn_fu)c);
+    return tn_fmadd_exact(__builtin_shuffle(tn_ldf(k->gx16), (tn_vi)c), dx,
+                          __builtin_shuffle(tn_ldf(k->gz16), (tn_vi)c) * dz);
+#elif TN_VL == 8
+    g = __builtin_shuffle(tn_ldu(k->gxz16), (tn_vu)c);
 #elif TN_FOG_PERMUTES
-    g = __builtin_shuffle(tn_fldu(k->gxz16), tn_fldu(k->gxz16 + 4), (tn_fu)c);
+    g = __builtin_shuffle(tn_ldu(k->gxz16), tn_ldu(k->gxz16 + 4), (tn_vu)c);
 #else
     int i;
-    for (i = 0; i < TN_FL; i++)
+    for (i = 0; i < TN_VL; i++)
         g[i] = k->gxz16[c[i] & 15u];
 #endif
-    return tn_fmadd_exact((tn_fv)(g & 0xFFFF0000u), dx, (tn_fv)(g << 16) * dz);
+    return tn_fmadd_exact((tn_vf)(g & 0xFFFF0000u), dx, (tn_vf)(g << 16) * dz);
 }
 
 /* tn_core_gradient2_mix() from the corner codes and the offsets. */
-INLINE tn_fv mix(const tn__fog_kern *k, tn_fu c, tn_fv tx, tn_fv tz)
+INLINE tn_vf mix(const tn__fog_kern *k, tn_vu c, tn_vf tx, tn_vf tz)
 {
-    tn_fv sx = tx - 1.0f, sz = tz - 1.0f, u = fade(tx), v = fade(tz);
-    tn_fv a = lerp(dot(k, c, tx, tz), dot(k, c >> 3, sx, tz), u);
-    tn_fv b = lerp(dot(k, c >> 6, tx, sz), dot(k, c >> 9, sx, sz), u);
+    tn_vf sx = tx - 1.0f, sz = tz - 1.0f, u = fade(tx), v = fade(tz);
+    tn_vf a = lerp(dot(k, c, tx, tz), dot(k, c >> 3, sx, tz), u);
+    tn_vf b = lerp(dot(k, c >> 6, tx, sz), dot(k, c >> 9, sx, sz), u);
     return lerp(a, b, v);
 }
 
 /* mix() for lanes that all lie in one cell, of corner codes `code`: the gradients are the same
  * numbers in every lane, broadcast from the tables instead of permuted. */
-INLINE tn_fv mix_uniform(const tn__fog_kern *k, uint32_t code, tn_fv tx, tn_fv tz)
+INLINE tn_vf mix_uniform(const tn__fog_kern *k, uint32_t code, tn_vf tx, tn_vf tz)
 {
-    tn_fv sx = tx - 1.0f, sz = tz - 1.0f, u = fade(tx), v = fade(tz);
+    tn_vf sx = tx - 1.0f, sz = tz - 1.0f, u = fade(tx), v = fade(tz);
 #define UDOT(q, dx, dz)                                                                       \
-    tn_fmadd_exact(tn_fsplat(k->gx16[(code >> (3 * (q))) & 7u]), dx,                          \
-                   tn_fsplat(k->gz16[(code >> (3 * (q))) & 7u]) * (dz))
-    tn_fv a = lerp(UDOT(0, tx, tz), UDOT(1, sx, tz), u);
-    tn_fv b = lerp(UDOT(2, tx, sz), UDOT(3, sx, sz), u);
+    tn_fmadd_exact(tn_splatf(k->gx16[(code >> (3 * (q))) & 7u]), dx,                          \
+                   tn_splatf(k->gz16[(code >> (3 * (q))) & 7u]) * (dz))
+    tn_vf a = lerp(UDOT(0, tx, tz), UDOT(1, sx, tz), u);
+    tn_vf b = lerp(UDOT(2, tx, sz), UDOT(3, sx, sz), u);
 #undef UDOT
     return lerp(a, b, v);
 }
 
 /* density * weight from a noise sum */
-INLINE tn_fv density(const tn__fog_kern *k, tn_fv nsum, tn_fv w)
+INLINE tn_vf density(const tn__fog_kern *k, tn_vf nsum, tn_vf w)
 {
-    tn_fv d = k->bias + k->contrast * (nsum * k->norm);
-    return tn_fself(d > 0.0f, d, tn_fsplat(0.0f)) * w;
+    tn_vf d = k->bias + k->contrast * (nsum * k->norm);
+    return tn_self(d > 0.0f, d, tn_splatf(0.0f)) * w;
 }
 
 /* The noise sum over the octaves of one vector of samples (mode, offx, offz: the segment's plan,
  * per octave); 0 when a cell is outside a table. */
 INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx,
-                     const int32_t *offz, tn_fv x, tn_fv z, const unsigned octaves, tn_fv *s,
+                     const int32_t *offz, tn_vf x, tn_vf z, const unsigned octaves, tn_vf *s,
                      windows *w, int first, const int cmode)
 {
     unsigned o0, o;
     int ok = 1;
-    *s = tn_fsplat(0.0f);
+    *s = tn_splatf(0.0f);
     /* four octaves at a time: first their cells and codes, whose fetch is the longest chain of
      * dependent operations, then the arithmetic, so that the core overlaps the fetches */
     for (o0 = 0; o0 < octaves && o0 < 16; o0 += 4) {
-        tn_fv tx[4], tz[4];
-        tn_fu c[4];
+        tn_vf tx[4], tz[4];
+        tn_vu c[4];
         uint32_t ucode[4];
         int uni[4];
         for (o = 0; o < 4; o++) {
-            tx[o] = tz[o] = tn_fsplat(0.0f);
-            c[o] = (tn_fu){0};
+            tx[o] = tz[o] = tn_splatf(0.0f);
+            c[o] = (tn_vu){0};
             ucode[o] = 0;
             uni[o] = 0;
         }
 #pragma GCC unroll 4
         for (o = 0; o < 4; o++) {
             const unsigned oo = o0 + o;
-            tn_fv xo, zo, fx, fz;
-            tn_fi ix, iz;
+            tn_vf xo, zo, fx, fz;
+            tn_vi ix, iz;
             if (oo >= octaves)
                 break;
             xo = oo > 0 ? x * k->freq[oo] : x, zo = oo > 0 ? z * k->freq[oo] : z;
             fx = tn_ffloor(xo), fz = tn_ffloor(zo);
-            ix = tn_fcvti(fx), iz = tn_fcvti(fz);
+            ix = tn_cvti(fx), iz = tn_cvti(fz);
             tx[o] = xo - fx;
             tz[o] = zo - fz;
-            if (!TN_FOG_PERMUTES && (mode[oo] & UNIFORM) && ix[0] == ix[TN_FL - 1] &&
-                iz[0] == iz[TN_FL - 1]) {
+            if (!TN_FOG_PERMUTES && (mode[oo] & UNIFORM) && ix[0] == ix[TN_VL - 1] &&
+                iz[0] == iz[TN_VL - 1]) {
                 /* one cell for every lane (cells are monotonic along the ray) */
                 ucode[o] = k->tab[oo][((size_t)(uint32_t)(iz[0] - k->lo[oo]) << k->shift[oo]) +
                                       (uint32_t)(ix[0] - k->lo[oo])];
@@ -358,7 +358,7 @@ INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx
         }
 #pragma GCC unroll 4
         for (o = 0; o < 4; o++) {
-            tn_fv m;
+            tn_vf m;
             if (o0 + o >= octaves)
                 break;
             m = !TN_FOG_PERMUTES && uni[o] ? mix_uniform(k, ucode[o], tx[o], tz[o])
@@ -374,30 +374,30 @@ INLINE int vec_noise(const tn__fog_kern *k, const int *mode, const int32_t *offx
 /* A block's samples: x and z in cells of octave 0, the falloff weight w (times the rest's
  * weight for its sample, 0 for padding and samples above the fog). */
 typedef struct blk {
-    tn_fv x[TN_FNB], z[TN_FNB], w[TN_FNB];
+    tn_vf x[TN_FNB], z[TN_FNB], w[TN_FNB];
 } blk;
 
 INLINE blk block_pos(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t first,
                      uint32_t count, uint32_t b)
 {
-    const tn_fi last = tn_fspliti((int32_t)count - 1), nf = tn_fspliti((int32_t)a->nfull);
-    const tn_fv urest = tn_fsplat((float)(int32_t)a->nfull + a->jrest);
+    const tn_vi last = tn_splati((int32_t)count - 1), nf = tn_splati((int32_t)a->nfull);
+    const tn_vf urest = tn_splatf((float)(int32_t)a->nfull + a->jrest);
     blk r;
     int h;
     for (h = 0; h < TN_FNB; h++) {
         /* sample q = b + lane, padding repeating the last one, as the portable path does */
-        tn_fi q = tn_fspliti((int32_t)b + h * TN_FL) + tn_fiota();
-        tn_fi g = tn_fseli(q < last, q, last) + (int32_t)first;
-        tn_fi rest = g >= nf;
-        tn_fv u = tn_fself(rest, urest, tn_fcvt(g) + a->jit);
-        tn_fv t = a->ta + u * a->dt;
-        tn_fv y = a->o[1] + t * a->d[1];
-        tn_fv w = 1.0f - y * k->inv_top;
-        tn_fi live = (q < (int32_t)count) & (w > 0.0f);
+        tn_vi q = tn_splati((int32_t)b + h * TN_VL) + tn_iotai();
+        tn_vi g = tn_seli(q < last, q, last) + (int32_t)first;
+        tn_vi rest = g >= nf;
+        tn_vf u = tn_self(rest, urest, tn_cvtf(g) + a->jit);
+        tn_vf t = a->ta + u * a->dt;
+        tn_vf y = a->o[1] + t * a->d[1];
+        tn_vf w = 1.0f - y * k->inv_top;
+        tn_vi live = (q < (int32_t)count) & (w > 0.0f);
         r.x[h] = (a->o[0] + t * a->d[0]) * k->scale;
         r.z[h] = (a->o[2] + t * a->d[2]) * k->scale;
-        r.w[h] = tn_fself(live, w * tn_fself(rest, tn_fsplat(a->rest), tn_fsplat(1.0f)),
-                          tn_fsplat(0.0f));
+        r.w[h] = tn_self(live, w * tn_self(rest, tn_splatf(a->rest), tn_splatf(1.0f)),
+                          tn_splatf(0.0f));
     }
     return r;
 }
@@ -412,16 +412,16 @@ INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t 
                          const int cmode)
 {
     const uint32_t npad = (count + 15u) / 16u * 16u;
-    tn_fv vacc[TN_FNB];
+    tn_vf vacc[TN_FNB];
     windows w;
     int h;
     memset(&w, 0, sizeof w); /* each block's first vector sets it */
     for (h = 0; h < TN_FNB; h++)
-        vacc[h] = tn_fldf(acc + h * TN_FL);
+        vacc[h] = tn_ldf(acc + h * TN_VL);
 #if TN_FNB == 1
     for (; b + 16u < npad; b += 32) {
         blk p0 = block_pos(k, a, first, count, b), p1 = block_pos(k, a, first, count, b + 16u);
-        tn_fv s0, s1;
+        tn_vf s0, s1;
         int ok = vec_noise(k, a->mode, a->offx, a->offz, p0.x[0], p0.z[0], octaves, &s0, &w, 1,
                            cmode);
         ok &= vec_noise(k, a->mode, a->offx, a->offz, p1.x[0], p1.z[0], octaves, &s1, &w, 1,
@@ -434,7 +434,7 @@ INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t 
 #endif
     for (; b < npad; b += 16) {
         blk p = block_pos(k, a, first, count, b);
-        tn_fv s[TN_FNB];
+        tn_vf s[TN_FNB];
         int ok = 1;
         for (h = 0; h < TN_FNB; h++)
             ok &= vec_noise(k, a->mode, a->offx, a->offz, p.x[h], p.z[h], octaves, &s[h], &w,
@@ -445,7 +445,7 @@ INLINE uint32_t blocks16(const tn__fog_kern *k, const tn__fog_kseg *a, uint32_t 
             vacc[h] = vacc[h] + density(k, s[h], p.w[h]);
     }
     for (h = 0; h < TN_FNB; h++)
-        tn_fstf(acc + h * TN_FL, vacc[h]);
+        tn_stf(acc + h * TN_VL, vacc[h]);
     return b < npad ? b : npad;
 }
 
@@ -473,7 +473,7 @@ static uint32_t TN_V(blocks16)(const tn__fog_kern *k, const tn__fog_kseg *a, uin
  * them back at the end; every lane of a segment still adds its samples in their order, and its
  * padding adds +0 (the single-segment kernel's padding does the same), which changes no sum. */
 typedef struct pblk {
-    tn_fv x[TN_FNB], z[TN_FNB], w[TN_FNB];
+    tn_vf x[TN_FNB], z[TN_FNB], w[TN_FNB];
     unsigned seg[TN_FNB]; /* each vector's segment */
 } pblk;
 
@@ -484,27 +484,27 @@ INLINE pblk pack_pos(const tn__fog_kern *k, const tn__fog_pack *p, uint32_t q0, 
     pblk r;
     int h;
     for (h = 0; h < TN_FNB; h++) {
-        const uint32_t qv = q0 + (uint32_t)h * TN_FL;
+        const uint32_t qv = q0 + (uint32_t)h * TN_VL;
         unsigned a;
-        tn_fi q, g, rest;
-        tn_fv u, t, y, w;
+        tn_vi q, g, rest;
+        tn_vf u, t, y, w;
         while (*sa + 1 < p->nseg && p->start[*sa + 1] <= qv)
             ++*sa;
         a = *sa;
         r.seg[h] = a;
         /* sample q of the segment; padding repeats its last one, with weight 0 */
-        q = tn_fspliti((int32_t)(qv - p->start[a])) + tn_fiota();
-        g = tn_fseli(q < p->count[a], q, tn_fspliti(p->count[a] - 1));
+        q = tn_splati((int32_t)(qv - p->start[a])) + tn_iotai();
+        g = tn_seli(q < p->count[a], q, tn_splati(p->count[a] - 1));
         rest = g >= p->nfull[a];
-        u = tn_fself(rest, tn_fsplat(p->urest[a]), tn_fcvt(g) + p->jit[a]);
+        u = tn_self(rest, tn_splatf(p->urest[a]), tn_cvtf(g) + p->jit[a]);
         t = p->ta[a] + u * p->dt;
         y = p->o1[a] + t * p->d1[a];
         w = 1.0f - y * k->inv_top;
         r.x[h] = (p->o0[a] + t * p->d0[a]) * k->scale;
         r.z[h] = (p->o2[a] + t * p->d2[a]) * k->scale;
-        r.w[h] = tn_fself((q < p->count[a]) & (w > 0.0f),
-                          w * tn_fself(rest, tn_fsplat(p->rest[a]), tn_fsplat(1.0f)),
-                          tn_fsplat(0.0f));
+        r.w[h] = tn_self((q < p->count[a]) & (w > 0.0f),
+                          w * tn_self(rest, tn_splatf(p->rest[a]), tn_splatf(1.0f)),
+                          tn_splatf(0.0f));
     }
     return r;
 }
@@ -537,7 +537,7 @@ INLINE int pack16(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16
                   const unsigned octaves)
 {
     const uint32_t len = p->start[p->nseg];
-    tn_fv rot[16][TN_FNB];
+    tn_vf rot[16][TN_FNB];
     pack_plan pl;
     windows w;
     unsigned s, sa = 0;
@@ -547,10 +547,10 @@ INLINE int pack16(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16
     pack_prepare(k, p, &pl);
     for (s = 0; s < p->nseg; s++)
         for (h = 0; h < TN_FNB; h++)
-            rot[s][h] = tn_fsplat(0.0f);
+            rot[s][h] = tn_splatf(0.0f);
     for (q0 = 0; q0 < len; q0 += 16) {
         pblk b = pack_pos(k, p, q0, &sa);
-        tn_fv sum[TN_FNB];
+        tn_vf sum[TN_FNB];
         int ok = 1, small = octaves == 4;
         for (h = 0; h < TN_FNB; h++)
             small &= (int)(pl.small >> b.seg[h]) & 1;
@@ -575,7 +575,7 @@ INLINE int pack16(const tn__fog_kern *k, const tn__fog_pack *p, float acc[16][16
     for (s = 0; s < p->nseg; s++) {
         float r[16];
         for (h = 0; h < TN_FNB; h++)
-            tn_fstf(r + h * TN_FL, rot[s][h]);
+            tn_stf(r + h * TN_VL, rot[s][h]);
         for (l = 0; l < 16; l++) /* lane l of the segment is stream lane (l + start) % 16 */
             acc[s][l] = r[(l + (int)p->start[s]) & 15];
     }
@@ -604,47 +604,47 @@ static unsigned TN_V(plan16)(const float *o0, const float *o1, const float *o2, 
     dv[0] = d0, dv[1] = d1, dv[2] = d2;
     ov[0] = o0, ov[1] = o1, ov[2] = o2;
     for (h = 0; h < TN_FNB; h++) {
-        const int at = h * TN_FL;
-        const tn_fi ione = tn_fspliti(1), zero_i = tn_fspliti(0), max = tn_fspliti(16777215);
-        tn_fv t0 = tn_fsplat(0.0f), t1 = tn_fldf(th + at), est, r;
-        tn_fi bit = tn_fspliti(1) << tn_fiota(), n, m;
-        tn_fi on = (tn_fspliti((int32_t)(valid >> at)) & bit) != 0;
+        const int at = h * TN_VL;
+        const tn_vi ione = tn_splati(1), zero_i = tn_splati(0), max = tn_splati(16777215);
+        tn_vf t0 = tn_splatf(0.0f), t1 = tn_ldf(th + at), est, r;
+        tn_vi bit = tn_splati(1) << tn_iotai(), n, m;
+        tn_vi on = (tn_splati((int32_t)(valid >> at)) & bit) != 0;
         for (a = 0; a < 3; a++) {
-            const tn_fv d = tn_fldf(dv[a] + at), o = tn_fldf(ov[a] + at);
-            const tn_fi flat = d == 0.0f;
-            tn_fv inv = 1.0f / d;
-            tn_fv nn = (lo[a] - o) * inv, ff = (hi[a] - o) * inv;
-            tn_fi sw = nn > ff;
-            tn_fv lo_t = tn_fself(sw, ff, nn), hi_t = tn_fself(sw, nn, ff);
+            const tn_vf d = tn_ldf(dv[a] + at), o = tn_ldf(ov[a] + at);
+            const tn_vi flat = d == 0.0f;
+            tn_vf inv = 1.0f / d;
+            tn_vf nn = (lo[a] - o) * inv, ff = (hi[a] - o) * inv;
+            tn_vi sw = nn > ff;
+            tn_vf lo_t = tn_self(sw, ff, nn), hi_t = tn_self(sw, nn, ff);
             /* parallel to this axis: a miss unless o lies within the slab */
             on &= ~(flat & ((o < lo[a]) | (o > hi[a])));
-            t0 = tn_fself(~flat & (lo_t > t0), lo_t, t0);
-            t1 = tn_fself(~flat & (hi_t < t1), hi_t, t1);
+            t0 = tn_self(~flat & (lo_t > t0), lo_t, t0);
+            t1 = tn_self(~flat & (hi_t < t1), hi_t, t1);
         }
         on &= t0 < t1;
         /* seg_count: the estimate, settled on the steps' own ends (hit lanes have tb > ta) */
         est = tn_ffloor((t1 - t0) * inv_dt);
-        est = tn_fself(est > 0.0f, est, tn_fsplat(0.0f));
-        est = tn_fself(est > 16777215.0f, tn_fsplat(16777215.0f), est);
-        n = on & tn_fcvti(est);
-        while (tn_fbits(m = on & (n > zero_i) & ~(t0 + tn_fcvt(n) * dt <= t1)) != 0)
+        est = tn_self(est > 0.0f, est, tn_splatf(0.0f));
+        est = tn_self(est > 16777215.0f, tn_splatf(16777215.0f), est);
+        n = on & tn_cvti(est);
+        while (tn_fbits(m = on & (n > zero_i) & ~(t0 + tn_cvtf(n) * dt <= t1)) != 0)
             n = n + m; /* true is -1 */
-        while (tn_fbits(m = on & (n < max) & (t0 + tn_fcvt(n + ione) * dt <= t1)) != 0)
+        while (tn_fbits(m = on & (n < max) & (t0 + tn_cvtf(n + ione) * dt <= t1)) != 0)
             n = n - m;
         /* seg_rest */
-        r = (t1 - (t0 + tn_fcvt(n) * dt)) * inv_dt;
-        r = tn_fself(on & (r > 0.0f), tn_fself(r < 1.0f, r, tn_fsplat(1.0f)), tn_fsplat(0.0f));
-        tn_fstf(out->ta + at, t0);
-        tn_fstf(out->tb + at, t1);
-        tn_fstf(out->rest + at, r);
-        tn_fstf(out->jrest + at, tn_fldf(jit + at) * r);
-        tn_fsti(out->nfull + at, n);
-        tn_fsti(out->total + at, n - (r > 0.0f));
+        r = (t1 - (t0 + tn_cvtf(n) * dt)) * inv_dt;
+        r = tn_self(on & (r > 0.0f), tn_self(r < 1.0f, r, tn_splatf(1.0f)), tn_splatf(0.0f));
+        tn_stf(out->ta + at, t0);
+        tn_stf(out->tb + at, t1);
+        tn_stf(out->rest + at, r);
+        tn_stf(out->jrest + at, tn_ldf(jit + at) * r);
+        tn_sti(out->nfull + at, n);
+        tn_sti(out->total + at, n - (r > 0.0f));
         hit |= tn_fbits(on) << at;
     }
     return hit;
 }
 
 const tn__march_ops TN_V(tn__march_ops) = {
-    TN_VARIANT_ISA, TN_FL, TN_V(prepare), TN_V(blocks16), TN_V(pack16), TN_V(plan16),
+    TN_VARIANT_ISA, TN_VL, TN_V(prepare), TN_V(blocks16), TN_V(pack16), TN_V(plan16),
 };
