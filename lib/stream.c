@@ -112,32 +112,27 @@ static void fill_task(void *ctx, size_t task)
     words(j->out + begin, j->c0, j->offset + begin, len, j->key, j->rounds, j->nt);
 }
 
-static tn_status check_stream(const tn_stream *s)
+/* A request for items [offset, offset + n) of a stream of 2^64 items (words, bytes or doubles)
+ * into out: the end may be 2^64 but no further, so no request wraps around, and out may be
+ * NULL only when n is 0. */
+static tn_status check_request(const tn_stream *s, uint64_t offset, size_t n, const void *out)
 {
     if (!s)
         return TN_ERR_INVALID_ARGUMENT;
-    return tn__rounds_ok(s->rounds) ? TN_OK : TN_ERR_ROUNDS;
-}
-
-/* A request addresses items [offset, offset + n) of a stream of 2^64 items (words, bytes or
- * doubles): the end may be 2^64 but no further, so no request wraps around. */
-static tn_status check_range(uint64_t offset, size_t n)
-{
+    if (!tn__rounds_ok(s->rounds))
+        return TN_ERR_ROUNDS;
     if (n > 0 && offset > UINT64_MAX - ((uint64_t)n - 1))
         return TN_ERR_OVERFLOW;
-    return TN_OK;
+    return n > 0 && !out ? TN_ERR_INVALID_ARGUMENT : TN_OK;
 }
 
 tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t n,
                       unsigned threads)
 {
     fill_job j;
-    TN_TRY(check_stream(s));
-    TN_TRY(check_range(offset, n));
+    TN_TRY(check_request(s, offset, n, out));
     if (n == 0)
         return TN_OK;
-    if (!out)
-        return TN_ERR_INVALID_ARGUMENT;
     j.key = tn__ckey(&s->key);
     j.rounds = s->rounds;
     j.c0 = s->counter;
@@ -201,12 +196,9 @@ tn_status tn_fill_bytes(const tn_stream *s, uint64_t offset, void *out, size_t n
 {
     unsigned char *o = out;
     size_t head, mid;
-    TN_TRY(check_stream(s));
-    TN_TRY(check_range(offset, nbytes));
+    TN_TRY(check_request(s, offset, nbytes, out));
     if (nbytes == 0)
         return TN_OK;
-    if (!out)
-        return TN_ERR_INVALID_ARGUMENT;
     /* Head bytes up to a word boundary of the stream. */
     head = (size_t)((4 - (offset & 3)) & 3);
     if (head > nbytes)
@@ -268,12 +260,9 @@ static tn_status convert(const tn_stream *s, uint64_t offset, void *out, size_t 
                          unsigned threads, int dbl)
 {
     conv_job j;
-    TN_TRY(check_stream(s));
-    TN_TRY(check_range(offset, n));
+    TN_TRY(check_request(s, offset, n, out));
     if (n == 0)
         return TN_OK;
-    if (!out)
-        return TN_ERR_INVALID_ARGUMENT;
     j.s = s;
     j.offset = offset;
     j.out = out;
