@@ -230,24 +230,27 @@ static void render_tile(void *ctx, size_t task, tn__tracer *pool)
     tn__prog_add(j->prog, (uint64_t)(x1 - x0) * (y1 - y0));
 }
 
-/* A thread's share of a frame: tiles taken one at a time, so that a thread that the machine
- * slows (or that gets cheaper tiles) does not leave the others waiting at the end. Which thread
- * renders a tile changes nothing in it. */
+/* The next tile of the frame into *task, 0 when none is left. Threads take tiles one at a time,
+ * so that a thread that the machine slows (or that gets cheaper tiles) does not leave the others
+ * waiting at the end. Which thread renders a tile changes nothing in it. */
+static int take_tile(frame_job *j, size_t *task)
+{
+    pthread_mutex_lock(&j->next_lock);
+    *task = j->next++;
+    pthread_mutex_unlock(&j->next_lock);
+    return *task < j->ntiles;
+}
+
+/* A thread's share of a frame. */
 static void render_worker(void *ctx, size_t worker)
 {
     frame_job *j = ctx;
     tn__tracer pool; /* the ray trees' pool of this thread's tiles */
+    size_t task;
     (void)worker;
     pool.wave = NULL;
-    for (;;) {
-        size_t task;
-        pthread_mutex_lock(&j->next_lock);
-        task = j->next++;
-        pthread_mutex_unlock(&j->next_lock);
-        if (task >= j->ntiles)
-            break;
+    while (take_tile(j, &task))
         render_tile(ctx, task, &pool);
-    }
     tn__tracer_release(&pool);
 }
 
@@ -366,19 +369,13 @@ static void probe_tile(void *ctx, size_t task)
     j->rays[task] = t.rays;
 }
 
+/* A thread's share of tn__render_probe's tiles. */
 static void probe_worker(void *ctx, size_t worker)
 {
-    frame_job *j = ctx;
+    size_t task;
     (void)worker;
-    for (;;) {
-        size_t task;
-        pthread_mutex_lock(&j->next_lock);
-        task = j->next++;
-        pthread_mutex_unlock(&j->next_lock);
-        if (task >= j->ntiles)
-            return;
+    while (take_tile(ctx, &task))
         probe_tile(ctx, task);
-    }
 }
 
 tn_status tn__render_probe(tn_render_scene *s, const tn_render_params *p, tn_render_stats *stats)
