@@ -139,12 +139,25 @@ int tn_cl_program_last_error(const tn_cl_program *p, const char **call)
 
 /* ---- checks ------------------------------------------------------------------------------ */
 
+/* The arguments every enqueue takes; *done is NULL until the call has enqueued its last part. */
 static tn_status check_call(const tn_cl_program *p, cl_command_queue queue, cl_uint nwait,
-                            const cl_event *wait)
+                            const cl_event *wait, cl_event *done)
 {
+    if (done)
+        *done = NULL;
     if (!p || !queue || (nwait > 0) != (wait != NULL))
         return TN_ERR_INVALID_ARGUMENT;
     return TN_OK;
+}
+
+/* check_call's, and a stream s with a valid number of rounds. */
+static tn_status check_stream_call(const tn_cl_program *p, cl_command_queue queue, cl_uint nwait,
+                                   const cl_event *wait, cl_event *done, const tn_stream *s)
+{
+    TN_TRY(check_call(p, queue, nwait, wait, done));
+    if (!s)
+        return TN_ERR_INVALID_ARGUMENT;
+    return tn__rounds_ok(s->rounds) ? TN_OK : TN_ERR_ROUNDS;
 }
 
 /* The program is usable and the queue is one of its context and device. */
@@ -370,13 +383,7 @@ tn_status tn_cl_enqueue_stream(tn_cl_program *p, cl_command_queue queue, cl_mem 
 {
     chain ch;
     target t;
-    if (done)
-        *done = NULL;
-    TN_TRY(check_call(p, queue, nwait, wait));
-    if (!s)
-        return TN_ERR_INVALID_ARGUMENT;
-    if (!tn__rounds_ok(s->rounds))
-        return TN_ERR_ROUNDS;
+    TN_TRY(check_stream_call(p, queue, nwait, wait, done, s));
     /* Bytes [offset, offset + n) of a stream of 2^64 bytes: the end may be 2^64. */
     if (nbytes > 0 && offset_bytes > UINT64_MAX - (nbytes - 1))
         return TN_ERR_OVERFLOW;
@@ -395,13 +402,7 @@ tn_status tn_cl_enqueue_u32(tn_cl_program *p, cl_command_queue queue, cl_mem buf
                             cl_uint nwait, const cl_event *wait, cl_event *done)
 {
     tn_stream at;
-    if (done)
-        *done = NULL;
-    TN_TRY(check_call(p, queue, nwait, wait));
-    if (!s)
-        return TN_ERR_INVALID_ARGUMENT;
-    if (!tn__rounds_ok(s->rounds))
-        return TN_ERR_ROUNDS;
+    TN_TRY(check_stream_call(p, queue, nwait, wait, done, s));
     /* tn_fill_u32's range: words index .. index + n - 1, the end may be 2^64. */
     if ((n > 0 && index > UINT64_MAX - (n - 1)) || n > SIZE_MAX / 4)
         return TN_ERR_OVERFLOW;
@@ -423,9 +424,7 @@ tn_status tn_cl_enqueue_noise(tn_cl_program *p, cl_command_queue queue, cl_mem b
     chain ch;
     target t;
     tn_status st = TN_OK;
-    if (done)
-        *done = NULL;
-    TN_TRY(check_call(p, queue, nwait, wait));
+    TN_TRY(check_call(p, queue, nwait, wait, done));
     TN_TRY(tn__noise_request_check(np, kind, g, buf ? &stand_in : NULL));
     TN_TRY(check_queue(p, queue));
     if (buf_offset_bytes % sizeof(float) != 0)
@@ -468,9 +467,7 @@ tn_status tn_cl_enqueue_dist(tn_cl_program *p, cl_command_queue queue, cl_mem bu
     chain ch;
     target t;
     tn_status st;
-    if (done)
-        *done = NULL;
-    TN_TRY(check_call(p, queue, nwait, wait));
+    TN_TRY(check_call(p, queue, nwait, wait, done));
     TN_TRY(tn__dist_request_check(s, d, offset, buf ? &stand_in : NULL, n, &dd));
     TN_TRY(check_queue(p, queue));
     size = tn__dist_size(&dd);
