@@ -95,21 +95,37 @@ static void words(uint32_t *out, uint64_t c0, uint64_t w, size_t n, tn_core_key 
         out[n - 1] = tn_core_block(c0 + ((w + n - 1) >> 1), k, rounds).x;
 }
 
-typedef struct fill_job {
+/* A request over items [offset, offset + n) of a stream, for the threads' tasks: tn_fill_u32's
+ * words (nt: with non-temporal stores) or convert's floats or doubles (dbl). */
+typedef struct range_job {
     tn_core_key key;
     unsigned rounds;
     uint64_t c0, offset;
-    uint32_t *out;
+    void *out;
     size_t n;
-    int nt;
-} fill_job;
+    int nt, dbl;
+} range_job;
+
+static range_job range_job_of(const tn_stream *s, uint64_t offset, void *out, size_t n)
+{
+    range_job j;
+    j.key = tn__ckey(&s->key);
+    j.rounds = s->rounds;
+    j.c0 = s->counter;
+    j.offset = offset;
+    j.out = out;
+    j.n = n;
+    j.nt = 0;
+    j.dbl = 0;
+    return j;
+}
 
 static void fill_task(void *ctx, size_t task)
 {
-    const fill_job *j = ctx;
+    const range_job *j = ctx;
     size_t begin = task * TN_TASK_WORDS;
     size_t len = j->n - begin < TN_TASK_WORDS ? j->n - begin : TN_TASK_WORDS;
-    words(j->out + begin, j->c0, j->offset + begin, len, j->key, j->rounds, j->nt);
+    words((uint32_t *)j->out + begin, j->c0, j->offset + begin, len, j->key, j->rounds, j->nt);
 }
 
 /* A request for items [offset, offset + n) of a stream of 2^64 items (words, bytes or doubles)
@@ -129,16 +145,11 @@ static tn_status check_request(const tn_stream *s, uint64_t offset, size_t n, co
 tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t n,
                       unsigned threads)
 {
-    fill_job j;
+    range_job j;
     TN_TRY(check_request(s, offset, n, out));
     if (n == 0)
         return TN_OK;
-    j.key = tn__ckey(&s->key);
-    j.rounds = s->rounds;
-    j.c0 = s->counter;
-    j.offset = offset;
-    j.out = out;
-    j.n = n;
+    j = range_job_of(s, offset, out, n);
     j.nt = n >= TN_NT_WORDS;
     tn__parallel(threads, (n + TN_TASK_WORDS - 1) / TN_TASK_WORDS, fill_task, &j);
     return TN_OK;
@@ -223,32 +234,23 @@ tn_status tn_fill_bytes(const tn_stream *s, uint64_t offset, void *out, size_t n
     return TN_OK;
 }
 
-typedef struct conv_job {
-    const tn_stream *s;
-    uint64_t offset;
-    void *out;
-    size_t n;
-    int dbl;
-} conv_job;
-
 static void conv_task(void *ctx, size_t task)
 {
-    const conv_job *j = ctx;
+    const range_job *j = ctx;
     uint32_t tmp[2 * TN_TILE];
     size_t begin = task * (TN_TASK_WORDS / 2);
     size_t end = begin + TN_TASK_WORDS / 2 < j->n ? begin + TN_TASK_WORDS / 2 : j->n;
-    tn_core_key k = tn__ckey(&j->s->key);
     while (begin < end) {
         size_t m = end - begin < TN_TILE ? end - begin : TN_TILE;
         size_t i;
         if (j->dbl) {
             double *o = (double *)j->out + begin;
-            blocks(tmp, j->s->counter + j->offset + begin, m, k, j->s->rounds, 0);
+            blocks(tmp, j->c0 + j->offset + begin, m, j->key, j->rounds, 0);
             for (i = 0; i < m; i++)
                 o[i] = tn_u64_to_double(((uint64_t)tmp[2 * i + 1] << 32) | tmp[2 * i]);
         } else {
             float *o = (float *)j->out + begin;
-            words(tmp, j->s->counter, j->offset + begin, m, k, j->s->rounds, 0);
+            words(tmp, j->c0, j->offset + begin, m, j->key, j->rounds, 0);
             for (i = 0; i < m; i++)
                 o[i] = tn_core_u32_to_f32(tmp[i]);
         }
@@ -259,14 +261,11 @@ static void conv_task(void *ctx, size_t task)
 static tn_status convert(const tn_stream *s, uint64_t offset, void *out, size_t n,
                          unsigned threads, int dbl)
 {
-    conv_job j;
+    range_job j;
     TN_TRY(check_request(s, offset, n, out));
     if (n == 0)
         return TN_OK;
-    j.s = s;
-    j.offset = offset;
-    j.out = out;
-    j.n = n;
+    j = range_job_of(s, offset, out, n);
     j.dbl = dbl;
     tn__parallel(threads, (n + TN_TASK_WORDS / 2 - 1) / (TN_TASK_WORDS / 2), conv_task, &j);
     return TN_OK;
