@@ -131,6 +131,16 @@ static void camera16(const frame_job *j, uint32_t bx, uint32_t by, uint32_t k, i
     tn__camera16(j->proto.shade, &j->cam, bx, by, k, need_jit, jit, dirs, rh);
 }
 
+/* Tile task's pixels: columns [x0, x1), rows [y0, y1). */
+static void tile_rect(const frame_job *j, size_t task, uint32_t *x0, uint32_t *y0, uint32_t *x1,
+                      uint32_t *y1)
+{
+    *x0 = (uint32_t)(task % j->tiles_x) * TILE;
+    *y0 = (uint32_t)(task / j->tiles_x) * TILE;
+    *x1 = *x0 + TILE < j->p->width ? *x0 + TILE : j->p->width;
+    *y1 = *y0 + TILE < j->p->height ? *y0 + TILE : j->p->height;
+}
+
 /* Camera rays go to Embree 16 at a time (4 x 4 pixels, one sample each), which is faster
  * for coherent rays than one by one; each hit is then shaded on its own. */
 static void render_tile(void *ctx, size_t task, tn__tracer *pool)
@@ -138,15 +148,14 @@ static void render_tile(void *ctx, size_t task, tn__tracer *pool)
     const frame_job *j = ctx;
     const tn_render_params *p = j->p;
     tn__tracer t = j->proto;
-    uint32_t x0 = (uint32_t)(task % j->tiles_x) * TILE, y0 = (uint32_t)(task / j->tiles_x) * TILE;
-    uint32_t x1 = x0 + TILE < p->width ? x0 + TILE : p->width;
-    uint32_t y1 = y0 + TILE < p->height ? y0 + TILE : p->height;
+    uint32_t x0, y0, x1, y1;
     const float inv_spp = 1.0f / (float)p->spp;
     const int need_jit = p->fog && p->jitter;
     uint32_t bx, by, k, i;
     float tile[TILE][TILE][3]; /* the tile's pixels */
     v3 acc[TILE * TILE], late[TILE * TILE];
     unsigned char deferred[TILE * TILE];
+    tile_rect(j, task, &x0, &y0, &x1, &y1);
     rtcInitIntersectContext(&t.ictx);
     t.rays = t.steps = 0;
     t.tiles.valid = 0;
@@ -342,10 +351,9 @@ static void probe_tile(void *ctx, size_t task)
     const frame_job *j = ctx;
     const tn_render_params *p = j->p;
     tn__tracer t = j->proto;
-    uint32_t x0 = (uint32_t)(task % j->tiles_x) * TILE, y0 = (uint32_t)(task / j->tiles_x) * TILE;
-    uint32_t x1 = x0 + TILE < p->width ? x0 + TILE : p->width;
-    uint32_t y1 = y0 + TILE < p->height ? y0 + TILE : p->height;
+    uint32_t x0, y0, x1, y1;
     uint32_t bx, by, k, i;
+    tile_rect(j, task, &x0, &y0, &x1, &y1);
     rtcInitIntersectContext(&t.ictx);
     t.rays = 0;
     for (by = y0; by < y1; by += 4)
