@@ -991,154 +991,135 @@ TN_CORE float tn_core_simplex_w(float a)
     return a > 0.0f ? a : 0.0f;
 }
 
-/* 2D simplex noise in [-1, 1]. tx, ty are the fractional parts of the skewed coordinates,
- * u = (tx + ty) G2, corner 0 at d0 = (tx - u, ty - u); corner 1 is (1, 0) if tx > ty, else
- * (0, 1), at d1 = (d0 - corner) + G2 (per component); corner 2 at d2 = (d0 - 1) + 2 G2. */
+/* The simplex that holds a sample in dims (2..4) dimensions: corner q (0..dims) at lattice
+ * point c[q] and offset d[q] (the sample minus the corner, in unskewed coordinates); entries of
+ * the axes from dims on are 0 (the lattice hash of fewer dimensions takes 0 there), those of
+ * corners past dims are unused. */
+typedef struct tn_core_simplexc {
+    float d[5][4];
+    tn_u32 c[5][4];
+} tn_core_simplexc;
+
+/* The corners of the sample (x, y[, z[, w]]) (later coordinates ignored). The skew sum
+ * s = (x + y [+ z [+ w]]) F and the unskew sum u = (tx + ty [+ tz [+ tw]]) G are added left to
+ * right, F and G of the dimension; the fractional parts t come from tn_core_frac, the cell from
+ * tn_core_cell. Each axis's rank among the t: the pairs in order xy xz [xw] yz [yw zw], the
+ * first of a pair scoring if strictly greater, else the second. Corner 0 is at d0 = t - u;
+ * corner q >= 1 steps along the axes whose rank is at least dims - q, at offset
+ * (d0 - step) + G q (G q the float product G * (float)q: G, G * 2, ...). */
+TN_CORE void tn_core_simplex_corners(tn_core_simplexc *c, tn_u32 dims, float x, float y, float z,
+                                     float w)
+{
+    const float F = dims == 2u ? TN_CORE_SIMPLEX_F2
+                               : (dims == 3u ? TN_CORE_SIMPLEX_F3 : TN_CORE_SIMPLEX_F4);
+    const float G = dims == 2u ? TN_CORE_SIMPLEX_G2
+                               : (dims == 3u ? TN_CORE_SIMPLEX_G3 : TN_CORE_SIMPLEX_G4);
+    float p[4], t[4], s, u;
+    tn_u32 cell[4], rank[4], a, e, q;
+    p[0] = x;
+    p[1] = y;
+    p[2] = z;
+    p[3] = w;
+    s = p[0];
+    for (a = 1u; a < dims; a++)
+        s = s + p[a];
+    s = s * F;
+    for (a = 0u; a < dims; a++) {
+        float sa = p[a] + s, fa = tn_core_floorf(sa);
+        t[a] = tn_core_frac(sa, fa);
+        cell[a] = tn_core_cell(fa);
+        rank[a] = 0u;
+    }
+    u = t[0];
+    for (a = 1u; a < dims; a++)
+        u = u + t[a];
+    u = u * G;
+    for (a = 0u; a < dims; a++)
+        for (e = a + 1u; e < dims; e++) {
+            tn_u32 g = t[a] > t[e] ? 1u : 0u; /* a select: a branch would go either way */
+            rank[a] += g;
+            rank[e] += 1u - g;
+        }
+    for (q = 0u; q <= dims; q++)
+        for (a = 0u; a < 4u; a++) {
+            tn_u32 step = (q > 0u && a < dims && rank[a] >= dims - q) ? 1u : 0u;
+            float d0 = a < dims ? t[a] - u : 0.0f;
+            c->c[q][a] = a < dims ? cell[a] + step : 0u;
+            c->d[q][a] = (q == 0u || a >= dims) ? d0 : (d0 - (float)step) + G * (float)q;
+        }
+}
+
+/* Corner q's kernel weight: tn_core_simplex_w of (0.5 - d[0]^2) - d[1]^2 ..., axis by axis. */
+TN_CORE float tn_core_simplex_kernel(const tn_core_simplexc *c, tn_u32 q, tn_u32 dims)
+{
+    float a = 0.5f;
+    tn_u32 e;
+    for (e = 0u; e < dims; e++)
+        a = a - c->d[q][e] * c->d[q][e];
+    return tn_core_simplex_w(a);
+}
+
+/* Corner q's lattice hash. */
+TN_CORE tn_u32 tn_core_simplex_hash(const tn_core_simplexc *c, tn_u32 q, tn_core_key k,
+                                     tn_u32 rounds)
+{
+    return tn_core_lhash(c->c[q][0], c->c[q][1], c->c[q][2], c->c[q][3], k, rounds);
+}
+
+/* g . d for corner q's gradient of hash h: 2D g_x d_x + g_y d_y (tn_core_sgrad2_*), 3D
+ * tn_core_sdot3, 4D tn_core_sdot4. */
+TN_CORE float tn_core_simplex_dot(const tn_core_simplexc *c, tn_u32 q, tn_u32 dims, tn_u32 h)
+{
+    if (dims == 2u)
+        return tn_core_sgrad2_x(h) * c->d[q][0] + tn_core_sgrad2_y(h) * c->d[q][1];
+    if (dims == 3u)
+        return tn_core_sdot3(h, c->d[q][0], c->d[q][1], c->d[q][2]);
+    return tn_core_sdot4(h, c->d[q][0], c->d[q][1], c->d[q][2], c->d[q][3]);
+}
+
+/* Corner q's contribution (a^2)^2 (g . d). */
+TN_CORE float tn_core_simplex_part(const tn_core_simplexc *c, tn_u32 q, tn_u32 dims,
+                                   tn_core_key k, tn_u32 rounds)
+{
+    float a = tn_core_simplex_kernel(c, q, dims), b = a * a;
+    return (b * b) * tn_core_simplex_dot(c, q, dims, tn_core_simplex_hash(c, q, k, rounds));
+}
+
+/* The scale into [-1, 1] of a dimension. */
+TN_CORE float tn_core_simplex_scale(tn_u32 dims)
+{
+    return dims == 2u ? TN_CORE_SIMPLEX_S2 : (dims == 3u ? TN_CORE_SIMPLEX_S3 : TN_CORE_SIMPLEX_S4);
+}
+
+/* Simplex noise in dims dimensions in the lattice's own axes, in [-1, 1]: the corners'
+ * contributions added in corner order to 0.0f, times the scale (corner by corner, as in
+ * tn_core_simplex_nd). */
+TN_CORE float tn_core_simplex_n(tn_u32 dims, float x, float y, float z, float w, tn_core_key k,
+                                tn_u32 rounds)
+{
+    tn_core_simplexc c;
+    float n = 0.0f;
+    tn_core_simplex_corners(&c, dims, x, y, z, w);
+    n = n + tn_core_simplex_part(&c, 0u, dims, k, rounds);
+    n = n + tn_core_simplex_part(&c, 1u, dims, k, rounds);
+    n = n + tn_core_simplex_part(&c, 2u, dims, k, rounds);
+    if (dims >= 3u)
+        n = n + tn_core_simplex_part(&c, 3u, dims, k, rounds);
+    if (dims >= 4u)
+        n = n + tn_core_simplex_part(&c, 4u, dims, k, rounds);
+    return n * tn_core_simplex_scale(dims);
+}
+
+/* 2D simplex noise in [-1, 1]. */
 TN_CORE float tn_core_simplex2(float x, float y, tn_core_key k, tn_u32 rounds)
 {
-    float s = (x + y) * TN_CORE_SIMPLEX_F2;
-    float sx = x + s, sy = y + s;
-    float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy);
-    float tx = tn_core_frac(sx, fx), ty = tn_core_frac(sy, fy);
-    tn_u32 i = tn_core_cell(fx), j = tn_core_cell(fy);
-    tn_u32 i1 = (tx > ty) ? 1u : 0u, j1 = 1u - i1;
-    float u = (tx + ty) * TN_CORE_SIMPLEX_G2;
-    float x0 = tx - u, y0 = ty - u;
-    float x1 = (x0 - (float)i1) + TN_CORE_SIMPLEX_G2, y1 = (y0 - (float)j1) + TN_CORE_SIMPLEX_G2;
-    float x2 = (x0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f;
-    float y2 = (y0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f;
-    tn_u32 h0 = tn_core_lhash(i, j, 0u, 0u, k, rounds);
-    tn_u32 h1 = tn_core_lhash(i + i1, j + j1, 0u, 0u, k, rounds);
-    tn_u32 h2 = tn_core_lhash(i + 1u, j + 1u, 0u, 0u, k, rounds);
-    float a0 = tn_core_simplex_w((0.5f - x0 * x0) - y0 * y0);
-    float a1 = tn_core_simplex_w((0.5f - x1 * x1) - y1 * y1);
-    float a2 = tn_core_simplex_w((0.5f - x2 * x2) - y2 * y2);
-    float b0 = a0 * a0, b1 = a1 * a1, b2 = a2 * a2;
-    float n0 = (b0 * b0) * (tn_core_sgrad2_x(h0) * x0 + tn_core_sgrad2_y(h0) * y0);
-    float n1 = (b1 * b1) * (tn_core_sgrad2_x(h1) * x1 + tn_core_sgrad2_y(h1) * y1);
-    float n2 = (b2 * b2) * (tn_core_sgrad2_x(h2) * x2 + tn_core_sgrad2_y(h2) * y2);
-    return (((0.0f + n0) + n1) + n2) * TN_CORE_SIMPLEX_S2;
+    return tn_core_simplex_n(2u, x, y, 0.0f, 0.0f, k, rounds);
 }
 
-/* One corner's part of a derivative: with a the weight, t = ((a^2 a) (g . d)) 8, the value
- * part (a^2)^2 (g . d) and the gradient parts (a^2)^2 g_x - t d_x (and y, z alike). */
-TN_CORE void tn_core_simplex_dcorner(tn_core_deriv *r, float a, float dot, float gx, float gy,
-                                     float gz, float dx, float dy, float dz)
-{
-    float b = a * a, b2 = b * b, t = ((b * a) * dot) * 8.0f;
-    r->v = r->v + b2 * dot;
-    r->dx = r->dx + (b2 * gx - t * dx);
-    r->dy = r->dy + (b2 * gy - t * dy);
-    r->dz = r->dz + (b2 * gz - t * dz);
-}
-
-/* 2D simplex noise with its analytic derivatives d/dx, d/dy (dz = 0): the corners' parts
- * summed in corner order from 0.0f, then times S2; v is tn_core_simplex2's value. */
-TN_CORE tn_core_deriv tn_core_simplex2_deriv(float x, float y, tn_core_key k, tn_u32 rounds)
-{
-    float s = (x + y) * TN_CORE_SIMPLEX_F2;
-    float sx = x + s, sy = y + s;
-    float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy);
-    float tx = tn_core_frac(sx, fx), ty = tn_core_frac(sy, fy);
-    tn_u32 i = tn_core_cell(fx), j = tn_core_cell(fy);
-    tn_u32 i1 = (tx > ty) ? 1u : 0u, j1 = 1u - i1;
-    float u = (tx + ty) * TN_CORE_SIMPLEX_G2;
-    float x0 = tx - u, y0 = ty - u;
-    float x1 = (x0 - (float)i1) + TN_CORE_SIMPLEX_G2, y1 = (y0 - (float)j1) + TN_CORE_SIMPLEX_G2;
-    float x2 = (x0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f;
-    float y2 = (y0 - 1.0f) + TN_CORE_SIMPLEX_G2 * 2.0f;
-    tn_u32 h0 = tn_core_lhash(i, j, 0u, 0u, k, rounds);
-    tn_u32 h1 = tn_core_lhash(i + i1, j + j1, 0u, 0u, k, rounds);
-    tn_u32 h2 = tn_core_lhash(i + 1u, j + 1u, 0u, 0u, k, rounds);
-    float g0x = tn_core_sgrad2_x(h0), g0y = tn_core_sgrad2_y(h0);
-    float g1x = tn_core_sgrad2_x(h1), g1y = tn_core_sgrad2_y(h1);
-    float g2x = tn_core_sgrad2_x(h2), g2y = tn_core_sgrad2_y(h2);
-    tn_core_deriv r;
-    r.v = 0.0f;
-    r.dx = 0.0f;
-    r.dy = 0.0f;
-    r.dz = 0.0f;
-    tn_core_simplex_dcorner(&r, tn_core_simplex_w((0.5f - x0 * x0) - y0 * y0),
-                            g0x * x0 + g0y * y0, g0x, g0y, 0.0f, x0, y0, 0.0f);
-    tn_core_simplex_dcorner(&r, tn_core_simplex_w((0.5f - x1 * x1) - y1 * y1),
-                            g1x * x1 + g1y * y1, g1x, g1y, 0.0f, x1, y1, 0.0f);
-    tn_core_simplex_dcorner(&r, tn_core_simplex_w((0.5f - x2 * x2) - y2 * y2),
-                            g2x * x2 + g2y * y2, g2x, g2y, 0.0f, x2, y2, 0.0f);
-    r.v = r.v * TN_CORE_SIMPLEX_S2;
-    r.dx = r.dx * TN_CORE_SIMPLEX_S2;
-    r.dy = r.dy * TN_CORE_SIMPLEX_S2;
-    r.dz = 0.0f;
-    return r;
-}
-
-/* The simplex of a 3D or 4D sample: each axis's rank among the fractional parts (pairs in
- * order xy xz yz [xw yw zw]; the first of a pair scores if strictly greater, else the second),
- * and corner c (1..n-1) steps along the axes whose rank is at least n - c. */
-typedef struct tn_core_simplex3c {
-    float x[4], y[4], z[4];
-    tn_u32 i[4], j[4], l[4];
-} tn_core_simplex3c;
-
-/* The four corners of a 3D sample: lattice points (i, j, l) and offsets. Corner c's offset is
- * (d0 - step) + c G3 (c G3 as float products G3 * 2, G3 * 3). */
-TN_CORE tn_core_simplex3c tn_core_simplex3_corners(float x, float y, float z)
-{
-    tn_core_simplex3c c;
-    float s = ((x + y) + z) * TN_CORE_SIMPLEX_F3;
-    float sx = x + s, sy = y + s, sz = z + s;
-    float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy), fz = tn_core_floorf(sz);
-    float tx = tn_core_frac(sx, fx), ty = tn_core_frac(sy, fy), tz = tn_core_frac(sz, fz);
-    tn_u32 ci = tn_core_cell(fx), cj = tn_core_cell(fy), cl = tn_core_cell(fz);
-    tn_u32 rx = 0u, ry = 0u, rz = 0u, q;
-    float u = ((tx + ty) + tz) * TN_CORE_SIMPLEX_G3;
-    float x0 = tx - u, y0 = ty - u, z0 = tz - u;
-    float gq[4];
-    gq[0] = 0.0f;
-    gq[1] = TN_CORE_SIMPLEX_G3;
-    gq[2] = TN_CORE_SIMPLEX_G3 * 2.0f;
-    gq[3] = TN_CORE_SIMPLEX_G3 * 3.0f;
-    if (tx > ty)
-        rx++;
-    else
-        ry++;
-    if (tx > tz)
-        rx++;
-    else
-        rz++;
-    if (ty > tz)
-        ry++;
-    else
-        rz++;
-    for (q = 0u; q < 4u; q++) {
-        tn_u32 a = (q == 0u) ? 0u : (rx >= 3u - q ? 1u : 0u);
-        tn_u32 b = (q == 0u) ? 0u : (ry >= 3u - q ? 1u : 0u);
-        tn_u32 e = (q == 0u) ? 0u : (rz >= 3u - q ? 1u : 0u);
-        c.i[q] = ci + a;
-        c.j[q] = cj + b;
-        c.l[q] = cl + e;
-        c.x[q] = (q == 0u) ? x0 : (x0 - (float)a) + gq[q];
-        c.y[q] = (q == 0u) ? y0 : (y0 - (float)b) + gq[q];
-        c.z[q] = (q == 0u) ? z0 : (z0 - (float)e) + gq[q];
-    }
-    return c;
-}
-
-/* 3D simplex noise in [-1, 1]: the corners' contributions added in corner order to 0.0f (as
- * in every dimension), times S3. */
+/* 3D simplex noise in [-1, 1]. */
 TN_CORE float tn_core_simplex3(float x, float y, float z, tn_core_key k, tn_u32 rounds)
 {
-    tn_core_simplex3c c = tn_core_simplex3_corners(x, y, z);
-    float n = 0.0f;
-    tn_u32 q;
-    for (q = 0u; q < 4u; q++) {
-        float a = tn_core_simplex_w(((0.5f - c.x[q] * c.x[q]) - c.y[q] * c.y[q]) -
-                                    c.z[q] * c.z[q]);
-        float b = a * a;
-        float t = (b * b) * tn_core_sdot3(tn_core_lhash(c.i[q], c.j[q], c.l[q], 0u, k, rounds),
-                                          c.x[q], c.y[q], c.z[q]);
-        n = n + t;
-    }
-    return n * TN_CORE_SIMPLEX_S3;
+    return tn_core_simplex_n(3u, x, y, z, 0.0f, k, rounds);
 }
 
 /* The gradient of tn_core_sdot3's entry for hash h, component by component. */
@@ -1151,30 +1132,66 @@ TN_CORE float tn_core_grad3_c(tn_u32 h, tn_u32 axis)
     return tn_core_sdot3(h, e[0], e[1], e[2]);
 }
 
-/* 3D simplex noise with d/dx, d/dy, d/dz; v is tn_core_simplex3's value. */
-TN_CORE tn_core_deriv tn_core_simplex3_deriv(float x, float y, float z, tn_core_key k,
-                                             tn_u32 rounds)
+/* Corner q's part of a 2D or 3D derivative, added to r: with a its kernel weight and g its
+ * gradient (2D: g_z = 0, at d_z = 0), t = ((a^2 a) (g . d)) 8, the value part (a^2)^2 (g . d)
+ * and the gradient parts (a^2)^2 g_x - t d_x (and y, z alike). The 2D g . d is taken from g_x
+ * and g_y (tn_core_simplex_dot's products): one copy of the gradient's selects keeps the
+ * function small enough for GCC to inline, which made 2D derivatives 1.3x faster. */
+TN_CORE void tn_core_simplex_dpart(tn_core_deriv *r, const tn_core_simplexc *c, tn_u32 q,
+                                   tn_u32 dims, tn_core_key k, tn_u32 rounds)
 {
-    tn_core_simplex3c c = tn_core_simplex3_corners(x, y, z);
+    tn_u32 h = tn_core_simplex_hash(c, q, k, rounds);
+    float gx = dims == 2u ? tn_core_sgrad2_x(h) : tn_core_grad3_c(h, 0u);
+    float gy = dims == 2u ? tn_core_sgrad2_y(h) : tn_core_grad3_c(h, 1u);
+    float gz = dims == 2u ? 0.0f : tn_core_grad3_c(h, 2u);
+    float a = tn_core_simplex_kernel(c, q, dims);
+    float dot = dims == 2u ? gx * c->d[q][0] + gy * c->d[q][1]
+                           : tn_core_simplex_dot(c, q, dims, h);
+    float b = a * a, b2 = b * b, t = ((b * a) * dot) * 8.0f;
+    r->v = r->v + b2 * dot;
+    r->dx = r->dx + (b2 * gx - t * c->d[q][0]);
+    r->dy = r->dy + (b2 * gy - t * c->d[q][1]);
+    r->dz = r->dz + (b2 * gz - t * c->d[q][2]);
+}
+
+/* 2D or 3D simplex noise with d/dx, d/dy and d/dz (0 in 2D): the corners' parts
+ * (tn_core_simplex_dpart) summed in corner order from 0.0f, then times the scale; v is
+ * tn_core_simplex_n's value. The corners are calls one by one, not a loop: GCC then keeps each
+ * corner's data in registers. */
+TN_CORE tn_core_deriv tn_core_simplex_nd(tn_u32 dims, float x, float y, float z, tn_core_key k,
+                                         tn_u32 rounds)
+{
+    const float S = tn_core_simplex_scale(dims);
+    tn_core_simplexc c;
     tn_core_deriv r;
-    tn_u32 q;
+    tn_core_simplex_corners(&c, dims, x, y, z, 0.0f);
     r.v = 0.0f;
     r.dx = 0.0f;
     r.dy = 0.0f;
     r.dz = 0.0f;
-    for (q = 0u; q < 4u; q++) {
-        tn_u32 h = tn_core_lhash(c.i[q], c.j[q], c.l[q], 0u, k, rounds);
-        float a = tn_core_simplex_w(((0.5f - c.x[q] * c.x[q]) - c.y[q] * c.y[q]) -
-                                    c.z[q] * c.z[q]);
-        tn_core_simplex_dcorner(&r, a, tn_core_sdot3(h, c.x[q], c.y[q], c.z[q]),
-                                tn_core_grad3_c(h, 0u), tn_core_grad3_c(h, 1u),
-                                tn_core_grad3_c(h, 2u), c.x[q], c.y[q], c.z[q]);
-    }
-    r.v = r.v * TN_CORE_SIMPLEX_S3;
-    r.dx = r.dx * TN_CORE_SIMPLEX_S3;
-    r.dy = r.dy * TN_CORE_SIMPLEX_S3;
-    r.dz = r.dz * TN_CORE_SIMPLEX_S3;
+    tn_core_simplex_dpart(&r, &c, 0u, dims, k, rounds);
+    tn_core_simplex_dpart(&r, &c, 1u, dims, k, rounds);
+    tn_core_simplex_dpart(&r, &c, 2u, dims, k, rounds);
+    if (dims >= 3u)
+        tn_core_simplex_dpart(&r, &c, 3u, dims, k, rounds);
+    r.v = r.v * S;
+    r.dx = r.dx * S;
+    r.dy = r.dy * S;
+    r.dz = dims == 2u ? 0.0f : r.dz * S;
     return r;
+}
+
+/* 2D simplex noise with its analytic derivatives d/dx, d/dy (dz = 0). */
+TN_CORE tn_core_deriv tn_core_simplex2_deriv(float x, float y, tn_core_key k, tn_u32 rounds)
+{
+    return tn_core_simplex_nd(2u, x, y, 0.0f, k, rounds);
+}
+
+/* 3D simplex noise with d/dx, d/dy, d/dz. */
+TN_CORE tn_core_deriv tn_core_simplex3_deriv(float x, float y, float z, tn_core_key k,
+                                             tn_u32 rounds)
+{
+    return tn_core_simplex_nd(3u, x, y, z, k, rounds);
 }
 
 /* 4D simplex noise's frame. The lattice holds vectors such as (0, 0, 1, -1) in the coordinate
@@ -1195,68 +1212,15 @@ TN_CORE tn_core_deriv tn_core_simplex3_deriv(float x, float y, float z, tn_core_
 #define TN_CORE_SIMPLEX_RB 0.371748034460f /* sqrt((5 - sqrt(5)) / 20) */
 #define TN_CORE_SIMPLEX_RC 0.707106781187f /* sqrt(1 / 2) */
 
-/* 4D simplex noise in [-1, 1]: the input turned into the lattice's frame (above), then the 3D
- * scheme with four axes (pairs xy xz xw yz yw zw ranked, corner offsets (d0 - step) + c G4 with
- * c G4 = G4 * c as float products), times S4. */
+/* 4D simplex noise in [-1, 1]: the input turned into the lattice's frame (above), then
+ * tn_core_simplex_n with four axes. */
 TN_CORE float tn_core_simplex4(float ux, float uy, float uz, float uw, tn_core_key k,
                                tn_u32 rounds)
 {
     const float A = TN_CORE_SIMPLEX_RA, B = TN_CORE_SIMPLEX_RB, C = TN_CORE_SIMPLEX_RC;
     float x = (A * uy + C * uz) + B * uw, y = (C * ux + B * uy) - A * uw;
     float z = (C * ux - B * uy) + A * uw, w = (C * uz - A * uy) - B * uw;
-    float s = (((x + y) + z) + w) * TN_CORE_SIMPLEX_F4;
-    float sx = x + s, sy = y + s, sz = z + s, sw = w + s;
-    float fx = tn_core_floorf(sx), fy = tn_core_floorf(sy);
-    float fz = tn_core_floorf(sz), fw = tn_core_floorf(sw);
-    float tx = tn_core_frac(sx, fx), ty = tn_core_frac(sy, fy);
-    float tz = tn_core_frac(sz, fz), tw = tn_core_frac(sw, fw);
-    tn_u32 ci = tn_core_cell(fx), cj = tn_core_cell(fy), cl = tn_core_cell(fz);
-    tn_u32 cm = tn_core_cell(fw);
-    tn_u32 rx = 0u, ry = 0u, rz = 0u, rw = 0u, q;
-    float u = (((tx + ty) + tz) + tw) * TN_CORE_SIMPLEX_G4;
-    float x0 = tx - u, y0 = ty - u, z0 = tz - u, w0 = tw - u;
-    float n = 0.0f;
-    if (tx > ty)
-        rx++;
-    else
-        ry++;
-    if (tx > tz)
-        rx++;
-    else
-        rz++;
-    if (tx > tw)
-        rx++;
-    else
-        rw++;
-    if (ty > tz)
-        ry++;
-    else
-        rz++;
-    if (ty > tw)
-        ry++;
-    else
-        rw++;
-    if (tz > tw)
-        rz++;
-    else
-        rw++;
-    for (q = 0u; q < 5u; q++) {
-        tn_u32 a = (q == 0u) ? 0u : (rx >= 4u - q ? 1u : 0u);
-        tn_u32 b = (q == 0u) ? 0u : (ry >= 4u - q ? 1u : 0u);
-        tn_u32 e = (q == 0u) ? 0u : (rz >= 4u - q ? 1u : 0u);
-        tn_u32 f = (q == 0u) ? 0u : (rw >= 4u - q ? 1u : 0u);
-        float gq = TN_CORE_SIMPLEX_G4 * (float)q;
-        float dx = (q == 0u) ? x0 : (x0 - (float)a) + gq;
-        float dy = (q == 0u) ? y0 : (y0 - (float)b) + gq;
-        float dz = (q == 0u) ? z0 : (z0 - (float)e) + gq;
-        float dw = (q == 0u) ? w0 : (w0 - (float)f) + gq;
-        float t = tn_core_simplex_w((((0.5f - dx * dx) - dy * dy) - dz * dz) - dw * dw);
-        float bb = t * t;
-        tn_u32 h = tn_core_lhash(ci + a, cj + b, cl + e, cm + f, k, rounds);
-        float v = (bb * bb) * tn_core_sdot4(h, dx, dy, dz, dw);
-        n = n + v;
-    }
-    return n * TN_CORE_SIMPLEX_S4;
+    return tn_core_simplex_n(4u, x, y, z, w, k, rounds);
 }
 
 /* ---- cellular noise ---------------------------------------------------------------------- */
