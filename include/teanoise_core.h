@@ -1078,11 +1078,10 @@ TN_CORE float tn_core_simplex_dot(const tn_core_simplexc *c, tn_u32 q, tn_u32 di
 }
 
 /* Corner q's contribution (a^2)^2 (g . d). */
-TN_CORE float tn_core_simplex_part(const tn_core_simplexc *c, tn_u32 q, tn_u32 dims,
-                                   tn_core_key k, tn_u32 rounds)
+TN_CORE float tn_core_simplex_part(const tn_core_simplexc *c, tn_u32 q, tn_u32 dims, tn_u32 h)
 {
     float a = tn_core_simplex_kernel(c, q, dims), b = a * a;
-    return (b * b) * tn_core_simplex_dot(c, q, dims, tn_core_simplex_hash(c, q, k, rounds));
+    return (b * b) * tn_core_simplex_dot(c, q, dims, h);
 }
 
 /* The scale into [-1, 1] of a dimension. */
@@ -1092,21 +1091,25 @@ TN_CORE float tn_core_simplex_scale(tn_u32 dims)
 }
 
 /* Simplex noise in dims dimensions in the lattice's own axes, in [-1, 1]: the corners'
- * contributions added in corner order to 0.0f, times the scale (corner by corner, as in
- * tn_core_simplex_nd). */
+ * contributions added in corner order to 0.0f, times the scale. The hashes come first and the
+ * contributions one call each, not in a loop: so GCC keeps the corners in registers, and 3D
+ * and 4D run faster than with one corner's hash and sum after the other. */
 TN_CORE float tn_core_simplex_n(tn_u32 dims, float x, float y, float z, float w, tn_core_key k,
                                 tn_u32 rounds)
 {
     tn_core_simplexc c;
     float n = 0.0f;
+    tn_u32 h[5], q;
     tn_core_simplex_corners(&c, dims, x, y, z, w);
-    n = n + tn_core_simplex_part(&c, 0u, dims, k, rounds);
-    n = n + tn_core_simplex_part(&c, 1u, dims, k, rounds);
-    n = n + tn_core_simplex_part(&c, 2u, dims, k, rounds);
+    for (q = 0u; q <= dims; q++)
+        h[q] = tn_core_simplex_hash(&c, q, k, rounds);
+    n = n + tn_core_simplex_part(&c, 0u, dims, h[0]);
+    n = n + tn_core_simplex_part(&c, 1u, dims, h[1]);
+    n = n + tn_core_simplex_part(&c, 2u, dims, h[2]);
     if (dims >= 3u)
-        n = n + tn_core_simplex_part(&c, 3u, dims, k, rounds);
+        n = n + tn_core_simplex_part(&c, 3u, dims, h[3]);
     if (dims >= 4u)
-        n = n + tn_core_simplex_part(&c, 4u, dims, k, rounds);
+        n = n + tn_core_simplex_part(&c, 4u, dims, h[4]);
     return n * tn_core_simplex_scale(dims);
 }
 
