@@ -312,23 +312,29 @@ typedef struct tn_core_fbm {
 } tn_core_fbm;
 
 #if !defined(__OPENCL_VERSION__)
-/* The fBm block for these parameters, as the library makes it (host code only: its one division
- * is correctly rounded there). The amplitudes 1, gain, gain^2, ... are summed in float and norm
- * is 1.0f / sum; with tiling (period > 0) the lacunarity must be a whole number. */
-static inline tn_core_fbm tn_core_fbm_make(tn_u32 octaves, float lacunarity, float gain,
-                                           tn_u32 period)
+/* The norm of a sum of octaves (host code only: its one division is correctly rounded there):
+ * the amplitudes 1, gain, gain^2, ... summed in float, then 1.0f / sum. */
+static inline float tn_core_octave_norm(tn_u32 octaves, float gain)
 {
-    tn_core_fbm f;
     float total = 0.0f, amp = 1.0f;
     tn_u32 o;
     for (o = 0u; o < octaves; o++) {
         total += amp;
         amp *= gain;
     }
+    return 1.0f / total;
+}
+
+/* The fBm block for these parameters, as the library makes it (host code only); with tiling
+ * (period > 0) the lacunarity must be a whole number. */
+static inline tn_core_fbm tn_core_fbm_make(tn_u32 octaves, float lacunarity, float gain,
+                                           tn_u32 period)
+{
+    tn_core_fbm f;
     f.octaves = octaves;
     f.lacunarity = lacunarity;
     f.gain = gain;
-    f.norm = 1.0f / total;
+    f.norm = tn_core_octave_norm(octaves, gain);
     f.period = period;
     f.period_mul = period ? (tn_u32)lacunarity : 0u;
     return f;
@@ -1676,25 +1682,18 @@ TN_CORE float tn_core_noise_sample(tn_u32 kind, tn_u32 dims, float x, float y, f
 }
 
 #if !defined(__OPENCL_VERSION__)
-/* The fractal block as the library makes it (host code only: its one division is correctly
- * rounded there). */
+/* The fractal block as the library makes it (host code only, as tn_core_octave_norm). */
 static inline tn_core_fractal tn_core_fractal_make(tn_u32 type, tn_u32 octaves, float lacunarity,
                                                    float gain, float weighted, float pingpong)
 {
     tn_core_fractal f;
-    float total = 0.0f, amp = 1.0f;
-    tn_u32 o;
-    for (o = 0u; o < octaves; o++) {
-        total += amp;
-        amp *= gain;
-    }
     f.type = type;
     f.octaves = octaves;
     f.lacunarity = lacunarity;
     f.gain = gain;
     f.weighted = weighted;
     f.pingpong = pingpong;
-    f.norm = 1.0f / total;
+    f.norm = tn_core_octave_norm(octaves, gain);
     f.mul = (lacunarity >= 1.0f && lacunarity <= 65536.0f && lacunarity == floorf(lacunarity))
                 ? (tn_u32)lacunarity
                 : 1u;
