@@ -1363,81 +1363,79 @@ TN_CORE tn_core_key tn_core_cell_value_key(tn_core_key k)
     return k;
 }
 
+/* Candidate distance d against the smallest two so far: F2 = min(F2, max(F1, d)), F1 =
+ * min(F1, d); whether d is the new nearest (strictly smaller than F1 was). */
+TN_CORE int tn_core_cell_take(float *f1, float *f2, float d)
+{
+    int nearer = d < *f1;
+    *f2 = tn_core_minf(*f2, tn_core_maxf(*f1, d));
+    *f1 = tn_core_minf(*f1, d);
+    return nearer;
+}
+
 /* 2D cellular noise under base b: its key, rounds, periods and cell offsets (the cell of an
- * axis is tn_core_lcell's), cellular parameters c. */
+ * axis is tn_core_axis_of's lower cell), cellular parameters c. */
 TN_CORE float tn_core_cellular2(float x, float y, tn_core_base b, tn_core_cellular c)
 {
-    float fx = tn_core_floorf(x), fy = tn_core_floorf(y);
-    float tx = tn_core_frac(x, fx), ty = tn_core_frac(y, fy);
-    tn_u32 px = b.period[0], py = b.period[1];
-    tn_u32 cx = tn_core_lcell(fx, b.offset[0], px), cy = tn_core_lcell(fy, b.offset[1], py);
-    tn_core_key k = b.key;
-    tn_u32 rounds = b.rounds;
+    tn_core_axis ax = tn_core_axis_of(x, b.offset[0], b.period[0]);
+    tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
     float f1 = 3.0e38f, f2 = 3.0e38f;
-    tn_u32 bx = cx, by = cy;
+    tn_u32 bx = ax.c0, by = ay.c0;
     tn_i32 dx, dy;
     for (dy = -1; dy <= 1; dy++) {
-        tn_u32 ny = tn_core_step(cy, dy, py);
+        tn_u32 ny = tn_core_step(ay.c0, dy, b.period[1]);
         for (dx = -1; dx <= 1; dx++) {
-            tn_u32 nx = tn_core_step(cx, dx, px);
-            tn_u32 h = tn_core_lhash(nx, ny, 0u, 0u, k, rounds);
+            tn_u32 nx = tn_core_step(ax.c0, dx, b.period[0]);
+            tn_u32 h = tn_core_lhash(nx, ny, 0u, 0u, b.key, b.rounds);
             float ex = (float)dx + tn_core_feature(c.jitter, h >> 16, 1.52587890625e-05f);
             float ey = (float)dy + tn_core_feature(c.jitter, h & 0xFFFFu, 1.52587890625e-05f);
-            float d = tn_core_cell_dist(c.metric, ex - tx, ey - ty, 0.0f, 2u);
-            if (d < f1) {
+            if (tn_core_cell_take(&f1, &f2,
+                                  tn_core_cell_dist(c.metric, ex - ax.t, ey - ay.t, 0.0f, 2u))) {
                 bx = nx;
                 by = ny;
             }
-            f2 = tn_core_minf(f2, tn_core_maxf(f1, d));
-            f1 = tn_core_minf(f1, d);
         }
     }
     return tn_core_cellular_out(
         c, 2u, f1, f2,
         c.ret == TN_CORE_CELL_VALUE
-            ? tn_core_lhash(bx, by, 0u, 0u, tn_core_cell_value_key(k), rounds)
+            ? tn_core_lhash(bx, by, 0u, 0u, tn_core_cell_value_key(b.key), b.rounds)
             : 0u);
 }
 
 /* 3D cellular noise under base b. */
 TN_CORE float tn_core_cellular3(float x, float y, float z, tn_core_base b, tn_core_cellular c)
 {
-    float fx = tn_core_floorf(x), fy = tn_core_floorf(y), fz = tn_core_floorf(z);
-    float tx = tn_core_frac(x, fx), ty = tn_core_frac(y, fy), tz = tn_core_frac(z, fz);
-    tn_u32 px = b.period[0], py = b.period[1], pz = b.period[2];
-    tn_u32 cx = tn_core_lcell(fx, b.offset[0], px), cy = tn_core_lcell(fy, b.offset[1], py);
-    tn_u32 cz = tn_core_lcell(fz, b.offset[2], pz);
-    tn_core_key k = b.key;
-    tn_u32 rounds = b.rounds;
+    tn_core_axis ax = tn_core_axis_of(x, b.offset[0], b.period[0]);
+    tn_core_axis ay = tn_core_axis_of(y, b.offset[1], b.period[1]);
+    tn_core_axis az = tn_core_axis_of(z, b.offset[2], b.period[2]);
     float f1 = 3.0e38f, f2 = 3.0e38f;
-    tn_u32 bx = cx, by = cy, bz = cz;
+    tn_u32 bx = ax.c0, by = ay.c0, bz = az.c0;
     tn_i32 dx, dy, dz;
     for (dz = -1; dz <= 1; dz++) {
-        tn_u32 nz = tn_core_step(cz, dz, pz);
+        tn_u32 nz = tn_core_step(az.c0, dz, b.period[2]);
         for (dy = -1; dy <= 1; dy++) {
-            tn_u32 ny = tn_core_step(cy, dy, py);
+            tn_u32 ny = tn_core_step(ay.c0, dy, b.period[1]);
             for (dx = -1; dx <= 1; dx++) {
-                tn_u32 nx = tn_core_step(cx, dx, px);
-                tn_u32 h = tn_core_lhash(nx, ny, nz, 0u, k, rounds);
+                tn_u32 nx = tn_core_step(ax.c0, dx, b.period[0]);
+                tn_u32 h = tn_core_lhash(nx, ny, nz, 0u, b.key, b.rounds);
                 float ex = (float)dx + tn_core_feature(c.jitter, h >> 21, 4.8828125e-04f);
                 float ey = (float)dy +
                            tn_core_feature(c.jitter, (h >> 10) & 0x7FFu, 4.8828125e-04f);
                 float ez = (float)dz + tn_core_feature(c.jitter, h & 0x3FFu, 9.765625e-04f);
-                float d = tn_core_cell_dist(c.metric, ex - tx, ey - ty, ez - tz, 3u);
-                if (d < f1) {
+                if (tn_core_cell_take(&f1, &f2, tn_core_cell_dist(c.metric, ex - ax.t, ey - ay.t,
+                                                                  ez - az.t, 3u))) {
                     bx = nx;
                     by = ny;
                     bz = nz;
                 }
-                f2 = tn_core_minf(f2, tn_core_maxf(f1, d));
-                f1 = tn_core_minf(f1, d);
             }
         }
     }
     return tn_core_cellular_out(
         c, 3u, f1, f2,
         c.ret == TN_CORE_CELL_VALUE
-            ? tn_core_lhash(bx, by, bz, 0u, tn_core_cell_value_key(k), rounds)
+            ? tn_core_lhash(bx, by, bz, 0u, tn_core_cell_value_key(b.key), b.rounds)
             : 0u);
 }
 
