@@ -95,55 +95,61 @@ static void words(uint32_t *out, uint64_t c0, uint64_t w, size_t n, tn_core_key 
         out[n - 1] = tn_core_block(c0 + ((w + n - 1) >> 1), k, rounds).x;
 }
 
-typedef struct fill_job {
+/* A request over items [offset, offset + n) of a stream, for the threads' tasks: tn_fill_u32's
+ * words (nt: with non-temporal stores) or convert's floats or doubles (dbl). */
+typedef struct range_job {
     tn_core_key key;
     unsigned rounds;
     uint64_t c0, offset;
-    uint32_t *out;
+    void *out;
     size_t n;
-    int nt;
-} fill_job;
+    int nt, dbl;
+} range_job;
 
-static void fill_task(void *ctx, size_t task)
+static range_job range_job_of(const tn_stream *s, uint64_t offset, void *out, size_t n)
 {
-    const fill_job *j = ctx;
-    size_t begin = task * TN_TASK_WORDS;
-    size_t len = j->n - begin < TN_TASK_WORDS ? j->n - begin : TN_TASK_WORDS;
-    words(j->out + begin, j->c0, j->offset + begin, len, j->key, j->rounds, j->nt);
-}
-
-static tn_status check_stream(const tn_stream *s)
-{
-    if (!s)
-        return TN_ERR_INVALID_ARGUMENT;
-    return tn__rounds_ok(s->rounds) ? TN_OK : TN_ERR_ROUNDS;
-}
-
-/* A request addresses items [offset, offset + n) of a stream of 2^64 items (words, bytes or
- * doubles): the end may be 2^64 but no further, so no request wraps around. */
-static tn_status check_range(uint64_t offset, size_t n)
-{
-    if (n > 0 && offset > UINT64_MAX - ((uint64_t)n - 1))
-        return TN_ERR_OVERFLOW;
-    return TN_OK;
-}
-
-tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t n,
-                      unsigned threads)
-{
-    fill_job j;
-    TN_TRY(check_stream(s));
-    TN_TRY(check_range(offset, n));
-    if (n == 0)
-        return TN_OK;
-    if (!out)
-        return TN_ERR_INVALID_ARGUMENT;
+    range_job j;
     j.key = tn__ckey(&s->key);
     j.rounds = s->rounds;
     j.c0 = s->counter;
     j.offset = offset;
     j.out = out;
     j.n = n;
+    j.nt = 0;
+    j.dbl = 0;
+    return j;
+}
+
+static void fill_task(void *ctx, size_t task)
+{
+    const range_job *j = ctx;
+    size_t begin = task * TN_TASK_WORDS;
+    size_t len = j->n - begin < TN_TASK_WORDS ? j->n - begin : TN_TASK_WORDS;
+    words((uint32_t *)j->out + begin, j->c0, j->offset + begin, len, j->key, j->rounds, j->nt);
+}
+
+/* A request for items [offset, offset + n) of a stream of 2^64 items (words, bytes or doubles)
+ * into out: the end may be 2^64 but no further, so no request wraps around, and out may be
+ * NULL only when n is 0. */
+static tn_status check_request(const tn_stream *s, uint64_t offset, size_t n, const void *out)
+{
+    if (!s)
+        return TN_ERR_INVALID_ARGUMENT;
+    if (!tn__rounds_ok(s->rounds))
+        return TN_ERR_ROUNDS;
+    if (n > 0 && offset > UINT64_MAX - ((uint64_t)n - 1))
+        return TN_ERR_OVERFLOW;
+    return n > 0 && !out ? TN_ERR_INVALID_ARGUMENT : TN_OK;
+}
+
+tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t n,
+                      unsigned threads)
+{
+    range_job j;
+    TN_TRY(check_request(s, offset, n, out));
+    if (n == 0)
+        return TN_OK;
+    j = range_job_of(s, offset, out, n);
     j.nt = n >= TN_NT_WORDS;
     tn__parallel(threads, (n + TN_TASK_WORDS - 1) / TN_TASK_WORDS, fill_task, &j);
     return TN_OK;
@@ -201,12 +207,9 @@ tn_status tn_fill_bytes(const tn_stream *s, uint64_t offset, void *out, size_t n
 {
     unsigned char *o = out;
     size_t head, mid;
-    TN_TRY(check_stream(s));
-    TN_TRY(check_range(offset, nbytes));
+    TN_TRY(check_request(s, offset, nbytes, out));
     if (nbytes == 0)
         return TN_OK;
-    if (!out)
-        return TN_ERR_INVALID_ARGUMENT;
     /* Head bytes up to a word boundary of the stream. */
     head = (size_t)((4 - (offset & 3)) & 3);
     if (head > nbytes)
@@ -231,32 +234,23 @@ tn_status tn_fill_bytes(const tn_stream *s, uint64_t offset, void *out, size_t n
     return TN_OK;
 }
 
-typedef struct conv_job {
-    const tn_stream *s;
-    uint64_t offset;
-    void *out;
-    size_t n;
-    int dbl;
-} conv_job;
-
 static void conv_task(void *ctx, size_t task)
 {
-    const conv_job *j = ctx;
+    const range_job *j = ctx;
     uint32_t tmp[2 * TN_TILE];
     size_t begin = task * (TN_TASK_WORDS / 2);
     size_t end = begin + TN_TASK_WORDS / 2 < j->n ? begin + TN_TASK_WORDS / 2 : j->n;
-    tn_core_key k = tn__ckey(&j->s->key);
     while (begin < end) {
         size_t m = end - begin < TN_TILE ? end - begin : TN_TILE;
         size_t i;
         if (j->dbl) {
             double *o = (double *)j->out + begin;
-            blocks(tmp, j->s->counter + j->offset + begin, m, k, j->s->rounds, 0);
+            blocks(tmp, j->c0 + j->offset + begin, m, j->key, j->rounds, 0);
             for (i = 0; i < m; i++)
                 o[i] = tn_u64_to_double(((uint64_t)tmp[2 * i + 1] << 32) | tmp[2 * i]);
         } else {
             float *o = (float *)j->out + begin;
-            words(tmp, j->s->counter, j->offset + begin, m, k, j->s->rounds, 0);
+            words(tmp, j->c0, j->offset + begin, m, j->key, j->rounds, 0);
             for (i = 0; i < m; i++)
                 o[i] = tn_core_u32_to_f32(tmp[i]);
         }
@@ -267,17 +261,11 @@ static void conv_task(void *ctx, size_t task)
 static tn_status convert(const tn_stream *s, uint64_t offset, void *out, size_t n,
                          unsigned threads, int dbl)
 {
-    conv_job j;
-    TN_TRY(check_stream(s));
-    TN_TRY(check_range(offset, n));
+    range_job j;
+    TN_TRY(check_request(s, offset, n, out));
     if (n == 0)
         return TN_OK;
-    if (!out)
-        return TN_ERR_INVALID_ARGUMENT;
-    j.s = s;
-    j.offset = offset;
-    j.out = out;
-    j.n = n;
+    j = range_job_of(s, offset, out, n);
     j.dbl = dbl;
     tn__parallel(threads, (n + TN_TASK_WORDS / 2 - 1) / (TN_TASK_WORDS / 2), conv_task, &j);
     return TN_OK;
