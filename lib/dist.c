@@ -42,106 +42,69 @@ size_t tn_dist_type_size(tn_dist_type type)
     return 0;
 }
 
-/* The largest float below a finite h, by its bits (the float after -0 is -2^-149). */
-static float below_f32(float h)
-{
-    uint32_t b;
-    memcpy(&b, &h, sizeof b);
-    if (h > 0.0f)
-        b--;
-    else if (h < 0.0f)
-        b++;
-    else
-        b = 0x80000001u;
-    memcpy(&h, &b, sizeof h);
-    return h;
-}
+/* One definition of the per-precision helpers, instantiated for float and double below. The
+ * checks and constants are computed in the output's own precision, so a width or a rate that
+ * overflows that precision is refused.
+ *
+ * below: the largest value below a finite h, by its bits (the value after -0 is the negative
+ * smallest subnormal). make: the reduced form of a real distribution with parameters a, b. */
+#define TN__DIST_REAL(T, U, SFX, FIELD, OP_UNIFORM, OP_NORMAL, OP_EXP)                        \
+    static T below_##SFX(T h)                                                                \
+    {                                                                                        \
+        U bits;                                                                              \
+        memcpy(&bits, &h, sizeof bits);                                                      \
+        if (h > (T)0)                                                                        \
+            bits--;                                                                          \
+        else if (h < (T)0)                                                                   \
+            bits++;                                                                          \
+        else                                                                                 \
+            bits = ((U)1 << (sizeof(U) * 8 - 1)) | 1u;                                       \
+        memcpy(&h, &bits, sizeof h);                                                         \
+        return h;                                                                            \
+    }                                                                                        \
+                                                                                             \
+    static tn_status make_##SFX(tn_dist_kind kind, T a, T b, tn__dist *o)                    \
+    {                                                                                        \
+        switch (kind) {                                                                      \
+        case TN_DIST_UNIFORM:                                                                \
+            /* low < high (false for NaN), and a finite width */                             \
+            if (!(a < b) || !isfinite(a) || !isfinite(b) || !isfinite(b - a))                \
+                return TN_ERR_INVALID_ARGUMENT;                                              \
+            o->op = OP_UNIFORM;                                                              \
+            o->FIELD[0] = a;                                                                 \
+            o->FIELD[1] = b - a;                                                             \
+            o->FIELD[2] = below_##SFX(b);                                                    \
+            return TN_OK;                                                                    \
+        case TN_DIST_NORMAL:                                                                 \
+            if (!isfinite(a) || !(b > (T)0) || !isfinite(b))                                 \
+                return TN_ERR_INVALID_ARGUMENT;                                              \
+            o->op = OP_NORMAL;                                                               \
+            o->FIELD[0] = a;                                                                 \
+            o->FIELD[1] = b;                                                                 \
+            return TN_OK;                                                                    \
+        case TN_DIST_EXPONENTIAL:                                                            \
+            if (!(a > (T)0) || !isfinite(a) || !isfinite((T)1 / a))                          \
+                return TN_ERR_INVALID_ARGUMENT;                                              \
+            o->op = OP_EXP;                                                                  \
+            o->FIELD[0] = (T)1 / a;                                                          \
+            return TN_OK;                                                                    \
+        case TN_DIST_INTEGER: break;                                                         \
+        }                                                                                    \
+        return TN_ERR_INVALID_ARGUMENT;                                                      \
+    }
 
-static double below_f64(double h)
-{
-    uint64_t b;
-    memcpy(&b, &h, sizeof b);
-    if (h > 0.0)
-        b--;
-    else if (h < 0.0)
-        b++;
-    else
-        b = ((uint64_t)1 << 63) | 1u;
-    memcpy(&h, &b, sizeof h);
-    return h;
-}
+TN__DIST_REAL(float, uint32_t, f32, f, TN__D_UNIFORM_F32, TN__D_NORMAL_F32, TN__D_EXP_F32)
+TN__DIST_REAL(double, uint64_t, f64, d, TN__D_UNIFORM_F64, TN__D_NORMAL_F64, TN__D_EXP_F64)
+#undef TN__DIST_REAL
 
 /* A double parameter as a float, or a failure when it does not fit (NaN passes through, to be
- * refused by the caller's checks). */
+ * refused by make_f32's checks). */
 static int to_f32(double v, float *out)
 {
     if (v > FLT_MAX || v < -FLT_MAX)
         return 0;
     *out = (float)v;
     return 1;
-}
-
-static tn_status make_f32(const tn_dist *d, tn__dist *o)
-{
-    float a, b;
-    if (!to_f32(d->p0, &a) || !to_f32(d->p1, &b))
-        return TN_ERR_INVALID_ARGUMENT;
-    switch (d->kind) {
-    case TN_DIST_UNIFORM:
-        /* low < high (false for NaN), and a finite width */
-        if (!(a < b) || !isfinite(b - a))
-            return TN_ERR_INVALID_ARGUMENT;
-        o->op = TN__D_UNIFORM_F32;
-        o->f[0] = a;
-        o->f[1] = b - a;
-        o->f[2] = below_f32(b);
-        return TN_OK;
-    case TN_DIST_NORMAL:
-        if (!isfinite(a) || !(b > 0.0f) || !isfinite(b))
-            return TN_ERR_INVALID_ARGUMENT;
-        o->op = TN__D_NORMAL_F32;
-        o->f[0] = a;
-        o->f[1] = b;
-        return TN_OK;
-    case TN_DIST_EXPONENTIAL:
-        if (!(a > 0.0f) || !isfinite(a) || !isfinite(1.0f / a))
-            return TN_ERR_INVALID_ARGUMENT;
-        o->op = TN__D_EXP_F32;
-        o->f[0] = 1.0f / a;
-        return TN_OK;
-    case TN_DIST_INTEGER: break;
-    }
-    return TN_ERR_INVALID_ARGUMENT;
-}
-
-static tn_status make_f64(const tn_dist *d, tn__dist *o)
-{
-    double a = d->p0, b = d->p1;
-    switch (d->kind) {
-    case TN_DIST_UNIFORM:
-        if (!(a < b) || !isfinite(a) || !isfinite(b) || !isfinite(b - a))
-            return TN_ERR_INVALID_ARGUMENT;
-        o->op = TN__D_UNIFORM_F64;
-        o->d[0] = a;
-        o->d[1] = b - a;
-        o->d[2] = below_f64(b);
-        return TN_OK;
-    case TN_DIST_NORMAL:
-        if (!isfinite(a) || !(b > 0.0) || !isfinite(b))
-            return TN_ERR_INVALID_ARGUMENT;
-        o->op = TN__D_NORMAL_F64;
-        o->d[0] = a;
-        o->d[1] = b;
-        return TN_OK;
-    case TN_DIST_EXPONENTIAL:
-        if (!(a > 0.0) || !isfinite(a) || !isfinite(1.0 / a))
-            return TN_ERR_INVALID_ARGUMENT;
-        o->op = TN__D_EXP_F64;
-        o->d[0] = 1.0 / a;
-        return TN_OK;
-    case TN_DIST_INTEGER: break;
-    }
-    return TN_ERR_INVALID_ARGUMENT;
 }
 
 tn_status tn__dist_make(const tn_dist *d, tn__dist *o)
@@ -166,10 +129,14 @@ tn_status tn__dist_make(const tn_dist *d, tn__dist *o)
     }
     if (d->kind != TN_DIST_UNIFORM && d->kind != TN_DIST_NORMAL && d->kind != TN_DIST_EXPONENTIAL)
         return TN_ERR_INVALID_ARGUMENT;
-    if (d->type == TN_TYPE_F32)
-        return make_f32(d, o);
+    if (d->type == TN_TYPE_F32) {
+        float a, b;
+        if (!to_f32(d->p0, &a) || !to_f32(d->p1, &b))
+            return TN_ERR_INVALID_ARGUMENT;
+        return make_f32(d->kind, a, b, o);
+    }
     if (d->type == TN_TYPE_F64)
-        return make_f64(d, o);
+        return make_f64(d->kind, d->p0, d->p1, o);
     return TN_ERR_INVALID_ARGUMENT;
 }
 
@@ -320,24 +287,14 @@ tn_status tn_fill_dist(const tn_stream *s, const tn_dist *d, uint64_t offset, vo
 static tn_status fill_real(const tn_stream *s, tn_dist_kind kind, tn_dist_type type, double p0,
                            double p1, uint64_t offset, void *out, size_t n, unsigned threads)
 {
-    tn_dist d;
-    memset(&d, 0, sizeof d);
-    d.kind = kind;
-    d.type = type;
-    d.p0 = p0;
-    d.p1 = p1;
+    tn_dist d = tn_dist_make(kind, type, p0, p1);
     return tn_fill_dist(s, &d, offset, out, n, threads);
 }
 
 static tn_status fill_int(const tn_stream *s, tn_dist_type type, int64_t low, int64_t high,
                           uint64_t offset, void *out, size_t n, unsigned threads)
 {
-    tn_dist d;
-    memset(&d, 0, sizeof d);
-    d.kind = TN_DIST_INTEGER;
-    d.type = type;
-    d.low = low;
-    d.high = high;
+    tn_dist d = tn_dist_make_integer(type, low, high);
     return tn_fill_dist(s, &d, offset, out, n, threads);
 }
 
