@@ -90,12 +90,6 @@ typedef struct cli_sample_opts {
 int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra *extra);
 
 /* ---- .npy (cli_npy.c) ---- */
-/* An NPY v1.0 header for little-endian values of dtype descr ("<f4", "<f8", "<i4", "<i8") and
- * the shape's ndims (1 or 2) sizes into head: magic, version, the dict padded with spaces to a
- * multiple of 64 bytes and ended by '\n', as the library's image writer makes it. Returns its
- * length. */
-size_t cli_npy_header(unsigned char head[128], const char *descr, const uint64_t *shape,
-                      unsigned ndims);
 /* n values of size bytes each to little-endian order, in place (nothing on a little-endian
  * host). */
 void cli_to_le(void *buf, size_t n, size_t size);

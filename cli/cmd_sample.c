@@ -146,9 +146,11 @@ int cmd_sample(int argc, char **argv)
     cli_announce();
     if (so.kind == CLI_OUT_NPY) {
         static const char *const descr[] = {"<f4", "<f8", "<i4", "<i8"};
-        unsigned char head[128];
-        size_t hl = cli_npy_header(head, descr[so.d.type], &so.count, 1);
-        if ((st = out_write(&o, head, hl)) != TN_OK)
+        unsigned char head[TN_NPY_HEADER_MAX];
+        size_t hl;
+        if ((st = tn_npy_header(descr[so.d.type], &so.count, 1, head, &hl)) != TN_OK)
+            rc = cli_status(st, "the .npy header");
+        else if ((st = out_write(&o, head, hl)) != TN_OK)
             rc = cli_output_fail(out, st);
     }
     if (rc == CLI_OK)

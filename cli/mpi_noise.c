@@ -44,7 +44,8 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     noise_job j;
     mpi_out f;
     mpi_times t = {0.0, 0.0};
-    unsigned char head[128];
+    unsigned char head[TN_NPY_HEADER_MAX];
+    tn_status st;
     uint64_t shape[2], r0, nr, w, rows_per_chunk;
     size_t hl = 0;
     double t0, t1;
@@ -71,8 +72,8 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     w = o.g.width;
     shape[0] = o.g.height;
     shape[1] = w;
-    if (o.fmt == TN_FORMAT_NPY)
-        hl = cli_npy_header(head, "<f4", shape, 2);
+    if (o.fmt == TN_FORMAT_NPY && (st = tn_npy_header("<f4", shape, 2, head, &hl)) != TN_OK)
+        return cli_status(st, "the .npy header");
     tn_mpi_share(o.g.height, m->rank, m->size, &r0, &nr);
     rows_per_chunk = m->chunk / sizeof(float) / w;
     if (rows_per_chunk == 0)

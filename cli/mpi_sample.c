@@ -41,7 +41,8 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     sample_job j;
     mpi_out f;
     mpi_times t = {0.0, 0.0};
-    unsigned char head[128];
+    unsigned char head[TN_NPY_HEADER_MAX];
+    tn_status st;
     uint64_t first, n;
     size_t hl = 0, size;
     double t0, t1;
@@ -63,8 +64,9 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     if ((rc = mpi_agree(m, rc)) != CLI_OK || (rc = mpi_seed(m, &o.ko, 0, &os_seed)) != CLI_OK ||
         (rc = mpi_agree(m, cli_resolve_key(&o.ko, &o.s.key))) != CLI_OK)
         return rc;
-    if (o.kind == CLI_OUT_NPY)
-        hl = cli_npy_header(head, descr[o.d.type], &o.count, 1);
+    if (o.kind == CLI_OUT_NPY &&
+        (st = tn_npy_header(descr[o.d.type], &o.count, 1, head, &hl)) != TN_OK)
+        return cli_status(st, "the .npy header");
     tn_mpi_share(o.count, m->rank, m->size, &first, &n);
     j.o = &o;
     j.threads = o.threads ? o.threads : m->threads;

@@ -529,6 +529,20 @@ TN_API tn_status tn_write_image(const char *path, tn_format format, const tn_ima
 TN_API tn_status tn_write_image_progress(const char *path, tn_format format, const tn_image *img,
                                          unsigned bits, const tn_progress *progress);
 
+/* The largest NPY header tn_npy_header() makes. */
+#define TN_NPY_HEADER_MAX 192
+
+/* The NPY v1.0 header of a C-order array for programs that write the values themselves (as
+ * TN_FORMAT_NPY's writer does for images): the magic "\x93NUMPY", version 1.0, the header's
+ * length as a little-endian uint16, then the dict {'descr': DESCR, 'fortran_order': False,
+ * 'shape': (...), } padded with spaces and ended by '\n' so that the values start at a multiple
+ * of 64 bytes. descr is NumPy's type string ("<f4", "<f8", "<i4", "<i8": the values are then
+ * written little-endian), 1 to 16 characters without quotes or backslashes; shape holds ndims
+ * (1 to 3) sizes. The header goes into head and its length into *len. TN_ERR_INVALID_ARGUMENT
+ * for NULL or arguments out of those ranges. */
+TN_API tn_status tn_npy_header(const char *descr, const uint64_t *shape, unsigned ndims,
+                               unsigned char head[TN_NPY_HEADER_MAX], size_t *len);
+
 /* ---- output files ------------------------------------------------------------------------ */
 /* The library's one way of writing a file, open to programs for their own data: a failed or
  * abandoned output never leaves a partial file, and an existing target stays intact until the

@@ -1,5 +1,6 @@
 /* io_simple.c - the header-light formats: PGM (binary P5), NumPy .npy v1.0 float32 and raw
- * float32. Bytes are assembled explicitly, so the files are the same on any host byte order. */
+ * float32, and the NPY header (also for programs' own arrays). Bytes are assembled explicitly,
+ * so the files are the same on any host byte order. */
 #include "io_internal.h"
 
 #include <stdio.h>
@@ -48,29 +49,50 @@ tn_status tn__write_raw(tn__out *o, const tn_image *img, tn__rows *r)
     return write_f32le(o, img, r);
 }
 
-/* NPY v1.0: magic, version, little-endian uint16 header length, then a Python dict literal
- * padded with spaces and ended by '\n' so the data starts at a multiple of 64 bytes. */
+tn_status tn_npy_header(const char *descr, const uint64_t *shape, unsigned ndims,
+                        unsigned char head[TN_NPY_HEADER_MAX], size_t *len)
+{
+    /* The dict of the longest descr and three 20-digit sizes, with its terminating NUL. */
+    char dict[136];
+    size_t dl, total, i;
+    int at;
+    if (!descr || !shape || !head || !len || ndims < 1 || ndims > 3)
+        return TN_ERR_INVALID_ARGUMENT;
+    dl = strlen(descr);
+    if (dl < 1 || dl > 16 || strpbrk(descr, "'\\"))
+        return TN_ERR_INVALID_ARGUMENT;
+    at = snprintf(dict, sizeof dict, "{'descr': '%s', 'fortran_order': False, 'shape': (", descr);
+    /* A 1-tuple is written "(n,)", a longer one "(a, b)". */
+    for (i = 0; i < ndims && at > 0 && (size_t)at < sizeof dict; i++)
+        at += snprintf(dict + at, sizeof dict - (size_t)at, i == 0 ? "%llu" : ", %llu",
+                       (unsigned long long)shape[i]);
+    if (at > 0 && (size_t)at < sizeof dict)
+        at += snprintf(dict + at, sizeof dict - (size_t)at, "%s", ndims == 1 ? ",), }" : "), }");
+    if (at < 0 || (size_t)at >= sizeof dict)
+        return TN_ERR_OVERFLOW; /* not reached: dict holds the longest */
+    total = 10 + (size_t)at + 1;
+    total += (64 - total % 64) % 64;
+    memcpy(head, "\x93NUMPY\x01\x00", 8);
+    head[8] = (unsigned char)((total - 10) & 0xFF);
+    head[9] = (unsigned char)((total - 10) >> 8);
+    memcpy(head + 10, dict, (size_t)at);
+    memset(head + 10 + at, ' ', total - 11 - (size_t)at);
+    head[total - 1] = '\n';
+    *len = total;
+    return TN_OK;
+}
+
+/* The image as NPY float32, shape (height, width) or (height, width, 3). */
 tn_status tn__write_npy(tn__out *o, const tn_image *img, tn__rows *r)
 {
-    unsigned char head[128];
-    char dict[96];
-    int len = snprintf(dict, sizeof dict,
-                       "{'descr': '<f4', 'fortran_order': False, 'shape': (%lu, %lu%s), }",
-                       (unsigned long)img->height, (unsigned long)img->width,
-                       img->channels == 3 ? ", 3" : "");
-    size_t total, hlen;
-    if (len < 0 || (size_t)len >= sizeof dict)
-        return TN_ERR_OVERFLOW;
-    total = 10 + (size_t)len + 1;
-    total += (64 - total % 64) % 64;
-    hlen = total - 10;
-    memcpy(head, "\x93NUMPY\x01\x00", 8);
-    head[8] = (unsigned char)(hlen & 0xFF);
-    head[9] = (unsigned char)(hlen >> 8);
-    memcpy(head + 10, dict, (size_t)len);
-    memset(head + 10 + len, ' ', total - 11 - (size_t)len);
-    head[total - 1] = '\n';
-    TN_TRY(tn__out_write(o, head, total));
+    unsigned char head[TN_NPY_HEADER_MAX];
+    uint64_t shape[3];
+    size_t len;
+    shape[0] = img->height;
+    shape[1] = img->width;
+    shape[2] = 3;
+    TN_TRY(tn_npy_header("<f4", shape, img->channels == 3 ? 3u : 2u, head, &len));
+    TN_TRY(tn__out_write(o, head, len));
     return write_f32le(o, img, r);
 }
 

@@ -501,6 +501,58 @@ START_TEST(test_npy_rgb)
 }
 END_TEST
 
+/* tn_npy_header's framing of 1- to 3-D shapes, up to the extremes (the largest sizes and descr
+ * take the 192-byte header), and its refusals. */
+START_TEST(test_npy_header)
+{
+    static const struct {
+        const char *descr;
+        unsigned ndims;
+        uint64_t shape[3];
+        const char *dict;
+        size_t len;
+    } cases[] = {
+        {"<i8", 1, {7}, "{'descr': '<i8', 'fortran_order': False, 'shape': (7,), }", 128},
+        {"<f8", 2, {0, 5}, "{'descr': '<f8', 'fortran_order': False, 'shape': (0, 5), }", 128},
+        {"0123456789abcdef", 3, {UINT64_MAX, 1, UINT64_MAX},
+         "{'descr': '0123456789abcdef', 'fortran_order': False, 'shape': (18446744073709551615, "
+         "1, 18446744073709551615), }",
+         128},
+        {"0123456789abcdef", 3, {UINT64_MAX, UINT64_MAX, UINT64_MAX},
+         "{'descr': '0123456789abcdef', 'fortran_order': False, 'shape': (18446744073709551615, "
+         "18446744073709551615, 18446744073709551615), }",
+         192}};
+    static const uint64_t one[1] = {1};
+    unsigned char head[TN_NPY_HEADER_MAX];
+    size_t c, i, len, dl;
+    for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        dl = strlen(cases[c].dict);
+        memset(head, 0xAA, sizeof head);
+        ck_assert_int_eq(tn_npy_header(cases[c].descr, cases[c].shape, cases[c].ndims, head, &len),
+                         TN_OK);
+        ck_assert_uint_eq(len, cases[c].len);
+        ck_assert(memcmp(head, "\x93NUMPY\x01\x00", 8) == 0);
+        ck_assert_uint_eq((size_t)head[8] | (size_t)head[9] << 8, len - 10);
+        ck_assert(memcmp(head + 10, cases[c].dict, dl) == 0);
+        for (i = 10 + dl; i < len - 1; i++)
+            ck_assert_uint_eq(head[i], ' ');
+        ck_assert_uint_eq(head[len - 1], '\n');
+    }
+    ck_assert_int_eq(tn_npy_header(NULL, one, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", NULL, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", one, 1, NULL, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", one, 1, head, NULL), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", one, 0, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", cases[3].shape, 4, head, &len),
+                     TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("", one, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("0123456789abcdefg", one, 1, head, &len),
+                     TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4'", one, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4\\", one, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+}
+END_TEST
+
 START_TEST(test_raw)
 {
     unsigned channels = _i ? 3u : 1u; /* loop test over grey and RGB */
@@ -1252,6 +1304,7 @@ static Suite *io_suite(void)
     tcase_add_test(tc, test_pgm16);
     tcase_add_test(tc, test_npy_grey);
     tcase_add_test(tc, test_npy_rgb);
+    tcase_add_test(tc, test_npy_header);
     tcase_add_loop_test(tc, test_raw, 0, 2);
     tcase_add_test(tc, test_format_from_path);
     tcase_add_test(tc, test_bad_arguments);
