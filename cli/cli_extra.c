@@ -1,4 +1,5 @@
-/* cli_extra.c - a command's option table with another program's additions (teagen-mpi's). */
+/* cli_extra.c - a command's option table with another program's additions (teagen-mpi's), and
+ * the options the commands share. */
 #include <string.h>
 
 #include "cli_opts.h"
@@ -28,8 +29,35 @@ int cli_getopt_x(int argc, char **argv, const char *shortopts, const struct opti
     return cli_getopt(argc, argv, shortopts, joined);
 }
 
-int cli_extra_take(const cli_extra *extra, int c, const char *arg)
+/* A shared option, given that the command's table has it (its place is not NULL then). */
+static int common_take(cli_common *cm, int c, const char *arg)
 {
+    switch (c) {
+    case CLI_O_ROUNDS:
+        cm->rounds_given = 1;
+        return cli_parse_rounds(arg, cm->rounds) != CLI_OK ? CLI_USAGE : CLI_OK;
+    case CLI_O_KEY: cm->ko->key = arg; return CLI_OK;
+    case CLI_O_SEED: return cli_keyopt_seed(cm->ko, arg) != CLI_OK ? CLI_USAGE : CLI_OK;
+    case CLI_O_DEVICE: return cli_keyopt_device(cm->ko, arg) != CLI_OK ? CLI_USAGE : CLI_OK;
+    case CLI_O_COUNTER:
+        if (cli_parse_u64(arg, cm->counter))
+            return cli_usage("--counter: expected an integer 0..2^64-1, got '%s'", arg);
+        return CLI_OK;
+    case CLI_O_THREADS:
+        if (cli_parse_uint(arg, 1, 256, cm->threads))
+            return cli_usage("--threads: expected 1..256, got '%s'", arg);
+        return CLI_OK;
+    case CLI_O_BACKEND: *cm->backend = arg; return CLI_OK;
+    case CLI_O_DEVICES: *cm->devices = arg; return CLI_OK;
+    case CLI_O_FORCE: *cm->force = 1; return CLI_OK;
+    }
+    return CLI_USAGE;
+}
+
+int cli_option_take(cli_common *cm, const cli_extra *extra, int c, const char *arg)
+{
+    if (cm && c >= CLI_O_ROUNDS && c < CLI_O_OWN)
+        return common_take(cm, c, arg);
     if (extra && extra->take && c >= CLI_EXTRA_FIRST)
         return extra->take(extra->ctx, c, arg);
     return CLI_USAGE;

@@ -78,31 +78,29 @@ static int whole_periods(uint32_t pixels, float scale, uint32_t period)
 
 int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *extra)
 {
-    enum { O_SIZE = 256, O_SCALE, O_OCT, O_LAC, O_GAIN, O_ROUNDS, O_KEY, O_SEED, O_DEVICE,
-           O_PERIOD, O_Z, O_W, O_X0, O_Y0, O_BITS, O_THREADS, O_BACKEND, O_DEVICES, O_FORMAT,
-           O_FORCE, O_FRACTAL, O_WEIGHTED, O_PINGPONG, O_WARP, O_WARP_SCALE, O_WARP_OCT,
+    enum { O_SIZE = CLI_O_OWN, O_SCALE, O_OCT, O_LAC, O_GAIN, O_PERIOD, O_Z, O_W, O_X0, O_Y0,
+           O_BITS, O_FORMAT, O_FRACTAL, O_WEIGHTED, O_PINGPONG, O_WARP, O_WARP_SCALE, O_WARP_OCT,
            O_DERIV, O_NORMALIZE, O_CELLRET, O_DIST, O_JITTER };
     static const struct option opts[] = {
-        {"size", required_argument, 0, O_SIZE},       {"scale", required_argument, 0, O_SCALE},
-        {"octaves", required_argument, 0, O_OCT},     {"lacunarity", required_argument, 0, O_LAC},
-        {"gain", required_argument, 0, O_GAIN},       {"rounds", required_argument, 0, O_ROUNDS},
-        {"key", required_argument, 0, O_KEY},         {"seed", required_argument, 0, O_SEED},
-        {"device", required_argument, 0, O_DEVICE},   {"period", required_argument, 0, O_PERIOD},
-        {"z", required_argument, 0, O_Z},             {"w", required_argument, 0, O_W},
-        {"x0", required_argument, 0, O_X0},           {"y0", required_argument, 0, O_Y0},
-        {"bits", required_argument, 0, O_BITS},       {"threads", required_argument, 0, O_THREADS},
-        {"backend", required_argument, 0, O_BACKEND}, {"devices", required_argument, 0, O_DEVICES},
-        {"output", required_argument, 0, 'o'},        {"format", required_argument, 0, O_FORMAT},
-        {"force", no_argument, 0, O_FORCE},           {"fractal", required_argument, 0, O_FRACTAL},
+        {"size", required_argument, 0, O_SIZE}, {"scale", required_argument, 0, O_SCALE},
+        {"octaves", required_argument, 0, O_OCT}, {"lacunarity", required_argument, 0, O_LAC},
+        {"gain", required_argument, 0, O_GAIN}, {"rounds", required_argument, 0, CLI_O_ROUNDS},
+        {"key", required_argument, 0, CLI_O_KEY}, {"seed", required_argument, 0, CLI_O_SEED},
+        {"device", required_argument, 0, CLI_O_DEVICE}, {"period", required_argument, 0, O_PERIOD},
+        {"z", required_argument, 0, O_Z}, {"w", required_argument, 0, O_W},
+        {"x0", required_argument, 0, O_X0}, {"y0", required_argument, 0, O_Y0},
+        {"bits", required_argument, 0, O_BITS}, {"threads", required_argument, 0, CLI_O_THREADS},
+        {"backend", required_argument, 0, CLI_O_BACKEND},
+        {"devices", required_argument, 0, CLI_O_DEVICES}, {"output", required_argument, 0, 'o'},
+        {"format", required_argument, 0, O_FORMAT}, {"force", no_argument, 0, CLI_O_FORCE},
+        {"fractal", required_argument, 0, O_FRACTAL},
         {"weighted", required_argument, 0, O_WEIGHTED},
-        {"pingpong", required_argument, 0, O_PINGPONG},
-        {"warp", required_argument, 0, O_WARP},
+        {"pingpong", required_argument, 0, O_PINGPONG}, {"warp", required_argument, 0, O_WARP},
         {"warp-scale", required_argument, 0, O_WARP_SCALE},
         {"warp-octaves", required_argument, 0, O_WARP_OCT},
-        {"derivative", required_argument, 0, O_DERIV},
-        {"normalize", no_argument, 0, O_NORMALIZE},   {"help", no_argument, 0, 'h'},
-        {"cell-return", required_argument, 0, O_CELLRET},
-        {"distance", required_argument, 0, O_DIST},   {"jitter", required_argument, 0, O_JITTER},
+        {"derivative", required_argument, 0, O_DERIV}, {"normalize", no_argument, 0, O_NORMALIZE},
+        {"help", no_argument, 0, 'h'}, {"cell-return", required_argument, 0, O_CELLRET},
+        {"distance", required_argument, 0, O_DIST}, {"jitter", required_argument, 0, O_JITTER},
         {0, 0, 0, 0}};
     tn_noise_params p;
     tn_noise_kind kind;
@@ -118,8 +116,16 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
     const char *out = NULL, *backend = "auto", *devices = "all";
     tn_format fmt = TN_FORMAT_NONE;
     tn_status st;
+    cli_common cm;
 
     tn_noise_params_default(&p);
+    memset(&cm, 0, sizeof cm);
+    cm.rounds = &p.rounds;
+    cm.ko = &ko;
+    cm.threads = &threads;
+    cm.backend = &backend;
+    cm.devices = &devices;
+    cm.force = &force;
     optind = 1;
     while ((c = cli_getopt_x(argc, argv, "o:h", opts, extra)) != -1) {
         switch (c) {
@@ -187,20 +193,6 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
                 return cli_usage("--derivative: expected x, y or z, got '%s'", optarg);
             break;
         case O_NORMALIZE: normalize = 1; break;
-        case O_ROUNDS:
-            if (cli_parse_rounds(optarg, &p.rounds) != CLI_OK)
-                return CLI_USAGE;
-            have_rounds = 1;
-            break;
-        case O_KEY: ko.key = optarg; break;
-        case O_SEED:
-            if (cli_keyopt_seed(&ko, optarg) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_DEVICE:
-            if (cli_keyopt_device(&ko, optarg) != CLI_OK)
-                return CLI_USAGE;
-            break;
         case O_PERIOD:
             if ((nper = parse_periods(optarg, per)) < 0)
                 return cli_usage("--period: expected P or PxQ[xR[xS]] with 1..2147483647 each, "
@@ -229,17 +221,10 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
             if (cli_parse_uint(optarg, 8, 16, &bits) || (bits != 8 && bits != 16))
                 return cli_usage("--bits: expected 8 or 16, got '%s'", optarg);
             break;
-        case O_THREADS:
-            if (cli_parse_uint(optarg, 1, 256, &threads))
-                return cli_usage("--threads: expected 1..256, got '%s'", optarg);
-            break;
-        case O_BACKEND: backend = optarg; break;
-        case O_DEVICES: devices = optarg; break;
         case O_FORMAT:
             if (cli_parse_format(optarg, &fmt))
                 return cli_usage("--format: expected png, exr, pgm, npy or raw, got '%s'", optarg);
             break;
-        case O_FORCE: force = 1; break;
         case O_CELLRET:
             if ((ix = name_index(cell_returns, optarg)) < 0)
                 return cli_usage("--cell-return: expected f1, f2, f2-f1 or value, got '%s'",
@@ -262,10 +247,11 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
         case 'o': out = optarg; break;
         case 'h': return CLI_HELP;
         default:
-            if ((rc = cli_extra_take(extra, c, optarg)) != CLI_OK)
+            if ((rc = cli_option_take(&cm, extra, c, optarg)) != CLI_OK)
                 return rc;
         }
     }
+    have_rounds = cm.rounds_given;
     if (optind >= argc)
         return cli_usage("noise: say which noise: white, value, gradient, simplex, cellular or "
                          "fbm");

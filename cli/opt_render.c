@@ -10,23 +10,23 @@
 int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra *extra,
                      const tn_render_params *defaults)
 {
-    enum { O_W = 256, O_H, O_STEP, O_NOFOG, O_ROUNDS, O_KEY, O_SEED, O_DEVICE, O_EYE, O_AT,
-           O_FOV, O_FRAMES, O_SPP, O_NOISE, O_OCT, O_DENS, O_NOJIT, O_FSH, O_THREADS, O_STATS,
-           O_FORMAT, O_FORCE };
+    enum { O_W = CLI_O_OWN, O_H, O_STEP, O_NOFOG, O_EYE, O_AT, O_FOV, O_FRAMES, O_SPP, O_NOISE,
+           O_OCT, O_DENS, O_NOJIT, O_FSH, O_STATS, O_FORMAT };
     static const struct option lopts[] = {
-        {"width", required_argument, 0, O_W},       {"height", required_argument, 0, O_H},
-        {"step", required_argument, 0, O_STEP},     {"no-fog", no_argument, 0, O_NOFOG},
-        {"rounds", required_argument, 0, O_ROUNDS}, {"key", required_argument, 0, O_KEY},
-        {"seed", required_argument, 0, O_SEED},     {"device", required_argument, 0, O_DEVICE},
-        {"eye", required_argument, 0, O_EYE},       {"at", required_argument, 0, O_AT},
-        {"fov", required_argument, 0, O_FOV},       {"frames", required_argument, 0, O_FRAMES},
-        {"spp", required_argument, 0, O_SPP},       {"noise", required_argument, 0, O_NOISE},
-        {"octaves", required_argument, 0, O_OCT},   {"density", required_argument, 0, O_DENS},
-        {"no-jitter", no_argument, 0, O_NOJIT},     {"fog-shadows", no_argument, 0, O_FSH},
-        {"threads", required_argument, 0, O_THREADS}, {"stats", no_argument, 0, O_STATS},
-        {"output", required_argument, 0, 'o'},      {"help", no_argument, 0, 'h'},
-        {"format", required_argument, 0, O_FORMAT}, {"force", no_argument, 0, O_FORCE},
+        {"width", required_argument, 0, O_W}, {"height", required_argument, 0, O_H},
+        {"step", required_argument, 0, O_STEP}, {"no-fog", no_argument, 0, O_NOFOG},
+        {"rounds", required_argument, 0, CLI_O_ROUNDS}, {"key", required_argument, 0, CLI_O_KEY},
+        {"seed", required_argument, 0, CLI_O_SEED}, {"device", required_argument, 0, CLI_O_DEVICE},
+        {"eye", required_argument, 0, O_EYE}, {"at", required_argument, 0, O_AT},
+        {"fov", required_argument, 0, O_FOV}, {"frames", required_argument, 0, O_FRAMES},
+        {"spp", required_argument, 0, O_SPP}, {"noise", required_argument, 0, O_NOISE},
+        {"octaves", required_argument, 0, O_OCT}, {"density", required_argument, 0, O_DENS},
+        {"no-jitter", no_argument, 0, O_NOJIT}, {"fog-shadows", no_argument, 0, O_FSH},
+        {"threads", required_argument, 0, CLI_O_THREADS}, {"stats", no_argument, 0, O_STATS},
+        {"output", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'},
+        {"format", required_argument, 0, O_FORMAT}, {"force", no_argument, 0, CLI_O_FORCE},
         {0, 0, 0, 0}};
+    cli_common cm;
     int c, i, rc;
     memset(o, 0, sizeof *o);
     tn_render_get_size(defaults, &o->w, &o->h);
@@ -40,6 +40,11 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
     tn_render_get_key(defaults, NULL, &o->rounds);
     o->spp = tn_render_get_spp(defaults);
     o->threads = tn_render_get_threads(defaults);
+    memset(&cm, 0, sizeof cm);
+    cm.rounds = &o->rounds;
+    cm.ko = &o->ko;
+    cm.threads = &o->threads;
+    cm.force = &o->force;
     optind = 1;
     while ((c = cli_getopt_x(argc, argv, "o:h", lopts, extra)) != -1) {
         switch (c) {
@@ -59,19 +64,6 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
             o->have_step = 1;
             break;
         case O_NOFOG: o->no_fog = 1; break;
-        case O_ROUNDS:
-            if (cli_parse_rounds(optarg, &o->rounds) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_KEY: o->ko.key = optarg; break;
-        case O_SEED:
-            if (cli_keyopt_seed(&o->ko, optarg) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_DEVICE:
-            if (cli_keyopt_device(&o->ko, optarg) != CLI_OK)
-                return CLI_USAGE;
-            break;
         case O_EYE:
         case O_AT:
             if (cli_parse_vec3(optarg, c == O_EYE ? o->eye : o->at))
@@ -114,20 +106,15 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
             break;
         case O_NOJIT: o->jitter = 0; break;
         case O_FSH: o->fog_shadows = 1; break;
-        case O_THREADS:
-            if (cli_parse_uint(optarg, 1, 256, &o->threads))
-                return cli_usage("--threads: expected 1..256, got '%s'", optarg);
-            break;
         case O_STATS: o->stats = 1; break;
         case O_FORMAT:
             if (cli_parse_format(optarg, &o->format))
                 return cli_usage("--format: expected png, exr, npy or raw, got '%s'", optarg);
             break;
-        case O_FORCE: o->force = 1; break;
         case 'o': o->out = optarg; break;
         case 'h': return CLI_HELP;
         default:
-            if ((rc = cli_extra_take(extra, c, optarg)) != CLI_OK)
+            if ((rc = cli_option_take(&cm, extra, c, optarg)) != CLI_OK)
                 return rc;
         }
     }

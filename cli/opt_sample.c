@@ -118,19 +118,19 @@ static int check_params(tn_dist *d, unsigned have, const char *low_s, const char
 
 int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra *extra)
 {
-    enum { O_COUNT = 256, O_TYPE, O_MEAN, O_SD, O_LAMBDA, O_LOW, O_HIGH, O_OFFSET, O_ROUNDS,
-           O_KEY, O_SEED, O_DEVICE, O_COUNTER, O_THREADS, O_BACKEND, O_DEVICES, O_FORCE };
+    enum { O_COUNT = CLI_O_OWN, O_TYPE, O_MEAN, O_SD, O_LAMBDA, O_LOW, O_HIGH, O_OFFSET };
     static const struct option opts[] = {
-        {"count", required_argument, 0, O_COUNT},     {"type", required_argument, 0, O_TYPE},
-        {"mean", required_argument, 0, O_MEAN},       {"sd", required_argument, 0, O_SD},
-        {"lambda", required_argument, 0, O_LAMBDA},   {"low", required_argument, 0, O_LOW},
-        {"high", required_argument, 0, O_HIGH},       {"offset", required_argument, 0, O_OFFSET},
-        {"rounds", required_argument, 0, O_ROUNDS},   {"key", required_argument, 0, O_KEY},
-        {"seed", required_argument, 0, O_SEED},       {"device", required_argument, 0, O_DEVICE},
-        {"counter", required_argument, 0, O_COUNTER}, {"threads", required_argument, 0, O_THREADS},
-        {"backend", required_argument, 0, O_BACKEND}, {"devices", required_argument, 0, O_DEVICES},
-        {"output", required_argument, 0, 'o'},        {"force", no_argument, 0, O_FORCE},
-        {"help", no_argument, 0, 'h'},                {0, 0, 0, 0}};
+        {"count", required_argument, 0, O_COUNT}, {"type", required_argument, 0, O_TYPE},
+        {"mean", required_argument, 0, O_MEAN}, {"sd", required_argument, 0, O_SD},
+        {"lambda", required_argument, 0, O_LAMBDA}, {"low", required_argument, 0, O_LOW},
+        {"high", required_argument, 0, O_HIGH}, {"offset", required_argument, 0, O_OFFSET},
+        {"rounds", required_argument, 0, CLI_O_ROUNDS}, {"key", required_argument, 0, CLI_O_KEY},
+        {"seed", required_argument, 0, CLI_O_SEED}, {"device", required_argument, 0, CLI_O_DEVICE},
+        {"counter", required_argument, 0, CLI_O_COUNTER},
+        {"threads", required_argument, 0, CLI_O_THREADS},
+        {"backend", required_argument, 0, CLI_O_BACKEND},
+        {"devices", required_argument, 0, CLI_O_DEVICES}, {"output", required_argument, 0, 'o'},
+        {"force", no_argument, 0, CLI_O_FORCE}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     cli_keyopt ko = {0};
     tn_stream s;
     tn_dist d;
@@ -141,10 +141,19 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     const char *low_s = NULL, *high_s = NULL, *ext;
     double mean = 0.0, sd = 1.0, lambda = 1.0, low = 0.0, high = 1.0;
     cli_out_kind ok;
+    cli_common cm;
 
     s.rounds = TN_ROUNDS_STREAM_DEFAULT;
     s.counter = 0;
     memset(&d, 0, sizeof d);
+    memset(&cm, 0, sizeof cm);
+    cm.rounds = &s.rounds;
+    cm.ko = &ko;
+    cm.counter = &s.counter;
+    cm.threads = &threads;
+    cm.backend = &backend;
+    cm.devices = &devices;
+    cm.force = &force;
     optind = 1;
     while ((c = cli_getopt_x(argc, argv, "o:h", opts, extra)) != -1) {
         switch (c) {
@@ -176,34 +185,10 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
             if (cli_parse_u64(optarg, &offset))
                 return cli_usage("--offset: expected an integer 0..2^64-1, got '%s'", optarg);
             break;
-        case O_ROUNDS:
-            if (cli_parse_rounds(optarg, &s.rounds) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_KEY: ko.key = optarg; break;
-        case O_SEED:
-            if (cli_keyopt_seed(&ko, optarg) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_DEVICE:
-            if (cli_keyopt_device(&ko, optarg) != CLI_OK)
-                return CLI_USAGE;
-            break;
-        case O_COUNTER:
-            if (cli_parse_u64(optarg, &s.counter))
-                return cli_usage("--counter: expected an integer 0..2^64-1, got '%s'", optarg);
-            break;
-        case O_THREADS:
-            if (cli_parse_uint(optarg, 1, 256, &threads))
-                return cli_usage("--threads: expected 1..256, got '%s'", optarg);
-            break;
-        case O_BACKEND: backend = optarg; break;
-        case O_DEVICES: devices = optarg; break;
-        case O_FORCE: force = 1; break;
         case 'o': out = optarg; break;
         case 'h': return CLI_HELP;
         default:
-            if ((rc = cli_extra_take(extra, c, optarg)) != CLI_OK)
+            if ((rc = cli_option_take(&cm, extra, c, optarg)) != CLI_OK)
                 return rc;
         }
     }
