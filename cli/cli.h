@@ -37,6 +37,32 @@ int cli_status(tn_status st, const char *what);
 /* An informational line on stderr ("teagen: ..."). */
 void cli_note(const char *fmt, ...);
 
+/* ---- the first argument (cli_main.c) ---- */
+
+/* A command as the program's --help lists it. Each entry of a program's command table starts
+ * with one (the rest says how to run it). */
+typedef struct cli_cmd_info {
+    const char *name, *summary;
+} cli_cmd_info;
+
+/* A program's command table for cli_main_option and cli_main_command. */
+typedef struct cli_cmd_table {
+    const char *usage;         /* --help's text before the list of commands */
+    const char *status;        /* its last line, on the exit status */
+    const cli_cmd_info *first; /* the first entry's cli_cmd_info */
+    size_t stride, n;          /* the table's entry size and length */
+    int speak;                 /* print --help and --version (0: another rank does) */
+} cli_cmd_table;
+
+/* The program's own first argument: none (a usage error), --help, -h or help (the list of
+ * commands) or --version, -V ("PROGRAM VERSION"). Returns 1 with *rc the exit code when argv[1]
+ * is one of those, else 0. */
+int cli_main_option(const cli_cmd_table *p, int argc, char **argv, int *rc);
+/* The index of the command that arg names, with cli_command set to its name; or -1 with *rc the
+ * usage exit code after its message (an unknown command or option, or render in a build
+ * without Embree). */
+int cli_main_command(const cli_cmd_table *p, const char *arg, int *rc);
+
 /* getopt_long with teagen's messages (opterr off): returns the next option, -1 at the end, or
  * '?' after printing the usage error for an unknown option, a missing value or a value given
  * to an option that takes none. */

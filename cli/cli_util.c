@@ -52,30 +52,30 @@ static void vmsg(int kind, int hint, const char *fmt, va_list ap)
         fprintf(stderr, "%s: %s\n", cli_program, out);
 }
 
+/* The body of a message function: its arguments through vmsg as a message of kind. */
+#define CLI_VMSG(kind, hint)                                                                    \
+    do {                                                                                        \
+        va_list ap;                                                                             \
+        va_start(ap, fmt);                                                                      \
+        vmsg(kind, hint, fmt, ap);                                                              \
+        va_end(ap);                                                                             \
+    } while (0)
+
 int cli_usage(const char *fmt, ...)
 {
-    va_list ap;
-    va_start(ap, fmt);
-    vmsg(CLI_MSG_USAGE, 1, fmt, ap);
-    va_end(ap);
+    CLI_VMSG(CLI_MSG_USAGE, 1);
     return CLI_USAGE;
 }
 
 int cli_fail(const char *fmt, ...)
 {
-    va_list ap;
-    va_start(ap, fmt);
-    vmsg(CLI_MSG_FAIL, 0, fmt, ap);
-    va_end(ap);
+    CLI_VMSG(CLI_MSG_FAIL, 0);
     return CLI_FAIL;
 }
 
 void cli_note(const char *fmt, ...)
 {
-    va_list ap;
-    va_start(ap, fmt);
-    vmsg(CLI_MSG_NOTE, 0, fmt, ap);
-    va_end(ap);
+    CLI_VMSG(CLI_MSG_NOTE, 0);
 }
 
 int cli_status(tn_status st, const char *what)

@@ -1,70 +1,38 @@
 /* mpi_main.c - teagen-mpi: teagen's raw, noise, render and sample over MPI ranks, one result
  * for any rank count. */
-#include <stdio.h>
-#include <string.h>
-
 #include "mpi_util.h"
 
 typedef struct command {
-    const char *name;
+    cli_cmd_info c;
     int (*run)(mpi_ctx *m, int argc, char **argv);
-    const char *summary;
 } command;
 
 static const command commands[] = {
-    {"raw", mpi_cmd_raw, "one stream split over the ranks into one file, or a stream per rank"},
-    {"noise", mpi_cmd_noise, "a noise image's rows split over the ranks (npy, raw)"},
+    {{"raw", "one stream split over the ranks into one file, or a stream per rank"}, mpi_cmd_raw},
+    {{"noise", "a noise image's rows split over the ranks (npy, raw)"}, mpi_cmd_noise},
 #if TN_WITH_EMBREE
-    {"render", mpi_cmd_render, "the fog scene's frames spread over the ranks"},
+    {{"render", "the fog scene's frames spread over the ranks"}, mpi_cmd_render},
 #endif
-    {"sample", mpi_cmd_sample, "distribution values split over the ranks (npy, raw)"},
+    {{"sample", "distribution values split over the ranks (npy, raw)"}, mpi_cmd_sample},
 };
-
-static void usage(FILE *f)
-{
-    size_t i;
-    fprintf(f, "usage: mpirun [-n RANKS] teagen-mpi COMMAND [OPTIONS]   (COMMAND --help)\n\n"
-               "teagen's commands over MPI ranks: the files equal teagen's for any number of\n"
-               "ranks, written once through MPI-IO. Each rank runs its share of the node's\n"
-               "cores; without --seed, rank 0 draws a derived key's seed.\n\n"
-               "commands:\n");
-    for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        fprintf(f, "  %-8s %s\n", commands[i].name, commands[i].summary);
-    fprintf(f, "\n  --help     this text\n  --version  print the version\n"
-               "\nexit status (every rank): 0 success, 1 runtime failure, 2 usage error\n");
-}
 
 static int run(mpi_ctx *m, int argc, char **argv)
 {
-    size_t i;
-    if (argc < 2)
-        return cli_usage("missing command");
-    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
-        strcmp(argv[1], "help") == 0) {
-        if (m->rank == 0)
-            usage(stdout);
-        return CLI_OK;
-    }
-    if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "-V") == 0) {
-        if (m->rank == 0)
-            printf("teagen-mpi %s\n", tn_version_string());
-        return CLI_OK;
-    }
+    const cli_cmd_table table = {
+        "usage: mpirun [-n RANKS] teagen-mpi COMMAND [OPTIONS]   (COMMAND --help)\n\n"
+        "teagen's commands over MPI ranks: the files equal teagen's for any number of\n"
+        "ranks, written once through MPI-IO. Each rank runs its share of the node's\n"
+        "cores; without --seed, rank 0 draws a derived key's seed.\n\n",
+        "exit status (every rank): 0 success, 1 runtime failure, 2 usage error", &commands[0].c,
+        sizeof commands[0], sizeof commands / sizeof commands[0], m->rank == 0};
+    int rc, i;
+    if (cli_main_option(&table, argc, argv, &rc))
+        return rc;
     if (m->chunk == 0)
         return cli_usage("TEAGEN_MPI_CHUNK: expected a size from 64K to 1G");
-    for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (strcmp(argv[1], commands[i].name) == 0) {
-            cli_command = commands[i].name;
-            return commands[i].run(m, argc - 1, argv + 1);
-        }
-#if !TN_WITH_EMBREE
-    if (strcmp(argv[1], "render") == 0)
-        return cli_usage("render is not available: this teagen-mpi was built without Embree "
-                         "(WITH_EMBREE=0)");
-#endif
-    if (argv[1][0] == '-')
-        return cli_usage("unknown option '%s'", argv[1]);
-    return cli_usage("unknown command '%s'", argv[1]);
+    if ((i = cli_main_command(&table, argv[1], &rc)) < 0)
+        return rc;
+    return commands[i].run(m, argc - 1, argv + 1);
 }
 
 int main(int argc, char **argv)
