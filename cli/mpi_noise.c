@@ -42,14 +42,11 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
     cli_noise_opts o;
     cli_extra extra;
     noise_job j;
-    mpi_out f;
-    mpi_times t = {0.0, 0.0};
     unsigned char head[TN_NPY_HEADER_MAX];
     tn_status st;
     uint64_t shape[2], r0, nr, w, rows_per_chunk;
     size_t hl = 0;
-    double t0, t1;
-    int rc, wrc, stats = 0, os_seed = 0;
+    int rc, stats = 0, os_seed = 0;
     extra = mpi_stats_extra(&stats);
     rc = cli_noise_parse(argc, argv, &o, &extra);
     if (rc == CLI_HELP) {
@@ -80,24 +77,12 @@ int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv)
         rows_per_chunk = 1;
     j.o = &o;
     j.threads = o.threads ? o.threads : m->threads;
-    t0 = mpi_now();
-    rc = mpi_out_open(m, &f, o.out, hl + shape[0] * w * sizeof(float));
-    t.write += mpi_now() - t0; /* creating and reserving the file is writing it */
-    if (rc != CLI_OK)
-        return rc;
-    mpi_announce(m, &o.ko, os_seed);
-    if (m->rank == 0 && hl)
-        rc = mpi_out_write_one(&f, 0, head, hl);
-    /* Every rank takes part in the collective writes, a failed one with nothing. */
-    wrc = mpi_write_units(m, &f, hl, sizeof(float), r0 * w, nr * w, (size_t)(rows_per_chunk * w),
-                          make_rows, &j, &t);
-    rc = rc != CLI_OK ? rc : wrc;
-    /* The sync, the close and rank 0's rename count as writing, as teagen's commit does. */
-    t1 = mpi_now();
-    rc = mpi_out_close(m, &f, rc, hl + shape[0] * w * sizeof(float));
-    t.write += mpi_now() - t1;
-    if (rc == CLI_OK && stats)
-        mpi_print_times(m, "noise", j.threads, &t, mpi_now() - t0,
-                        hl + shape[0] * w * sizeof(float));
-    return rc;
+    {
+        const mpi_file_job fj = {
+            .path = o.out, .what = "noise", .ko = &o.ko, .os_seed = os_seed, .stats = stats,
+            .head = head, .hl = hl, .size = sizeof(float), .chunk = (size_t)(rows_per_chunk * w),
+            .first = r0 * w, .count = nr * w, .total = hl + shape[0] * w * sizeof(float),
+            .make = make_rows, .ctx = &j, .threads = j.threads};
+        return mpi_write_file(m, &fj);
+    }
 }

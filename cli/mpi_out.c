@@ -244,3 +244,27 @@ int mpi_write_units(mpi_ctx *m, mpi_out *f, uint64_t base, size_t size, uint64_t
     free(buf);
     return rc;
 }
+
+int mpi_write_file(mpi_ctx *m, const mpi_file_job *j)
+{
+    mpi_out f;
+    mpi_times t = {0.0, 0.0};
+    double t0 = mpi_now(), t1;
+    int rc = mpi_out_open(m, &f, j->path, j->total), wrc;
+    t.write += mpi_now() - t0;
+    if (rc != CLI_OK)
+        return rc;
+    mpi_announce(m, j->ko, j->os_seed);
+    if (m->rank == 0 && j->hl)
+        rc = mpi_out_write_one(&f, 0, j->head, j->hl);
+    /* Every rank takes part in the collective writes, a failed one with nothing. */
+    wrc = mpi_write_units(m, &f, j->hl, j->size, j->first, j->count, j->chunk, j->make, j->ctx,
+                          &t);
+    rc = rc != CLI_OK ? rc : wrc;
+    t1 = mpi_now();
+    rc = mpi_out_close(m, &f, rc, j->total);
+    t.write += mpi_now() - t1;
+    if (rc == CLI_OK && j->stats)
+        mpi_print_times(m, j->what, j->threads, &t, mpi_now() - t0, j->total);
+    return rc;
+}

@@ -71,10 +71,7 @@ static int make_bytes(void *ctx, uint64_t first, size_t n, void *buf)
 static int one_file(mpi_ctx *m, const cli_raw_opts *ro, const raw_extra *x, int os_seed)
 {
     raw_job j;
-    mpi_out f;
-    mpi_times t = {0.0, 0.0};
     uint64_t blocks = ro->bytes / 8 + (ro->bytes % 8 != 0), fb, cb, first, end;
-    double t0, t1;
     int rc;
     j.s = ro->s;
     j.threads = ro->threads ? ro->threads : m->threads;
@@ -84,21 +81,13 @@ static int one_file(mpi_ctx *m, const cli_raw_opts *ro, const raw_extra *x, int 
     tn_mpi_share(blocks, m->rank, m->size, &fb, &cb);
     first = fb * 8;
     end = (fb + cb) * 8 < ro->bytes ? (fb + cb) * 8 : ro->bytes;
-    t0 = mpi_now();
-    rc = mpi_out_open(m, &f, ro->out, ro->bytes);
-    t.write += mpi_now() - t0; /* creating and reserving the file is writing it */
-    if (rc != CLI_OK)
-        return rc;
-    mpi_announce(m, &ro->ko, os_seed);
-    rc = mpi_write_units(m, &f, 0, 1, first, end > first ? end - first : 0, m->chunk,
-                         make_bytes, &j, &t);
-    /* The sync, the close and rank 0's rename count as writing, as teagen's commit does. */
-    t1 = mpi_now();
-    rc = mpi_out_close(m, &f, rc, ro->bytes);
-    t.write += mpi_now() - t1;
-    if (rc == CLI_OK && x->stats)
-        mpi_print_times(m, "raw", j.threads, &t, mpi_now() - t0, ro->bytes);
-    return rc;
+    {
+        const mpi_file_job fj = {
+            .path = ro->out, .what = "raw", .ko = &ro->ko, .os_seed = os_seed, .stats = x->stats,
+            .size = 1, .chunk = m->chunk, .first = first, .count = end > first ? end - first : 0,
+            .total = ro->bytes, .make = make_bytes, .ctx = &j, .threads = j.threads};
+        return mpi_write_file(m, &fj);
+    }
 }
 
 /* Mode (a): this rank's own stream into PREFIX<rank>.bin. */

@@ -39,14 +39,11 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     cli_sample_opts o;
     cli_extra extra;
     sample_job j;
-    mpi_out f;
-    mpi_times t = {0.0, 0.0};
     unsigned char head[TN_NPY_HEADER_MAX];
     tn_status st;
     uint64_t first, n;
     size_t hl = 0, size;
-    double t0, t1;
-    int rc, wrc, stats = 0, os_seed = 0;
+    int rc, stats = 0, os_seed = 0;
     extra = mpi_stats_extra(&stats);
     rc = cli_sample_parse(argc, argv, &o, &extra);
     if (rc == CLI_HELP) {
@@ -70,22 +67,12 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     tn_mpi_share(o.count, m->rank, m->size, &first, &n);
     j.o = &o;
     j.threads = o.threads ? o.threads : m->threads;
-    t0 = mpi_now();
-    rc = mpi_out_open(m, &f, o.out, hl + o.count * size);
-    t.write += mpi_now() - t0; /* creating and reserving the file is writing it */
-    if (rc != CLI_OK)
-        return rc;
-    mpi_announce(m, &o.ko, os_seed);
-    if (m->rank == 0 && hl)
-        rc = mpi_out_write_one(&f, 0, head, hl);
-    /* Every rank takes part in the collective writes, a failed one with nothing. */
-    wrc = mpi_write_units(m, &f, hl, size, first, n, m->chunk / size, make_values, &j, &t);
-    rc = rc != CLI_OK ? rc : wrc;
-    /* The sync, the close and rank 0's rename count as writing, as teagen's commit does. */
-    t1 = mpi_now();
-    rc = mpi_out_close(m, &f, rc, hl + o.count * size);
-    t.write += mpi_now() - t1;
-    if (rc == CLI_OK && stats)
-        mpi_print_times(m, "sample", j.threads, &t, mpi_now() - t0, hl + o.count * size);
-    return rc;
+    {
+        const mpi_file_job fj = {
+            .path = o.out, .what = "sample", .ko = &o.ko, .os_seed = os_seed, .stats = stats,
+            .head = head, .hl = hl, .size = size, .chunk = m->chunk / size, .first = first,
+            .count = n, .total = hl + o.count * size, .make = make_values, .ctx = &j,
+            .threads = j.threads};
+        return mpi_write_file(m, &fj);
+    }
 }

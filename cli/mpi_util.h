@@ -96,6 +96,25 @@ typedef int (*mpi_make_fn)(void *ctx, uint64_t first, size_t n, void *buf);
 int mpi_write_units(mpi_ctx *m, mpi_out *f, uint64_t base, size_t size, uint64_t first,
                     uint64_t count, size_t chunk, mpi_make_fn make, void *ctx, mpi_times *t);
 
+/* Collective: one file of total bytes written by every rank, as teagen-mpi raw, noise and sample
+ * write theirs: opened (mpi_out_open), the OS seed's note (mpi_announce with ko, os_seed), rank
+ * 0's header of hl bytes (none when hl is 0), this rank's units [first, first + count) of size
+ * bytes after it (mpi_write_units, chunk units at a time), closed; with stats, the times under
+ * the name what. Creating, reserving, syncing, closing and renaming count as writing. Returns
+ * the agreed exit code. */
+typedef struct mpi_file_job {
+    const char *path, *what;
+    const cli_keyopt *ko;
+    int os_seed, stats;
+    const unsigned char *head;
+    size_t hl, size, chunk;
+    uint64_t first, count, total;
+    mpi_make_fn make;
+    void *ctx;
+    unsigned threads; /* for the times */
+} mpi_file_job;
+int mpi_write_file(mpi_ctx *m, const mpi_file_job *j);
+
 /* The commands (each from its name on in argv), returning the exit code on every rank. */
 int mpi_cmd_raw(mpi_ctx *m, int argc, char **argv);
 int mpi_cmd_noise(mpi_ctx *m, int argc, char **argv);
