@@ -63,6 +63,27 @@ int st_key_resolve(const st_keyopt *o, tn_key *out)
     return tn_key_parse(o->spec, out) == TN_OK ? 0 : -1;
 }
 
+int st_opt_rounds(const char *arg, uint64_t *rounds)
+{
+    if (st_parse_u64(arg, 0, TN_ROUNDS_MIN, TN_ROUNDS_MAX, rounds) != 0)
+        return st_usage("--rounds must be %d..%d, not '%s'", TN_ROUNDS_MIN, TN_ROUNDS_MAX, arg);
+    return ST_EXIT_OK;
+}
+
+int st_opt_u32(const char *name, const char *arg, uint32_t *out)
+{
+    if (st_parse_u32(arg, out) != 0)
+        return st_usage("--%s must be 0..4294967295, not '%s'", name, arg);
+    return ST_EXIT_OK;
+}
+
+int st_opt_key(const st_keyopt *o, tn_key *out)
+{
+    if (st_key_resolve(o, out) != 0)
+        return st_usage("--key must be fixed, derived or 32 hex digits, not '%s'", o->spec);
+    return ST_EXIT_OK;
+}
+
 void st_key_describe(const st_keyopt *o, char *buf, unsigned cap)
 {
     if (strcmp(o->spec, "derived") == 0)

@@ -48,8 +48,8 @@ int main(int argc, char **argv)
                 return st_usage("--samples must be 1..2^40 (K/M/G suffixes), not '%s'", optarg);
             break;
         case 's':
-            if (st_parse_u32(optarg, &o.seed) != 0)
-                return st_usage("--seed must be 0..4294967295, not '%s'", optarg);
+            if (st_opt_u32("seed", optarg, &o.seed) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 'T':
             if (st_parse_u64(optarg, 0, 0, 64, &threads) != 0)

@@ -217,6 +217,35 @@ static int int_row(FILE *md, const run *r, const tn_stream *s, const char *keyna
     return ST_EXIT_OK;
 }
 
+/* Row i (0..3) of the real table: normal f32 and f64, then exponential f32 and f64. */
+static int real_row_at(FILE *md, const run *r, const tn_stream *s, const char *keyname, int i)
+{
+    return real_row(md, r, s, keyname, i / 2, i % 2);
+}
+
+/* A table's four rows (row 0..3) for each key asked for (use_key: fixed, derived) and each
+ * round count, in that order, up to the first failure. */
+static int table_rows(FILE *md, const run *r, const int use_key[2], const unsigned *rounds,
+                      size_t nrounds,
+                      int (*row)(FILE *, const run *, const tn_stream *, const char *, int))
+{
+    int rc = ST_EXIT_OK, k, i;
+    size_t ri;
+    for (k = 0; k < 2 && rc == ST_EXIT_OK; k++) {
+        if (!use_key[k])
+            continue;
+        for (ri = 0; ri < nrounds && rc == ST_EXIT_OK; ri++) {
+            tn_stream s;
+            s.key = k == 0 ? TN_KEY_FIXED : tn_device_key(1, 2010);
+            s.rounds = rounds[ri];
+            s.counter = 0;
+            for (i = 0; i < 4 && rc == ST_EXIT_OK; i++)
+                rc = row(md, r, &s, k == 0 ? "fixed" : "derived", i);
+        }
+    }
+    return rc;
+}
+
 static int parse_rounds(char *list, unsigned *out, size_t *n)
 {
     char *tok;
@@ -238,9 +267,9 @@ int main(int argc, char **argv)
         {"md", required_argument, NULL, 'M'},      {"figures", required_argument, NULL, 'F'},
         {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     unsigned rounds[64] = {4, 5, 6, 7, 8};
-    size_t nrounds = 5, ri;
+    size_t nrounds = 5;
     uint64_t count = 100000000u, threads = 0;
-    int use_fixed = 1, use_derived = 1, opt, rc = ST_EXIT_OK, k, kind, dbl, i;
+    int use_key[2] = {1, 1}, opt, rc = ST_EXIT_OK;
     const char *md_path = NULL;
     st_out md_out;
     FILE *md = stdout;
@@ -259,9 +288,9 @@ int main(int argc, char **argv)
                 return st_usage("--rounds: expected a list like 4,8 of 1..64");
             break;
         case 'k':
-            use_fixed = strstr(optarg, "fixed") != NULL;
-            use_derived = strstr(optarg, "derived") != NULL;
-            if (!use_fixed && !use_derived)
+            use_key[0] = strstr(optarg, "fixed") != NULL;
+            use_key[1] = strstr(optarg, "derived") != NULL;
+            if (!use_key[0] && !use_key[1])
                 return st_usage("--keys: expected fixed, derived or both");
             break;
         case 'T':
@@ -293,35 +322,13 @@ int main(int argc, char **argv)
     fprintf(md, "| key | rounds | draw | KS D | KS p | AD A^2 | AD p | z mean | z var | z skew | "
                 "z kurt | tail 1 | tail 2 | verdict |\n"
                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (k = 0; k < 2 && rc == ST_EXIT_OK; k++) {
-        if ((k == 0 && !use_fixed) || (k == 1 && !use_derived))
-            continue;
-        for (ri = 0; ri < nrounds && rc == ST_EXIT_OK; ri++) {
-            tn_stream s;
-            s.key = k == 0 ? TN_KEY_FIXED : tn_device_key(1, 2010);
-            s.rounds = rounds[ri];
-            s.counter = 0;
-            for (kind = 0; kind < 2 && rc == ST_EXIT_OK; kind++)
-                for (dbl = 0; dbl < 2 && rc == ST_EXIT_OK; dbl++)
-                    rc = real_row(md, &r, &s, k == 0 ? "fixed" : "derived", kind, dbl);
-        }
-    }
+    rc = table_rows(md, &r, use_key, rounds, nrounds, real_row_at);
     fprintf(md, "\nIntegers, %zu values a draw: Pearson chi-square against equal cells.\n\n"
                 "| key | rounds | range | df | chi^2 | p | verdict |\n"
                 "|---|---|---|---|---|---|---|\n",
             r.n);
-    for (k = 0; k < 2 && rc == ST_EXIT_OK; k++) {
-        if ((k == 0 && !use_fixed) || (k == 1 && !use_derived))
-            continue;
-        for (ri = 0; ri < nrounds && rc == ST_EXIT_OK; ri++) {
-            tn_stream s;
-            s.key = k == 0 ? TN_KEY_FIXED : tn_device_key(1, 2010);
-            s.rounds = rounds[ri];
-            s.counter = 0;
-            for (i = 0; i < 4 && rc == ST_EXIT_OK; i++)
-                rc = int_row(md, &r, &s, k == 0 ? "fixed" : "derived", i);
-        }
-    }
+    if (rc == ST_EXIT_OK)
+        rc = table_rows(md, &r, use_key, rounds, nrounds, int_row);
     free(r.buf);
     if (md_path && st_out_close(&md_out, rc == ST_EXIT_OK) != 0)
         rc = st_fail("writing %s: %s", md_path, st_out_why(&md_out));

@@ -489,12 +489,12 @@ int main(int argc, char **argv)
             only = optarg;
             break;
         case 'd':
-            if (st_parse_u32(optarg, &device) != 0)
-                return st_usage("--device must be 0..4294967295, not '%s'", optarg);
+            if (st_opt_u32("device", optarg, &device) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 's':
-            if (st_parse_u32(optarg, &seed) != 0)
-                return st_usage("--seed must be 0..4294967295, not '%s'", optarg);
+            if (st_opt_u32("seed", optarg, &seed) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 'h': help(); return ST_EXIT_OK;
         default: return ST_EXIT_USAGE;

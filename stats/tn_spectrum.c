@@ -213,18 +213,17 @@ int main(int argc, char **argv)
                 return st_usage("--kind must be white or gradient, not '%s'", optarg);
             break;
         case 'r':
-            if (st_parse_u64(optarg, 0, TN_ROUNDS_MIN, TN_ROUNDS_MAX, &rounds) != 0)
-                return st_usage("--rounds must be %d..%d, not '%s'", TN_ROUNDS_MIN,
-                                TN_ROUNDS_MAX, optarg);
+            if (st_opt_rounds(optarg, &rounds) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 'K': ko.spec = optarg; break;
         case 'd':
-            if (st_parse_u32(optarg, &ko.device) != 0)
-                return st_usage("--device must be 0..4294967295, not '%s'", optarg);
+            if (st_opt_u32("device", optarg, &ko.device) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 's':
-            if (st_parse_u32(optarg, &ko.seed) != 0)
-                return st_usage("--seed must be 0..4294967295, not '%s'", optarg);
+            if (st_opt_u32("seed", optarg, &ko.seed) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 'n':
             if (st_parse_u64(optarg, 0, 16, 8192, &size) != 0 || (size & 1))
@@ -251,8 +250,8 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
-    if (st_key_resolve(&ko, &key) != 0)
-        return st_usage("--key must be fixed, derived or 32 hex digits, not '%s'", ko.spec);
+    if (st_opt_key(&ko, &key) != ST_EXIT_OK)
+        return ST_EXIT_USAGE;
     if (md_path && !table)
         return st_usage("--md needs --table");
     if (table) {

@@ -113,18 +113,17 @@ int main(int argc, char **argv)
             break;
         case 'i': kind = ST_GEN_FILE; break;
         case 'r':
-            if (st_parse_u64(optarg, 0, TN_ROUNDS_MIN, TN_ROUNDS_MAX, &rounds) != 0)
-                return st_usage("--rounds must be %d..%d, not '%s'", TN_ROUNDS_MIN,
-                                TN_ROUNDS_MAX, optarg);
+            if (st_opt_rounds(optarg, &rounds) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 'k': ko.spec = optarg; key_given = 1; break;
         case 'd':
-            if (st_parse_u32(optarg, &ko.device) != 0)
-                return st_usage("--device must be 0..4294967295, not '%s'", optarg);
+            if (st_opt_u32("device", optarg, &ko.device) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 's':
-            if (st_parse_u32(optarg, &ko.seed) != 0)
-                return st_usage("--seed must be 0..4294967295, not '%s'", optarg);
+            if (st_opt_u32("seed", optarg, &ko.seed) != ST_EXIT_OK)
+                return ST_EXIT_USAGE;
             break;
         case 'c':
             if (st_parse_u64(optarg, 0, 0, UINT64_MAX, &counter) != 0)
@@ -156,8 +155,8 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
-    if (st_key_resolve(&ko, &key) != 0)
-        return st_usage("--key must be fixed, derived or 32 hex digits, not '%s'", ko.spec);
+    if (st_opt_key(&ko, &key) != ST_EXIT_OK)
+        return ST_EXIT_USAGE;
     if (md_path && !table)
         return st_usage("--md needs --table");
     if (table && (kind != ST_GEN_TEA || key_given || ntests))
