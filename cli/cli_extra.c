@@ -6,25 +6,57 @@
 
 #define JOIN_MAX 64
 
+/* The shared options' entries: each joins a command's table when the command has a place for
+ * it. */
+static const struct option common_opts[] = {
+    {"rounds", required_argument, 0, CLI_O_ROUNDS},
+    {"key", required_argument, 0, CLI_O_KEY},
+    {"seed", required_argument, 0, CLI_O_SEED},
+    {"device", required_argument, 0, CLI_O_DEVICE},
+    {"counter", required_argument, 0, CLI_O_COUNTER},
+    {"threads", required_argument, 0, CLI_O_THREADS},
+    {"backend", required_argument, 0, CLI_O_BACKEND},
+    {"devices", required_argument, 0, CLI_O_DEVICES},
+    {"force", no_argument, 0, CLI_O_FORCE}};
+
+static int common_taken(const cli_common *cm, int val)
+{
+    switch (val) {
+    case CLI_O_ROUNDS: return cm->rounds != NULL;
+    case CLI_O_KEY:
+    case CLI_O_SEED:
+    case CLI_O_DEVICE: return cm->ko != NULL;
+    case CLI_O_COUNTER: return cm->counter != NULL;
+    case CLI_O_THREADS: return cm->threads != NULL;
+    case CLI_O_BACKEND: return cm->backend != NULL;
+    case CLI_O_DEVICES: return cm->devices != NULL;
+    case CLI_O_FORCE: return cm->force != NULL;
+    }
+    return 0;
+}
+
 int cli_getopt_x(int argc, char **argv, const char *shortopts, const struct option *own,
-                 const cli_extra *extra)
+                 const cli_common *cm, const cli_extra *extra)
 {
     /* getopt_long keeps pointers into the table between calls: one table per process, rebuilt
-     * only when another pair of tables comes (each parser runs once). */
+     * only when another command's tables come (each parser runs once). */
     static struct option joined[JOIN_MAX];
     static const struct option *last_own;
     static const cli_extra *last_extra;
+    static int built;
     size_t n = 0, i;
-    if (!extra || !extra->opts)
-        return cli_getopt(argc, argv, shortopts, own);
-    if (own != last_own || extra != last_extra) {
+    if (!built || own != last_own || extra != last_extra) {
+        for (i = 0; cm && i < sizeof common_opts / sizeof common_opts[0]; i++)
+            if (common_taken(cm, common_opts[i].val))
+                joined[n++] = common_opts[i];
         for (i = 0; own[i].name && n < JOIN_MAX - 1; i++)
             joined[n++] = own[i];
-        for (i = 0; extra->opts[i].name && n < JOIN_MAX - 1; i++)
+        for (i = 0; extra && extra->opts && extra->opts[i].name && n < JOIN_MAX - 1; i++)
             joined[n++] = extra->opts[i];
         memset(&joined[n], 0, sizeof joined[n]);
         last_own = own;
         last_extra = extra;
+        built = 1;
     }
     return cli_getopt(argc, argv, shortopts, joined);
 }

@@ -37,9 +37,10 @@ typedef struct cli_common {
     int rounds_given;
 } cli_common;
 
-/* cli_getopt over a command's table followed by the extra one (at most 64 entries in all). */
+/* cli_getopt over the shared options cm has places for, the command's own table and the extra
+ * one (at most 64 entries in all; cm and extra may be NULL). */
 int cli_getopt_x(int argc, char **argv, const char *shortopts, const struct option *own,
-                 const cli_extra *extra);
+                 const cli_common *cm, const cli_extra *extra);
 /* The parsers' last case: a shared option's value into its place in cm (CLI_OK, or the usage
  * exit code after its message), an extra option's value to its function; anything else ('?',
  * an error already said) is the usage exit code. */

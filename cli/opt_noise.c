@@ -84,16 +84,11 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
     static const struct option opts[] = {
         {"size", required_argument, 0, O_SIZE}, {"scale", required_argument, 0, O_SCALE},
         {"octaves", required_argument, 0, O_OCT}, {"lacunarity", required_argument, 0, O_LAC},
-        {"gain", required_argument, 0, O_GAIN}, {"rounds", required_argument, 0, CLI_O_ROUNDS},
-        {"key", required_argument, 0, CLI_O_KEY}, {"seed", required_argument, 0, CLI_O_SEED},
-        {"device", required_argument, 0, CLI_O_DEVICE}, {"period", required_argument, 0, O_PERIOD},
+        {"gain", required_argument, 0, O_GAIN}, {"period", required_argument, 0, O_PERIOD},
         {"z", required_argument, 0, O_Z}, {"w", required_argument, 0, O_W},
         {"x0", required_argument, 0, O_X0}, {"y0", required_argument, 0, O_Y0},
-        {"bits", required_argument, 0, O_BITS}, {"threads", required_argument, 0, CLI_O_THREADS},
-        {"backend", required_argument, 0, CLI_O_BACKEND},
-        {"devices", required_argument, 0, CLI_O_DEVICES}, {"output", required_argument, 0, 'o'},
-        {"format", required_argument, 0, O_FORMAT}, {"force", no_argument, 0, CLI_O_FORCE},
-        {"fractal", required_argument, 0, O_FRACTAL},
+        {"bits", required_argument, 0, O_BITS}, {"output", required_argument, 0, 'o'},
+        {"format", required_argument, 0, O_FORMAT}, {"fractal", required_argument, 0, O_FRACTAL},
         {"weighted", required_argument, 0, O_WEIGHTED},
         {"pingpong", required_argument, 0, O_PINGPONG}, {"warp", required_argument, 0, O_WARP},
         {"warp-scale", required_argument, 0, O_WARP_SCALE},
@@ -127,7 +122,7 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
     cm.devices = &devices;
     cm.force = &force;
     optind = 1;
-    while ((c = cli_getopt_x(argc, argv, "o:h", opts, extra)) != -1) {
+    while ((c = cli_getopt_x(argc, argv, "o:h", opts, &cm, extra)) != -1) {
         switch (c) {
         case O_SIZE:
             if (cli_parse_dims(optarg, &w, &h))

@@ -7,14 +7,9 @@ int cli_raw_parse(int argc, char **argv, cli_raw_opts *o, const cli_extra *extra
 {
     enum { O_BYTES = CLI_O_OWN, O_PER_DEVICE };
     static const struct option opts[] = {
-        {"rounds", required_argument, 0, CLI_O_ROUNDS}, {"key", required_argument, 0, CLI_O_KEY},
-        {"seed", required_argument, 0, CLI_O_SEED}, {"device", required_argument, 0, CLI_O_DEVICE},
-        {"counter", required_argument, 0, CLI_O_COUNTER}, {"bytes", required_argument, 0, O_BYTES},
-        {"threads", required_argument, 0, CLI_O_THREADS},
-        {"backend", required_argument, 0, CLI_O_BACKEND},
-        {"devices", required_argument, 0, CLI_O_DEVICES}, {"output", required_argument, 0, 'o'},
-        {"per-device", required_argument, 0, O_PER_DEVICE}, {"force", no_argument, 0, CLI_O_FORCE},
-        {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+        {"bytes", required_argument, 0, O_BYTES}, {"output", required_argument, 0, 'o'},
+        {"per-device", required_argument, 0, O_PER_DEVICE}, {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0}};
     cli_common cm;
     int c, rc;
 
@@ -31,7 +26,7 @@ int cli_raw_parse(int argc, char **argv, cli_raw_opts *o, const cli_extra *extra
     cm.devices = &o->devices;
     cm.force = &o->force;
     optind = 1;
-    while ((c = cli_getopt_x(argc, argv, "o:h", opts, extra)) != -1) {
+    while ((c = cli_getopt_x(argc, argv, "o:h", opts, &cm, extra)) != -1) {
         switch (c) {
         case O_BYTES:
             if (cli_parse_size(optarg, &o->bytes) || o->bytes == 0)

@@ -15,17 +15,13 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
     static const struct option lopts[] = {
         {"width", required_argument, 0, O_W}, {"height", required_argument, 0, O_H},
         {"step", required_argument, 0, O_STEP}, {"no-fog", no_argument, 0, O_NOFOG},
-        {"rounds", required_argument, 0, CLI_O_ROUNDS}, {"key", required_argument, 0, CLI_O_KEY},
-        {"seed", required_argument, 0, CLI_O_SEED}, {"device", required_argument, 0, CLI_O_DEVICE},
         {"eye", required_argument, 0, O_EYE}, {"at", required_argument, 0, O_AT},
         {"fov", required_argument, 0, O_FOV}, {"frames", required_argument, 0, O_FRAMES},
         {"spp", required_argument, 0, O_SPP}, {"noise", required_argument, 0, O_NOISE},
         {"octaves", required_argument, 0, O_OCT}, {"density", required_argument, 0, O_DENS},
         {"no-jitter", no_argument, 0, O_NOJIT}, {"fog-shadows", no_argument, 0, O_FSH},
-        {"threads", required_argument, 0, CLI_O_THREADS}, {"stats", no_argument, 0, O_STATS},
-        {"output", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'},
-        {"format", required_argument, 0, O_FORMAT}, {"force", no_argument, 0, CLI_O_FORCE},
-        {0, 0, 0, 0}};
+        {"stats", no_argument, 0, O_STATS}, {"output", required_argument, 0, 'o'},
+        {"help", no_argument, 0, 'h'}, {"format", required_argument, 0, O_FORMAT}, {0, 0, 0, 0}};
     cli_common cm;
     int c, i, rc;
     memset(o, 0, sizeof *o);
@@ -46,7 +42,7 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
     cm.threads = &o->threads;
     cm.force = &o->force;
     optind = 1;
-    while ((c = cli_getopt_x(argc, argv, "o:h", lopts, extra)) != -1) {
+    while ((c = cli_getopt_x(argc, argv, "o:h", lopts, &cm, extra)) != -1) {
         switch (c) {
         case O_W:
         case O_H: {

@@ -124,13 +124,7 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
         {"mean", required_argument, 0, O_MEAN}, {"sd", required_argument, 0, O_SD},
         {"lambda", required_argument, 0, O_LAMBDA}, {"low", required_argument, 0, O_LOW},
         {"high", required_argument, 0, O_HIGH}, {"offset", required_argument, 0, O_OFFSET},
-        {"rounds", required_argument, 0, CLI_O_ROUNDS}, {"key", required_argument, 0, CLI_O_KEY},
-        {"seed", required_argument, 0, CLI_O_SEED}, {"device", required_argument, 0, CLI_O_DEVICE},
-        {"counter", required_argument, 0, CLI_O_COUNTER},
-        {"threads", required_argument, 0, CLI_O_THREADS},
-        {"backend", required_argument, 0, CLI_O_BACKEND},
-        {"devices", required_argument, 0, CLI_O_DEVICES}, {"output", required_argument, 0, 'o'},
-        {"force", no_argument, 0, CLI_O_FORCE}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+        {"output", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     cli_keyopt ko = {0};
     tn_stream s;
     tn_dist d;
@@ -155,7 +149,7 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     cm.devices = &devices;
     cm.force = &force;
     optind = 1;
-    while ((c = cli_getopt_x(argc, argv, "o:h", opts, extra)) != -1) {
+    while ((c = cli_getopt_x(argc, argv, "o:h", opts, &cm, extra)) != -1) {
         switch (c) {
         case O_COUNT:
             if (cli_parse_size(optarg, &count) || count == 0)

@@ -206,26 +206,21 @@ static int rounds_ok(unsigned r)
     return r >= TN_ROUNDS_MIN && r <= TN_ROUNDS_MAX;
 }
 
-static int little_endian(void)
-{
-    const uint32_t one = 1;
-    unsigned char b;
-    memcpy(&b, &one, 1);
-    return b == 1;
-}
-
 /* Blocks of two words x, y into 64-bit values x | y << 32 (in place: already so on
- * little-endian hosts). */
+ * little-endian hosts, which numpy's header names at compile time). */
 static void words_to_blocks(uint64_t *b, size_t n)
 {
+#if NPY_BYTE_ORDER == NPY_LITTLE_ENDIAN
+    (void)b;
+    (void)n;
+#else
     size_t i;
-    if (little_endian())
-        return;
     for (i = 0; i < n; i++) {
         uint32_t w[2];
         memcpy(w, &b[i], 8);
         b[i] = (uint64_t)w[1] << 32 | w[0];
     }
+#endif
 }
 
 /* ---- the BitGenerator's core ------------------------------------------------------------- */
@@ -506,6 +501,30 @@ static PyTypeObject TeaCoreType = {
     .tp_getset = TeaCore_getset,
 };
 
+/* ---- outputs ----------------------------------------------------------------------------- */
+
+/* The bytes object for n bytes of stream s from offset, after the checks that come before the
+ * allocation, with the library's own statuses (NULL with the exception set). */
+static PyObject *stream_bytes_new(const tn_stream *s, uint64_t offset, uint64_t n)
+{
+    if (n > (uint64_t)PY_SSIZE_T_MAX)
+        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
+    if (!rounds_ok(s->rounds))
+        return raise_status(TN_ERR_ROUNDS, "stream_bytes");
+    if (n > 0 && offset > UINT64_MAX - (n - 1))
+        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
+    return PyBytes_FromStringAndSize(NULL, (Py_ssize_t)n);
+}
+
+/* A filled output (a new reference) returned, or on failure dropped for the exception of st. */
+static PyObject *filled(PyObject *out, tn_status st, const char *what)
+{
+    if (st == TN_OK)
+        return out;
+    Py_DECREF(out);
+    return raise_status(st, what);
+}
+
 /* ---- streams and keys -------------------------------------------------------------------- */
 
 static PyObject *py_fill_bytes(PyObject *self, PyObject *args)
@@ -519,25 +538,13 @@ static PyObject *py_fill_bytes(PyObject *self, PyObject *args)
     if (!PyArg_ParseTuple(args, "O&O&O&O&O&O&", conv_key, &s.key, conv_uint, &s.rounds, conv_u64,
                           &s.counter, conv_u64, &offset, conv_u64, &n, conv_uint, &threads))
         return NULL;
-    if (n > (uint64_t)PY_SSIZE_T_MAX)
-        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
-    /* Checked before the allocation, with the library's own statuses. */
-    if (!rounds_ok(s.rounds))
-        return raise_status(TN_ERR_ROUNDS, "stream_bytes");
-    if (n > 0 && offset > UINT64_MAX - (n - 1))
-        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
-    out = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)n);
-    if (!out)
+    if (!(out = stream_bytes_new(&s, offset, n)))
         return NULL;
     /* Not yet visible to any other thread: safe to fill without the GIL. */
     Py_BEGIN_ALLOW_THREADS
     st = tn_fill_bytes(&s, offset, PyBytes_AS_STRING(out), (size_t)n, threads);
     Py_END_ALLOW_THREADS
-    if (st != TN_OK) {
-        Py_DECREF(out);
-        return raise_status(st, "stream_bytes");
-    }
-    return out;
+    return filled(out, st, "stream_bytes");
 }
 
 static PyObject *py_generate_key(PyObject *self, PyObject *args)
@@ -667,11 +674,7 @@ static PyObject *py_noise_fill(PyObject *self, PyObject *args)
     Py_BEGIN_ALLOW_THREADS
     st = tn_noise_fill(&p, kind, &g, PyArray_DATA(out), threads);
     Py_END_ALLOW_THREADS
-    if (st != TN_OK) {
-        Py_DECREF(out);
-        return raise_status(st, "noise_grid");
-    }
-    return (PyObject *)out;
+    return filled((PyObject *)out, st, "noise_grid");
 }
 
 /* tn_noise_point over broadcast coordinate arrays x, y[, z[, w]] (any real dtype, cast to
@@ -819,13 +822,20 @@ static int dist_args(PyObject *args, Py_ssize_t first, tn_stream *s, tn_dist *d,
     return 1;
 }
 
+/* The new array for n values of d's type. */
+static PyArrayObject *dist_array_new(const tn_dist *d, uint64_t n)
+{
+    npy_intp dims[1];
+    dims[0] = (npy_intp)n;
+    return (PyArrayObject *)PyArray_SimpleNew(1, dims, dist_npy[d->type]);
+}
+
 static PyObject *py_fill_dist(PyObject *self, PyObject *args)
 {
     tn_stream s;
     tn_dist d;
     uint64_t offset, n;
     unsigned threads;
-    npy_intp dims[1];
     PyArrayObject *out;
     tn_status st;
     (void)self;
@@ -833,18 +843,12 @@ static PyObject *py_fill_dist(PyObject *self, PyObject *args)
         return PyErr_Format(PyExc_TypeError, "fill_dist(threads, ...)");
     if (!conv_uint(PyTuple_GET_ITEM(args, 0), &threads) || !dist_args(args, 1, &s, &d, &offset, &n))
         return NULL;
-    dims[0] = (npy_intp)n;
-    out = (PyArrayObject *)PyArray_SimpleNew(1, dims, dist_npy[d.type]);
-    if (!out)
+    if (!(out = dist_array_new(&d, n)))
         return NULL;
     Py_BEGIN_ALLOW_THREADS
     st = tn_fill_dist(&s, &d, offset, PyArray_DATA(out), (size_t)n, threads);
     Py_END_ALLOW_THREADS
-    if (st != TN_OK) {
-        Py_DECREF(out);
-        return raise_status(st, "distribution");
-    }
-    return (PyObject *)out;
+    return filled((PyObject *)out, st, "distribution");
 }
 #endif
 
@@ -1141,6 +1145,27 @@ static int cl_open(const ClContext *c)
     return 1;
 }
 
+/* filled() with the OpenCL details of c's failure. */
+static PyObject *cl_filled(const ClContext *c, PyObject *out, tn_status st, const char *what)
+{
+    if (st == TN_OK)
+        return out;
+    Py_DECREF(out);
+    return cl_raise(c, st, what);
+}
+
+/* The device index that leads a method's arguments (usage names the method when there is
+ * none): 1, or 0 with the exception set. */
+static int cl_lead_device(PyObject *args, const char *usage, long *device)
+{
+    if (PyTuple_GET_SIZE(args) < 1) {
+        PyErr_Format(PyExc_TypeError, "%s", usage);
+        return 0;
+    }
+    *device = PyLong_AsLong(PyTuple_GET_ITEM(args, 0));
+    return !(*device == -1 && PyErr_Occurred());
+}
+
 static PyObject *ClContext_device_count(ClContext *c, PyObject *unused)
 {
     (void)unused;
@@ -1165,26 +1190,13 @@ static PyObject *ClContext_fill_bytes(ClContext *c, PyObject *args)
     if (!PyArg_ParseTuple(args, "lO&O&O&O&O&", &device, conv_key, &s.key, conv_uint, &s.rounds,
                           conv_u64, &s.counter, conv_u64, &offset, conv_u64, &n))
         return NULL;
-    if (!cl_open(c))
-        return NULL;
-    if (n > (uint64_t)PY_SSIZE_T_MAX)
-        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
-    if (!rounds_ok(s.rounds))
-        return raise_status(TN_ERR_ROUNDS, "stream_bytes");
-    if (n > 0 && offset > UINT64_MAX - (n - 1))
-        return raise_status(TN_ERR_OVERFLOW, "stream_bytes");
-    out = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)n);
-    if (!out)
+    if (!cl_open(c) || !(out = stream_bytes_new(&s, offset, n)))
         return NULL;
     Py_BEGIN_ALLOW_THREADS
     st = tn_cl_fill_bytes(c->ctx, cl_device(device), &s, offset, PyBytes_AS_STRING(out),
                           (size_t)n);
     Py_END_ALLOW_THREADS
-    if (st != TN_OK) {
-        Py_DECREF(out);
-        return cl_raise(c, st, "stream_bytes (OpenCL)");
-    }
-    return out;
+    return cl_filled(c, out, st, "stream_bytes (OpenCL)");
 }
 
 static PyObject *ClContext_noise_fill(ClContext *c, PyObject *args)
@@ -1197,13 +1209,9 @@ static PyObject *ClContext_noise_fill(ClContext *c, PyObject *args)
     PyObject *outarg, *rest;
     PyArrayObject *out;
     tn_status st;
-    Py_ssize_t n = PyTuple_GET_SIZE(args);
-    if (n < 1)
-        return PyErr_Format(PyExc_TypeError, "noise_fill(device, ...)");
-    device = PyLong_AsLong(PyTuple_GET_ITEM(args, 0));
-    if (device == -1 && PyErr_Occurred())
+    if (!cl_lead_device(args, "noise_fill(device, ...)", &device))
         return NULL;
-    rest = PyTuple_GetSlice(args, 1, n);
+    rest = PyTuple_GetSlice(args, 1, PyTuple_GET_SIZE(args));
     if (!rest)
         return NULL;
     if (!grid_args(rest, &p, &kind, &g, &threads, &outarg)) {
@@ -1218,11 +1226,7 @@ static PyObject *ClContext_noise_fill(ClContext *c, PyObject *args)
     Py_BEGIN_ALLOW_THREADS
     st = tn_cl_noise_fill(c->ctx, cl_device(device), &p, kind, &g, PyArray_DATA(out));
     Py_END_ALLOW_THREADS
-    if (st != TN_OK) {
-        Py_DECREF(out);
-        return cl_raise(c, st, "noise_grid (OpenCL)");
-    }
-    return (PyObject *)out;
+    return cl_filled(c, (PyObject *)out, st, "noise_grid (OpenCL)");
 }
 
 #if TN_PY_HAVE_DIST
@@ -1232,27 +1236,15 @@ static PyObject *ClContext_fill_dist(ClContext *c, PyObject *args)
     tn_dist d;
     uint64_t offset, n;
     long device;
-    npy_intp dims[1];
     PyArrayObject *out;
     tn_status st;
-    if (PyTuple_GET_SIZE(args) < 1)
-        return PyErr_Format(PyExc_TypeError, "fill_dist(device, ...)");
-    device = PyLong_AsLong(PyTuple_GET_ITEM(args, 0));
-    if ((device == -1 && PyErr_Occurred()) || !dist_args(args, 1, &s, &d, &offset, &n) ||
-        !cl_open(c))
-        return NULL;
-    dims[0] = (npy_intp)n;
-    out = (PyArrayObject *)PyArray_SimpleNew(1, dims, dist_npy[d.type]);
-    if (!out)
+    if (!cl_lead_device(args, "fill_dist(device, ...)", &device) ||
+        !dist_args(args, 1, &s, &d, &offset, &n) || !cl_open(c) || !(out = dist_array_new(&d, n)))
         return NULL;
     Py_BEGIN_ALLOW_THREADS
     st = tn_cl_fill_dist(c->ctx, cl_device(device), &s, &d, offset, PyArray_DATA(out), (size_t)n);
     Py_END_ALLOW_THREADS
-    if (st != TN_OK) {
-        Py_DECREF(out);
-        return cl_raise(c, st, "distribution (OpenCL)");
-    }
-    return (PyObject *)out;
+    return cl_filled(c, (PyObject *)out, st, "distribution (OpenCL)");
 }
 #endif
 
