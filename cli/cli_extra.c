@@ -17,7 +17,9 @@ static const struct option common_opts[] = {
     {"threads", required_argument, 0, CLI_O_THREADS},
     {"backend", required_argument, 0, CLI_O_BACKEND},
     {"devices", required_argument, 0, CLI_O_DEVICES},
-    {"force", no_argument, 0, CLI_O_FORCE}};
+    {"force", no_argument, 0, CLI_O_FORCE},
+    {"output", required_argument, 0, 'o'},
+    {"help", no_argument, 0, 'h'}};
 
 static int common_taken(const cli_common *cm, int val)
 {
@@ -31,6 +33,8 @@ static int common_taken(const cli_common *cm, int val)
     case CLI_O_BACKEND: return cm->backend != NULL;
     case CLI_O_DEVICES: return cm->devices != NULL;
     case CLI_O_FORCE: return cm->force != NULL;
+    case 'o': return cm->out != NULL;
+    case 'h': return 1;
     }
     return 0;
 }
@@ -82,13 +86,15 @@ static int common_take(cli_common *cm, int c, const char *arg)
     case CLI_O_BACKEND: *cm->backend = arg; return CLI_OK;
     case CLI_O_DEVICES: *cm->devices = arg; return CLI_OK;
     case CLI_O_FORCE: *cm->force = 1; return CLI_OK;
+    case 'o': *cm->out = arg; return CLI_OK;
+    case 'h': return CLI_HELP;
     }
     return CLI_USAGE;
 }
 
 int cli_option_take(cli_common *cm, const cli_extra *extra, int c, const char *arg)
 {
-    if (cm && c >= CLI_O_ROUNDS && c < CLI_O_OWN)
+    if (cm && common_taken(cm, c))
         return common_take(cm, c, arg);
     if (extra && extra->take && c >= CLI_EXTRA_FIRST)
         return extra->take(extra->ctx, c, arg);

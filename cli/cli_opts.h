@@ -25,14 +25,15 @@ typedef struct cli_extra {
  * a command's own codes start at CLI_O_OWN (and stay below CLI_EXTRA_FIRST). */
 enum { CLI_O_ROUNDS = 256, CLI_O_KEY, CLI_O_SEED, CLI_O_DEVICE, CLI_O_COUNTER, CLI_O_THREADS,
        CLI_O_BACKEND, CLI_O_DEVICES, CLI_O_FORCE, CLI_O_OWN };
-/* Where a command keeps those options' values: NULL for one it does not take. rounds_given is
+/* Where a command keeps those options' values, and -o/--output's: NULL for one it does not
+ * take (--help, which makes the parser return CLI_HELP, every command takes). rounds_given is
  * set when --rounds comes. */
 typedef struct cli_common {
     unsigned *rounds;
     cli_keyopt *ko;
     uint64_t *counter;
     unsigned *threads;
-    const char **backend, **devices;
+    const char **backend, **devices, **out;
     int *force;
     int rounds_given;
 } cli_common;
@@ -41,9 +42,9 @@ typedef struct cli_common {
  * one (at most 64 entries in all; cm and extra may be NULL). */
 int cli_getopt_x(int argc, char **argv, const char *shortopts, const struct option *own,
                  const cli_common *cm, const cli_extra *extra);
-/* The parsers' last case: a shared option's value into its place in cm (CLI_OK, or the usage
- * exit code after its message), an extra option's value to its function; anything else ('?',
- * an error already said) is the usage exit code. */
+/* The parsers' last case: a shared option's value into its place in cm (CLI_OK, CLI_HELP for
+ * --help, or the usage exit code after its message), an extra option's value to its function;
+ * anything else ('?', an error already said) is the usage exit code. */
 int cli_option_take(cli_common *cm, const cli_extra *extra, int c, const char *arg);
 
 /* ---- raw ---- */

@@ -218,7 +218,7 @@ int cli_parse_size(const char *s, uint64_t *out)
     return 0;
 }
 
-int cli_parse_float(const char *s, float *out)
+int cli_parse_double(const char *s, double *out)
 {
     char *end;
     double v;
@@ -227,23 +227,18 @@ int cli_parse_float(const char *s, float *out)
         return -1;
     errno = 0;
     v = strtod(s, &end);
-    if (errno || *end || !isfinite(v) || fabs(v) > 3.0e38)
-        return -1;
-    *out = (float)v;
-    return 0;
-}
-
-int cli_parse_double(const char *s, double *out)
-{
-    char *end;
-    double v;
-    if (!s || !*s || isspace((unsigned char)*s))
-        return -1;
-    errno = 0;
-    v = strtod(s, &end);
     if (errno || *end || !isfinite(v))
         return -1;
     *out = v;
+    return 0;
+}
+
+int cli_parse_float(const char *s, float *out)
+{
+    double v;
+    if (cli_parse_double(s, &v) || fabs(v) > 3.0e38)
+        return -1;
+    *out = (float)v;
     return 0;
 }
 

@@ -14,9 +14,7 @@ static void help(void)
            "its contiguous share of the rows (tn_mpi_share, tn_noise_fill_rows) and writes them\n"
            "at their offset with MPI_File_write_at_all; rank 0 writes the .npy header once.\n"
            "Only the float32 formats (npy, raw) are split; teagen noise writes the others.\n\n"
-           "  --threads T     threads per rank (default: this rank's share of the node's cores)\n"
-           "  --stats         print the slowest rank's compute and write times\n"
-           "  --backend B     cpu or auto (the ranks run the C core)\n");
+           MPI_RANK_OPTIONS_HELP);
 }
 
 typedef struct noise_job {

@@ -13,9 +13,7 @@ static void help(void)
            "The values of `teagen sample` with the same options, byte for byte: rank r computes\n"
            "its contiguous share (tn_mpi_share) and writes it at its offset with\n"
            "MPI_File_write_at_all; rank 0 writes the .npy header once.\n\n"
-           "  --threads T     threads per rank (default: this rank's share of the node's cores)\n"
-           "  --stats         print the slowest rank's compute and write times\n"
-           "  --backend B     cpu or auto (the ranks run the C core)\n");
+           MPI_RANK_OPTIONS_HELP);
 }
 
 typedef struct sample_job {

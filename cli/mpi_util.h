@@ -39,6 +39,13 @@ void mpi_announce(const mpi_ctx *m, const cli_keyopt *ko, int os_seed);
 /* --backend and --devices: teagen-mpi's ranks run the C core. 0 or 2 after the message. */
 int mpi_cpu_only(const char *backend, const char *devices);
 
+/* The lines of teagen-mpi noise's and sample's --help on the options the ranks take their own
+ * way. */
+#define MPI_RANK_OPTIONS_HELP                                                                   \
+    "  --threads T     threads per rank (default: this rank's share of the node's cores)\n"    \
+    "  --stats         print the slowest rank's compute and write times\n"                     \
+    "  --backend B     cpu or auto (the ranks run the C core)\n"
+
 /* The extra option --stats alone (teagen-mpi noise and sample): sets *stats to 1. */
 cli_extra mpi_stats_extra(int *stats);
 

@@ -87,14 +87,14 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
         {"gain", required_argument, 0, O_GAIN}, {"period", required_argument, 0, O_PERIOD},
         {"z", required_argument, 0, O_Z}, {"w", required_argument, 0, O_W},
         {"x0", required_argument, 0, O_X0}, {"y0", required_argument, 0, O_Y0},
-        {"bits", required_argument, 0, O_BITS}, {"output", required_argument, 0, 'o'},
-        {"format", required_argument, 0, O_FORMAT}, {"fractal", required_argument, 0, O_FRACTAL},
+        {"bits", required_argument, 0, O_BITS}, {"format", required_argument, 0, O_FORMAT},
+        {"fractal", required_argument, 0, O_FRACTAL},
         {"weighted", required_argument, 0, O_WEIGHTED},
         {"pingpong", required_argument, 0, O_PINGPONG}, {"warp", required_argument, 0, O_WARP},
         {"warp-scale", required_argument, 0, O_WARP_SCALE},
         {"warp-octaves", required_argument, 0, O_WARP_OCT},
         {"derivative", required_argument, 0, O_DERIV}, {"normalize", no_argument, 0, O_NORMALIZE},
-        {"help", no_argument, 0, 'h'}, {"cell-return", required_argument, 0, O_CELLRET},
+        {"cell-return", required_argument, 0, O_CELLRET},
         {"distance", required_argument, 0, O_DIST}, {"jitter", required_argument, 0, O_JITTER},
         {0, 0, 0, 0}};
     tn_noise_params p;
@@ -111,16 +111,10 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
     const char *out = NULL, *backend = "auto", *devices = "all";
     tn_format fmt = TN_FORMAT_NONE;
     tn_status st;
-    cli_common cm;
+    cli_common cm = {.rounds = &p.rounds, .ko = &ko, .threads = &threads, .backend = &backend,
+                     .devices = &devices, .out = &out, .force = &force};
 
     tn_noise_params_default(&p);
-    memset(&cm, 0, sizeof cm);
-    cm.rounds = &p.rounds;
-    cm.ko = &ko;
-    cm.threads = &threads;
-    cm.backend = &backend;
-    cm.devices = &devices;
-    cm.force = &force;
     optind = 1;
     while ((c = cli_getopt_x(argc, argv, "o:h", opts, &cm, extra)) != -1) {
         switch (c) {
@@ -239,8 +233,6 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
                 return cli_usage("--jitter: expected a number in 0..1, got '%s'", optarg);
             have_cell = 1;
             break;
-        case 'o': out = optarg; break;
-        case 'h': return CLI_HELP;
         default:
             if ((rc = cli_option_take(&cm, extra, c, optarg)) != CLI_OK)
                 return rc;

@@ -7,24 +7,17 @@ int cli_raw_parse(int argc, char **argv, cli_raw_opts *o, const cli_extra *extra
 {
     enum { O_BYTES = CLI_O_OWN, O_PER_DEVICE };
     static const struct option opts[] = {
-        {"bytes", required_argument, 0, O_BYTES}, {"output", required_argument, 0, 'o'},
-        {"per-device", required_argument, 0, O_PER_DEVICE}, {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0}};
-    cli_common cm;
+        {"bytes", required_argument, 0, O_BYTES},
+        {"per-device", required_argument, 0, O_PER_DEVICE}, {0, 0, 0, 0}};
+    cli_common cm = {.rounds = &o->s.rounds, .ko = &o->ko, .counter = &o->s.counter,
+                     .threads = &o->threads, .backend = &o->backend, .devices = &o->devices,
+                     .out = &o->out, .force = &o->force};
     int c, rc;
 
     memset(o, 0, sizeof *o);
     o->s.rounds = TN_ROUNDS_STREAM_DEFAULT;
     o->backend = "auto";
     o->devices = "all";
-    memset(&cm, 0, sizeof cm);
-    cm.rounds = &o->s.rounds;
-    cm.ko = &o->ko;
-    cm.counter = &o->s.counter;
-    cm.threads = &o->threads;
-    cm.backend = &o->backend;
-    cm.devices = &o->devices;
-    cm.force = &o->force;
     optind = 1;
     while ((c = cli_getopt_x(argc, argv, "o:h", opts, &cm, extra)) != -1) {
         switch (c) {
@@ -35,8 +28,6 @@ int cli_raw_parse(int argc, char **argv, cli_raw_opts *o, const cli_extra *extra
             o->have_bytes = 1;
             break;
         case O_PER_DEVICE: o->per_device = optarg; break;
-        case 'o': o->out = optarg; break;
-        case 'h': return CLI_HELP;
         default:
             if ((rc = cli_option_take(&cm, extra, c, optarg)) != CLI_OK)
                 return rc;

@@ -20,9 +20,10 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
         {"spp", required_argument, 0, O_SPP}, {"noise", required_argument, 0, O_NOISE},
         {"octaves", required_argument, 0, O_OCT}, {"density", required_argument, 0, O_DENS},
         {"no-jitter", no_argument, 0, O_NOJIT}, {"fog-shadows", no_argument, 0, O_FSH},
-        {"stats", no_argument, 0, O_STATS}, {"output", required_argument, 0, 'o'},
-        {"help", no_argument, 0, 'h'}, {"format", required_argument, 0, O_FORMAT}, {0, 0, 0, 0}};
-    cli_common cm;
+        {"stats", no_argument, 0, O_STATS}, {"format", required_argument, 0, O_FORMAT},
+        {0, 0, 0, 0}};
+    cli_common cm = {.rounds = &o->rounds, .ko = &o->ko, .threads = &o->threads,
+                     .out = &o->out, .force = &o->force};
     int c, i, rc;
     memset(o, 0, sizeof *o);
     tn_render_get_size(defaults, &o->w, &o->h);
@@ -36,11 +37,6 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
     tn_render_get_key(defaults, NULL, &o->rounds);
     o->spp = tn_render_get_spp(defaults);
     o->threads = tn_render_get_threads(defaults);
-    memset(&cm, 0, sizeof cm);
-    cm.rounds = &o->rounds;
-    cm.ko = &o->ko;
-    cm.threads = &o->threads;
-    cm.force = &o->force;
     optind = 1;
     while ((c = cli_getopt_x(argc, argv, "o:h", lopts, &cm, extra)) != -1) {
         switch (c) {
@@ -107,8 +103,6 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
             if (cli_parse_format(optarg, &o->format))
                 return cli_usage("--format: expected png, exr, npy or raw, got '%s'", optarg);
             break;
-        case 'o': o->out = optarg; break;
-        case 'h': return CLI_HELP;
         default:
             if ((rc = cli_option_take(&cm, extra, c, optarg)) != CLI_OK)
                 return rc;

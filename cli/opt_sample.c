@@ -124,7 +124,7 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
         {"mean", required_argument, 0, O_MEAN}, {"sd", required_argument, 0, O_SD},
         {"lambda", required_argument, 0, O_LAMBDA}, {"low", required_argument, 0, O_LOW},
         {"high", required_argument, 0, O_HIGH}, {"offset", required_argument, 0, O_OFFSET},
-        {"output", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+        {0, 0, 0, 0}};
     cli_keyopt ko = {0};
     tn_stream s;
     tn_dist d;
@@ -135,19 +135,12 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     const char *low_s = NULL, *high_s = NULL, *ext;
     double mean = 0.0, sd = 1.0, lambda = 1.0, low = 0.0, high = 1.0;
     cli_out_kind ok;
-    cli_common cm;
+    cli_common cm = {.rounds = &s.rounds, .ko = &ko, .counter = &s.counter, .threads = &threads,
+                     .backend = &backend, .devices = &devices, .out = &out, .force = &force};
 
     s.rounds = TN_ROUNDS_STREAM_DEFAULT;
     s.counter = 0;
     memset(&d, 0, sizeof d);
-    memset(&cm, 0, sizeof cm);
-    cm.rounds = &s.rounds;
-    cm.ko = &ko;
-    cm.counter = &s.counter;
-    cm.threads = &threads;
-    cm.backend = &backend;
-    cm.devices = &devices;
-    cm.force = &force;
     optind = 1;
     while ((c = cli_getopt_x(argc, argv, "o:h", opts, &cm, extra)) != -1) {
         switch (c) {
@@ -179,8 +172,6 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
             if (cli_parse_u64(optarg, &offset))
                 return cli_usage("--offset: expected an integer 0..2^64-1, got '%s'", optarg);
             break;
-        case 'o': out = optarg; break;
-        case 'h': return CLI_HELP;
         default:
             if ((rc = cli_option_take(&cm, extra, c, optarg)) != CLI_OK)
                 return rc;
