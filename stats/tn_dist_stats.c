@@ -48,6 +48,20 @@ static const char *verdict(double p)
 
 /* A histogram of x[0..n) (280 bins over [-7, 7) or [0, 24)) as log10 of the density, with the
  * law's log10 density, into a PNG. Empty bins leave gaps. */
+static st_series series(const double *x, const double *y, size_t n, float r, float g, float b,
+                        const char *label)
+{
+    st_series s;
+    s.x = x;
+    s.y = y;
+    s.n = n;
+    s.color.r = r;
+    s.color.g = g;
+    s.color.b = b;
+    s.label = label;
+    return s;
+}
+
 static int figure(const float *x, size_t n, st_law law, const char *path)
 {
     enum { BINS = 280, FINE = 561 };
@@ -75,21 +89,10 @@ static int figure(const float *x, size_t n, st_law law, const char *path)
                     ? -0.5 * fx[i] * fx[i] / log(10.0) - log10(sqrt(2.0 * 3.14159265358979323846))
                     : -fx[i] / log(10.0);
     }
-    s[0].x = fx;
-    s[0].y = fy;
-    s[0].n = FINE;
-    s[0].color.r = 0.85f;
-    s[0].color.g = 0.2f;
-    s[0].color.b = 0.15f;
-    s[0].label = law == ST_LAW_NORMAL ? "density of N(0, 1)" : "density of Exp(1)";
-    s[1].x = cx;
-    s[1].y = cy;
-    s[1].n = BINS;
-    s[1].color.r = 0.1f;
-    s[1].color.g = 0.3f;
-    s[1].color.b = 0.8f;
     snprintf(label, sizeof label, "teanoise, %zu float values, 8 rounds, fixed key", n);
-    s[1].label = label;
+    s[0] = series(fx, fy, FINE, 0.85f, 0.2f, 0.15f,
+                  law == ST_LAW_NORMAL ? "density of N(0, 1)" : "density of Exp(1)");
+    s[1] = series(cx, cy, BINS, 0.1f, 0.3f, 0.8f, label);
     memset(&p, 0, sizeof p);
     p.title = law == ST_LAW_NORMAL ? "tn_fill_normal_f32: histogram against the density"
                                    : "tn_fill_exponential_f32: histogram against the density";
