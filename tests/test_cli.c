@@ -164,25 +164,6 @@ START_TEST(raw_into_head_is_quiet)
 }
 END_TEST
 
-static unsigned char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    unsigned char *buf = NULL;
-    size_t cap = 0, n = 0, k;
-    ck_assert_msg(f != NULL, "cannot open %s", path);
-    do {
-        if (n == cap) {
-            cap = cap ? 2 * cap : 4096;
-            buf = realloc(buf, cap);
-            ck_assert_ptr_nonnull(buf);
-        }
-        k = fread(buf + n, 1, cap - n, f);
-        n += k;
-    } while (k > 0);
-    fclose(f);
-    *len = n;
-    return buf;
-}
 
 /* The seed a run announced ("... seed N (from the OS; repeat with --seed N)"). */
 static unsigned long announced_seed(void)
@@ -218,8 +199,8 @@ START_TEST(derived_key_without_seed_says_it)
     snprintf(a, sizeof a, "raw --key derived --seed %lu --bytes 64 -o %s", s1, pb);
     ck_assert_int_eq(teagen(a), 0);
     ck_assert_str_eq(err, "");
-    x = slurp(pa, &nx);
-    y = slurp(pb, &ny);
+    x = tn_test_slurp(pa, &nx);
+    y = tn_test_slurp(pb, &ny);
     ck_assert_uint_eq(nx, 64);
     ck_assert_uint_eq(ny, 64);
     ck_assert_mem_eq(x, y, 64);
@@ -250,13 +231,13 @@ START_TEST(white_noise_defaults_to_6_rounds)
     snprintf(path, sizeof path, "%s/w.raw", dir);
     snprintf(a, sizeof a, "noise white --size 16x8 --backend cpu -o %s", path);
     ck_assert_int_eq(teagen(a), 0);
-    got = slurp(path, &n);
+    got = tn_test_slurp(path, &n);
     ck_assert_uint_eq(n, sizeof want6);
     ck_assert_mem_eq(got, want6, sizeof want6); /* float32 LE on this (little-endian) host */
     free(got);
     snprintf(a, sizeof a, "noise white --size 16x8 --rounds 4 --backend cpu -o %s", path);
     ck_assert_int_eq(teagen(a), 0);
-    got = slurp(path, &n);
+    got = tn_test_slurp(path, &n);
     ck_assert_mem_eq(got, want4, sizeof want4);
     free(got);
 }
@@ -276,8 +257,8 @@ START_TEST(images_to_stdout)
                  "--format %s -o - | cat > %s", p1, tn_test_teagen(), fmts[i], p2);
         ck_assert_int_eq(teagen(a), 0);
         ck_assert_str_eq(err, "");
-        x = slurp(p1, &n1);
-        y = slurp(p2, &n2);
+        x = tn_test_slurp(p1, &n1);
+        y = tn_test_slurp(p2, &n2);
         ck_assert_uint_gt(n1, 0);
         ck_assert_uint_eq(n1, n2);
         ck_assert_mem_eq(x, y, n1);

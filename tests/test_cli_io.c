@@ -191,25 +191,6 @@ static int devnull(int flags)
     return fd;
 }
 
-static unsigned char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    unsigned char *buf = NULL;
-    size_t cap = 0, n = 0, k;
-    ck_assert_msg(f != NULL, "cannot open %s", path);
-    do {
-        if (n == cap) {
-            cap = cap ? 2 * cap : 4096;
-            buf = realloc(buf, cap);
-            ck_assert_ptr_nonnull(buf);
-        }
-        k = fread(buf + n, 1, cap - n, f);
-        n += k;
-    } while (k > 0);
-    fclose(f);
-    *len = n;
-    return buf;
-}
 
 static void write_file(const char *path, const char *text)
 {
@@ -222,7 +203,7 @@ static void write_file(const char *path, const char *text)
 static void assert_file(const char *path, const void *want, size_t n)
 {
     size_t len;
-    unsigned char *got = slurp(path, &len);
+    unsigned char *got = tn_test_slurp(path, &len);
     ck_assert_msg(len == n, "%s: %zu bytes, want %zu", path, len, n);
     ck_assert_msg(memcmp(got, want, n) == 0, "%s: other bytes", path);
     free(got);
@@ -379,7 +360,7 @@ START_TEST(signal_render_frames)
         if (e->d_name[0] == '.')
             continue;
         p = path_in(dir, e->d_name);
-        b = slurp(p, &len);
+        b = tn_test_slurp(p, &len);
         ck_assert_msg(len > 16 && memcmp(b, "\x89PNG", 4) == 0 &&
                           memcmp(b + len - 8, iend, 8) == 0,
                       "%s is not a whole PNG", e->d_name);
@@ -474,7 +455,7 @@ START_TEST(symlink_written_through)
     ck_assert(S_ISLNK(st.st_mode));
     {
         size_t len;
-        unsigned char *b = slurp(real, &len);
+        unsigned char *b = tn_test_slurp(real, &len);
         ck_assert(len > 3 && memcmp(b, "P5\n", 3) == 0);
         free(b);
     }
@@ -782,7 +763,7 @@ START_TEST(closed_descriptors)
         ck_assert_int_eq(st.st_size, 64);
         {
             size_t len;
-            unsigned char *b = slurp(out, &len);
+            unsigned char *b = tn_test_slurp(out, &len);
             ck_assert_msg(memcmp(b, "teagen", 6) != 0, "stderr text went into the file");
             free(b);
         }

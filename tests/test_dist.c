@@ -654,25 +654,12 @@ static void expect_usage(const char *args, const char *needle)
     ck_assert_msg(tn_test_count_entries(dir) == 0, "'%s' left a file behind", args);
 }
 
-/* The whole file into a new buffer; its size in *n. */
+/* The whole file name of the test's folder into a new buffer; its size in *n. */
 static unsigned char *slurp(const char *name, size_t *n)
 {
     char path[4200];
-    FILE *f;
-    unsigned char *b;
-    long len;
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    f = fopen(path, "rb");
-    ck_assert_msg(f != NULL, "no file %s", path);
-    ck_assert_int_eq(fseek(f, 0, SEEK_END), 0);
-    len = ftell(f);
-    ck_assert_int_ge(len, 0);
-    rewind(f);
-    b = xmalloc((size_t)len);
-    ck_assert_uint_eq(fread(b, 1, (size_t)len, f), (size_t)len);
-    fclose(f);
-    *n = (size_t)len;
-    return b;
+    return tn_test_slurp(path, n);
 }
 
 static void cli_setup(void)

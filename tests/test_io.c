@@ -136,29 +136,6 @@ static char *join(const char *dir, const char *name)
     return p;
 }
 
-static unsigned char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    unsigned char *buf = NULL;
-    size_t cap = 0, n = 0;
-    ck_assert_msg(f != NULL, "cannot open %s: %s", path, strerror(errno));
-    for (;;) {
-        size_t k;
-        if (n == cap) {
-            cap = cap ? 2 * cap : 65536;
-            buf = realloc(buf, cap);
-            ck_assert_ptr_nonnull(buf);
-        }
-        k = fread(buf + n, 1, cap - n, f);
-        n += k;
-        if (k == 0)
-            break;
-    }
-    ck_assert(!ferror(f));
-    fclose(f);
-    *len = n;
-    return buf;
-}
 
 static uint32_t le32(const unsigned char *p)
 {
@@ -417,7 +394,7 @@ static void check_pgm(unsigned bits)
     ck_assert_ptr_nonnull(dir);
     path = join(dir, "img.pgm");
     ck_assert_int_eq(tn_write_image(path, TN_FORMAT_PGM, &img, bits), TN_OK);
-    buf = slurp(path, &len);
+    buf = tn_test_slurp(path, &len);
     ck_assert_uint_eq(len, hl + n * (bits / 8));
     ck_assert(memcmp(buf, want_head, hl) == 0);
     for (i = 0; i < n; ++i) {
@@ -468,7 +445,7 @@ static void check_npy(unsigned channels)
     ck_assert_ptr_nonnull(dir);
     path = join(dir, "img.npy");
     ck_assert_int_eq(tn_write_image(path, TN_FORMAT_NPY, &img, 0), TN_OK);
-    buf = slurp(path, &len);
+    buf = tn_test_slurp(path, &len);
     ck_assert_uint_ge(len, 10);
     ck_assert(memcmp(buf, "\x93NUMPY", 6) == 0);
     ck_assert_uint_eq(buf[6], 1); /* version 1.0 */
@@ -564,7 +541,7 @@ START_TEST(test_raw)
     ck_assert_ptr_nonnull(dir);
     path = join(dir, "img.raw");
     ck_assert_int_eq(tn_write_image(path, TN_FORMAT_RAW, &img, 0), TN_OK);
-    buf = slurp(path, &len);
+    buf = tn_test_slurp(path, &len);
     ck_assert_uint_eq(len, n * 4);
     check_floats_le(buf, data, n);
     free(buf);
@@ -651,7 +628,7 @@ START_TEST(test_bad_arguments)
     ck_assert_int_eq(tn_test_count_entries(dir), 0);
     /* TN_FORMAT_NONE takes the format from the extension */
     ck_assert_int_eq(tn_write_image(path, TN_FORMAT_NONE, &img, 8), TN_OK);
-    buf = slurp(path, &len);
+    buf = tn_test_slurp(path, &len);
     ck_assert_uint_ge(len, 8);
     ck_assert(memcmp(buf, "\x89PNG\r\n\x1a\n", 8) == 0);
     ck_assert_int_eq(tn_test_count_entries(dir), 1);
@@ -849,7 +826,7 @@ START_TEST(test_failure_keeps_old_file)
         ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &old), 0);
         ck_assert_msg(s == TN_ERR_FILE_TOO_LARGE, "%s: status %d", every[i].name, (int)s);
         ck_assert_int_eq(tn_test_count_entries(dir), (int)i + 1); /* no temporary file */
-        buf = slurp(p, &len);
+        buf = tn_test_slurp(p, &len);
         ck_assert_uint_eq(len, 3);
         ck_assert(memcmp(buf, "old", 3) == 0);
         free(buf);
@@ -878,7 +855,7 @@ START_TEST(test_overwrite)
     p = join(dir, "img.raw");
     umask(027);
     ck_assert_int_eq(tn_write_image(p, TN_FORMAT_RAW, &ia, 0), TN_OK);
-    old = slurp(p, &oldlen);
+    old = tn_test_slurp(p, &oldlen);
     fd = open(p, O_RDONLY);
     ck_assert_int_ge(fd, 0);
     ck_assert_int_eq(stat(p, &st1), 0);
@@ -889,7 +866,7 @@ START_TEST(test_overwrite)
     ck_assert(st1.st_ino != st2.st_ino);
     ck_assert_uint_eq(st2.st_mode & 0777, 0640);
     ck_assert(S_ISREG(st2.st_mode));
-    now = slurp(p, &nowlen);
+    now = tn_test_slurp(p, &nowlen);
     ck_assert_uint_eq(nowlen, (size_t)W * H * 4);
     check_floats_le(now, b, (size_t)W * H);
     ck_assert(memcmp(old, now, nowlen) != 0);
@@ -1026,7 +1003,7 @@ START_TEST(test_output_image)
     ck_assert_int_eq(tn_output_open(&o, p), TN_OK);
     ck_assert_int_eq(tn_output_write_image(o, TN_FORMAT_NONE, &img, 8, NULL), TN_OK);
     ck_assert_int_eq(tn_output_commit(o), TN_OK);
-    buf = slurp(p, &len);
+    buf = tn_test_slurp(p, &len);
     ck_assert_uint_eq(len, strlen("P5\n37 23\n255\n") + (size_t)W * H);
     ck_assert(memcmp(buf, "P5\n", 3) == 0);
     free(buf);
@@ -1037,7 +1014,7 @@ START_TEST(test_output_image)
                      TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_output_commit(o), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_test_count_entries(dir), 1);
-    buf = slurp(p, &len);
+    buf = tn_test_slurp(p, &len);
     ck_assert_uint_eq(len, strlen("P5\n37 23\n255\n") + (size_t)W * H);
     free(buf);
     /* a descriptor has no extension to take the format from */
@@ -1055,7 +1032,7 @@ END_TEST
 static char *read_text(const char *path)
 {
     size_t len;
-    unsigned char *b = slurp(path, &len);
+    unsigned char *b = tn_test_slurp(path, &len);
     char *s = malloc(len + 1);
     ck_assert_ptr_nonnull(s);
     memcpy(s, b, len);

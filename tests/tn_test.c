@@ -88,6 +88,30 @@ void tn_test_rmdir(char *dir)
     free(dir);
 }
 
+unsigned char *tn_test_slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char *buf = NULL;
+    size_t cap = 0, n = 0;
+    ck_assert_msg(f != NULL, "cannot open %s: %s", path, strerror(errno));
+    for (;;) {
+        size_t k;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 65536;
+            buf = realloc(buf, cap);
+            ck_assert_ptr_nonnull(buf);
+        }
+        k = fread(buf + n, 1, cap - n, f);
+        n += k;
+        if (k == 0)
+            break;
+    }
+    ck_assert(!ferror(f));
+    fclose(f);
+    *len = n;
+    return buf;
+}
+
 int tn_test_count_entries(const char *dir)
 {
     DIR *d = opendir(dir);

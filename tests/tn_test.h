@@ -23,6 +23,10 @@ int tn_test_sh(const char *cmdline, char *err, size_t errcap);
 char *tn_test_tmpdir(void);
 void tn_test_rmdir(char *dir);
 
+/* The whole file at path in a new buffer (free it), its size in *len; a failure to open or
+ * read it fails the test. */
+unsigned char *tn_test_slurp(const char *path, size_t *len);
+
 /* Number of entries in a directory (not counting . and ..), or -1. */
 int tn_test_count_entries(const char *dir);
 
