@@ -8,7 +8,6 @@
 #include "teanoise.h"
 #include "tn_test.h"
 
-static char *dir;
 static char err[4096];
 
 /* Run "teagen ARGS" (ARGS may hold shell redirections); returns the exit status. */
@@ -19,37 +18,13 @@ static int teagen(const char *args)
     return tn_test_sh(cmd, err, sizeof err);
 }
 
-static int lines(const char *s)
-{
-    int n = 0;
-    for (; *s; s++)
-        n += *s == '\n';
-    return n;
-}
-
-/* A usage error: exit 2, one line on stderr naming teagen, nothing left in the folder. */
+/* An error of status code: one line on stderr naming teagen, nothing left in the folder. */
 static void expect_error(const char *args, int code, const char *needle)
 {
     int rc = teagen(args);
-    ck_assert_msg(rc == code, "'%s' exited %d, not %d (stderr: %s)", args, rc, code, err);
-    ck_assert_msg(lines(err) == 1 && strncmp(err, "teagen: ", 8) == 0,
-                  "'%s' should print one 'teagen: ' line, printed: %s", args, err);
-    if (needle)
-        ck_assert_msg(strstr(err, needle) != NULL, "'%s': '%s' not in: %s", args, needle, err);
-    ck_assert_msg(tn_test_count_entries(dir) == 0, "'%s' left a file behind", args);
+    tn_test_assert_rejected(args, rc, code, err, needle, tn_test_dir);
 }
 
-static void setup(void)
-{
-    dir = tn_test_tmpdir();
-    ck_assert_ptr_nonnull(dir);
-}
-
-static void teardown(void)
-{
-    tn_test_rmdir(dir);
-    dir = NULL;
-}
 
 START_TEST(top_level)
 {
@@ -98,9 +73,9 @@ START_TEST(raw_bad_input)
     expect_error("raw --threads 0 --bytes 8 >/dev/null", 2, "--threads");
     expect_error("raw --backend gpu --bytes 8 >/dev/null", 2, "--backend");
     expect_error("raw --bytes 8 extra >/dev/null", 2, "unexpected");
-    snprintf(a, sizeof a, "raw -o %s/endless.bin", dir);
+    snprintf(a, sizeof a, "raw -o %s/endless.bin", tn_test_dir);
     expect_error(a, 2, "--bytes");
-    snprintf(a, sizeof a, "raw --bytes 64 -o %s/no/such/dir/x.bin", dir);
+    snprintf(a, sizeof a, "raw --bytes 64 -o %s/no/such/dir/x.bin", tn_test_dir);
     expect_error(a, 1, NULL);
     expect_error("raw --bytes 1M -o /dev/full", 1, "no space");
     expect_error("raw --bytes 1M > /dev/full", 1, "No space");
@@ -118,7 +93,7 @@ START_TEST(raw_bytes_match_library)
     s.rounds = 5;
     s.counter = 0xFFFFFFFFull;
     ck_assert_int_eq(tn_fill_bytes(&s, 0, want, sizeof want, 1), TN_OK);
-    snprintf(path, sizeof path, "%s/s.bin", dir);
+    snprintf(path, sizeof path, "%s/s.bin", tn_test_dir);
     snprintf(a, sizeof a,
              "raw --rounds 5 --key derived --device 1 --seed 1234567 --counter 4294967295 "
              "--bytes 70001 --threads 3 -o %s",
@@ -186,11 +161,11 @@ START_TEST(derived_key_without_seed_says_it)
     unsigned long s1, s2;
     unsigned char *x, *y;
     size_t nx, ny;
-    snprintf(pa, sizeof pa, "%s/a.bin", dir);
-    snprintf(pb, sizeof pb, "%s/b.bin", dir);
+    snprintf(pa, sizeof pa, "%s/a.bin", tn_test_dir);
+    snprintf(pb, sizeof pb, "%s/b.bin", tn_test_dir);
     snprintf(a, sizeof a, "raw --key derived --bytes 64 -o %s", pa);
     ck_assert_int_eq(teagen(a), 0);
-    ck_assert_int_eq(lines(err), 1);
+    ck_assert_int_eq(tn_test_lines(err), 1);
     ck_assert_ptr_nonnull(strstr(err, "teagen: derived key: seed "));
     s1 = announced_seed();
     ck_assert_int_eq(teagen("raw --key derived --bytes 16 > /dev/null"), 0);
@@ -207,7 +182,7 @@ START_TEST(derived_key_without_seed_says_it)
     free(x);
     free(y);
     ck_assert_int_eq(teagen("key > /dev/null"), 0); /* teagen key too */
-    ck_assert_int_eq(lines(err), 1);
+    ck_assert_int_eq(tn_test_lines(err), 1);
     announced_seed();
 }
 END_TEST
@@ -228,7 +203,7 @@ START_TEST(white_noise_defaults_to_6_rounds)
     p.rounds = 4;
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_WHITE, &g, want4, 1), TN_OK);
     ck_assert(memcmp(want4, want6, sizeof want6) != 0);
-    snprintf(path, sizeof path, "%s/w.raw", dir);
+    snprintf(path, sizeof path, "%s/w.raw", tn_test_dir);
     snprintf(a, sizeof a, "noise white --size 16x8 --backend cpu -o %s", path);
     ck_assert_int_eq(teagen(a), 0);
     got = tn_test_slurp(path, &n);
@@ -251,8 +226,8 @@ START_TEST(images_to_stdout)
     size_t i, n1, n2;
     for (i = 0; i < 5; i++) {
         unsigned char *x, *y;
-        snprintf(p1, sizeof p1, "%s/a.%s", dir, fmts[i]);
-        snprintf(p2, sizeof p2, "%s/piped", dir);
+        snprintf(p1, sizeof p1, "%s/a.%s", tn_test_dir, fmts[i]);
+        snprintf(p2, sizeof p2, "%s/piped", tn_test_dir);
         snprintf(a, sizeof a, "noise fbm --size 40x24 -o %s && %s noise fbm --size 40x24 "
                  "--format %s -o - | cat > %s", p1, tn_test_teagen(), fmts[i], p2);
         ck_assert_int_eq(teagen(a), 0);
@@ -272,7 +247,7 @@ START_TEST(images_to_stdout)
              "> /dev/null; exit ${PIPESTATUS[0]}");
     ck_assert_int_eq(teagen(a), 0);
     ck_assert_str_eq(err, "");
-    ck_assert_int_eq(tn_test_count_entries(dir), 0);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 0);
 }
 END_TEST
 
@@ -281,9 +256,9 @@ START_TEST(one_line_even_with_a_derived_key)
     /* The clock-seed note must not pile onto an error: still exactly one line. */
     char a[8192];
     expect_error("raw --key derived --bytes 16 --backend bogus > /dev/null", 2, "--backend");
-    snprintf(a, sizeof a, "raw --key derived --bytes 16 -o %s/missing/x.bin", dir);
+    snprintf(a, sizeof a, "raw --key derived --bytes 16 -o %s/missing/x.bin", tn_test_dir);
     expect_error(a, 1, NULL);
-    snprintf(a, sizeof a, "noise fbm --key derived --gain 1e20 -o %s/x.png", dir);
+    snprintf(a, sizeof a, "noise fbm --key derived --gain 1e20 -o %s/x.png", tn_test_dir);
     expect_error(a, 2, NULL);
 }
 END_TEST
@@ -293,7 +268,7 @@ START_TEST(numbers_are_decimal_or_hex)
     char path[2048], cmd[8192], a[64], b[64];
     FILE *f;
     /* 010 is ten, not octal eight; 0x10 is sixteen. */
-    snprintf(path, sizeof path, "%s/k", dir);
+    snprintf(path, sizeof path, "%s/k", tn_test_dir);
     snprintf(cmd, sizeof cmd, "key --seed 010 > %s.a && %s key --seed 10 > %s.b", path,
              tn_test_teagen(), path);
     ck_assert_int_eq(teagen(cmd), 0);
@@ -321,13 +296,13 @@ END_TEST
 START_TEST(output_is_a_folder)
 {
     char a[8192];
-    snprintf(a, sizeof a, "raw --bytes 64 -o %s", dir);
+    snprintf(a, sizeof a, "raw --bytes 64 -o %s", tn_test_dir);
     ck_assert_int_eq(teagen(a), 1);
-    ck_assert_int_eq(lines(err), 1);
-    snprintf(a, sizeof a, "noise white --size 8x8 -o %s/.png", dir);
+    ck_assert_int_eq(tn_test_lines(err), 1);
+    snprintf(a, sizeof a, "noise white --size 8x8 -o %s/.png", tn_test_dir);
     ck_assert_int_eq(teagen(a), 0); /* a hidden file named .png is a file, not a folder */
-    remove(strcat(strcpy(a, dir), "/.png"));
-    ck_assert_int_eq(tn_test_count_entries(dir), 0);
+    remove(strcat(strcpy(a, tn_test_dir), "/.png"));
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 0);
 }
 END_TEST
 
@@ -339,7 +314,7 @@ START_TEST(key_command)
     tn_key k = tn_device_key(7, 0xFFFFFFFFu);
     char hex[33];
     tn_key_format(&k, hex);
-    snprintf(path, sizeof path, "%s/k.txt", dir);
+    snprintf(path, sizeof path, "%s/k.txt", tn_test_dir);
     snprintf(cmd, sizeof cmd, "key --device 7 --seed 4294967295 > %s", path);
     ck_assert_int_eq(teagen(cmd), 0);
     f = fopen(path, "r");
@@ -357,32 +332,32 @@ END_TEST
 START_TEST(noise_bad_input)
 {
     char a[4200];
-    snprintf(a, sizeof a, "noise gradient --size 0x5 -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise gradient --size 0x5 -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "--size");
-    snprintf(a, sizeof a, "noise gradient --size 99999999x2 -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise gradient --size 99999999x2 -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "--size");
-    snprintf(a, sizeof a, "noise gradient --size 16777216x16777216 -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise gradient --size 16777216x16777216 -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "--size");
-    snprintf(a, sizeof a, "noise gradient --size 10 -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise gradient --size 10 -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "--size");
-    snprintf(a, sizeof a, "noise gradient --scale 0 -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise gradient --scale 0 -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "--scale");
-    snprintf(a, sizeof a, "noise gradient --scale nan -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise gradient --scale nan -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "--scale");
-    snprintf(a, sizeof a, "noise gradient --rounds 65 -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise gradient --rounds 65 -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "--rounds");
-    snprintf(a, sizeof a, "noise fbm --octaves 0 -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise fbm --octaves 0 -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "--octaves");
-    snprintf(a, sizeof a, "noise fbm --period 4 --lacunarity 2.5 -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise fbm --period 4 --lacunarity 2.5 -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "lacunarity");
-    snprintf(a, sizeof a, "noise cloudy -o %s/a.png", dir);
+    snprintf(a, sizeof a, "noise cloudy -o %s/a.png", tn_test_dir);
     expect_error(a, 2, "cloudy");
-    snprintf(a, sizeof a, "noise gradient -o %s/a.jpg", dir);
+    snprintf(a, sizeof a, "noise gradient -o %s/a.jpg", tn_test_dir);
     expect_error(a, 2, "extension");
-    snprintf(a, sizeof a, "noise gradient --bits 16 -o %s/a.exr", dir);
+    snprintf(a, sizeof a, "noise gradient --bits 16 -o %s/a.exr", tn_test_dir);
     expect_error(a, 2, "--bits");
     expect_error("noise gradient", 2, "-o");
-    snprintf(a, sizeof a, "noise gradient -o %s/missing/a.png", dir);
+    snprintf(a, sizeof a, "noise gradient -o %s/missing/a.png", tn_test_dir);
     expect_error(a, 1, NULL);
     expect_error("noise gradient --size 64x64 -o /dev/full", 2, "extension");
 }
@@ -396,17 +371,17 @@ START_TEST(noise_to_full_disk)
     size_t i;
     struct stat st;
     for (i = 0; i < 5; i++) {
-        snprintf(link, sizeof link, "%s/full.%s", dir, ext[i]);
+        snprintf(link, sizeof link, "%s/full.%s", tn_test_dir, ext[i]);
         ck_assert_int_eq(symlink("/dev/full", link), 0);
         snprintf(a, sizeof a, "noise gradient --size 256x256 -o %s", link);
         ck_assert_int_eq(teagen(a), 1);
         ck_assert_msg(strstr(err, "no space") != NULL, "%s: %s", ext[i], err);
-        ck_assert_int_eq(lines(err), 1);
+        ck_assert_int_eq(tn_test_lines(err), 1);
         remove(link);
     }
     ck_assert_int_eq(stat("/dev/full", &st), 0);
     ck_assert(S_ISCHR(st.st_mode));
-    ck_assert_int_eq(tn_test_count_entries(dir), 0);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 0);
 }
 END_TEST
 
@@ -426,7 +401,7 @@ START_TEST(noise_npy_matches_library)
     ck_assert_int_eq(tn_grid_origin(&g, 1.5, 0.0, 0.0, 0.0), TN_OK);
     ck_assert(g.x0 == 0.5f && g.cell[0] == 1);
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_FBM, &g, want, 1), TN_OK);
-    snprintf(path, sizeof path, "%s/n.npy", dir);
+    snprintf(path, sizeof path, "%s/n.npy", tn_test_dir);
     snprintf(a, sizeof a, "noise fbm --size 96x40 --scale 0.05 --x0 1.5 --octaves 3 --rounds 6 "
              "--backend cpu -o %s", path);
     ck_assert_int_eq(teagen(a), 0);
@@ -440,10 +415,10 @@ START_TEST(noise_npy_matches_library)
     fclose(f);
     ck_assert_mem_eq(got, want, sizeof want);
     /* A PNG of the same lands whole. */
-    snprintf(path, sizeof path, "%s/n.png", dir);
+    snprintf(path, sizeof path, "%s/n.png", tn_test_dir);
     snprintf(a, sizeof a, "noise white --size 33x17 --bits 16 -o %s", path);
     ck_assert_int_eq(teagen(a), 0);
-    ck_assert_int_eq(tn_test_count_entries(dir), 2);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 2);
 }
 END_TEST
 
@@ -458,7 +433,7 @@ static int ends_with_hint(const char *line)
 static void empty_folder(void)
 {
     char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'/* '%s'/.[!.]*", dir, dir);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'/* '%s'/.[!.]*", tn_test_dir, tn_test_dir);
     ck_assert_int_eq(tn_test_sh(cmd, NULL, 0), 0);
 }
 
@@ -493,15 +468,15 @@ START_TEST(reject_table)
         }
 #endif
         /* stdin and stdout /dev/null unless the line says otherwise: not the terminal */
-        snprintf(cmd, sizeof cmd, "cd '%s' && exec </dev/null >/dev/null && %s %s", dir,
+        snprintf(cmd, sizeof cmd, "cd '%s' && exec </dev/null >/dev/null && %s %s", tn_test_dir,
                  tn_test_teagen(), line);
         rc = tn_test_sh(cmd, err, sizeof err);
-        ok = rc == status && lines(err) == 1 && strncmp(err, msg, strlen(msg)) == 0 &&
-             (status != 2 || ends_with_hint(err)) && tn_test_count_entries(dir) == 0;
+        ok = rc == status && tn_test_lines(err) == 1 && strncmp(err, msg, strlen(msg)) == 0 &&
+             (status != 2 || ends_with_hint(err)) && tn_test_count_entries(tn_test_dir) == 0;
         if (!ok) {
             fprintf(stderr, "cli_reject.txt:%d: teagen %s\n  want %ld '%s...'\n  got  %d '%s'%s\n",
                     lineno, line, status, msg, rc, err,
-                    tn_test_count_entries(dir) ? " and left a file" : "");
+                    tn_test_count_entries(tn_test_dir) ? " and left a file" : "");
             failed++;
             empty_folder();
         }
@@ -519,7 +494,7 @@ int main(void)
     Suite *s = suite_create("cli");
     TCase *tc = tcase_create("teagen");
     tcase_set_timeout(tc, 120);
-    tcase_add_checked_fixture(tc, setup, teardown);
+    tcase_add_checked_fixture(tc, tn_test_dir_setup, tn_test_dir_teardown);
     tcase_add_test(tc, top_level);
     tcase_add_test(tc, render_only_with_embree);
     tcase_add_test(tc, raw_bad_input);

@@ -24,19 +24,7 @@
 
 #define CLOSED (-1) /* a standard descriptor left closed in the child */
 
-static char *dir;
 
-static void setup(void)
-{
-    dir = tn_test_tmpdir();
-    ck_assert_ptr_nonnull(dir);
-}
-
-static void teardown(void)
-{
-    tn_test_rmdir(dir);
-    dir = NULL;
-}
 
 static char *path_in(const char *d, const char *name)
 {
@@ -276,14 +264,14 @@ static void interrupt(const char *const *args, int sig, const char *keep, double
     if (keep)
         write_file(keep, "old");
     pid = spawn(&o, args);
-    ck_assert_msg(await_temp(pid, dir, limit), "%s: no temporary file appeared", args[0]);
+    ck_assert_msg(await_temp(pid, tn_test_dir, limit), "%s: no temporary file appeared", args[0]);
     ck_assert_int_eq(kill(pid, sig), 0);
     status = reap(pid, 60);
     captured(errfd, msg, sizeof msg);
     ck_assert_msg(WIFSIGNALED(status) && WTERMSIG(status) == sig,
                   "%s: status %d, not killed by signal %d (stderr: %s)", args[0], status, sig,
                   msg);
-    ck_assert_msg(temp_files(dir) == 0, "%s: the temporary file was left behind", args[0]);
+    ck_assert_msg(temp_files(tn_test_dir) == 0, "%s: the temporary file was left behind", args[0]);
     if (keep)
         assert_file(keep, "old", 3);
     close(nul);
@@ -293,7 +281,7 @@ static void interrupt(const char *const *args, int sig, const char *keep, double
 START_TEST(signal_raw)
 {
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
-    char *out = path_in(dir, "big.bin");
+    char *out = path_in(tn_test_dir, "big.bin");
     const char *args[] = {"raw", "--bytes", "1T", "--threads", "1", "-o", out, NULL};
     size_t i;
     for (i = 0; i < 3; i++)
@@ -304,7 +292,7 @@ END_TEST
 
 START_TEST(signal_noise)
 {
-    char *out = path_in(dir, "n.png");
+    char *out = path_in(tn_test_dir, "n.png");
     const char *args[] = {"noise", "fbm", "--size", "4096x4096", "--backend", "cpu", "--threads",
                           "1", "-o", out, NULL};
     interrupt(args, SIGTERM, out, 30);
@@ -315,7 +303,7 @@ END_TEST
 START_TEST(signal_render)
 {
 #if TN_WITH_EMBREE
-    char *out = path_in(dir, "r.png");
+    char *out = path_in(tn_test_dir, "r.png");
     const char *args[] = {"render", "--width", "1080", "--height", "720", "--threads", "1",
                           "-o", out, NULL};
     interrupt(args, SIGINT, out, 60);
@@ -331,7 +319,7 @@ END_TEST
 START_TEST(signal_render_frames)
 {
 #if TN_WITH_EMBREE
-    char *out = path_in(dir, "f.png"), *first = path_in(dir, "f_0000.png");
+    char *out = path_in(tn_test_dir, "f.png"), *first = path_in(tn_test_dir, "f_0000.png");
     const char *args[] = {"render", "--width", "160", "--height", "120", "--threads", "1",
                           "--frames", "1000", "-o", out, NULL};
     int nul = devnull(O_WRONLY);
@@ -341,7 +329,7 @@ START_TEST(signal_render_frames)
     DIR *d;
     struct dirent *e;
     int status, frames = 0;
-    while (access(first, F_OK) != 0 || temp_files(dir) == 0) {
+    while (access(first, F_OK) != 0 || temp_files(tn_test_dir) == 0) {
         ck_assert_msg(now() < end, "no second frame started");
         ck_assert_int_eq(waitpid(pid, &status, WNOHANG), 0);
         nap(0.005);
@@ -349,8 +337,8 @@ START_TEST(signal_render_frames)
     ck_assert_int_eq(kill(pid, SIGHUP), 0);
     status = reap(pid, 60);
     ck_assert(WIFSIGNALED(status) && WTERMSIG(status) == SIGHUP);
-    ck_assert_int_eq(temp_files(dir), 0);
-    d = opendir(dir);
+    ck_assert_int_eq(temp_files(tn_test_dir), 0);
+    d = opendir(tn_test_dir);
     ck_assert_ptr_nonnull(d);
     while ((e = readdir(d)) != NULL) {
         static const unsigned char iend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
@@ -359,7 +347,7 @@ START_TEST(signal_render_frames)
         char *p;
         if (e->d_name[0] == '.')
             continue;
-        p = path_in(dir, e->d_name);
+        p = path_in(tn_test_dir, e->d_name);
         b = tn_test_slurp(p, &len);
         ck_assert_msg(len > 16 && memcmp(b, "\x89PNG", 4) == 0 &&
                           memcmp(b + len - 8, iend, 8) == 0,
@@ -381,7 +369,7 @@ END_TEST
 
 START_TEST(signal_per_device)
 {
-    char *prefix = path_in(dir, "dev");
+    char *prefix = path_in(tn_test_dir, "dev");
     const char *args[] = {"raw", "--per-device", prefix, "--seed", "1", "--bytes", "1T", NULL};
     if (!has_opencl_device()) {
         fprintf(stderr, "test_cli_io: no OpenCL device: signal_per_device skipped\n");
@@ -389,7 +377,7 @@ START_TEST(signal_per_device)
         return;
     }
     interrupt(args, SIGTERM, NULL, 120);
-    ck_assert_int_eq(tn_test_count_entries(dir), 0);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 0);
     free(prefix);
 }
 END_TEST
@@ -397,11 +385,11 @@ END_TEST
 /* bench --csv replaces FILE only when the run completes. */
 START_TEST(signal_bench_csv)
 {
-    char *csv = path_in(dir, "b.csv");
+    char *csv = path_in(tn_test_dir, "b.csv");
     const char *args[] = {"bench", "--quick", "--only", "noise", "--threads", "1", "--csv", csv,
                           NULL};
     interrupt(args, SIGINT, csv, 30);
-    ck_assert_int_eq(tn_test_count_entries(dir), 1);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 1);
     free(csv);
 }
 END_TEST
@@ -409,21 +397,21 @@ END_TEST
 /* A signal ignored when teagen starts (nohup) stays ignored; the others still clean up. */
 START_TEST(signal_ignored_stays_ignored)
 {
-    char *out = path_in(dir, "big.bin");
+    char *out = path_in(tn_test_dir, "big.bin");
     const char *args[] = {"raw", "--bytes", "1T", "--threads", "1", "-o", out, NULL};
     int nul = devnull(O_WRONLY), status;
     child_opts o = std_to(CLOSED, nul, nul);
     pid_t pid;
     o.ignore_sig = SIGHUP;
     pid = spawn(&o, args);
-    ck_assert(await_temp(pid, dir, 30));
+    ck_assert(await_temp(pid, tn_test_dir, 30));
     ck_assert_int_eq(kill(pid, SIGHUP), 0);
     nap(0.3);
     ck_assert_int_eq(waitpid(pid, &status, WNOHANG), 0); /* still running */
     ck_assert_int_eq(kill(pid, SIGTERM), 0);
     status = reap(pid, 60);
     ck_assert(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
-    ck_assert_int_eq(tn_test_count_entries(dir), 0);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 0);
     close(nul);
     free(out);
 }
@@ -433,7 +421,7 @@ END_TEST
 
 START_TEST(symlink_written_through)
 {
-    char *real = path_in(dir, "real.bin"), *link = path_in(dir, "link.bin");
+    char *real = path_in(tn_test_dir, "real.bin"), *link = path_in(tn_test_dir, "link.bin");
     const char *args[] = {"raw", "--bytes", "16", "-o", link, NULL};
     const char *img[] = {"noise", "white", "--size", "4x4", "--format", "pgm", "-o", link, NULL};
     unsigned char want[16], buf[64];
@@ -459,7 +447,7 @@ START_TEST(symlink_written_through)
         ck_assert(len > 3 && memcmp(b, "P5\n", 3) == 0);
         free(b);
     }
-    ck_assert_int_eq(tn_test_count_entries(dir), 2);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 2);
     ck_assert_uint_eq(captured(errfd, (char *)buf, sizeof buf), 0);
     close(errfd);
     free(real);
@@ -546,8 +534,8 @@ static int descriptor_cases(int f, int g, const char *fakedev)
 
 START_TEST(descriptor_names_write_in_place)
 {
-    char *fpath = path_in(dir, "f.bin"), *gpath = path_in(dir, "g.bin");
-    char *fake = path_in(dir, "dev");
+    char *fpath = path_in(tn_test_dir, "f.bin"), *gpath = path_in(tn_test_dir, "g.bin");
+    char *fake = path_in(tn_test_dir, "dev");
     int f, g, status;
     pid_t pid;
     f = open(fpath, O_RDWR | O_CREAT | O_TRUNC, 0666);
@@ -698,7 +686,7 @@ END_TEST
  * FIFO with no reader at all fails at once. */
 START_TEST(fifo_reader_goes_away)
 {
-    char *fifo = path_in(dir, "f");
+    char *fifo = path_in(tn_test_dir, "f");
     const char *endless[] = {"raw", "-o", fifo, NULL};
     const char *image[] = {"noise", "white", "--size", "512x512", "-o", fifo, "--format", "raw",
                            NULL};
@@ -734,7 +722,7 @@ START_TEST(fifo_reader_goes_away)
     ck_assert_int_eq(run_status(&o, endless), 1);
     captured(errfd, buf, sizeof buf);
     ck_assert_ptr_nonnull(strstr(buf, ": no reader on the pipe or FIFO"));
-    ck_assert_int_eq(tn_test_count_entries(dir), 1);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 1);
     close(errfd);
     free(fifo);
 }
@@ -744,7 +732,7 @@ END_TEST
 
 START_TEST(closed_descriptors)
 {
-    char *out = path_in(dir, "out.bin");
+    char *out = path_in(tn_test_dir, "out.bin");
     const char *derived[] = {"raw", "--key", "derived", "--bytes", "64", "-o", out, NULL};
     static const char *const to_stdout[] = {"raw", "--bytes", "16", NULL};
     static const char *const help[] = {"--help", NULL};
@@ -819,8 +807,8 @@ END_TEST
 
 START_TEST(errors_name_their_cause)
 {
-    char *ro = path_in(dir, "ro"), *target = path_in(dir, "ro/x.bin"), *mnt = path_in(dir, "mnt");
-    char *mtarget = path_in(dir, "mnt/x.bin"), name[400], buf[4096];
+    char *ro = path_in(tn_test_dir, "ro"), *target = path_in(tn_test_dir, "ro/x.bin"), *mnt = path_in(tn_test_dir, "mnt");
+    char *mtarget = path_in(tn_test_dir, "mnt/x.bin"), name[400], buf[4096];
     const char *perm[] = {"raw", "--bytes", "16", "-o", target, NULL};
     const char *rofs[] = {"raw", "--bytes", "16", "-o", mtarget, NULL};
     const char *longname[] = {"raw", "--bytes", "16", "-o", name, NULL};
@@ -828,7 +816,7 @@ START_TEST(errors_name_their_cause)
     child_opts o = std_to(CLOSED, CLOSED, errfd);
     pid_t pid;
     memset(name, 0, sizeof name);
-    snprintf(name, sizeof name, "%s/", dir);
+    snprintf(name, sizeof name, "%s/", tn_test_dir);
     memset(name + strlen(name), 'n', 300);
     ck_assert_int_eq(run_status(&o, longname), 1);
     captured(errfd, buf, sizeof buf);
@@ -836,7 +824,7 @@ START_TEST(errors_name_their_cause)
     /* permission: as root, from an unprivileged child */
     ck_assert_int_eq(mkdir(ro, 0555), 0);
     ck_assert_int_eq(chmod(ro, 0555), 0);
-    ck_assert_int_eq(chmod(dir, 0755), 0);
+    ck_assert_int_eq(chmod(tn_test_dir, 0755), 0);
     if (geteuid() == 0)
         o.uid = 65534;
     rewind_fd(errfd);
@@ -884,7 +872,7 @@ END_TEST
 START_TEST(progress_only_on_a_terminal)
 {
     char slave[256], buf[8192];
-    char *pgm = path_in(dir, "w.pgm"), *bin = path_in(dir, "r.bin");
+    char *pgm = path_in(tn_test_dir, "w.pgm"), *bin = path_in(tn_test_dir, "r.bin");
     const char *noise[] = {"noise", "white", "--backend", "cpu", "--size", "512x512", "-o", pgm,
                            NULL};
     const char *raw[] = {"raw", "--backend", "cpu", "--bytes", "8M", "-o", bin, NULL};
@@ -927,7 +915,7 @@ int main(void)
     Suite *s = suite_create("cli_io");
     TCase *tc = tcase_create("outputs");
     tcase_set_timeout(tc, 300);
-    tcase_add_checked_fixture(tc, setup, teardown);
+    tcase_add_checked_fixture(tc, tn_test_dir_setup, tn_test_dir_teardown);
     tcase_add_test(tc, signal_raw);
     tcase_add_test(tc, signal_noise);
     tcase_add_test(tc, signal_render);

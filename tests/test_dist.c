@@ -625,54 +625,29 @@ END_TEST
 
 /* ---- teagen sample ---------------------------------------------------------------------- */
 
-static char *dir;
 static char err[4096];
 
 static int teagen(const char *args)
 {
     char cmd[16384];
-    snprintf(cmd, sizeof cmd, "cd '%s' && %s %s", dir, tn_test_teagen(), args);
+    snprintf(cmd, sizeof cmd, "cd '%s' && %s %s", tn_test_dir, tn_test_teagen(), args);
     return tn_test_sh(cmd, err, sizeof err);
-}
-
-static int lines(const char *s)
-{
-    int n = 0;
-    for (; *s; s++)
-        n += *s == '\n';
-    return n;
 }
 
 static void expect_usage(const char *args, const char *needle)
 {
     int rc = teagen(args);
-    ck_assert_msg(rc == 2, "'%s' exited %d, not 2 (stderr: %s)", args, rc, err);
-    ck_assert_msg(lines(err) == 1 && strncmp(err, "teagen: ", 8) == 0,
-                  "'%s' should print one 'teagen: ' line, printed: %s", args, err);
-    if (needle)
-        ck_assert_msg(strstr(err, needle) != NULL, "'%s': '%s' not in: %s", args, needle, err);
-    ck_assert_msg(tn_test_count_entries(dir) == 0, "'%s' left a file behind", args);
+    tn_test_assert_rejected(args, rc, 2, err, needle, tn_test_dir);
 }
 
 /* The whole file name of the test's folder into a new buffer; its size in *n. */
 static unsigned char *slurp(const char *name, size_t *n)
 {
     char path[4200];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(path, sizeof path, "%s/%s", tn_test_dir, name);
     return tn_test_slurp(path, n);
 }
 
-static void cli_setup(void)
-{
-    dir = tn_test_tmpdir();
-    ck_assert_ptr_nonnull(dir);
-}
-
-static void cli_teardown(void)
-{
-    tn_test_rmdir(dir);
-    dir = NULL;
-}
 
 /* A .npy file: the header names the dtype and shape (count,), the data equals the library's. */
 static void check_npy(const char *name, const char *descr, const tn_dist *d, const tn_stream *s,
@@ -810,7 +785,7 @@ int main(void)
     tcase_add_test(tc, radix_sorts);
     suite_add_tcase(s, tc);
     tcase_set_timeout(cli, 120);
-    tcase_add_checked_fixture(cli, cli_setup, cli_teardown);
+    tcase_add_checked_fixture(cli, tn_test_dir_setup, tn_test_dir_teardown);
     tcase_add_test(cli, cli_sample_files);
     tcase_add_test(cli, cli_sample_rejects);
     suite_add_tcase(s, cli);

@@ -638,39 +638,21 @@ END_TEST
 
 /* ---- teagen render ----------------------------------------------------------------------- */
 
-static char *dir;
 static char err[4096];
 
 static int teagen(const char *args)
 {
     char cmd[8192];
-    snprintf(cmd, sizeof cmd, "cd '%s' && %s render %s", dir, tn_test_teagen(), args);
+    snprintf(cmd, sizeof cmd, "cd '%s' && %s render %s", tn_test_dir, tn_test_teagen(), args);
     return tn_test_sh(cmd, err, sizeof err);
 }
 
 static void expect_usage(const char *args, const char *needle)
 {
-    int rc = teagen(args), lines = 0;
-    const char *c;
-    for (c = err; *c; c++)
-        lines += *c == '\n';
-    ck_assert_msg(rc == 2, "'%s' exited %d, not 2 (stderr: %s)", args, rc, err);
-    ck_assert_msg(lines == 1 && strncmp(err, "teagen: ", 8) == 0, "'%s' printed: %s", args, err);
-    ck_assert_msg(strstr(err, needle) != NULL, "'%s': '%s' not in: %s", args, needle, err);
-    ck_assert_msg(tn_test_count_entries(dir) == 0, "'%s' left a file", args);
+    int rc = teagen(args);
+    tn_test_assert_rejected(args, rc, 2, err, needle, tn_test_dir);
 }
 
-static void cli_setup(void)
-{
-    dir = tn_test_tmpdir();
-    ck_assert_ptr_nonnull(dir);
-}
-
-static void cli_teardown(void)
-{
-    tn_test_rmdir(dir);
-    dir = NULL;
-}
 
 START_TEST(cli_rejects_bad_parameters)
 {
@@ -723,31 +705,31 @@ START_TEST(cli_writes_images)
     rc = teagen("--width 24 --height 16 --step 0.1 -o a.png");
     ck_assert_msg(rc == 0, "render failed: %s", err);
     ck_assert_msg(err[0] == '\0', "stderr is no terminal, yet: %s", err);
-    snprintf(path, sizeof path, "%s/a.png", dir);
+    snprintf(path, sizeof path, "%s/a.png", tn_test_dir);
     ck_assert(file_starts_with(path, "\x89PNG", 4));
     rc = teagen("--width 24 --height 16 --no-fog --frames 2 --stats -o f.exr");
     ck_assert_msg(rc == 0, "frames failed: %s", err);
     ck_assert(strstr(err, "fog steps") != NULL);
-    snprintf(path, sizeof path, "%s/f_0000.exr", dir);
+    snprintf(path, sizeof path, "%s/f_0000.exr", tn_test_dir);
     ck_assert(file_starts_with(path, "\x76\x2f\x31\x01", 4));
-    snprintf(path, sizeof path, "%s/f_0001.exr", dir);
+    snprintf(path, sizeof path, "%s/f_0001.exr", tn_test_dir);
     ck_assert(file_starts_with(path, "\x76\x2f\x31\x01", 4));
-    ck_assert_int_eq(tn_test_count_entries(dir), 3);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 3);
     /* A folder that does not exist: a runtime error naming the cause, nothing written. */
     rc = teagen("--width 8 --height 8 -o nowhere/a.png");
     ck_assert_msg(rc == 1, "missing folder exited %d: %s", rc, err);
     ck_assert_str_eq(err, "teagen: nowhere/a.png: no such file or directory\n");
-    ck_assert_int_eq(tn_test_count_entries(dir), 3);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 3);
     /* To stdout with --format; an extension-less file with --format. */
     rc = teagen("--width 24 --height 16 --no-fog --format png -o - > s.png");
     ck_assert_msg(rc == 0 && err[0] == '\0', "-o - failed: %s", err);
-    snprintf(path, sizeof path, "%s/s.png", dir);
+    snprintf(path, sizeof path, "%s/s.png", tn_test_dir);
     ck_assert(file_starts_with(path, "\x89PNG", 4));
     rc = teagen("--width 24 --height 16 --no-fog --format exr -o image");
     ck_assert_msg(rc == 0, "--format exr failed: %s", err);
-    snprintf(path, sizeof path, "%s/image", dir);
+    snprintf(path, sizeof path, "%s/image", tn_test_dir);
     ck_assert(file_starts_with(path, "\x76\x2f\x31\x01", 4));
-    ck_assert_int_eq(tn_test_count_entries(dir), 5);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 5);
 }
 END_TEST
 
@@ -767,7 +749,7 @@ static Suite *suite(void)
     tcase_add_test(r, tile_albedo16_equals_points);
     tcase_add_test(r, rust_bake_equal_across_variants);
     tcase_add_test(r, frames_equal_across_variants_and_threads);
-    tcase_add_checked_fixture(c, cli_setup, cli_teardown);
+    tcase_add_checked_fixture(c, tn_test_dir_setup, tn_test_dir_teardown);
     tcase_add_test(c, cli_rejects_bad_parameters);
     tcase_add_test(c, cli_writes_images);
     suite_add_tcase(s, r);

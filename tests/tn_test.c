@@ -112,6 +112,39 @@ unsigned char *tn_test_slurp(const char *path, size_t *len)
     return buf;
 }
 
+char *tn_test_dir;
+
+void tn_test_dir_setup(void)
+{
+    tn_test_dir = tn_test_tmpdir();
+    ck_assert_ptr_nonnull(tn_test_dir);
+}
+
+void tn_test_dir_teardown(void)
+{
+    tn_test_rmdir(tn_test_dir);
+    tn_test_dir = NULL;
+}
+
+int tn_test_lines(const char *s)
+{
+    int n = 0;
+    for (; *s; s++)
+        n += *s == '\n';
+    return n;
+}
+
+void tn_test_assert_rejected(const char *args, int rc, int want, const char *err,
+                             const char *needle, const char *dir)
+{
+    ck_assert_msg(rc == want, "'%s' exited %d, not %d (stderr: %s)", args, rc, want, err);
+    ck_assert_msg(tn_test_lines(err) == 1 && strncmp(err, "teagen: ", 8) == 0,
+                  "'%s' should print one 'teagen: ' line, printed: %s", args, err);
+    if (needle)
+        ck_assert_msg(strstr(err, needle) != NULL, "'%s': '%s' not in: %s", args, needle, err);
+    ck_assert_msg(tn_test_count_entries(dir) == 0, "'%s' left a file behind", args);
+}
+
 int tn_test_count_entries(const char *dir)
 {
     DIR *d = opendir(dir);

@@ -27,6 +27,21 @@ void tn_test_rmdir(char *dir);
  * read it fails the test. */
 unsigned char *tn_test_slurp(const char *path, size_t *len);
 
+/* A test's fresh temporary folder, made before each test and removed after it when a test case
+ * takes tcase_add_checked_fixture(tc, tn_test_dir_setup, tn_test_dir_teardown). */
+extern char *tn_test_dir;
+void tn_test_dir_setup(void);
+void tn_test_dir_teardown(void);
+
+/* The number of lines in s (its '\n's). */
+int tn_test_lines(const char *s);
+
+/* A rejected run of teagen ARGS that exited rc with stderr err: asserts the status is want,
+ * stderr exactly one line starting "teagen: " and holding needle (NULL: any), and nothing left
+ * in the folder dir. */
+void tn_test_assert_rejected(const char *args, int rc, int want, const char *err,
+                             const char *needle, const char *dir);
+
 /* Number of entries in a directory (not counting . and ..), or -1. */
 int tn_test_count_entries(const char *dir);
 
