@@ -13,7 +13,7 @@ static const command commands[] = {
     {{"devices", "list OpenCL devices with their identities and derived keys"}, cmd_devices},
     {{"bench", "run the speed tables (make bench)"}, cmd_bench},
 #if TN_WITH_EMBREE
-    {{"render", "ray trace the paper's fog scene (png, exr)"}, cmd_render},
+    {{"render", "ray trace the paper's fog scene (png, exr, npy, raw)"}, cmd_render},
 #endif
     {{"sample", "write normal, exponential, uniform or integer variates (npy, raw)"}, cmd_sample},
 };
