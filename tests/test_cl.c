@@ -734,24 +734,7 @@ START_TEST(noise_matches_core)
     size_t n = (size_t)g.width * g.height;
     float *want = xmalloc(n * sizeof *want), *got = xmalloc(n * sizeof *got);
     int kind, dims;
-    tn_noise_params_default(&p);
-    if (_i == 1) {
-        p.key = tn_device_key(3, 5);
-        p.rounds = 7;
-        p.octaves = 5;
-        p.lacunarity = 2.0f;
-        p.gain = 0.6f;
-        p.period = 8;
-    } else if (_i == 2) {
-        p.rounds = 32;
-        p.octaves = 3;
-        p.lacunarity = 2.7f;
-        p.gain = 0.45f;
-    }
-    g.x0 = -3.7f;
-    g.y0 = 5.1f;
-    g.dy = 0.29f;
-    g.z = 2.5f;
+    tn_test_cl_noise_case(_i, &p, &g);
     g.w = -1.25f;
     if (_i == 1) { /* per-axis periods and cell offsets */
         p.periods[0] = 4;

@@ -374,24 +374,7 @@ START_TEST(noise_matches_core)
     cl_mem b = new_buf(ctx, CL_MEM_READ_WRITE, size);
     int kind, dims;
     unsigned bands;
-    tn_noise_params_default(&p);
-    if (_i == 1) {
-        p.key = tn_device_key(3, 5);
-        p.rounds = 7;
-        p.octaves = 5;
-        p.lacunarity = 2.0f;
-        p.gain = 0.6f;
-        p.period = 8;
-    } else if (_i == 2) {
-        p.rounds = 32;
-        p.octaves = 3;
-        p.lacunarity = 2.7f;
-        p.gain = 0.45f;
-    }
-    g.x0 = -3.7f;
-    g.y0 = 5.1f;
-    g.dy = 0.29f;
-    g.z = 2.5f;
+    tn_test_cl_noise_case(_i, &p, &g);
     for (bands = 0; bands < 2; bands++) {
         prog->launch_samples = bands ? 3 * g.width + 5 : (uint64_t)1 << 24; /* 3 rows a band */
         for (kind = 0; kind < 3; kind++)

@@ -32,13 +32,6 @@ static tn_stream make(unsigned rounds, uint64_t counter, int derived)
     return s;
 }
 
-static float f32_of(uint32_t u)
-{
-    float f;
-    memcpy(&f, &u, sizeof f);
-    return f;
-}
-
 static double f64_of(uint64_t u)
 {
     double f;
@@ -71,7 +64,8 @@ static int parse_kat(const char *tag, const char *rest, kat *k)
     if (strncmp(tag, "integer_", 8) == 0) {
         if (sscanf(rest, "%lld %lld %lld", &lo, &hi, &v) != 3)
             return 0;
-        k->d = tn_dist_make_integer(strcmp(tag, "integer_i32") == 0 ? TN_TYPE_I32 : TN_TYPE_I64, lo, hi);
+        k->d = tn_dist_make_integer(strcmp(tag, "integer_i32") == 0 ? TN_TYPE_I32 : TN_TYPE_I64, lo,
+                                    hi);
         k->want = (uint64_t)v;
         return 1;
     }
@@ -87,7 +81,8 @@ static int parse_kat(const char *tag, const char *rest, kat *k)
                             : tag[0] == 'u' ? TN_DIST_UNIFORM
                                             : TN_DIST_EXPONENTIAL;
         if (strstr(tag, "_f32"))
-            k->d = tn_dist_make(kind, TN_TYPE_F32, f32_of((uint32_t)a), f32_of((uint32_t)b));
+            k->d = tn_dist_make(kind, TN_TYPE_F32, tn_test_float((uint32_t)a),
+                                tn_test_float((uint32_t)b));
         else
             k->d = tn_dist_make(kind, TN_TYPE_F64, f64_of(a), f64_of(b));
     }

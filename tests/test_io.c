@@ -74,20 +74,6 @@ static const struct {
 #define NKAT (sizeof kat / sizeof kat[0])
 #define KAT_STRIDE 31u /* sample index of known answer i: spread over rows and channels */
 
-static float from_bits(uint32_t b)
-{
-    float f;
-    memcpy(&f, &b, sizeof f);
-    return f;
-}
-
-static uint32_t to_bits(float f)
-{
-    uint32_t b;
-    memcpy(&b, &f, sizeof b);
-    return b;
-}
-
 /* Reference quantisation in exact integer arithmetic (independent of the library's double
  * formula): v = M * 2^-s with integer M < 2^24, so floor(v*m + 1/2) = (M*m + 2^(s-1)) >> s. */
 static unsigned ref_quant(float v, unsigned m)
@@ -114,7 +100,7 @@ static float *make_data(unsigned channels)
     for (i = 0; i < n; ++i)
         v[i] = -0.25f + 1.5f * (float)((i * 7919u) % 1000u) / 999.0f;
     for (i = 0; i < NKAT; ++i)
-        v[i * KAT_STRIDE] = from_bits(kat[i].bits);
+        v[i * KAT_STRIDE] = tn_test_float(kat[i].bits);
     return v;
 }
 
@@ -146,8 +132,8 @@ static void check_kat_table(void)
 {
     size_t i;
     for (i = 0; i < NKAT; ++i) {
-        ck_assert_uint_eq(ref_quant(from_bits(kat[i].bits), 255), kat[i].q8);
-        ck_assert_uint_eq(ref_quant(from_bits(kat[i].bits), 65535), kat[i].q16);
+        ck_assert_uint_eq(ref_quant(tn_test_float(kat[i].bits), 255), kat[i].q8);
+        ck_assert_uint_eq(ref_quant(tn_test_float(kat[i].bits), 65535), kat[i].q16);
     }
 }
 
@@ -361,8 +347,9 @@ static void check_exr(unsigned channels)
     ck_assert_int_eq(exr_decoding_destroy(ctx, &dec), EXR_ERR_SUCCESS);
     ck_assert_int_eq(exr_finish(&ctx), EXR_ERR_SUCCESS);
     for (i = 0; i < n; ++i) /* bit for bit, NaN payloads and -0 included */
-        ck_assert_msg(to_bits(got[i]) == to_bits(data[i]), "sample %zu: got %08x, want %08x", i,
-                      (unsigned)to_bits(got[i]), (unsigned)to_bits(data[i]));
+        ck_assert_msg(tn_test_bits(got[i]) == tn_test_bits(data[i]),
+                      "sample %zu: got %08x, want %08x", i, (unsigned)tn_test_bits(got[i]),
+                      (unsigned)tn_test_bits(data[i]));
     free(got);
     free(path);
     free(data);
@@ -429,7 +416,7 @@ static void check_floats_le(const unsigned char *p, const float *data, size_t n)
 {
     size_t i;
     for (i = 0; i < n; ++i)
-        ck_assert_msg(le32(p + 4 * i) == to_bits(data[i]), "sample %zu differs", i);
+        ck_assert_msg(le32(p + 4 * i) == tn_test_bits(data[i]), "sample %zu differs", i);
 }
 
 static void check_npy(unsigned channels)

@@ -7,20 +7,6 @@
 #include "teanoise_core.h"
 #include "tn_test.h"
 
-static float from_bits(uint32_t b)
-{
-    float f;
-    memcpy(&f, &b, 4);
-    return f;
-}
-
-static uint32_t to_bits(float f)
-{
-    uint32_t b;
-    memcpy(&b, &f, 4);
-    return b;
-}
-
 static float point(const tn_noise_params *p, tn_noise_kind k, int dims, float x, float y, float z)
 {
     if (k == TN_NOISE_VALUE) {
@@ -49,11 +35,11 @@ START_TEST(frozen_points)
         float got, one;
         ck_assert_msg(tn_test_kat_noise(rest, &v), "bad vector line: %s", rest);
         got = point(&v.p, v.kind, v.g.dims, v.g.x0, v.g.y0, v.g.z);
-        ck_assert_msg(to_bits(got) == v.want, "%s %dD at (%g, %g, %g): %.9g != %.9g", v.name,
-                      v.g.dims, v.g.x0, v.g.y0, v.g.z, got, from_bits(v.want));
+        ck_assert_msg(tn_test_bits(got) == v.want, "%s %dD at (%g, %g, %g): %.9g != %.9g", v.name,
+                      v.g.dims, v.g.x0, v.g.y0, v.g.z, got, tn_test_float(v.want));
         /* The batch path agrees: a 1x1 grid at that point. */
         ck_assert_int_eq(tn_noise_fill(&v.p, v.kind, &v.g, &one, 1), TN_OK);
-        ck_assert_uint_eq(to_bits(one), v.want);
+        ck_assert_uint_eq(tn_test_bits(one), v.want);
         n++;
     }
     fclose(f);
@@ -78,9 +64,10 @@ START_TEST(frozen_points_extended)
         xs[2] = v.g.z;
         xs[3] = v.g.w;
         got = tn_noise_point(&v.p, v.kind, v.g.dims, xs, v.g.cell);
-        ck_assert_msg(to_bits(got) == v.want, "%s: %.9g != %.9g", rest, got, from_bits(v.want));
+        ck_assert_msg(tn_test_bits(got) == v.want, "%s: %.9g != %.9g", rest, got,
+                      tn_test_float(v.want));
         ck_assert_int_eq(tn_noise_fill(&v.p, v.kind, &v.g, &one, 1), TN_OK);
-        ck_assert_uint_eq(to_bits(one), v.want);
+        ck_assert_uint_eq(tn_test_bits(one), v.want);
         n++;
     }
     fclose(f);
@@ -200,7 +187,7 @@ START_TEST(batch_equals_points)
                         xs[2] = g.z;
                         xs[3] = g.w;
                         want = tn_noise_point(&p, kind, c->dims, xs, g.cell);
-                        ck_assert_msg(to_bits(got) == to_bits(want),
+                        ck_assert_msg(tn_test_bits(got) == tn_test_bits(want),
                                       "%s: case %d kind %d flavour %zu at (%zu, %zu): %.9g != "
                                       "%.9g",
                                       run[v], _i, (int)kind, fi, i, j, got, want);
@@ -213,7 +200,7 @@ START_TEST(batch_equals_points)
                     float x = g.x0 + 3.0f * g.dx, y = g.y0;
                     float want = point(&p, kind, c->dims, x, y, g.z);
                     if (c->w > 3)
-                        ck_assert_uint_eq(to_bits(out[3]), to_bits(want));
+                        ck_assert_uint_eq(tn_test_bits(out[3]), tn_test_bits(want));
                 }
             }
     }
@@ -537,8 +524,8 @@ START_TEST(derivatives_match_differences)
             for (a = 0; a < ds[d].dims; a++)
                 xs[a] = coord(&s, 100.0f);
             ck_assert_int_eq(tn_noise_deriv_point(&p, ds[d].kind, ds[d].dims, xs, &nd), TN_OK);
-            ck_assert_uint_eq(to_bits(nd.v),
-                              to_bits(tn_noise_point(&p, ds[d].kind, ds[d].dims, xs, NULL)));
+            ck_assert_uint_eq(tn_test_bits(nd.v),
+                              tn_test_bits(tn_noise_point(&p, ds[d].kind, ds[d].dims, xs, NULL)));
             der[0] = nd.dx;
             der[1] = nd.dy;
             der[2] = nd.dz;
@@ -575,7 +562,7 @@ START_TEST(derivatives_match_differences)
                 for (a = 0; a < ds[d].dims; a++) {
                     p.derivative = (unsigned)a + 1;
                     ck_assert_int_eq(tn_noise_fill(&p, ds[d].kind, &g, &one, 1), TN_OK);
-                    ck_assert_uint_eq(to_bits(one), to_bits(der[a]));
+                    ck_assert_uint_eq(tn_test_bits(one), tn_test_bits(der[a]));
                 }
                 p.derivative = 0;
             }

@@ -1,6 +1,6 @@
 /* test_noise_sc.c - simplex and cellular noise: frozen vectors, 3D simplex's gradient balance,
- * 4D simplex's slices alike, ranges, derivatives against finite differences, continuity, tiling, batch == point on every
- * vector variant. */
+ * 4D simplex's slices alike, ranges, derivatives against finite differences, continuity, tiling,
+ * batch == point on every vector variant. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,20 +8,6 @@
 #include "teanoise.h"
 #include "teanoise_core.h"
 #include "tn_test.h"
-
-static float from_bits(uint32_t b)
-{
-    float f;
-    memcpy(&f, &b, 4);
-    return f;
-}
-
-static uint32_t to_bits(float f)
-{
-    uint32_t b;
-    memcpy(&b, &f, 4);
-    return b;
-}
 
 /* Simplex noise's derivatives through the library's derivative point function. */
 static tn_noise_deriv sderiv(const tn_noise_params *p, int dims, float x, float y, float z)
@@ -77,17 +63,18 @@ START_TEST(frozen_simplex)
                                 &p.key.k[0], &p.key.k[1], &p.key.k[2], &p.key.k[3], &x, &y, &z,
                                 &w, &want),
                          11);
-        got = dims == 2   ? tn_simplex2(&p, from_bits(x), from_bits(y))
-              : dims == 3 ? tn_simplex3(&p, from_bits(x), from_bits(y), from_bits(z))
-                          : tn_simplex4(&p, from_bits(x), from_bits(y), from_bits(z),
-                                        from_bits(w));
-        ck_assert_msg(to_bits(got) == want, "simplex %uD at (%g, %g, %g, %g): %.9g != %.9g",
-                      dims, from_bits(x), from_bits(y), from_bits(z), from_bits(w), got,
-                      from_bits(want));
+        got = dims == 2   ? tn_simplex2(&p, tn_test_float(x), tn_test_float(y))
+              : dims == 3 ? tn_simplex3(&p, tn_test_float(x), tn_test_float(y), tn_test_float(z))
+                          : tn_simplex4(&p, tn_test_float(x), tn_test_float(y), tn_test_float(z),
+                                        tn_test_float(w));
+        ck_assert_msg(tn_test_bits(got) == want, "simplex %uD at (%g, %g, %g, %g): %.9g != %.9g",
+                      dims, tn_test_float(x), tn_test_float(y), tn_test_float(z), tn_test_float(w),
+                      got, tn_test_float(want));
         if (dims < 4)
-            ck_assert_uint_eq(to_bits(fill_one(&p, TN_NOISE_SIMPLEX, (int)dims, from_bits(x),
-                                               from_bits(y), from_bits(z))),
-                              want);
+            ck_assert_uint_eq(
+                tn_test_bits(fill_one(&p, TN_NOISE_SIMPLEX, (int)dims, tn_test_float(x),
+                                      tn_test_float(y), tn_test_float(z))),
+                want);
         n++;
     }
     fclose(f);
@@ -111,11 +98,11 @@ START_TEST(frozen_simplex_deriv)
                                 &p.rounds, &p.key.k[0], &p.key.k[1], &p.key.k[2], &p.key.k[3],
                                 &x, &y, &z, &want[0], &want[1], &want[2], &want[3]),
                          13);
-        d = sderiv(&p, (int)dims, from_bits(x), from_bits(y), from_bits(z));
-        ck_assert_msg(to_bits(d.v) == want[0] && to_bits(d.dx) == want[1] &&
-                          to_bits(d.dy) == want[2] && to_bits(d.dz) == want[3],
+        d = sderiv(&p, (int)dims, tn_test_float(x), tn_test_float(y), tn_test_float(z));
+        ck_assert_msg(tn_test_bits(d.v) == want[0] && tn_test_bits(d.dx) == want[1] &&
+                          tn_test_bits(d.dy) == want[2] && tn_test_bits(d.dz) == want[3],
                       "simplex_deriv %uD at (%g, %g, %g): (%.9g %.9g %.9g %.9g)", dims,
-                      from_bits(x), from_bits(y), from_bits(z), d.v, d.dx, d.dy, d.dz);
+                      tn_test_float(x), tn_test_float(y), tn_test_float(z), d.v, d.dx, d.dy, d.dz);
         n++;
     }
     fclose(f);
@@ -144,18 +131,18 @@ START_TEST(frozen_cellular)
         ck_assert_int_ge(index_of(metrics, 3, met), 0);
         p.cell_return = (tn_cell_return)index_of(returns, 4, ret);
         p.distance = (tn_distance)index_of(metrics, 3, met);
-        p.jitter = from_bits(jit);
+        p.jitter = tn_test_float(jit);
         p.periods[0] = px;
         p.periods[1] = py;
         p.periods[2] = pz;
-        got = dims == 2 ? tn_cellular2(&p, from_bits(x), from_bits(y))
-                        : tn_cellular3(&p, from_bits(x), from_bits(y), from_bits(z));
-        ck_assert_msg(to_bits(got) == want,
-                      "cellular %uD %s %s j=%g P=%u at (%g, %g, %g): %.9g != %.9g",
-                      dims, ret, met, p.jitter, px, from_bits(x), from_bits(y), from_bits(z),
-                      got, from_bits(want));
-        ck_assert_uint_eq(to_bits(fill_one(&p, TN_NOISE_CELLULAR, (int)dims, from_bits(x),
-                                           from_bits(y), from_bits(z))),
+        got = dims == 2 ? tn_cellular2(&p, tn_test_float(x), tn_test_float(y))
+                        : tn_cellular3(&p, tn_test_float(x), tn_test_float(y), tn_test_float(z));
+        ck_assert_msg(tn_test_bits(got) == want,
+                      "cellular %uD %s %s j=%g P=%u at (%g, %g, %g): %.9g != %.9g", dims, ret, met,
+                      p.jitter, px, tn_test_float(x), tn_test_float(y), tn_test_float(z), got,
+                      tn_test_float(want));
+        ck_assert_uint_eq(tn_test_bits(fill_one(&p, TN_NOISE_CELLULAR, (int)dims, tn_test_float(x),
+                                           tn_test_float(y), tn_test_float(z))),
                           want);
         n++;
     }
@@ -303,7 +290,7 @@ START_TEST(simplex_derivatives)
         tn_noise_deriv d = sderiv(&p, dims, x, y, z);
         float fd[3];
         int a;
-        ck_assert_uint_eq(to_bits(d.v), to_bits(dims == 2 ? tn_simplex2(&p, x, y)
+        ck_assert_uint_eq(tn_test_bits(d.v), tn_test_bits(dims == 2 ? tn_simplex2(&p, x, y)
                                                           : tn_simplex3(&p, x, y, z)));
         if (dims == 2) {
             fd[0] = (tn_simplex2(&p, x + h, y) - tn_simplex2(&p, x - h, y)) / (2 * h);
@@ -362,10 +349,11 @@ START_TEST(cellular_tiles)
         for (i = 0; i < 4000; i++) {
             float x = (float)(i % 320) / 64.0f, y = (float)(i / 320) / 16.0f, z = 0.375f;
             float a = tn_cellular2(&p, x, y);
-            ck_assert_uint_eq(to_bits(a), to_bits(tn_cellular2(&p, x + 5.0f, y)));
-            ck_assert_uint_eq(to_bits(a), to_bits(tn_cellular2(&p, x - 10.0f, y + 5.0f)));
+            ck_assert_uint_eq(tn_test_bits(a), tn_test_bits(tn_cellular2(&p, x + 5.0f, y)));
+            ck_assert_uint_eq(tn_test_bits(a), tn_test_bits(tn_cellular2(&p, x - 10.0f, y + 5.0f)));
             a = tn_cellular3(&p, x, y, z);
-            ck_assert_uint_eq(to_bits(a), to_bits(tn_cellular3(&p, x + 5.0f, y, z - 5.0f)));
+            ck_assert_uint_eq(tn_test_bits(a),
+                              tn_test_bits(tn_cellular3(&p, x + 5.0f, y, z - 5.0f)));
         }
     }
 }
@@ -489,7 +477,7 @@ START_TEST(batch_equals_points)
                     float x = g.x0 + (float)i * g.dx, y = g.y0 + (float)j * g.dy;
                     float want = point(&p, kind, &g, x, y);
                     float got = out[j * c->w + i];
-                    ck_assert_msg(to_bits(got) == to_bits(want),
+                    ck_assert_msg(tn_test_bits(got) == tn_test_bits(want),
                                   "%s: case %d mode %d at (%zu, %zu): %.9g != %.9g", run[v], _i,
                                   mode, i, j, got, want);
                 }

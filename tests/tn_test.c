@@ -112,6 +112,42 @@ unsigned char *tn_test_slurp(const char *path, size_t *len)
     return buf;
 }
 
+uint32_t tn_test_bits(float f)
+{
+    uint32_t b;
+    memcpy(&b, &f, sizeof b);
+    return b;
+}
+
+float tn_test_float(uint32_t b)
+{
+    float f;
+    memcpy(&f, &b, sizeof f);
+    return f;
+}
+
+void tn_test_cl_noise_case(int i, tn_noise_params *p, tn_grid *g)
+{
+    tn_noise_params_default(p);
+    if (i == 1) {
+        p->key = tn_device_key(3, 5);
+        p->rounds = 7;
+        p->octaves = 5;
+        p->lacunarity = 2.0f;
+        p->gain = 0.6f;
+        p->period = 8;
+    } else if (i == 2) {
+        p->rounds = 32;
+        p->octaves = 3;
+        p->lacunarity = 2.7f;
+        p->gain = 0.45f;
+    }
+    g->x0 = -3.7f;
+    g->y0 = 5.1f;
+    g->dy = 0.29f;
+    g->z = 2.5f;
+}
+
 char *tn_test_dir;
 
 void tn_test_dir_setup(void)

@@ -27,6 +27,15 @@ void tn_test_rmdir(char *dir);
  * read it fails the test. */
 unsigned char *tn_test_slurp(const char *path, size_t *len);
 
+/* A float's bits and the float of bits. */
+uint32_t tn_test_bits(float f);
+float tn_test_float(uint32_t b);
+
+/* The parameters and grid origin of case i (0..2) of the OpenCL noise comparisons: the
+ * defaults; a derived key with 7 rounds and 5 octaves of period 8; 32 rounds and 3 octaves of
+ * lacunarity 2.7. The grid g (its size and scale set) is moved off the origin. */
+void tn_test_cl_noise_case(int i, tn_noise_params *p, tn_grid *g);
+
 /* A test's fresh temporary folder, made before each test and removed after it when a test case
  * takes tcase_add_checked_fixture(tc, tn_test_dir_setup, tn_test_dir_teardown). */
 extern char *tn_test_dir;
