@@ -21,12 +21,31 @@ typedef struct cli_extra {
     void *ctx;
 } cli_extra;
 
-/* cli_getopt over a command's table followed by the extra one (at most 64 entries in all). */
+/* The options that raw, noise, render and sample take alike, by these codes in their tables;
+ * a command's own codes start at CLI_O_OWN (and stay below CLI_EXTRA_FIRST). */
+enum { CLI_O_ROUNDS = 256, CLI_O_KEY, CLI_O_SEED, CLI_O_DEVICE, CLI_O_COUNTER, CLI_O_THREADS,
+       CLI_O_BACKEND, CLI_O_DEVICES, CLI_O_FORCE, CLI_O_OWN };
+/* Where a command keeps those options' values, and -o/--output's: NULL for one it does not
+ * take (--help, which makes the parser return CLI_HELP, every command takes). rounds_given is
+ * set when --rounds comes. */
+typedef struct cli_common {
+    unsigned *rounds;
+    cli_keyopt *ko;
+    uint64_t *counter;
+    unsigned *threads;
+    const char **backend, **devices, **out;
+    int *force;
+    int rounds_given;
+} cli_common;
+
+/* cli_getopt over the shared options cm has places for, the command's own table and the extra
+ * one (at most 64 entries in all; cm and extra may be NULL). */
 int cli_getopt_x(int argc, char **argv, const char *shortopts, const struct option *own,
-                 const cli_extra *extra);
-/* The parsers' last case: an extra option's value to its function; anything else ('?', an
- * error already said) is the usage exit code. */
-int cli_extra_take(const cli_extra *extra, int c, const char *arg);
+                 const cli_common *cm, const cli_extra *extra);
+/* The parsers' last case: a shared option's value into its place in cm (CLI_OK, CLI_HELP for
+ * --help, or the usage exit code after its message), an extra option's value to its function;
+ * anything else ('?', an error already said) is the usage exit code. */
+int cli_option_take(cli_common *cm, const cli_extra *extra, int c, const char *arg);
 
 /* ---- raw ---- */
 typedef struct cli_raw_opts {
@@ -90,12 +109,6 @@ typedef struct cli_sample_opts {
 int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra *extra);
 
 /* ---- .npy (cli_npy.c) ---- */
-/* An NPY v1.0 header for little-endian values of dtype descr ("<f4", "<f8", "<i4", "<i8") and
- * the shape's ndims (1 or 2) sizes into head: magic, version, the dict padded with spaces to a
- * multiple of 64 bytes and ended by '\n', as the library's image writer makes it. Returns its
- * length. */
-size_t cli_npy_header(unsigned char head[128], const char *descr, const uint64_t *shape,
-                      unsigned ndims);
 /* n values of size bytes each to little-endian order, in place (nothing on a little-endian
  * host). */
 void cli_to_le(void *buf, size_t n, size_t size);

@@ -39,6 +39,13 @@ void mpi_announce(const mpi_ctx *m, const cli_keyopt *ko, int os_seed);
 /* --backend and --devices: teagen-mpi's ranks run the C core. 0 or 2 after the message. */
 int mpi_cpu_only(const char *backend, const char *devices);
 
+/* The lines of teagen-mpi noise's and sample's --help on the options the ranks take their own
+ * way. */
+#define MPI_RANK_OPTIONS_HELP                                                                   \
+    "  --threads T     threads per rank (default: this rank's share of the node's cores)\n"    \
+    "  --stats         print the slowest rank's compute and write times\n"                     \
+    "  --backend B     cpu or auto (the ranks run the C core)\n"
+
 /* The extra option --stats alone (teagen-mpi noise and sample): sets *stats to 1. */
 cli_extra mpi_stats_extra(int *stats);
 
@@ -95,6 +102,25 @@ int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc, uint64_t size);
 typedef int (*mpi_make_fn)(void *ctx, uint64_t first, size_t n, void *buf);
 int mpi_write_units(mpi_ctx *m, mpi_out *f, uint64_t base, size_t size, uint64_t first,
                     uint64_t count, size_t chunk, mpi_make_fn make, void *ctx, mpi_times *t);
+
+/* Collective: one file of total bytes written by every rank, as teagen-mpi raw, noise and sample
+ * write theirs: opened (mpi_out_open), the OS seed's note (mpi_announce with ko, os_seed), rank
+ * 0's header of hl bytes (none when hl is 0), this rank's units [first, first + count) of size
+ * bytes after it (mpi_write_units, chunk units at a time), closed; with stats, the times under
+ * the name what. Creating, reserving, syncing, closing and renaming count as writing. Returns
+ * the agreed exit code. */
+typedef struct mpi_file_job {
+    const char *path, *what;
+    const cli_keyopt *ko;
+    int os_seed, stats;
+    const unsigned char *head;
+    size_t hl, size, chunk;
+    uint64_t first, count, total;
+    mpi_make_fn make;
+    void *ctx;
+    unsigned threads; /* for the times */
+} mpi_file_job;
+int mpi_write_file(mpi_ctx *m, const mpi_file_job *j);
 
 /* The commands (each from its name on in argv), returning the exit code on every rank. */
 int mpi_cmd_raw(mpi_ctx *m, int argc, char **argv);

@@ -32,13 +32,6 @@ static tn_stream make(unsigned rounds, uint64_t counter, int derived)
     return s;
 }
 
-static float f32_of(uint32_t u)
-{
-    float f;
-    memcpy(&f, &u, sizeof f);
-    return f;
-}
-
 static double f64_of(uint64_t u)
 {
     double f;
@@ -71,7 +64,8 @@ static int parse_kat(const char *tag, const char *rest, kat *k)
     if (strncmp(tag, "integer_", 8) == 0) {
         if (sscanf(rest, "%lld %lld %lld", &lo, &hi, &v) != 3)
             return 0;
-        k->d = tn_dist_make_integer(strcmp(tag, "integer_i32") == 0 ? TN_TYPE_I32 : TN_TYPE_I64, lo, hi);
+        k->d = tn_dist_make_integer(strcmp(tag, "integer_i32") == 0 ? TN_TYPE_I32 : TN_TYPE_I64, lo,
+                                    hi);
         k->want = (uint64_t)v;
         return 1;
     }
@@ -87,7 +81,8 @@ static int parse_kat(const char *tag, const char *rest, kat *k)
                             : tag[0] == 'u' ? TN_DIST_UNIFORM
                                             : TN_DIST_EXPONENTIAL;
         if (strstr(tag, "_f32"))
-            k->d = tn_dist_make(kind, TN_TYPE_F32, f32_of((uint32_t)a), f32_of((uint32_t)b));
+            k->d = tn_dist_make(kind, TN_TYPE_F32, tn_test_float((uint32_t)a),
+                                tn_test_float((uint32_t)b));
         else
             k->d = tn_dist_make(kind, TN_TYPE_F64, f64_of(a), f64_of(b));
     }
@@ -625,67 +620,29 @@ END_TEST
 
 /* ---- teagen sample ---------------------------------------------------------------------- */
 
-static char *dir;
 static char err[4096];
 
 static int teagen(const char *args)
 {
     char cmd[16384];
-    snprintf(cmd, sizeof cmd, "cd '%s' && %s %s", dir, tn_test_teagen(), args);
+    snprintf(cmd, sizeof cmd, "cd '%s' && %s %s", tn_test_dir, tn_test_teagen(), args);
     return tn_test_sh(cmd, err, sizeof err);
-}
-
-static int lines(const char *s)
-{
-    int n = 0;
-    for (; *s; s++)
-        n += *s == '\n';
-    return n;
 }
 
 static void expect_usage(const char *args, const char *needle)
 {
     int rc = teagen(args);
-    ck_assert_msg(rc == 2, "'%s' exited %d, not 2 (stderr: %s)", args, rc, err);
-    ck_assert_msg(lines(err) == 1 && strncmp(err, "teagen: ", 8) == 0,
-                  "'%s' should print one 'teagen: ' line, printed: %s", args, err);
-    if (needle)
-        ck_assert_msg(strstr(err, needle) != NULL, "'%s': '%s' not in: %s", args, needle, err);
-    ck_assert_msg(tn_test_count_entries(dir) == 0, "'%s' left a file behind", args);
+    tn_test_assert_rejected(args, rc, 2, err, needle, tn_test_dir);
 }
 
-/* The whole file into a new buffer; its size in *n. */
+/* The whole file name of the test's folder into a new buffer; its size in *n. */
 static unsigned char *slurp(const char *name, size_t *n)
 {
     char path[4200];
-    FILE *f;
-    unsigned char *b;
-    long len;
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    f = fopen(path, "rb");
-    ck_assert_msg(f != NULL, "no file %s", path);
-    ck_assert_int_eq(fseek(f, 0, SEEK_END), 0);
-    len = ftell(f);
-    ck_assert_int_ge(len, 0);
-    rewind(f);
-    b = xmalloc((size_t)len);
-    ck_assert_uint_eq(fread(b, 1, (size_t)len, f), (size_t)len);
-    fclose(f);
-    *n = (size_t)len;
-    return b;
+    snprintf(path, sizeof path, "%s/%s", tn_test_dir, name);
+    return tn_test_slurp(path, n);
 }
 
-static void cli_setup(void)
-{
-    dir = tn_test_tmpdir();
-    ck_assert_ptr_nonnull(dir);
-}
-
-static void cli_teardown(void)
-{
-    tn_test_rmdir(dir);
-    dir = NULL;
-}
 
 /* A .npy file: the header names the dtype and shape (count,), the data equals the library's. */
 static void check_npy(const char *name, const char *descr, const tn_dist *d, const tn_stream *s,
@@ -823,7 +780,7 @@ int main(void)
     tcase_add_test(tc, radix_sorts);
     suite_add_tcase(s, tc);
     tcase_set_timeout(cli, 120);
-    tcase_add_checked_fixture(cli, cli_setup, cli_teardown);
+    tcase_add_checked_fixture(cli, tn_test_dir_setup, tn_test_dir_teardown);
     tcase_add_test(cli, cli_sample_files);
     tcase_add_test(cli, cli_sample_rejects);
     suite_add_tcase(s, cli);

@@ -74,20 +74,6 @@ static const struct {
 #define NKAT (sizeof kat / sizeof kat[0])
 #define KAT_STRIDE 31u /* sample index of known answer i: spread over rows and channels */
 
-static float from_bits(uint32_t b)
-{
-    float f;
-    memcpy(&f, &b, sizeof f);
-    return f;
-}
-
-static uint32_t to_bits(float f)
-{
-    uint32_t b;
-    memcpy(&b, &f, sizeof b);
-    return b;
-}
-
 /* Reference quantisation in exact integer arithmetic (independent of the library's double
  * formula): v = M * 2^-s with integer M < 2^24, so floor(v*m + 1/2) = (M*m + 2^(s-1)) >> s. */
 static unsigned ref_quant(float v, unsigned m)
@@ -114,7 +100,7 @@ static float *make_data(unsigned channels)
     for (i = 0; i < n; ++i)
         v[i] = -0.25f + 1.5f * (float)((i * 7919u) % 1000u) / 999.0f;
     for (i = 0; i < NKAT; ++i)
-        v[i * KAT_STRIDE] = from_bits(kat[i].bits);
+        v[i * KAT_STRIDE] = tn_test_float(kat[i].bits);
     return v;
 }
 
@@ -136,29 +122,6 @@ static char *join(const char *dir, const char *name)
     return p;
 }
 
-static unsigned char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    unsigned char *buf = NULL;
-    size_t cap = 0, n = 0;
-    ck_assert_msg(f != NULL, "cannot open %s: %s", path, strerror(errno));
-    for (;;) {
-        size_t k;
-        if (n == cap) {
-            cap = cap ? 2 * cap : 65536;
-            buf = realloc(buf, cap);
-            ck_assert_ptr_nonnull(buf);
-        }
-        k = fread(buf + n, 1, cap - n, f);
-        n += k;
-        if (k == 0)
-            break;
-    }
-    ck_assert(!ferror(f));
-    fclose(f);
-    *len = n;
-    return buf;
-}
 
 static uint32_t le32(const unsigned char *p)
 {
@@ -169,8 +132,8 @@ static void check_kat_table(void)
 {
     size_t i;
     for (i = 0; i < NKAT; ++i) {
-        ck_assert_uint_eq(ref_quant(from_bits(kat[i].bits), 255), kat[i].q8);
-        ck_assert_uint_eq(ref_quant(from_bits(kat[i].bits), 65535), kat[i].q16);
+        ck_assert_uint_eq(ref_quant(tn_test_float(kat[i].bits), 255), kat[i].q8);
+        ck_assert_uint_eq(ref_quant(tn_test_float(kat[i].bits), 65535), kat[i].q16);
     }
 }
 
@@ -384,8 +347,9 @@ static void check_exr(unsigned channels)
     ck_assert_int_eq(exr_decoding_destroy(ctx, &dec), EXR_ERR_SUCCESS);
     ck_assert_int_eq(exr_finish(&ctx), EXR_ERR_SUCCESS);
     for (i = 0; i < n; ++i) /* bit for bit, NaN payloads and -0 included */
-        ck_assert_msg(to_bits(got[i]) == to_bits(data[i]), "sample %zu: got %08x, want %08x", i,
-                      (unsigned)to_bits(got[i]), (unsigned)to_bits(data[i]));
+        ck_assert_msg(tn_test_bits(got[i]) == tn_test_bits(data[i]),
+                      "sample %zu: got %08x, want %08x", i, (unsigned)tn_test_bits(got[i]),
+                      (unsigned)tn_test_bits(data[i]));
     free(got);
     free(path);
     free(data);
@@ -417,7 +381,7 @@ static void check_pgm(unsigned bits)
     ck_assert_ptr_nonnull(dir);
     path = join(dir, "img.pgm");
     ck_assert_int_eq(tn_write_image(path, TN_FORMAT_PGM, &img, bits), TN_OK);
-    buf = slurp(path, &len);
+    buf = tn_test_slurp(path, &len);
     ck_assert_uint_eq(len, hl + n * (bits / 8));
     ck_assert(memcmp(buf, want_head, hl) == 0);
     for (i = 0; i < n; ++i) {
@@ -452,7 +416,7 @@ static void check_floats_le(const unsigned char *p, const float *data, size_t n)
 {
     size_t i;
     for (i = 0; i < n; ++i)
-        ck_assert_msg(le32(p + 4 * i) == to_bits(data[i]), "sample %zu differs", i);
+        ck_assert_msg(le32(p + 4 * i) == tn_test_bits(data[i]), "sample %zu differs", i);
 }
 
 static void check_npy(unsigned channels)
@@ -468,7 +432,7 @@ static void check_npy(unsigned channels)
     ck_assert_ptr_nonnull(dir);
     path = join(dir, "img.npy");
     ck_assert_int_eq(tn_write_image(path, TN_FORMAT_NPY, &img, 0), TN_OK);
-    buf = slurp(path, &len);
+    buf = tn_test_slurp(path, &len);
     ck_assert_uint_ge(len, 10);
     ck_assert(memcmp(buf, "\x93NUMPY", 6) == 0);
     ck_assert_uint_eq(buf[6], 1); /* version 1.0 */
@@ -501,6 +465,58 @@ START_TEST(test_npy_rgb)
 }
 END_TEST
 
+/* tn_npy_header's framing of 1- to 3-D shapes, up to the extremes (the largest sizes and descr
+ * take the 192-byte header), and its refusals. */
+START_TEST(test_npy_header)
+{
+    static const struct {
+        const char *descr;
+        unsigned ndims;
+        uint64_t shape[3];
+        const char *dict;
+        size_t len;
+    } cases[] = {
+        {"<i8", 1, {7}, "{'descr': '<i8', 'fortran_order': False, 'shape': (7,), }", 128},
+        {"<f8", 2, {0, 5}, "{'descr': '<f8', 'fortran_order': False, 'shape': (0, 5), }", 128},
+        {"0123456789abcdef", 3, {UINT64_MAX, 1, UINT64_MAX},
+         "{'descr': '0123456789abcdef', 'fortran_order': False, 'shape': (18446744073709551615, "
+         "1, 18446744073709551615), }",
+         128},
+        {"0123456789abcdef", 3, {UINT64_MAX, UINT64_MAX, UINT64_MAX},
+         "{'descr': '0123456789abcdef', 'fortran_order': False, 'shape': (18446744073709551615, "
+         "18446744073709551615, 18446744073709551615), }",
+         192}};
+    static const uint64_t one[1] = {1};
+    unsigned char head[TN_NPY_HEADER_MAX];
+    size_t c, i, len, dl;
+    for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        dl = strlen(cases[c].dict);
+        memset(head, 0xAA, sizeof head);
+        ck_assert_int_eq(tn_npy_header(cases[c].descr, cases[c].shape, cases[c].ndims, head, &len),
+                         TN_OK);
+        ck_assert_uint_eq(len, cases[c].len);
+        ck_assert(memcmp(head, "\x93NUMPY\x01\x00", 8) == 0);
+        ck_assert_uint_eq((size_t)head[8] | (size_t)head[9] << 8, len - 10);
+        ck_assert(memcmp(head + 10, cases[c].dict, dl) == 0);
+        for (i = 10 + dl; i < len - 1; i++)
+            ck_assert_uint_eq(head[i], ' ');
+        ck_assert_uint_eq(head[len - 1], '\n');
+    }
+    ck_assert_int_eq(tn_npy_header(NULL, one, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", NULL, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", one, 1, NULL, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", one, 1, head, NULL), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", one, 0, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4", cases[3].shape, 4, head, &len),
+                     TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("", one, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("0123456789abcdefg", one, 1, head, &len),
+                     TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4'", one, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_npy_header("<f4\\", one, 1, head, &len), TN_ERR_INVALID_ARGUMENT);
+}
+END_TEST
+
 START_TEST(test_raw)
 {
     unsigned channels = _i ? 3u : 1u; /* loop test over grey and RGB */
@@ -512,7 +528,7 @@ START_TEST(test_raw)
     ck_assert_ptr_nonnull(dir);
     path = join(dir, "img.raw");
     ck_assert_int_eq(tn_write_image(path, TN_FORMAT_RAW, &img, 0), TN_OK);
-    buf = slurp(path, &len);
+    buf = tn_test_slurp(path, &len);
     ck_assert_uint_eq(len, n * 4);
     check_floats_le(buf, data, n);
     free(buf);
@@ -599,7 +615,7 @@ START_TEST(test_bad_arguments)
     ck_assert_int_eq(tn_test_count_entries(dir), 0);
     /* TN_FORMAT_NONE takes the format from the extension */
     ck_assert_int_eq(tn_write_image(path, TN_FORMAT_NONE, &img, 8), TN_OK);
-    buf = slurp(path, &len);
+    buf = tn_test_slurp(path, &len);
     ck_assert_uint_ge(len, 8);
     ck_assert(memcmp(buf, "\x89PNG\r\n\x1a\n", 8) == 0);
     ck_assert_int_eq(tn_test_count_entries(dir), 1);
@@ -797,7 +813,7 @@ START_TEST(test_failure_keeps_old_file)
         ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &old), 0);
         ck_assert_msg(s == TN_ERR_FILE_TOO_LARGE, "%s: status %d", every[i].name, (int)s);
         ck_assert_int_eq(tn_test_count_entries(dir), (int)i + 1); /* no temporary file */
-        buf = slurp(p, &len);
+        buf = tn_test_slurp(p, &len);
         ck_assert_uint_eq(len, 3);
         ck_assert(memcmp(buf, "old", 3) == 0);
         free(buf);
@@ -826,7 +842,7 @@ START_TEST(test_overwrite)
     p = join(dir, "img.raw");
     umask(027);
     ck_assert_int_eq(tn_write_image(p, TN_FORMAT_RAW, &ia, 0), TN_OK);
-    old = slurp(p, &oldlen);
+    old = tn_test_slurp(p, &oldlen);
     fd = open(p, O_RDONLY);
     ck_assert_int_ge(fd, 0);
     ck_assert_int_eq(stat(p, &st1), 0);
@@ -837,7 +853,7 @@ START_TEST(test_overwrite)
     ck_assert(st1.st_ino != st2.st_ino);
     ck_assert_uint_eq(st2.st_mode & 0777, 0640);
     ck_assert(S_ISREG(st2.st_mode));
-    now = slurp(p, &nowlen);
+    now = tn_test_slurp(p, &nowlen);
     ck_assert_uint_eq(nowlen, (size_t)W * H * 4);
     check_floats_le(now, b, (size_t)W * H);
     ck_assert(memcmp(old, now, nowlen) != 0);
@@ -974,7 +990,7 @@ START_TEST(test_output_image)
     ck_assert_int_eq(tn_output_open(&o, p), TN_OK);
     ck_assert_int_eq(tn_output_write_image(o, TN_FORMAT_NONE, &img, 8, NULL), TN_OK);
     ck_assert_int_eq(tn_output_commit(o), TN_OK);
-    buf = slurp(p, &len);
+    buf = tn_test_slurp(p, &len);
     ck_assert_uint_eq(len, strlen("P5\n37 23\n255\n") + (size_t)W * H);
     ck_assert(memcmp(buf, "P5\n", 3) == 0);
     free(buf);
@@ -985,7 +1001,7 @@ START_TEST(test_output_image)
                      TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_output_commit(o), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_test_count_entries(dir), 1);
-    buf = slurp(p, &len);
+    buf = tn_test_slurp(p, &len);
     ck_assert_uint_eq(len, strlen("P5\n37 23\n255\n") + (size_t)W * H);
     free(buf);
     /* a descriptor has no extension to take the format from */
@@ -1003,7 +1019,7 @@ END_TEST
 static char *read_text(const char *path)
 {
     size_t len;
-    unsigned char *b = slurp(path, &len);
+    unsigned char *b = tn_test_slurp(path, &len);
     char *s = malloc(len + 1);
     ck_assert_ptr_nonnull(s);
     memcpy(s, b, len);
@@ -1252,6 +1268,7 @@ static Suite *io_suite(void)
     tcase_add_test(tc, test_pgm16);
     tcase_add_test(tc, test_npy_grey);
     tcase_add_test(tc, test_npy_rgb);
+    tcase_add_test(tc, test_npy_header);
     tcase_add_loop_test(tc, test_raw, 0, 2);
     tcase_add_test(tc, test_format_from_path);
     tcase_add_test(tc, test_bad_arguments);

@@ -88,6 +88,99 @@ void tn_test_rmdir(char *dir)
     free(dir);
 }
 
+unsigned char *tn_test_slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char *buf = NULL;
+    size_t cap = 0, n = 0;
+    ck_assert_msg(f != NULL, "cannot open %s: %s", path, strerror(errno));
+    for (;;) {
+        size_t k;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 65536;
+            buf = realloc(buf, cap);
+            ck_assert_ptr_nonnull(buf);
+        }
+        k = fread(buf + n, 1, cap - n, f);
+        n += k;
+        if (k == 0)
+            break;
+    }
+    ck_assert(!ferror(f));
+    fclose(f);
+    *len = n;
+    return buf;
+}
+
+uint32_t tn_test_bits(float f)
+{
+    uint32_t b;
+    memcpy(&b, &f, sizeof b);
+    return b;
+}
+
+float tn_test_float(uint32_t b)
+{
+    float f;
+    memcpy(&f, &b, sizeof f);
+    return f;
+}
+
+void tn_test_cl_noise_case(int i, tn_noise_params *p, tn_grid *g)
+{
+    tn_noise_params_default(p);
+    if (i == 1) {
+        p->key = tn_device_key(3, 5);
+        p->rounds = 7;
+        p->octaves = 5;
+        p->lacunarity = 2.0f;
+        p->gain = 0.6f;
+        p->period = 8;
+    } else if (i == 2) {
+        p->rounds = 32;
+        p->octaves = 3;
+        p->lacunarity = 2.7f;
+        p->gain = 0.45f;
+    }
+    g->x0 = -3.7f;
+    g->y0 = 5.1f;
+    g->dy = 0.29f;
+    g->z = 2.5f;
+}
+
+char *tn_test_dir;
+
+void tn_test_dir_setup(void)
+{
+    tn_test_dir = tn_test_tmpdir();
+    ck_assert_ptr_nonnull(tn_test_dir);
+}
+
+void tn_test_dir_teardown(void)
+{
+    tn_test_rmdir(tn_test_dir);
+    tn_test_dir = NULL;
+}
+
+int tn_test_lines(const char *s)
+{
+    int n = 0;
+    for (; *s; s++)
+        n += *s == '\n';
+    return n;
+}
+
+void tn_test_assert_rejected(const char *args, int rc, int want, const char *err,
+                             const char *needle, const char *dir)
+{
+    ck_assert_msg(rc == want, "'%s' exited %d, not %d (stderr: %s)", args, rc, want, err);
+    ck_assert_msg(tn_test_lines(err) == 1 && strncmp(err, "teagen: ", 8) == 0,
+                  "'%s' should print one 'teagen: ' line, printed: %s", args, err);
+    if (needle)
+        ck_assert_msg(strstr(err, needle) != NULL, "'%s': '%s' not in: %s", args, needle, err);
+    ck_assert_msg(tn_test_count_entries(dir) == 0, "'%s' left a file behind", args);
+}
+
 int tn_test_count_entries(const char *dir)
 {
     DIR *d = opendir(dir);

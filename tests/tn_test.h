@@ -23,6 +23,34 @@ int tn_test_sh(const char *cmdline, char *err, size_t errcap);
 char *tn_test_tmpdir(void);
 void tn_test_rmdir(char *dir);
 
+/* The whole file at path in a new buffer (free it), its size in *len; a failure to open or
+ * read it fails the test. */
+unsigned char *tn_test_slurp(const char *path, size_t *len);
+
+/* A float's bits and the float of bits. */
+uint32_t tn_test_bits(float f);
+float tn_test_float(uint32_t b);
+
+/* The parameters and grid origin of case i (0..2) of the OpenCL noise comparisons: the
+ * defaults; a derived key with 7 rounds and 5 octaves of period 8; 32 rounds and 3 octaves of
+ * lacunarity 2.7. The grid g (its size and scale set) is moved off the origin. */
+void tn_test_cl_noise_case(int i, tn_noise_params *p, tn_grid *g);
+
+/* A test's fresh temporary folder, made before each test and removed after it when a test case
+ * takes tcase_add_checked_fixture(tc, tn_test_dir_setup, tn_test_dir_teardown). */
+extern char *tn_test_dir;
+void tn_test_dir_setup(void);
+void tn_test_dir_teardown(void);
+
+/* The number of lines in s (its '\n's). */
+int tn_test_lines(const char *s);
+
+/* A rejected run of teagen ARGS that exited rc with stderr err: asserts the status is want,
+ * stderr exactly one line starting "teagen: " and holding needle (NULL: any), and nothing left
+ * in the folder dir. */
+void tn_test_assert_rejected(const char *args, int rc, int want, const char *err,
+                             const char *needle, const char *dir);
+
 /* Number of entries in a directory (not counting . and ..), or -1. */
 int tn_test_count_entries(const char *dir);
 
