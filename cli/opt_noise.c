@@ -230,7 +230,7 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
             break;
         case O_JITTER:
             if (cli_parse_float(optarg, &p.jitter) || !(p.jitter >= 0.0f && p.jitter <= 1.0f))
-                return cli_usage("--jitter: expected a number in 0..1, got '%s'", optarg);
+                return cli_usage("--jitter: expected a number in [0, 1], got '%s'", optarg);
             have_cell = 1;
             break;
         default:
@@ -265,9 +265,11 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
                          out);
     if (bits == 16 && fmt != TN_FORMAT_PNG && fmt != TN_FORMAT_PGM)
         return cli_usage("--bits applies to png and pgm only");
-    /* --octaves alone asks for fBm. */
+    /* --octaves alone asks for fBm; with --fractal none it would be ignored. */
     if (have_oct && !have_fr && kind != TN_NOISE_FBM)
         p.fractal = TN_FRACTAL_FBM;
+    if (have_oct && have_fr && p.fractal == TN_FRACTAL_NONE)
+        return cli_usage("--octaves needs a fractal: --fractal none is one octave");
     if (have_warp_opt && p.warp_amp == 0.0f)
         return cli_usage("--warp-scale and --warp-octaves need --warp AMP");
     if (nper == 1)

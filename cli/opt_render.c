@@ -49,10 +49,9 @@ int cli_render_parse(int argc, char **argv, cli_render_opts *o, const cli_extra 
             break;
         }
         case O_STEP:
-            if (cli_parse_float(optarg, &o->step) || !(o->step > 0.0f))
-                return cli_usage("--step: expected a positive number, got '%s'", optarg);
-            if (o->step < TN_RENDER_STEP_MIN || o->step > TN_RENDER_STEP_MAX)
-                return cli_usage("--step: %s is outside 0.0001..100", optarg);
+            if (cli_parse_float(optarg, &o->step) ||
+                !(o->step >= TN_RENDER_STEP_MIN && o->step <= TN_RENDER_STEP_MAX))
+                return cli_usage("--step: expected a number in [0.0001, 100], got '%s'", optarg);
             o->have_step = 1;
             break;
         case O_NOFOG: o->no_fog = 1; break;

@@ -6,21 +6,6 @@
 
 #include "cli_opts.h"
 
-/* A finite double, the whole text. */
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    double v;
-    if (!s || !*s || *s == ' ')
-        return -1;
-    errno = 0;
-    v = strtod(s, &end);
-    if (errno || *end || !isfinite(v))
-        return -1;
-    *out = v;
-    return 0;
-}
-
 /* A decimal int64, the whole text. */
 static int parse_i64(const char *s, int64_t *out)
 {
@@ -152,17 +137,17 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
             break;
         case O_TYPE: type_s = optarg; have_type = 1; break;
         case O_MEAN:
-            if (parse_double(optarg, &mean))
+            if (cli_parse_double(optarg, &mean))
                 return cli_usage("--mean: expected a finite number, got '%s'", optarg);
             have |= HAVE_MEAN;
             break;
         case O_SD:
-            if (parse_double(optarg, &sd) || !(sd > 0.0))
+            if (cli_parse_double(optarg, &sd) || !(sd > 0.0))
                 return cli_usage("--sd: expected a positive number, got '%s'", optarg);
             have |= HAVE_SD;
             break;
         case O_LAMBDA:
-            if (parse_double(optarg, &lambda) || !(lambda > 0.0))
+            if (cli_parse_double(optarg, &lambda) || !(lambda > 0.0))
                 return cli_usage("--lambda: expected a positive number, got '%s'", optarg);
             have |= HAVE_LAMBDA;
             break;
@@ -192,7 +177,7 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
         return cli_usage("--type: expected %s, got '%s'",
                          d.kind == TN_DIST_INTEGER ? "i32 or i64" : "f32 or f64", type_s);
     if (d.kind != TN_DIST_INTEGER) {
-        if ((low_s && parse_double(low_s, &low)) || (high_s && parse_double(high_s, &high)))
+        if ((low_s && cli_parse_double(low_s, &low)) || (high_s && cli_parse_double(high_s, &high)))
             return cli_usage("--low, --high: expected finite numbers");
         d.p0 = d.kind == TN_DIST_NORMAL ? mean : d.kind == TN_DIST_EXPONENTIAL ? lambda : low;
         d.p1 = d.kind == TN_DIST_NORMAL ? sd : high;

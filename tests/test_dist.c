@@ -753,6 +753,9 @@ START_TEST(cli_sample_rejects)
     expect_usage("sample normal --rounds 0 --count 10 -o x.npy", "--rounds");
     expect_usage("sample normal --lambda 2 --count 10 -o x.npy", "--lambda");
     expect_usage("sample exponential --mean 2 --count 10 -o x.npy", "--mean");
+    /* leading white space of any kind is refused, as by every other number option */
+    expect_usage("sample normal --mean '\t1' --count 10 -o x.npy", "--mean");
+    expect_usage("sample normal --sd '\n2' --count 10 -o x.npy", "--sd");
     expect_usage("sample normal --backend gpu --count 10 -o x.npy", "--backend");
     expect_usage("sample normal --count 10 -o x.npy extra", "extra");
     /* a count the stream has room for but no memory would: refused by size before writing */
