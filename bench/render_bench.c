@@ -124,6 +124,28 @@ static double rmse8(const float *a, const float *ref, size_t n)
     return sqrt(s / (double)n);
 }
 
+/* A numeric option: its range, whether it is a whole number, and the value given. */
+typedef struct num_opt {
+    const char *name;
+    double lo, hi;
+    int whole, given;
+    double v;
+} num_opt;
+
+/* The whole text v as a number in [lo, hi] (whole if asked) into *out; 0 when it is not one. */
+static int number(const char *opt, const char *v, double lo, double hi, int whole, double *out)
+{
+    char *end;
+    double x = strtod(v, &end);
+    if (end == v || *end || !(x >= lo && x <= hi) || (whole && x != floor(x))) {
+        fprintf(stderr, "render_bench: %s: expected a%s number in [%g, %g], got '%s'\n", opt,
+                whole ? " whole" : "", lo, hi, v);
+        return 0;
+    }
+    *out = x;
+    return 1;
+}
+
 int main(int argc, char **argv)
 {
     static const float steps[3] = {0.1f, 0.05f, 0.01f};
@@ -132,6 +154,11 @@ int main(int argc, char **argv)
     double probe_rays = 0.0;
     unsigned i, k;
     int quick = 0, fps_only = 0, only = -1;
+    /* --only: one setting, for profiling (0 = no fog); --threads 0 = every core. */
+    num_opt nums[] = {{"--width", 1, 16384, 1, 0, 0},   {"--height", 1, 16384, 1, 0, 0},
+                      {"--frames", 1, 1e6, 1, 0, 0},    {"--rmse-frames", 0, 1e6, 1, 0, 0},
+                      {"--ref-step", 1e-4, 1, 0, 0, 0}, {"--only", 0, 3, 1, 0, 0},
+                      {"--threads", 0, 256, 1, 0, 0}};
     tn_noise_kind noise;
     unsigned octaves;
     char fog[32];
@@ -157,22 +184,16 @@ int main(int argc, char **argv)
             return 2;
         }
         i++;
-        if (strcmp(a, "--width") == 0)
-            b.w = (uint32_t)strtoul(v, NULL, 10);
-        else if (strcmp(a, "--height") == 0)
-            b.h = (uint32_t)strtoul(v, NULL, 10);
-        else if (strcmp(a, "--frames") == 0)
-            b.frames = (unsigned)strtoul(v, NULL, 10);
-        else if (strcmp(a, "--rmse-frames") == 0)
-            b.rmse_frames = (unsigned)strtoul(v, NULL, 10);
-        else if (strcmp(a, "--ref-step") == 0)
-            b.ref_step = strtof(v, NULL);
-        else if (strcmp(a, "--only") == 0) /* one setting, for profiling: 0 = no fog */
-            only = (int)strtol(v, NULL, 10);
+        for (k = 0; k < sizeof nums / sizeof nums[0]; k++)
+            if (strcmp(a, nums[k].name) == 0)
+                break;
+        if (k < sizeof nums / sizeof nums[0]) {
+            if (!number(a, v, nums[k].lo, nums[k].hi, nums[k].whole, &nums[k].v))
+                return 2;
+            nums[k].given = 1;
+        }
         else if (strcmp(a, "--noise") == 0 && (!strcmp(v, "fbm") || !strcmp(v, "gradient")))
             noise = strcmp(v, "fbm") == 0 ? TN_NOISE_FBM : TN_NOISE_GRADIENT;
-        else if (strcmp(a, "--threads") == 0)
-            b.threads = (unsigned)strtoul(v, NULL, 10);
         else {
             fprintf(stderr, "render_bench: unknown option %s\n", a);
             return 2;
@@ -183,6 +204,21 @@ int main(int argc, char **argv)
         b.rmse_frames = 1;
         b.ref_step = 0.0025f;
     }
+    /* Given options win over --quick's. */
+    if (nums[0].given)
+        b.w = (uint32_t)nums[0].v;
+    if (nums[1].given)
+        b.h = (uint32_t)nums[1].v;
+    if (nums[2].given)
+        b.frames = (unsigned)nums[2].v;
+    if (nums[3].given)
+        b.rmse_frames = (unsigned)nums[3].v;
+    if (nums[4].given)
+        b.ref_step = (float)nums[4].v;
+    if (nums[5].given)
+        only = (int)nums[5].v;
+    if (nums[6].given)
+        b.threads = (unsigned)nums[6].v;
     if (fps_only || only >= 0)
         b.rmse_frames = 1;
     if (b.frames < 1 || b.rmse_frames < 1 || b.rmse_frames > b.frames) {
