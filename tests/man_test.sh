@@ -116,6 +116,9 @@ done
 passed=$((passed + 1))
 if [ -n "${3:-}" ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader
+  # As in mpi_test.sh: under SANITIZE=1 no leak check for teagen-mpi, since Open MPI unloads its
+  # components before it, so what they keep cannot be told from ours.
+  export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
   check_page "$3" teagen-mpi "$src/man/teagen-mpi.1" cli/mpi_CMD.c
 fi
 
