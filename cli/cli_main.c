@@ -27,6 +27,14 @@ int cli_main_option(const cli_cmd_table *p, int argc, char **argv, int *rc)
         *rc = cli_usage("missing command");
         return 1;
     }
+    if ((strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+         strcmp(argv[1], "help") == 0 || strcmp(argv[1], "--version") == 0 ||
+         strcmp(argv[1], "-V") == 0) &&
+        argc > 2) {
+        *rc = cli_usage("%s takes no argument, got '%s' (a command's help: COMMAND --help)",
+                        argv[1], argv[2]);
+        return 1;
+    }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
         strcmp(argv[1], "help") == 0) {
         if (p->speak)
