@@ -22,31 +22,25 @@ static void usage(const cli_cmd_table *p)
 
 int cli_main_option(const cli_cmd_table *p, int argc, char **argv, int *rc)
 {
+    int help, version;
     *rc = CLI_OK;
     if (argc < 2) {
         *rc = cli_usage("missing command");
         return 1;
     }
-    if ((strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
-         strcmp(argv[1], "help") == 0 || strcmp(argv[1], "--version") == 0 ||
-         strcmp(argv[1], "-V") == 0) &&
-        argc > 2) {
+    help = strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+           strcmp(argv[1], "help") == 0;
+    version = strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "-V") == 0;
+    if (!help && !version)
+        return 0;
+    if (argc > 2)
         *rc = cli_usage("%s takes no argument, got '%s' (a command's help: COMMAND --help)",
                         argv[1], argv[2]);
-        return 1;
-    }
-    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
-        strcmp(argv[1], "help") == 0) {
-        if (p->speak)
-            usage(p);
-        return 1;
-    }
-    if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "-V") == 0) {
-        if (p->speak)
-            printf("%s %s\n", cli_program, tn_version_string());
-        return 1;
-    }
-    return 0;
+    else if (p->speak && help)
+        usage(p);
+    else if (p->speak)
+        printf("%s %s\n", cli_program, tn_version_string());
+    return 1;
 }
 
 int cli_main_command(const cli_cmd_table *p, const char *arg, int *rc)
