@@ -34,6 +34,9 @@ int cli_fail(const char *fmt, ...);
 /* "teagen: WHAT: tn_strerror(st)", returning 2 (with the usage hint) for argument errors, else
  * 1. */
 int cli_status(tn_status st, const char *what);
+/* strerror(err) in tn_strerror()'s words (lower case first; EBADF and EPIPE as the library
+ * says them), so that an error reads the same whichever layer saw it. One static buffer. */
+const char *cli_strerror(int err);
 /* An informational line on stderr ("teagen: ..."). */
 void cli_note(const char *fmt, ...);
 

@@ -95,14 +95,15 @@ tn_status cli_render_write(tn_output *out, tn_format fmt, float *rgb, float *tmp
 char *cli_frame_path(const char *path, unsigned i);
 
 /* ---- sample ---- */
-typedef enum cli_out_kind { CLI_OUT_NPY, CLI_OUT_RAW, CLI_OUT_STDOUT } cli_out_kind;
+/* The file's format: from --format, else the extension, else (for -o -) raw. */
+typedef enum cli_out_kind { CLI_OUT_NPY, CLI_OUT_RAW } cli_out_kind;
 typedef struct cli_sample_opts {
     tn_stream s; /* rounds and counter; the key comes from ko */
     tn_dist d;   /* checked */
     cli_keyopt ko;
     uint64_t count, offset;
     unsigned threads;
-    int force;
+    int force, to_stdout; /* to_stdout: -o - */
     cli_out_kind kind;
     const char *out, *backend, *devices;
 } cli_sample_opts;

@@ -150,6 +150,27 @@ void cli_output_abort(tn_output *o)
     guard_on = 0;
 }
 
+const char *cli_strerror(int err)
+{
+    static char buf[128];
+    const char *m;
+    size_t n;
+    /* the two the library words differently from libc */
+    if (err == EBADF)
+        return tn_strerror(TN_ERR_BAD_DESCRIPTOR);
+    if (err == EPIPE)
+        return tn_strerror(TN_ERR_NO_READER);
+    m = strerror(err);
+    n = strlen(m);
+    if (n >= sizeof buf)
+        n = sizeof buf - 1;
+    memcpy(buf, m, n);
+    buf[n] = '\0';
+    if (buf[0] >= 'A' && buf[0] <= 'Z' && !(buf[1] >= 'A' && buf[1] <= 'Z'))
+        buf[0] = (char)(buf[0] - 'A' + 'a'); /* not an acronym ("EOF ...") */
+    return buf;
+}
+
 int cli_output_fail(const char *path, tn_status st)
 {
     return cli_fail("%s: %s", strcmp(path, "-") == 0 ? "standard output" : path,
@@ -190,7 +211,7 @@ int cli_exit(int rc)
         return rc;
     if (rc != CLI_OK) /* already failed, and said why */
         return rc;
-    return cli_fail("standard output: %s", strerror(err));
+    return cli_fail("standard output: %s", cli_strerror(err));
 }
 
 /* ---- progress ---------------------------------------------------------------------------- */

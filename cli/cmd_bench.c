@@ -343,7 +343,7 @@ static int table_raw(bench_ctx *b)
         pid = fork();
         if (pid < 0) {
             free(buf);
-            return cli_fail("bench: fork: %s", strerror(errno));
+            return cli_fail("bench: fork: %s", cli_strerror(errno));
         }
         if (pid == 0) {
             if (!freopen("/dev/null", "w", stdout))

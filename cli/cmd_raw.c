@@ -153,7 +153,7 @@ int cmd_raw(int argc, char **argv)
         if (sink.file_st != TN_OK)
             rc = cli_output_fail(out, sink.file_st);
         else if (sink.err)
-            rc = cli_fail("standard output: %s", strerror(sink.err));
+            rc = cli_fail("standard output: %s", cli_strerror(sink.err));
         else
             rc = cli_status(st, "generating the stream");
     }

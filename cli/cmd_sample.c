@@ -21,7 +21,7 @@ static void help(void)
            "                  [--low A] [--high B] [--offset I] [--rounds N]\n"
            "                  [--key fixed|derived|HEX] [--seed S] [--device D] [--counter C]\n"
            "                  [--threads T] [--backend cpu|opencl|auto] [--devices all|LIST]\n"
-           "                  [--force]\n\n"
+           "                  [--format npy|raw] [--force]\n\n"
            "Values offset .. offset + N - 1 of a distribution over the TEA counter stream;\n"
            "value i depends only on (key, rounds, counter, i), so every backend, device count\n"
            "and split gives the same bits (include/teanoise.h says exactly how).\n\n"
@@ -36,7 +36,8 @@ static void help(void)
            "  --key K        fixed (default), derived, or 32 hex digits; --seed, --device\n"
            "  --counter C    the stream's first block counter (default 0)\n"
            "  -o FILE        .npy (shape (N,), the type's dtype) or .raw (little-endian values)\n"
-           "                 written whole, then renamed; - for raw values on standard output\n"
+           "                 written whole, then renamed; - for standard output (raw)\n"
+           "  --format F     npy or raw, whatever the name says (for -o -, /dev/stdout, FIFOs)\n"
            "  --backend B    cpu, opencl or auto (default auto); --devices as for raw\n"
            "  --force        write to stdout even when it is a terminal\n");
 }
@@ -132,7 +133,7 @@ int cmd_sample(int argc, char **argv)
         return rc == CLI_HELP ? CLI_OK : rc;
     s = so.s;
     out = so.out;
-    if (so.kind == CLI_OUT_STDOUT && (rc = cli_refuse_terminal(so.force)) != CLI_OK)
+    if (so.to_stdout && (rc = cli_refuse_terminal(so.force)) != CLI_OK)
         return rc;
     if ((rc = cli_resolve_key(&so.ko, &s.key)) != CLI_OK)
         return rc;

@@ -57,13 +57,13 @@ int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path, uint64_t size)
      * ranks only can leave MPI-IO's internal exchanges unmatched. */
     if (m->rank == 0 && rc == CLI_OK && size > 0) {
         if ((fd = open(f->tmp, O_WRONLY | O_CLOEXEC)) < 0) {
-            rc = cli_fail("%s: %s", path, strerror(errno));
+            rc = cli_fail("%s: %s", path, cli_strerror(errno));
         } else {
             int err = reserve(fd, size);
             if (err)
-                rc = cli_fail("%s: %s", path, strerror(err));
+                rc = cli_fail("%s: %s", path, cli_strerror(err));
             if (close(fd) != 0 && rc == CLI_OK)
-                rc = cli_fail("%s: %s", path, strerror(errno));
+                rc = cli_fail("%s: %s", path, cli_strerror(errno));
         }
         if (rc != CLI_OK) {
             cli_output_abort(f->o);
@@ -80,9 +80,9 @@ int mpi_out_open(mpi_ctx *m, mpi_out *f, const char *path, uint64_t size)
      * not be closed collectively. */
     if (rc == CLI_OK && m->rank != 0) {
         if ((fd = open(f->tmp, O_WRONLY | O_CLOEXEC)) < 0)
-            rc = cli_fail("%s: %s", path, strerror(errno));
+            rc = cli_fail("%s: %s", path, cli_strerror(errno));
         else if (close(fd) != 0)
-            rc = cli_fail("%s: %s", path, strerror(errno));
+            rc = cli_fail("%s: %s", path, cli_strerror(errno));
     }
     if ((rc = mpi_agree(m, rc)) == CLI_OK) {
         rc = mpi_failed(MPI_File_open(m->comm, f->tmp, MPI_MODE_WRONLY, MPI_INFO_NULL, &f->fh),
@@ -158,7 +158,7 @@ int mpi_out_close(mpi_ctx *m, mpi_out *f, int rc, uint64_t size)
         /* MPI-IO may take a short write (a file size limit, say) for a whole one: the file
          * must have every byte before it replaces the target. */
         if (rc == CLI_OK && stat(f->tmp, &sb) != 0)
-            rc = r3 = cli_fail("%s: %s", f->path, strerror(errno));
+            rc = r3 = cli_fail("%s: %s", f->path, cli_strerror(errno));
         else if (rc == CLI_OK && (uint64_t)sb.st_size != size)
             rc = r3 = cli_fail("%s: %llu of %llu bytes reached the file", f->path,
                                (unsigned long long)sb.st_size, (unsigned long long)size);

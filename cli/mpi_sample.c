@@ -51,7 +51,7 @@ int mpi_cmd_sample(mpi_ctx *m, int argc, char **argv)
     }
     if (rc == CLI_OK)
         rc = mpi_cpu_only(o.backend, o.devices);
-    if (rc == CLI_OK && o.kind == CLI_OUT_STDOUT)
+    if (rc == CLI_OK && o.to_stdout)
         rc = cli_usage("sample: the ranks write one file, not stdout: -o FILE.npy or FILE.raw");
     size = rc == CLI_OK ? tn_dist_type_size(o.d.type) : 1;
     if (rc == CLI_OK && o.count > ((uint64_t)INT64_MAX - MPI_CHUNK_MAX) / size)

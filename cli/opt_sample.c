@@ -103,13 +103,14 @@ static int check_params(tn_dist *d, unsigned have, const char *low_s, const char
 
 int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra *extra)
 {
-    enum { O_COUNT = CLI_O_OWN, O_TYPE, O_MEAN, O_SD, O_LAMBDA, O_LOW, O_HIGH, O_OFFSET };
+    enum { O_COUNT = CLI_O_OWN, O_TYPE, O_MEAN, O_SD, O_LAMBDA, O_LOW, O_HIGH, O_OFFSET,
+           O_FORMAT };
     static const struct option opts[] = {
         {"count", required_argument, 0, O_COUNT}, {"type", required_argument, 0, O_TYPE},
         {"mean", required_argument, 0, O_MEAN}, {"sd", required_argument, 0, O_SD},
         {"lambda", required_argument, 0, O_LAMBDA}, {"low", required_argument, 0, O_LOW},
         {"high", required_argument, 0, O_HIGH}, {"offset", required_argument, 0, O_OFFSET},
-        {0, 0, 0, 0}};
+        {"format", required_argument, 0, O_FORMAT}, {0, 0, 0, 0}};
     cli_keyopt ko = {0};
     tn_stream s;
     tn_dist d;
@@ -117,7 +118,7 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     unsigned threads = 0, have = 0;
     int have_count = 0, have_type = 0, force = 0, c, rc;
     const char *out = NULL, *backend = "auto", *devices = "all", *type_s = NULL;
-    const char *low_s = NULL, *high_s = NULL, *ext;
+    const char *low_s = NULL, *high_s = NULL, *format = NULL, *ext;
     double mean = 0.0, sd = 1.0, lambda = 1.0, low = 0.0, high = 1.0;
     cli_out_kind ok;
     cli_common cm = {.rounds = &s.rounds, .ko = &ko, .counter = &s.counter, .threads = &threads,
@@ -150,6 +151,11 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
             if (cli_parse_double(optarg, &lambda) || !(lambda > 0.0))
                 return cli_usage("--lambda: expected a positive number, got '%s'", optarg);
             have |= HAVE_LAMBDA;
+            break;
+        case O_FORMAT:
+            if (strcmp(optarg, "npy") != 0 && strcmp(optarg, "raw") != 0)
+                return cli_usage("--format: expected npy or raw, got '%s'", optarg);
+            format = optarg;
             break;
         case O_LOW: low_s = optarg; have |= HAVE_LOW; break;
         case O_HIGH: high_s = optarg; have |= HAVE_HIGH; break;
@@ -193,14 +199,18 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     if (!out || !*out)
         return cli_usage("sample: give the output with -o FILE.npy, FILE.raw or - (stdout)");
     ext = strrchr(out, '.');
-    if (strcmp(out, "-") == 0)
-        ok = CLI_OUT_STDOUT;
+    if (format)
+        ok = strcmp(format, "npy") == 0 ? CLI_OUT_NPY : CLI_OUT_RAW;
+    else if (strcmp(out, "-") == 0)
+        ok = CLI_OUT_RAW;
     else if (ext && strcmp(ext, ".npy") == 0)
         ok = CLI_OUT_NPY;
     else if (ext && strcmp(ext, ".raw") == 0)
         ok = CLI_OUT_RAW;
     else
-        return cli_usage("%s: unknown extension (use .npy, .raw, or - for standard output)", out);
+        return cli_usage("%s: unknown extension (use .npy, .raw, - for standard output, or "
+                         "--format)",
+                         out);
     memset(o, 0, sizeof *o);
     o->s = s;
     o->d = d;
@@ -210,6 +220,7 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     o->threads = threads;
     o->force = force;
     o->kind = ok;
+    o->to_stdout = strcmp(out, "-") == 0;
     o->out = out;
     o->backend = backend;
     o->devices = devices;

@@ -78,7 +78,7 @@ START_TEST(raw_bad_input)
     snprintf(a, sizeof a, "raw --bytes 64 -o %s/no/such/dir/x.bin", tn_test_dir);
     expect_error(a, 1, NULL);
     expect_error("raw --bytes 1M -o /dev/full", 1, "no space");
-    expect_error("raw --bytes 1M > /dev/full", 1, "No space");
+    expect_error("raw --bytes 1M > /dev/full", 1, "no space left on device");
 }
 END_TEST
 

@@ -300,6 +300,17 @@ START_TEST(signal_noise)
 }
 END_TEST
 
+START_TEST(signal_sample)
+{
+    char *out = path_in(tn_test_dir, "s.npy");
+    const char *args[] = {"sample", "normal", "--count", "64G", "--backend", "cpu", "--threads",
+                          "1", "-o", out, NULL};
+    interrupt(args, SIGTERM, out, 30);
+    interrupt(args, SIGINT, out, 30);
+    free(out);
+}
+END_TEST
+
 START_TEST(signal_render)
 {
 #if TN_WITH_EMBREE
@@ -449,6 +460,34 @@ START_TEST(symlink_written_through)
     }
     ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 2);
     ck_assert_uint_eq(captured(errfd, (char *)buf, sizeof buf), 0);
+    close(errfd);
+    free(real);
+    free(link);
+}
+END_TEST
+
+/* teagen sample's output too: through the link, into the file it names. */
+START_TEST(symlink_sample)
+{
+    char *real = path_in(tn_test_dir, "real.npy"), *link = path_in(tn_test_dir, "link.npy");
+    const char *args[] = {"sample", "uniform", "--count", "4", "-o", link, NULL};
+    struct stat st;
+    size_t len;
+    unsigned char *b;
+    int errfd = capture();
+    char buf[64];
+    child_opts o = std_to(CLOSED, CLOSED, errfd);
+    write_file(real, "old");
+    ck_assert_int_eq(symlink("real.npy", link), 0);
+    ck_assert_int_eq(run_status(&o, args), 0);
+    ck_assert_int_eq(lstat(link, &st), 0);
+    ck_assert_msg(S_ISLNK(st.st_mode), "the link was replaced by a file");
+    b = tn_test_slurp(real, &len);
+    ck_assert_uint_eq(len, 128 + 4 * 8); /* the 128-byte header, 4 doubles */
+    ck_assert_mem_eq(b, "\x93NUMPY", 6);
+    free(b);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 2);
+    ck_assert_uint_eq(captured(errfd, buf, sizeof buf), 0);
     close(errfd);
     free(real);
     free(link);
@@ -735,6 +774,7 @@ START_TEST(closed_descriptors)
     char *out = path_in(tn_test_dir, "out.bin");
     const char *derived[] = {"raw", "--key", "derived", "--bytes", "64", "-o", out, NULL};
     static const char *const to_stdout[] = {"raw", "--bytes", "16", NULL};
+    static const char *const sample[] = {"sample", "normal", "--count", "4", "-o", "-", NULL};
     static const char *const help[] = {"--help", NULL};
     static const char *const version[] = {"--version", NULL};
     static const char *const devices[] = {"devices", NULL};
@@ -764,25 +804,44 @@ START_TEST(closed_descriptors)
     o = std_to(CLOSED, CLOSED, errfd);
     ck_assert_int_eq(run_status(&o, to_stdout), 1);
     captured(errfd, buf, sizeof buf);
-    ck_assert_str_eq(buf, "teagen: standard output: Bad file descriptor\n");
+    ck_assert_str_eq(buf, "teagen: standard output: bad file descriptor (not open for writing)\n");
     rewind_fd(errfd);
     ck_assert_int_eq(run_status(&o, help), 1);
     captured(errfd, buf, sizeof buf);
-    ck_assert_str_eq(buf, "teagen: standard output: Bad file descriptor\n");
+    ck_assert_str_eq(buf, "teagen: standard output: bad file descriptor (not open for writing)\n");
+    rewind_fd(errfd);
+    ck_assert_int_eq(run_status(&o, sample), 1);
+    captured(errfd, buf, sizeof buf);
+    ck_assert_str_eq(buf, "teagen: standard output: bad file descriptor (not open for writing)\n");
     rewind_fd(errfd);
     ck_assert_int_eq(run_status(&o, version), 1);
+    {
+        /* a full device: every writer says so in the same words */
+        const char *const *full_cmds[] = {to_stdout, sample, help};
+        int full = open("/dev/full", O_WRONLY);
+        ck_assert_int_ge(full, 0);
+        for (k = 0; k < 3; k++) {
+            child_opts of = std_to(CLOSED, full, errfd);
+            rewind_fd(errfd);
+            ck_assert_int_eq(run_status(&of, full_cmds[k]), 1);
+            captured(errfd, buf, sizeof buf);
+            ck_assert_msg(strcmp(buf, "teagen: standard output: no space left on device\n") == 0,
+                          "%s: %s", full_cmds[k][0], buf);
+        }
+        close(full);
+    }
     if (has_opencl_device()) {
         int full = open("/dev/full", O_WRONLY);
         rewind_fd(errfd);
         ck_assert_int_eq(run_status(&o, devices), 1);
         captured(errfd, buf, sizeof buf);
-        ck_assert_str_eq(buf, "teagen: standard output: Bad file descriptor\n");
+        ck_assert_str_eq(buf, "teagen: standard output: bad file descriptor (not open for writing)\n");
         if (full >= 0) {
             o = std_to(CLOSED, full, errfd);
             rewind_fd(errfd);
             ck_assert_int_eq(run_status(&o, devices), 1);
             captured(errfd, buf, sizeof buf);
-            ck_assert_str_eq(buf, "teagen: standard output: No space left on device\n");
+            ck_assert_str_eq(buf, "teagen: standard output: no space left on device\n");
             close(full);
         }
     }
@@ -918,12 +977,14 @@ int main(void)
     tcase_add_checked_fixture(tc, tn_test_dir_setup, tn_test_dir_teardown);
     tcase_add_test(tc, signal_raw);
     tcase_add_test(tc, signal_noise);
+    tcase_add_test(tc, signal_sample);
     tcase_add_test(tc, signal_render);
     tcase_add_test(tc, signal_render_frames);
     tcase_add_test(tc, signal_per_device);
     tcase_add_test(tc, signal_bench_csv);
     tcase_add_test(tc, signal_ignored_stays_ignored);
     tcase_add_test(tc, symlink_written_through);
+    tcase_add_test(tc, symlink_sample);
     tcase_add_test(tc, descriptor_names_write_in_place);
     tcase_add_test(tc, terminal_and_device_targets);
     tcase_add_test(tc, fifo_reader_goes_away);

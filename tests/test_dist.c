@@ -716,6 +716,28 @@ START_TEST(cli_sample_files)
     free(b);
     b = slurp("j.npy", &n);
     ck_assert_mem_eq(a, b + n - 400, 400);
+    free(b);
+    /* --format whatever the name says: a .npy stream on stdout, raw into a name without the
+     * extension and through /dev/stdout */
+#define J "sample integer --type i32 --low -5 --high 5 --seed 77 --device 2 --counter 1000 " \
+          "--count 100 "
+    ck_assert_int_eq(teagen(J "--format npy -o - > k.out"), 0);
+    ck_assert_int_eq(teagen(J "--format raw -o noext"), 0);
+    ck_assert_int_eq(teagen(J "--format raw -o /dev/stdout > l.out"), 0);
+    ck_assert_int_eq(teagen(J "--format raw -o m.npy"), 0);
+#undef J
+    check_npy("k.out", "'descr': '<i4'", &d, &s, 0, 100);
+    b = slurp("noext", &n);
+    ck_assert_uint_eq(n, 400);
+    ck_assert_mem_eq(a, b, 400);
+    free(b);
+    b = slurp("l.out", &n);
+    ck_assert_uint_eq(n, 400);
+    ck_assert_mem_eq(a, b, 400);
+    free(b);
+    b = slurp("m.npy", &n);
+    ck_assert_uint_eq(n, 400);
+    ck_assert_mem_eq(a, b, 400);
     free(a);
     free(b);
     /* more than one write chunk */
@@ -750,6 +772,9 @@ START_TEST(cli_sample_rejects)
     expect_usage("sample integer --type f64 --count 10 -o x.npy", "--type");
     expect_usage("sample normal --type f16 --count 10 -o x.npy", "--type");
     expect_usage("sample normal --count 10 -o x.png", "extension");
+    expect_usage("sample normal --count 10 -o /dev/stdout", "--format");
+    expect_usage("sample normal --count 10 -o x.npy --format png", "--format");
+    expect_usage("sample normal --count 10 -o x.npy --format", "--format");
     expect_usage("sample normal --rounds 0 --count 10 -o x.npy", "--rounds");
     expect_usage("sample normal --lambda 2 --count 10 -o x.npy", "--lambda");
     expect_usage("sample exponential --mean 2 --count 10 -o x.npy", "--mean");
