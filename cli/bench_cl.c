@@ -37,7 +37,7 @@ static tn_status timed(tn_cl_context *ctx, unsigned d, const tn_cl_bench_params 
 /* Calls per launch in the batched rows, as tn_cl_batch packs 1 MB requests into chunks of
  * 256 MiB (tn_cl_set_chunk_bytes): on an H100 64 a launch gave 0.95 to 1.0 TB/s, 256 1.1 to
  * 1.6, 2048 1.4 to 1.5 (docs/BENCHMARKS.md). */
-#define TABLE2_BATCH 256
+#define TABLE2_BATCH 256u
 
 static tn_status table2(bench_ctx *b, tn_cl_context *ctx, unsigned d, const char *name)
 {

@@ -68,6 +68,8 @@ static double baseline(int what, unsigned char *buf, size_t bytes, unsigned thre
     double t0;
     if (threads > 256)
         threads = 256;
+    if (threads == 0) /* part 0 always runs, on this thread */
+        threads = 1;
     for (i = 0; i < threads; i++) {
         parts[i].buf = buf;
         parts[i].bytes = bytes;
