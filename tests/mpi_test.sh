@@ -56,6 +56,7 @@ same "2" white.raw noise white --size 64x5 --z 2.5 --seed 3
 same "5" grad.npy noise gradient --size 17x3 --period 4 --scale 0.25
 same "3" normal.npy sample normal --count 12345 --type f32 --seed 7
 same "2" int.raw sample integer --high 1000 --count 1001 --offset 5
+same "2" npydata sample uniform --count 777 --format npy
 no_temps
 
 # ---- render: each frame as teagen's ----
