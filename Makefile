@@ -5,6 +5,8 @@
 #   make                    library (static + shared), teanoise.pc, cli/teagen; with Embree also
 #                           the render library libteanoise_render and teanoise_render.pc
 #   make check              build and run the test suite (SANITIZE=1: under ASan + UBSan)
+#   make check-wide         the suites with the avx512 variant's 16-lane code built for AVX2
+#   make check-arm64        the core suites cross-built for AArch64, under qemu
 #   make bench [QUICK=1]    benchmarks (results/ is not committed)
 #   make stats | figures    statistics and the paper's figures
 #   make fuzz [FUZZ_TIME=s] libFuzzer runs of the parsers (clang; not part of check)

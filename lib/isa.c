@@ -48,7 +48,11 @@ int tn__isa_runs(tn__isa isa)
     if (isa == TN__ISA_AVX2)
         return __builtin_cpu_supports("x86-64-v3") != 0;
     if (isa == TN__ISA_AVX512)
+#ifdef TN_TEST_WIDE_AVX512
+        return __builtin_cpu_supports("x86-64-v3") != 0; /* 16 lanes in AVX2 code (check-wide) */
+#else
         return __builtin_cpu_supports("x86-64-v4") != 0;
+#endif
 #endif
     return 1;
 }

@@ -39,6 +39,12 @@ check: all $(TEST_PROGS)
 check-arm64:
 	bash tests/check_arm64.sh
 
+# The avx512 variant's 16-lane code compiled for AVX2 and compared like the others, on a CPU
+# without AVX-512 (tests/check_wide.sh).
+.PHONY: check-wide
+check-wide:
+	bash tests/check_wide.sh
+
 # Distributions: test_dist links the statistics it uses (stats/dist_*.c, pvalue.c); the objects
 # come after the library on the link line, so the library is named again.
 EXTRA_CFLAGS_tests_test_dist := -Istats

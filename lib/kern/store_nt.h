@@ -10,8 +10,10 @@
 #include <immintrin.h>
 static inline void tn_st_nt(void *p, tn_vu v)
 {
-#if TN_VW == 64
+#if TN_VW == 64 && defined(__AVX512F__)
     _mm512_stream_si512((void *)p, (__m512i)v);
+#elif TN_VW == 64 /* a wider vector than the hardware's (check-wide): plain stores */
+    tn_stu(p, v);
 #elif TN_VW == 32
     _mm256_stream_si256((__m256i *)p, (__m256i)v);
 #else
