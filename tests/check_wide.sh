@@ -21,8 +21,13 @@ if ! grep -qw avx2 /proc/cpuinfo; then
 fi
 rm -rf "$out"
 mkdir -p "$out"
-# The working tree's files as git sees them (tracked, and untracked but not ignored).
-git ls-files -co --exclude-standard -z | xargs -0 cp --parents -t "$out"
+# The working tree's files as git sees them (tracked, and untracked but not ignored); outside a
+# checkout, everything but the build folder.
+if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  git ls-files -co --exclude-standard -z | xargs -0 cp --parents -t "$out"
+else
+  tar --exclude=./build -cf - . | tar -xf - -C "$out"
+fi
 wide=(VFLAGS_avx512="-march=x86-64-v3 -mtune=generic -Wno-psabi -DTN_VW=64 -DTN_VARIANT_ISA=TN__ISA_AVX512"
       CFLAGS=-DTN_TEST_WIDE_AVX512)
 suites=(tests/test_stream tests/test_noise tests/test_noise_sc tests/test_dist)
