@@ -118,7 +118,8 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     unsigned threads = 0, have = 0;
     int have_count = 0, have_type = 0, force = 0, c, rc;
     const char *out = NULL, *backend = "auto", *devices = "all", *type_s = NULL;
-    const char *low_s = NULL, *high_s = NULL, *format = NULL, *ext;
+    const char *low_s = NULL, *high_s = NULL, *ext;
+    tn_format fmt = TN_FORMAT_NONE; /* --format's */
     double mean = 0.0, sd = 1.0, lambda = 1.0, low = 0.0, high = 1.0;
     cli_out_kind ok;
     cli_common cm = {.rounds = &s.rounds, .ko = &ko, .counter = &s.counter, .threads = &threads,
@@ -153,9 +154,8 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
             have |= HAVE_LAMBDA;
             break;
         case O_FORMAT:
-            if (strcmp(optarg, "npy") != 0 && strcmp(optarg, "raw") != 0)
+            if (cli_parse_format(optarg, &fmt) || (fmt != TN_FORMAT_NPY && fmt != TN_FORMAT_RAW))
                 return cli_usage("--format: expected npy or raw, got '%s'", optarg);
-            format = optarg;
             break;
         case O_LOW: low_s = optarg; have |= HAVE_LOW; break;
         case O_HIGH: high_s = optarg; have |= HAVE_HIGH; break;
@@ -199,8 +199,8 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     if (!out || !*out)
         return cli_usage("sample: give the output with -o FILE.npy, FILE.raw or - (stdout)");
     ext = strrchr(out, '.');
-    if (format)
-        ok = strcmp(format, "npy") == 0 ? CLI_OUT_NPY : CLI_OUT_RAW;
+    if (fmt != TN_FORMAT_NONE)
+        ok = fmt == TN_FORMAT_NPY ? CLI_OUT_NPY : CLI_OUT_RAW;
     else if (strcmp(out, "-") == 0)
         ok = CLI_OUT_RAW;
     else if (ext && strcmp(ext, ".npy") == 0)
