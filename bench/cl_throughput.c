@@ -380,18 +380,19 @@ static int timed_fill(tn_cl_program *tp, cl_command_queue q, cl_mem buf, size_t 
     cl_ulong m_end = 0, start = 0, end = 0;
     cl_int e;
     tn_status st;
+    int rc = 0;
+    *kernel_s = *span_s = -1.0;
     if ((e = clEnqueueMarkerWithWaitList(q, 0, NULL, &m)) != CL_SUCCESS)
         return cl_fail("clEnqueueMarkerWithWaitList", e);
     if ((st = tn_cl_enqueue_stream(tp, q, buf, off, s, offset, n, 0, NULL, &done)) != TN_OK)
-        return prog_fail("tn_cl_enqueue_stream", st, tp);
-    if ((e = clFinish(q)) != CL_SUCCESS)
-        return cl_fail("clFinish", e);
-    *kernel_s = *span_s = -1.0;
-    if (clGetEventProfilingInfo(done, CL_PROFILING_COMMAND_START, sizeof start, &start, NULL) ==
-            CL_SUCCESS &&
-        clGetEventProfilingInfo(done, CL_PROFILING_COMMAND_END, sizeof end, &end, NULL) ==
-            CL_SUCCESS &&
-        end >= start) {
+        rc = prog_fail("tn_cl_enqueue_stream", st, tp);
+    else if ((e = clFinish(q)) != CL_SUCCESS)
+        rc = cl_fail("clFinish", e);
+    else if (clGetEventProfilingInfo(done, CL_PROFILING_COMMAND_START, sizeof start, &start,
+                                     NULL) == CL_SUCCESS &&
+             clGetEventProfilingInfo(done, CL_PROFILING_COMMAND_END, sizeof end, &end, NULL) ==
+                 CL_SUCCESS &&
+             end >= start) {
         *kernel_s = (double)(end - start) * 1e-9;
         if (clGetEventProfilingInfo(m, CL_PROFILING_COMMAND_END, sizeof m_end, &m_end, NULL) ==
                 CL_SUCCESS &&
@@ -399,20 +400,22 @@ static int timed_fill(tn_cl_program *tp, cl_command_queue q, cl_mem buf, size_t 
             *span_s = (double)(end - m_end) * 1e-9;
     }
     clReleaseEvent(m);
-    clReleaseEvent(done);
-    return 0;
+    if (done)
+        clReleaseEvent(done);
+    return rc;
 }
 
-/* The fill of buf [off, off + n) equals the C core's bytes [offset, offset + n). */
+/* 0 when the fill of buf [off, off + n) equals the C core's bytes [offset, offset + n), 1 when
+ * it differs, -1 (after a message) when either could not be read. */
 static int user_check(cl_command_queue q, cl_mem buf, size_t off, const tn_stream *s,
                       uint64_t offset, size_t n, unsigned char *want, unsigned char *got)
 {
     cl_int e;
     tn_status st;
     if ((st = tn_fill_bytes(s, offset, want, n, 0)) != TN_OK)
-        return fail("tn_fill_bytes", st, NULL);
+        return -fail("tn_fill_bytes", st, NULL);
     if ((e = clEnqueueReadBuffer(q, buf, CL_TRUE, off, n, got, 0, NULL, NULL)) != CL_SUCCESS)
-        return cl_fail("clEnqueueReadBuffer", e);
+        return -cl_fail("clEnqueueReadBuffer", e);
     return memcmp(want, got, n) != 0;
 }
 
@@ -433,30 +436,47 @@ static int user_buffer(tn_cl_context *ctx, unsigned device, size_t mib, const un
     };
     size_t n = mib << 20, i;
     cl_device_id dev = device_of_index(device);
-    cl_context c;
-    cl_command_queue q;
-    cl_mem buf;
+    cl_context c = NULL;
+    cl_command_queue q = NULL;
+    cl_mem buf = NULL;
     cl_int e;
     tn_cl_program *tp = NULL;
     tn_status st;
     unsigned char *want = malloc(n), *got = malloc(n);
     unsigned ri, k, r;
     int rc = 0;
-    if (!want || !got)
-        return fprintf(stderr, "cl_throughput: out of memory\n"), 1;
-    if (!dev)
-        return fprintf(stderr, "cl_throughput: no device %u\n", device), 1;
+    if (!want || !got) {
+        rc = 1;
+        fprintf(stderr, "cl_throughput: out of memory\n");
+        goto done;
+    }
+    if (!dev) {
+        rc = 1;
+        fprintf(stderr, "cl_throughput: no device %u\n", device);
+        goto done;
+    }
     c = clCreateContext(NULL, 1, &dev, NULL, NULL, &e);
-    if (e != CL_SUCCESS)
-        return cl_fail("clCreateContext", e);
+    if (e != CL_SUCCESS) {
+        c = NULL;
+        rc = cl_fail("clCreateContext", e);
+        goto done;
+    }
     q = clCreateCommandQueue(c, dev, CL_QUEUE_PROFILING_ENABLE, &e);
-    if (e != CL_SUCCESS)
-        return cl_fail("clCreateCommandQueue", e);
+    if (e != CL_SUCCESS) {
+        q = NULL;
+        rc = cl_fail("clCreateCommandQueue", e);
+        goto done;
+    }
     buf = clCreateBuffer(c, CL_MEM_READ_WRITE, n, NULL, &e);
-    if (e != CL_SUCCESS)
-        return cl_fail("clCreateBuffer", e);
-    if ((st = tn_cl_program_create(&tp, c, dev, NULL)) != TN_OK)
-        return prog_fail("tn_cl_program_create", st, tp);
+    if (e != CL_SUCCESS) {
+        buf = NULL;
+        rc = cl_fail("clCreateBuffer", e);
+        goto done;
+    }
+    if ((st = tn_cl_program_create(&tp, c, dev, NULL)) != TN_OK) {
+        rc = prog_fail("tn_cl_program_create", st, tp);
+        goto done;
+    }
     printf("\n## Into a user buffer: %zu MiB with tn_cl_enqueue_stream on the caller's context"
            " and queue (best of %u)\n\n",
            mib, reps);
@@ -480,11 +500,15 @@ static int user_buffer(tn_cl_context *ctx, unsigned device, size_t mib, const un
             bp.calls = 1;
             bp.queues = 1;
             bp.kernel = TN_CL_BENCH_STORE;
-            if ((st = best(ctx, &bp, reps, ts, &sb)) != TN_OK)
-                return fail("tn_cl_bench store", st, ctx);
+            if ((st = best(ctx, &bp, reps, ts, &sb)) != TN_OK) {
+                rc = fail("tn_cl_bench store", st, ctx);
+                break;
+            }
             bp.kernel = TN_CL_BENCH_STREAM;
-            if ((st = best(ctx, &bp, reps, tk, &kb)) != TN_OK)
-                return fail("tn_cl_bench", st, ctx);
+            if ((st = best(ctx, &bp, reps, tk, &kb)) != TN_OK) {
+                rc = fail("tn_cl_bench", st, ctx);
+                break;
+            }
             for (i = 0; i < sizeof fills / sizeof fills[0] && !rc; i++) {
                 size_t len = n - fills[i].less;
                 double bk = 1e30, bs = 1e30, tkr, tsr;
@@ -501,7 +525,12 @@ static int user_buffer(tn_cl_context *ctx, unsigned device, size_t mib, const un
                 }
                 if (rc)
                     break;
-                same = !user_check(q, buf, fills[i].off, &s, fills[i].offset, len, want, got);
+                same = user_check(q, buf, fills[i].off, &s, fills[i].offset, len, want, got);
+                if (same < 0) {
+                    rc = 1;
+                    break;
+                }
+                same = !same;
                 printf("| %u | %s | %.1f | %.1f | %s |", rl[ri], k ? "derived" : "fixed",
                        sb / ts[0] / 1e9, kb / tk[0] / 1e9, fills[i].name);
                 if (i == 0 && bk < 1e30)
@@ -526,10 +555,14 @@ static int user_buffer(tn_cl_context *ctx, unsigned device, size_t mib, const un
                     rc = 1;
             }
         }
+done:
     tn_cl_program_free(tp);
-    clReleaseMemObject(buf);
-    clReleaseCommandQueue(q);
-    clReleaseContext(c);
+    if (buf)
+        clReleaseMemObject(buf);
+    if (q)
+        clReleaseCommandQueue(q);
+    if (c)
+        clReleaseContext(c);
     free(want);
     free(got);
     return rc;
