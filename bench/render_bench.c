@@ -9,10 +9,11 @@
  * every channel of the sRGB-encoded image, in 8-bit levels (0..255), averaged over K frames
  * spread along the path; the reference marches at --ref-step (default 0.001) without jitter.
  *
- * With the no-fog setting, an Embree probe follows each frame: the same camera rays and the
- * shadow rays of their hits, in the same packets on the same threads, and nothing else
- * (tn__render_probe). The no-fog frame's time over the probe's is what the shading, the mirror
- * and crystal rays cost on top of Embree's share (goal: at most 1.5). */
+ * With the no-fog setting, two Embree probes follow each frame: the same camera rays and the
+ * shadow rays of their hits on the same threads, and nothing else (tn__render_probe), once in
+ * the frame's packets of 16 and once each ray its own query. The no-fog frame's time over a
+ * probe's is what the shading, the mirror and crystal rays cost on top of Embree's share (goal:
+ * at most 1.5). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -71,14 +72,16 @@ static int setting(bench *b, float step, int jitter, uint32_t frame)
     return 0;
 }
 
-/* Average FPS over the path; also the fog steps of an average frame. With probe, the probe
- * after each frame: its average time to probe[0], its CPU time to probe[1] and its rays per
- * frame to *probe_rays. */
+/* Average FPS over the path; also the fog steps of an average frame. With probe, the two
+ * probes after each frame, packets (kind 0) then single rays (kind 1): kind k's average time to
+ * probe[k][0], its CPU time to probe[k][1] and its rays per frame to probe_rays[k]. */
 static int fps_of(bench *b, float step, double *fps, double *cpu, double *steps_avg,
-                  double *rays_avg, double *probe, double *probe_rays)
+                  double *rays_avg, double (*probe)[2], double *probe_rays)
 {
-    double total = 0.0, steps = 0.0, rays = 0.0, ptotal = 0.0, prays = 0.0, c0 = cpu_now(), pc = 0.0;
+    double total = 0.0, steps = 0.0, rays = 0.0, c0 = cpu_now(), pc_all = 0.0;
+    double ptotal[2] = {0.0, 0.0}, pc[2] = {0.0, 0.0}, prays[2] = {0.0, 0.0};
     unsigned f;
+    int k;
     for (f = 0; f < b->frames; f++) {
         tn_render_stats st;
         double t0;
@@ -90,22 +93,23 @@ static int fps_of(bench *b, float step, double *fps, double *cpu, double *steps_
         total += now() - t0;
         steps += (double)st.fog_steps;
         rays += (double)st.rays;
-        if (probe) {
+        for (k = 0; probe && k < 2; k++) {
             double p0 = cpu_now();
             t0 = now();
-            if (check(tn__render_probe(b->sc, b->p, &st), "probe"))
+            if (check(tn__render_probe(b->sc, b->p, k, &st), "probe"))
                 return -1;
-            ptotal += now() - t0;
-            pc += cpu_now() - p0;
-            prays += (double)st.rays;
+            ptotal[k] += now() - t0;
+            pc[k] += cpu_now() - p0;
+            prays[k] += (double)st.rays;
         }
     }
-    if (probe) {
-        probe[0] = ptotal / b->frames;
-        probe[1] = pc / b->frames;
-        *probe_rays = prays / b->frames;
-        c0 += pc; /* the frames' CPU time alone */
+    for (k = 0; probe && k < 2; k++) {
+        probe[k][0] = ptotal[k] / b->frames;
+        probe[k][1] = pc[k] / b->frames;
+        probe_rays[k] = prays[k] / b->frames;
+        pc_all += pc[k];
     }
+    c0 += pc_all; /* the frames' CPU time alone */
     *fps = (double)b->frames / total;
     *cpu = (cpu_now() - c0) / b->frames;
     *steps_avg = steps / b->frames;
@@ -149,9 +153,10 @@ static int number(const char *opt, const char *v, double lo, double hi, int whol
 int main(int argc, char **argv)
 {
     static const float steps[3] = {0.1f, 0.05f, 0.01f};
+    static const char *probe_name[2] = {"packets", "single rays"};
     bench b;
-    double fps[4], cpu[4], fsteps[4], frays[4], err[3][2], probe[2] = {0.0, 0.0};
-    double probe_rays = 0.0;
+    double fps[4], cpu[4], fsteps[4], frays[4], err[3][2], probe[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+    double probe_rays[2] = {0.0, 0.0};
     unsigned i, k;
     int quick = 0, fps_only = 0, only = -1;
     /* --only: one setting, for profiling (0 = no fog); --threads 0 = every core. */
@@ -245,14 +250,15 @@ int main(int argc, char **argv)
         if (only >= 0 && (int)i != only)
             continue;
         if (fps_of(&b, i == 0 ? 0.0f : steps[i - 1], &fps[i], &cpu[i], &fsteps[i], &frays[i],
-                   i == 0 ? probe : NULL, &probe_rays))
+                   i == 0 ? probe : NULL, probe_rays))
             return 1;
         fprintf(stderr, "render_bench: %s: %.2f FPS, %.3f CPU s/frame\n",
                 i == 0 ? "no fog" : "fog", fps[i], cpu[i]);
-        if (i == 0)
-            fprintf(stderr, "render_bench: Embree probe: %.1f ms/frame, %.3f CPU s/frame; no-fog "
-                    "frame / probe = %.2f (CPU time: %.2f)\n", 1e3 * probe[0], probe[1],
-                    1.0 / fps[0] / probe[0], cpu[0] / probe[1]);
+        for (k = 0; i == 0 && k < 2; k++)
+            fprintf(stderr, "render_bench: Embree probe, %s: %.1f ms/frame, %.3f CPU s/frame; "
+                    "no-fog frame / probe = %.2f (CPU time: %.2f)\n", probe_name[k],
+                    1e3 * probe[k][0], probe[k][1], 1.0 / fps[0] / probe[k][0],
+                    cpu[0] / probe[k][1]);
     }
     memset(err, 0, sizeof err);
     for (k = 0; k < (fps_only || only >= 0 ? 0 : b.rmse_frames); k++) {
@@ -295,11 +301,16 @@ int main(int argc, char **argv)
                 printf(" %.3f | %.3f |\n", err[i - 1][1], err[i - 1][0]);
         }
     }
-    if (probe[0] > 0.0)
+    if (probe[0][0] > 0.0 && probe[1][0] > 0.0)
         printf("\nEmbree probe (the frame's camera rays and the shadow rays of their hits, %.0f "
-               "rays, same packets and threads): %.1f ms a frame (%.3f CPU s); the no-fog frame "
-               "takes %.2f times that (%.2f in CPU time; goal: at most 1.5).\n",
-               probe_rays, 1e3 * probe[0], probe[1], 1.0 / fps[0] / probe[0], cpu[0] / probe[1]);
+               "rays, same threads), no-fog frame / probe (goal: at most 1.5):\n"
+               "- in the frame's packets of 16: %.1f ms a frame (%.3f CPU s); the frame takes "
+               "%.2f times that (%.2f in CPU time);\n"
+               "- each ray its own query (rtcIntersect1, rtcOccluded1; %.0f rays): %.1f ms a "
+               "frame (%.3f CPU s); the frame takes %.2f times that (%.2f in CPU time).\n",
+               probe_rays[0], 1e3 * probe[0][0], probe[0][1], 1.0 / fps[0] / probe[0][0],
+               cpu[0] / probe[0][1], probe_rays[1], 1e3 * probe[1][0], probe[1][1],
+               1.0 / fps[0] / probe[1][0], cpu[0] / probe[1][1]);
     tn_render_scene_free(b.sc);
     tn_render_params_free(b.p);
     free(b.img);

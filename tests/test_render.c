@@ -71,6 +71,31 @@ START_TEST(render_same_bits_for_any_thread_count)
 }
 END_TEST
 
+/* render_bench's two Embree probes cast the same rays: the frame's camera rays and the shadow
+ * rays of their hits, in packets or one by one; fewer than the frame, which adds the mirror's
+ * and the crystal's. */
+START_TEST(probes_cast_the_same_rays)
+{
+    static float img[N];
+    tn_render_params *p = small_params();
+    tn_render_scene *s;
+    tn_render_stats frame, packets, single;
+    ck_assert_int_eq(tn_render_set_spp(p, 2), TN_OK);
+    ck_assert_int_eq(tn_render_set_fog(p, 0, 0.1f), TN_OK);
+    ck_assert_int_eq(tn_render_set_threads(p, 3), TN_OK);
+    ck_assert_int_eq(tn_render_scene_create(&s, p), TN_OK);
+    render(s, p, img, &frame);
+    ck_assert_int_eq(tn__render_probe(s, p, 0, &packets), TN_OK);
+    ck_assert_int_eq(tn__render_probe(s, p, 1, &single), TN_OK);
+    ck_assert_uint_eq(packets.rays, single.rays);
+    ck_assert_uint_gt(packets.rays, 2 * W * H); /* a camera ray a sample, some shadow rays */
+    ck_assert_uint_lt(packets.rays, frame.rays);
+    ck_assert_uint_eq(single.fog_steps, 0);
+    tn_render_scene_free(s);
+    tn_render_params_free(p);
+}
+END_TEST
+
 typedef struct pixels_seen {
     uint64_t calls, last, total;
     int backwards;
@@ -744,6 +769,7 @@ static Suite *suite(void)
     tcase_add_test(r, camera_inside_the_fog);
     tcase_add_test(r, step_scales_the_work_and_key_changes_the_fog);
     tcase_add_test(r, render_reports_progress);
+    tcase_add_test(r, probes_cast_the_same_rays);
     tcase_add_test(r, packets_equal_ray_by_ray);
     tcase_add_test(r, box_lanes_equal_scalar);
     tcase_add_test(r, tile_albedo16_equals_points);

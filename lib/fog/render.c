@@ -120,6 +120,7 @@ typedef struct frame_job {
     pthread_mutex_t next_lock;
     size_t next;    /* the next tile to take */
     tn__prog *prog; /* pixels done; NULL in the probe */
+    int single;     /* the probe casts each ray on its own */
 } frame_job;
 
 /* The camera rays of sample k of the 4 x 4 pixels from (bx, by): fog jitter, directions and
@@ -363,12 +364,19 @@ static void probe_tile(void *ctx, size_t task)
             tn__prelit pre[16];
             float jit[16];
             v3 dirs[16];
+            unsigned lanes = 0;
             for (i = 0; i < 16; i++) {
                 valid[i] = bx + (i & 3u) < x1 && by + (i >> 2) < y1 ? -1 : 0;
-                t.rays += valid[i] != 0;
+                lanes += valid[i] != 0;
             }
             for (k = 0; k < p->spp; k++) {
                 camera16(j, bx, by, k, 0, t.rounds, jit, dirs, &rh);
+                t.rays += lanes; /* a camera ray a sample, as the frame counts them */
+                if (j->single) {
+                    t.ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+                    tn__probe1_16(&t, j->cam.eye, dirs, valid);
+                    continue;
+                }
                 t.ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
                 rtcIntersect16(valid, j->s->all, &t.ictx, &rh);
                 tn__prelight16(&t, j->cam.eye, dirs, &rh, valid, pre);
@@ -386,7 +394,8 @@ static void probe_worker(void *ctx, size_t worker)
         probe_tile(ctx, task);
 }
 
-tn_status tn__render_probe(tn_render_scene *s, const tn_render_params *p, tn_render_stats *stats)
+tn_status tn__render_probe(tn_render_scene *s, const tn_render_params *p, int single,
+                           tn_render_stats *stats)
 {
     frame_job j;
     size_t i;
@@ -397,6 +406,7 @@ tn_status tn__render_probe(tn_render_scene *s, const tn_render_params *p, tn_ren
     memset(&j, 0, sizeof j);
     j.p = p;
     j.s = s;
+    j.single = single;
     TN_TRY(tn__frame_setup(s, p, &j.cam, &j.proto, &j.kern));
     j.tiles_x = (p->width + TILE - 1) / TILE;
     j.ntiles = j.tiles_x * ((p->height + TILE - 1) / TILE);

@@ -1244,6 +1244,32 @@ static void prelight(tn__tracer *t, const float *ox, const float *oy, const floa
             pre[i].vis = GLASS_SHADOW;
 }
 
+/* The single-ray probe of a camera packet: each valid lane's camera ray alone
+ * (rtcIntersect1), then the shadow ray of a hit facing the light alone, as occlusion() asks it
+ * for the scalar variant: the same rays as tn__prelight16's, one Embree query each. */
+void tn__probe1_16(tn__tracer *t, v3 eye, const v3 dirs[16], const int *valid)
+{
+    unsigned i;
+    for (i = 0; i < 16; i++) {
+        struct RTCRayHit rh;
+        v3 p, n, o, l;
+        float dist;
+        if (!valid[i])
+            continue;
+        ray1(&rh.ray, eye, dirs[i], INFINITY);
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(t->sc->all, &t->ictx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+            continue;
+        p = v3_madd(eye, dirs[i], rh.ray.tfar);
+        n = hit_normal(t->sc, rh.hit.geomID, rh.hit.primID, dirs[i]);
+        shadow_ray(p, n, &o, &l, &dist);
+        if (v3_dot(n, l) > 0.0f)
+            (void)occlusion(t, o, l, dist);
+    }
+}
+
 void tn__prelight16(tn__tracer *t, v3 eye, const v3 dirs[16], const struct RTCRayHit16 *rh,
                     const int *valid, tn__prelit pre[16])
 {

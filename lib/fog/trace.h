@@ -134,9 +134,14 @@ tn_status tn__frame_setup(struct tn_render_scene *s, const struct tn_render_para
 
 /* The Embree work of a frame alone, for the benchmark: the camera rays of p and the shadow rays
  * of their hits, in the frame's packets, tiles and threads, with no shading (fog or not);
- * stats->rays counts them. */
-tn_status tn__render_probe(struct tn_render_scene *s, const struct tn_render_params *p,
+ * stats->rays counts them. single: the same rays, each its own Embree query (rtcIntersect1,
+ * rtcOccluded1) instead of the frame's packets of 16. */
+tn_status tn__render_probe(struct tn_render_scene *s, const struct tn_render_params *p, int single,
                            tn_render_stats *stats);
+
+/* tn__render_probe's single-ray twin of tn__prelight16 for a camera packet: each valid lane's
+ * camera ray, and the shadow ray of a hit facing the light, one query each. */
+void tn__probe1_16(tn__tracer *t, v3 eye, const v3 dirs[16], const int *valid);
 
 /* Camera sample k of pixel (x, y): the fog jitter in [0, 1) (0.5 unless need_jit) and the
  * unit direction; the reference the packet set-up (camera16) equals. */
