@@ -79,7 +79,7 @@ int cli_parse_u32(const char *s, uint32_t *out);          /* decimal or 0x hex, 
 int cli_parse_size(const char *s, uint64_t *out);         /* bytes, with K/M/G/T suffix (2^10..) */
 int cli_parse_float(const char *s, float *out);           /* finite, |v| <= 3e38 */
 int cli_parse_double(const char *s, double *out);         /* finite */
-int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h); /* WxH, each 1..TN_GRID_SIDE_MAX */
+int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h); /* WxH, decimal, 1..TN_GRID_SIDE_MAX */
 int cli_parse_vec3(const char *s, float v[3]);            /* X,Y,Z */
 /* --format png|exr|pgm|npy|raw. Returns 0 on success. */
 int cli_parse_format(const char *s, tn_format *f);

@@ -251,7 +251,8 @@ int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h)
         return -1;
     memcpy(buf, s, (size_t)(x - s));
     buf[x - s] = '\0';
-    if (cli_parse_u64(buf, &a) || cli_parse_u64(x + 1, &b))
+    /* Decimal only: after the 'x' a hex prefix would read "8x0x10" as 8x16. */
+    if (parse_digits(buf, 10, &a) || parse_digits(x + 1, 10, &b))
         return -1;
     if (a == 0 || b == 0 || a > TN_GRID_SIDE_MAX || b > TN_GRID_SIDE_MAX)
         return -1;
