@@ -87,26 +87,41 @@ int cli_status(tn_status st, const char *what)
     return cli_fail("%s: %s", what, tn_strerror(st));
 }
 
-/* The long option named by arg ("--name" or "--name=value"), or NULL. */
-static const struct option *long_named(const char *arg, const struct option *longopts)
+/* The long option that arg ("--name" or "--name=value") names as getopt_long reads it: the
+ * option of that exact name, else the one that name abbreviates. NULL for none; *others then
+ * counts the options it would abbreviate besides the first (an ambiguous abbreviation). */
+static const struct option *long_named(const char *arg, const struct option *longopts,
+                                       int *others)
 {
+    const struct option *lo, *first = NULL;
     size_t n;
+    *others = 0;
     if (strncmp(arg, "--", 2) != 0)
         return NULL;
     arg += 2;
     n = strcspn(arg, "=");
-    for (; longopts->name; longopts++)
-        if (strlen(longopts->name) == n && strncmp(longopts->name, arg, n) == 0)
-            return longopts;
-    return NULL;
+    if (n == 0) /* "--=VALUE" names no option */
+        return NULL;
+    for (lo = longopts; lo->name; lo++) {
+        if (strncmp(lo->name, arg, n) != 0)
+            continue;
+        if (strlen(lo->name) == n)
+            return lo;
+        if (first)
+            ++*others;
+        else
+            first = lo;
+    }
+    return *others ? NULL : first;
 }
 
 int cli_getopt(int argc, char **argv, const char *shortopts, const struct option *longopts)
 {
-    char spec[64], name[3] = {'-', 0, 0};
+    char spec[64], name[3] = {'-', 0, 0}, names[256];
     const char *arg, *who = cli_command ? cli_command : cli_program;
     const struct option *lo;
-    int c;
+    int c, others;
+    size_t n;
     /* A leading ':' makes getopt tell a missing value (':') from an unknown option ('?'). */
     snprintf(spec, sizeof spec, ":%s", shortopts);
     opterr = 0;
@@ -119,13 +134,22 @@ int cli_getopt(int argc, char **argv, const char *shortopts, const struct option
         name[1] = (char)optopt;
         arg = name;
     }
-    lo = long_named(arg, longopts);
-    if (c == ':')
-        cli_usage("%s: option '%.*s' needs a value", who, (int)strcspn(arg, "="), arg);
-    else if (lo && lo->has_arg == no_argument && strchr(arg, '='))
+    lo = long_named(arg, longopts, &others);
+    n = strcspn(arg, "=");
+    if (c == ':') {
+        cli_usage("%s: option '%.*s' needs a value", who, (int)n, arg);
+    } else if (lo && lo->has_arg == no_argument && strchr(arg, '=')) {
         cli_usage("%s: option '--%s' takes no value", who, lo->name);
-    else
+    } else if (others) {
+        names[0] = '\0';
+        for (lo = longopts; lo->name; lo++)
+            if (strncmp(lo->name, arg + 2, n - 2) == 0)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s--%s",
+                         names[0] ? ", " : "", lo->name);
+        cli_usage("%s: option '%.*s' is ambiguous (%s)", who, (int)n, arg, names);
+    } else {
         cli_usage("%s: unknown option '%s'", who, arg);
+    }
     return '?';
 }
 
