@@ -19,16 +19,46 @@ const char *cli_command;
 const char *cli_program = "teagen";
 cli_msg_fn cli_msg_hook;
 
+/* A longer message keeps its first and last MSG_PART bytes around "...": its end says why,
+ * after a file name that may be thousands of characters long. */
+#define MSG_PART 1000
+
 /* The whole line is formatted first and written at once: stderr is unbuffered, and a line in
  * pieces could interleave with another process's. Control characters (from arguments and file
  * names quoted in it) are escaped, so that a message stays one line and cannot drive the
  * terminal. */
 static void vmsg(int kind, int hint, const char *fmt, va_list ap)
 {
-    char line[2048], out[4 * sizeof line + 16];
-    size_t n, i, o = 0;
-    int k = vsnprintf(line, sizeof line, fmt, ap);
-    n = k < 0 ? 0 : (size_t)k < sizeof line ? (size_t)k : sizeof line - 1;
+    char line[2 * MSG_PART + 128], out[4 * sizeof line + 16], *full = NULL;
+    const char *text = line;
+    size_t n, i, o = 0, head, tail;
+    va_list aq;
+    int k;
+    va_copy(aq, ap);
+    k = vsnprintf(line, sizeof line, fmt, ap);
+    n = k < 0 ? 0 : (size_t)k;
+    if (n >= sizeof line) {
+        if ((full = malloc(n + 1)) != NULL && vsnprintf(full, n + 1, fmt, aq) == k)
+            text = full;
+        else
+            n = sizeof line - 1; /* no memory: the end is lost */
+    }
+    va_end(aq);
+    if (n > 2 * MSG_PART + 3) {
+        /* cut between UTF-8 characters, not inside one */
+        head = MSG_PART;
+        tail = n - MSG_PART;
+        while (head > 0 && ((unsigned char)text[head] & 0xC0) == 0x80)
+            head--;
+        while (tail < n && ((unsigned char)text[tail] & 0xC0) == 0x80)
+            tail++;
+        memmove(line, text, head);
+        memcpy(line + head, "...", 3);
+        memmove(line + head + 3, text + tail, n - tail);
+        n = head + 3 + (n - tail);
+        line[n] = '\0';
+    }
+    free(full);
     if (hint)
         snprintf(line + n, sizeof line - n, "; see '%s%s%s --help'", cli_program,
                  cli_command ? " " : "", cli_command ? cli_command : "");

@@ -871,8 +871,9 @@ START_TEST(errors_name_their_cause)
     const char *perm[] = {"raw", "--bytes", "16", "-o", target, NULL};
     const char *rofs[] = {"raw", "--bytes", "16", "-o", mtarget, NULL};
     const char *longname[] = {"raw", "--bytes", "16", "-o", name, NULL};
-    int errfd = capture(), status;
+    int errfd = capture(), status, i;
     child_opts o = std_to(CLOSED, CLOSED, errfd);
+    char *deep;
     pid_t pid;
     memset(name, 0, sizeof name);
     snprintf(name, sizeof name, "%s/", tn_test_dir);
@@ -880,6 +881,23 @@ START_TEST(errors_name_their_cause)
     ck_assert_int_eq(run_status(&o, longname), 1);
     captured(errfd, buf, sizeof buf);
     ck_assert_msg(strstr(buf, ": file name too long\n") != NULL, "%s", buf);
+    /* a path of thousands of characters: the line keeps its start and its reason */
+    deep = malloc(4000);
+    ck_assert_ptr_nonnull(deep);
+    snprintf(deep, 4000, "%s/missing", tn_test_dir);
+    for (i = 0; i < 14; i++)
+        snprintf(deep + strlen(deep), 4000 - strlen(deep), "/%0200d", i);
+    strcat(deep, "/x.bin");
+    longname[4] = deep;
+    rewind_fd(errfd);
+    ck_assert_int_eq(run_status(&o, longname), 1);
+    captured(errfd, buf, sizeof buf);
+    ck_assert_int_eq(tn_test_lines(buf), 1);
+    ck_assert_msg(strncmp(buf, "teagen: /", 9) == 0 && strstr(buf, "...") != NULL &&
+                      strstr(buf, "/x.bin: no such file or directory\n") != NULL,
+                  "%s", buf);
+    longname[4] = name;
+    free(deep);
     /* permission: as root, from an unprivileged child */
     ck_assert_int_eq(mkdir(ro, 0555), 0);
     ck_assert_int_eq(chmod(ro, 0555), 0);
