@@ -146,9 +146,15 @@ int cli_render_params(const cli_render_opts *o, const tn_key *key, tn_render_par
 
 char *cli_frame_path(const char *path, unsigned i)
 {
-    const char *dot = strrchr(path, '.');
-    size_t stem = dot ? (size_t)(dot - path) : strlen(path), n = strlen(path) + 16;
-    char *s = malloc(n);
+    /* The extension as tn_format_from_path sees it: a dot in the last component only, so
+     * that out.d/frame becomes out.d/frame_0000, not out_0000.d/frame. */
+    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+    size_t stem, n = strlen(path) + 16;
+    char *s;
+    if (dot && slash && dot < slash)
+        dot = NULL;
+    stem = dot ? (size_t)(dot - path) : strlen(path);
+    s = malloc(n);
     if (s)
         snprintf(s, n, "%.*s_%04u%s", (int)stem, path, i, dot ? dot : "");
     return s;

@@ -422,6 +422,31 @@ START_TEST(noise_npy_matches_library)
 }
 END_TEST
 
+/* --frames numbers the file name's last component: a dot in a folder's name is no extension. */
+START_TEST(frame_names)
+{
+#if TN_WITH_EMBREE
+    char a[8192], dir[2048], p[2200];
+    snprintf(dir, sizeof dir, "%s/out.d", tn_test_dir);
+    ck_assert_int_eq(mkdir(dir, 0755), 0);
+    snprintf(a, sizeof a, "cd %s && %s render --width 4 --height 4 --frames 2 --format png "
+             "-o out.d/f && %s render --width 4 --height 4 --frames 1 --format png -o ./g",
+             tn_test_dir, tn_test_teagen(), tn_test_teagen());
+    ck_assert_int_eq(tn_test_sh(a, err, sizeof err), 0);
+    snprintf(p, sizeof p, "%s/f_0000", dir);
+    ck_assert_int_eq(access(p, F_OK), 0);
+    snprintf(p, sizeof p, "%s/f_0001", dir);
+    ck_assert_int_eq(access(p, F_OK), 0);
+    snprintf(p, sizeof p, "%s/g_0000", tn_test_dir);
+    ck_assert_int_eq(access(p, F_OK), 0);
+    ck_assert_int_eq(tn_test_count_entries(dir), 2);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 2);
+#else
+    fprintf(stderr, "test_cli: built without Embree: frame_names skipped\n");
+#endif
+}
+END_TEST
+
 /* Whether a usage error's line ends with the hint to a --help. */
 static int ends_with_hint(const char *line)
 {
@@ -511,6 +536,7 @@ int main(void)
     tcase_add_test(tc, reject_table);
     tcase_add_test(tc, white_noise_defaults_to_6_rounds);
     tcase_add_test(tc, images_to_stdout);
+    tcase_add_test(tc, frame_names);
     suite_add_tcase(s, tc);
     return tn_test_run(s);
 }
