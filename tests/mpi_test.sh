@@ -105,6 +105,11 @@ ok
 seed=$(sed -n 's/.*repeat with --seed \([0-9]*\).*/\1/p' seed.txt)
 "$teagen" raw --key derived --seed "$seed" --bytes 4099 -o want.bin
 cmp -s want.bin os.bin || fail "the OS seed: the file is not that of seed $seed"
+# A warning is said once, by rank 0, in teagen-mpi's name (width and height: two lines).
+"${mpirun[@]}" -n 2 "$tmpi" noise gradient --size 8x8 --period 3 -o warn.npy 2> warn.txt
+[ "$(grep -c '^teagen-mpi: warning: ' warn.txt)" = 2 ] && [ "$(wc -l < warn.txt)" = 2 ] ||
+  fail "the tiling warning: expected two lines from rank 0, got: $(cat warn.txt)"
+rm -f warn.npy
 # Threads: the node's cores shared among its ranks (rank 0 takes the odd one), unbound ranks
 # (mpirun binds up to two ranks to a core each by default, and then each runs one thread).
 cores=$(nproc)
