@@ -299,7 +299,8 @@ static int table_noise(bench_ctx *b)
                           &st);
         if (rate >= 0.0 && tn_isa_select("scalar") == TN_OK) {
             srate = noise_rate(&p, rows[r].kind, &gs, img, b->threads, reps, &st);
-            if (tn_isa_select(NULL) != TN_OK)
+            /* back to the variant measured (TEANOISE_ISA's), not the best one */
+            if (tn_isa_select(isa) != TN_OK)
                 st = TN_ERR_UNSUPPORTED;
         } else {
             srate = -1.0;
@@ -506,8 +507,8 @@ int cmd_bench(int argc, char **argv)
     }
     cli_progress_end(&prog);
     if (getrusage(RUSAGE_SELF, &ru) == 0)
-        printf("\npeak memory (RSS): %ld MiB; whole run: %.1f s\n", ru.ru_maxrss / 1024,
-               bench_now() - t0);
+        printf("\npeak memory (RSS): %ld MiB; whole run: %.1f s (%s variant)\n",
+               ru.ru_maxrss / 1024, bench_now() - t0, tn_isa_name());
     if (b.csv) {
         tn_status st = b.csv_st;
         if (rc == CLI_OK && st == TN_OK)

@@ -422,6 +422,32 @@ START_TEST(noise_npy_matches_library)
 }
 END_TEST
 
+/* teagen bench measures the variant TEANOISE_ISA asks for in every row, not only until the
+ * noise table's first comparison with scalar. The first vector variant the CPU runs (baseline
+ * on x86-64, not the best one there), which is quicker than scalar itself. */
+START_TEST(bench_keeps_the_variant)
+{
+    char a[8192], path[2048], want[64];
+    const char *v = "scalar";
+    unsigned char *out;
+    unsigned i;
+    size_t n;
+    for (i = 1; i <= 8 && strcmp(v, "scalar") == 0; i++)
+        if (tn_isa_variant(i) && tn_isa_available(tn_isa_variant(i)) == 1)
+            v = tn_isa_variant(i);
+    snprintf(path, sizeof path, "%s/bench.txt", tn_test_dir);
+    snprintf(a, sizeof a, "TEANOISE_ISA=%s %s bench --quick --only noise --threads 1 > %s", v,
+             tn_test_teagen(), path);
+    ck_assert_int_eq(tn_test_sh(a, err, sizeof err), 0);
+    out = tn_test_slurp(path, &n);
+    ck_assert_uint_gt(n, 0);
+    out[n - 1] = '\0';
+    snprintf(want, sizeof want, "s (%s variant)", v);
+    ck_assert_msg(strstr((char *)out, want) != NULL, "%s", (char *)out);
+    free(out);
+}
+END_TEST
+
 /* --frames numbers the file name's last component: a dot in a folder's name is no extension. */
 START_TEST(frame_names)
 {
@@ -536,6 +562,7 @@ int main(void)
     tcase_add_test(tc, reject_table);
     tcase_add_test(tc, white_noise_defaults_to_6_rounds);
     tcase_add_test(tc, images_to_stdout);
+    tcase_add_test(tc, bench_keeps_the_variant);
     tcase_add_test(tc, frame_names);
     suite_add_tcase(s, tc);
     return tn_test_run(s);
