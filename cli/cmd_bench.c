@@ -451,7 +451,11 @@ int cmd_bench(int argc, char **argv)
             if (cli_parse_uint(optarg, 1, 256, &b.threads))
                 return cli_usage("--threads: expected 1..256, got '%s'", optarg);
             break;
-        case O_CSV: csv = optarg; break;
+        case O_CSV:
+            if (!*optarg)
+                return cli_usage("--csv: empty file name");
+            csv = optarg;
+            break;
         case O_ONLY: only = optarg; break;
         case 'h': help(); return CLI_OK;
         default: return CLI_USAGE;
