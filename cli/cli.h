@@ -66,6 +66,11 @@ int cli_main_option(const cli_cmd_table *p, int argc, char **argv, int *rc);
  * without Embree). */
 int cli_main_command(const cli_cmd_table *p, const char *arg, int *rc);
 
+/* TEANOISE_ISA, when set and not empty, must name a vector variant this build has and this
+ * CPU runs: the library ignores any other name (its documented rule) and would run its best
+ * variant instead of the one asked for. 0, or the usage exit code after its message. */
+int cli_check_isa(void);
+
 /* getopt_long with teagen's messages (opterr off): returns the next option, -1 at the end, or
  * '?' after printing the usage error for an unknown option, a missing value or a value given
  * to an option that takes none. */

@@ -1,6 +1,7 @@
 /* cli_main.c - the first argument of a program with commands (teagen, teagen-mpi): its own
- * options, and which command it names. */
+ * options, which command it names, and the variant the environment asks for. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -67,4 +68,40 @@ int cli_main_command(const cli_cmd_table *p, const char *arg, int *rc)
     else
         *rc = cli_usage("unknown command '%s'", arg);
     return -1;
+}
+
+/* The names of the variants built (runs: only those this CPU runs), comma-separated; whether
+ * `name` is among them. */
+static int variant_list(char *buf, size_t cap, int runs, const char *name)
+{
+    const char *v;
+    unsigned i;
+    int found = 0;
+    buf[0] = '\0';
+    for (i = 0; i <= 8; i++) /* tn_isa_variant's range */
+        if ((v = tn_isa_variant(i)) != NULL && (!runs || tn_isa_available(v) == 1)) {
+            snprintf(buf + strlen(buf), cap - strlen(buf), "%s%s", buf[0] ? ", " : "", v);
+            found |= strcmp(v, name) == 0;
+        }
+    return found;
+}
+
+int cli_check_isa(void)
+{
+    const char *want = getenv("TEANOISE_ISA");
+    char list[128];
+    int avail;
+    if (!want || !*want)
+        return CLI_OK;
+    avail = tn_isa_available(want);
+    if (avail == 1)
+        return CLI_OK;
+    if (avail < 0) {
+        variant_list(list, sizeof list, 0, want);
+        return cli_usage("TEANOISE_ISA: unknown variant '%s' (this build has %s)", want, list);
+    }
+    if (!variant_list(list, sizeof list, 0, want))
+        return cli_usage("TEANOISE_ISA: %s is not in this build (it has %s)", want, list);
+    variant_list(list, sizeof list, 1, want);
+    return cli_usage("TEANOISE_ISA: %s does not run on this CPU (it runs %s)", want, list);
 }

@@ -30,6 +30,8 @@ static int run(mpi_ctx *m, int argc, char **argv)
         return rc;
     if (m->chunk == 0)
         return cli_usage("TEAGEN_MPI_CHUNK: expected a size from 64K to 1G");
+    if ((rc = cli_check_isa()) != CLI_OK)
+        return rc;
     if ((i = cli_main_command(&table, argv[1], &rc)) < 0)
         return rc;
     return commands[i].run(m, argc - 1, argv + 1);

@@ -22,12 +22,14 @@ static int run(int argc, char **argv)
 {
     static const cli_cmd_table table = {
         "usage: teagen COMMAND [OPTIONS]   (teagen COMMAND --help for its options)\n\n"
-        "TEA-based random streams and procedural noise, identical on CPU and OpenCL.\n\n",
+        "TEA-based random streams and procedural noise, identical on CPU and OpenCL.\n"
+        "TEANOISE_ISA=scalar|baseline|avx2|avx512|neon forces a vector variant the CPU runs.\n\n",
         "exit status: 0 success, 1 runtime failure, 2 usage error", &commands[0].c,
         sizeof commands[0], sizeof commands / sizeof commands[0], 1};
     int rc, i;
-    if (cli_main_option(&table, argc, argv, &rc) ||
-        (i = cli_main_command(&table, argv[1], &rc)) < 0)
+    if (cli_main_option(&table, argc, argv, &rc))
+        return rc;
+    if ((rc = cli_check_isa()) != CLI_OK || (i = cli_main_command(&table, argv[1], &rc)) < 0)
         return rc;
     return commands[i].run(argc - 1, argv + 1);
 }

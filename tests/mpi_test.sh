@@ -146,6 +146,7 @@ usage() { # expected exit code, then teagen-mpi's arguments
     fail "teagen-mpi $*: not one line: $(cat err.txt)"
 }
 TEAGEN_MPI_CHUNK=1K usage 2 raw --bytes 10 -o x.bin
+TEANOISE_ISA=junk usage 2 raw --bytes 10 -o x.bin
 for args in "raw --bytes 0 -o x.bin" "raw --bytes 10 -o -" \
             "raw --bytes 10 -o x.bin --backend opencl" "raw --bytes 10 --per-rank p --key fixed" \
             "noise fbm -o x.png"; do

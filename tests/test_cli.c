@@ -422,6 +422,39 @@ START_TEST(noise_npy_matches_library)
 }
 END_TEST
 
+/* TEANOISE_ISA names a variant the run must use: a name the build lacks or the CPU does not
+ * run is refused (the library alone would run its best variant); empty means unset. */
+START_TEST(isa_from_the_environment)
+{
+    static const char *const known[] = {"scalar", "baseline", "avx2", "avx512", "neon"};
+    char a[8192];
+    unsigned i, k;
+    snprintf(a, sizeof a, "TEANOISE_ISA=junk %s raw --bytes 8 > /dev/null", tn_test_teagen());
+    tn_test_assert_rejected(a, tn_test_sh(a, err, sizeof err), 2, err,
+                            "TEANOISE_ISA: unknown variant 'junk' (this build has scalar",
+                            tn_test_dir);
+    for (k = 0; k < sizeof known / sizeof known[0]; k++) {
+        int built = 0;
+        for (i = 0; i <= 8; i++)
+            built |= tn_isa_variant(i) && strcmp(tn_isa_variant(i), known[k]) == 0;
+        snprintf(a, sizeof a, "TEANOISE_ISA=%s %s raw --bytes 8 > /dev/null", known[k],
+                 tn_test_teagen());
+        if (tn_isa_available(known[k]) == 1) {
+            ck_assert_int_eq(tn_test_sh(a, err, sizeof err), 0);
+            ck_assert_str_eq(err, "");
+        } else {
+            tn_test_assert_rejected(a, tn_test_sh(a, err, sizeof err), 2, err,
+                                    built ? "does not run on this CPU (it runs scalar"
+                                          : "is not in this build (it has scalar",
+                                    tn_test_dir);
+        }
+    }
+    snprintf(a, sizeof a, "TEANOISE_ISA= %s raw --bytes 8 > /dev/null", tn_test_teagen());
+    ck_assert_int_eq(tn_test_sh(a, err, sizeof err), 0);
+    ck_assert_str_eq(err, "");
+}
+END_TEST
+
 /* teagen bench measures the variant TEANOISE_ISA asks for in every row, not only until the
  * noise table's first comparison with scalar. The first vector variant the CPU runs (baseline
  * on x86-64, not the best one there), which is quicker than scalar itself. */
@@ -562,6 +595,7 @@ int main(void)
     tcase_add_test(tc, reject_table);
     tcase_add_test(tc, white_noise_defaults_to_6_rounds);
     tcase_add_test(tc, images_to_stdout);
+    tcase_add_test(tc, isa_from_the_environment);
     tcase_add_test(tc, bench_keeps_the_variant);
     tcase_add_test(tc, frame_names);
     suite_add_tcase(s, tc);
