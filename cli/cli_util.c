@@ -4,6 +4,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -281,7 +282,9 @@ int cli_parse_double(const char *s, double *out)
         return -1;
     errno = 0;
     v = strtod(s, &end);
-    if (errno || *end || !isfinite(v))
+    /* ERANGE also comes with an underflow (1e-400, or 1e-320 as a subnormal), whose result is
+     * still the nearest double: a number like any other; an overflow is not finite. */
+    if ((errno && !(errno == ERANGE && fabs(v) <= DBL_MIN)) || *end || !isfinite(v))
         return -1;
     *out = v;
     return 0;

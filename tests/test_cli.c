@@ -290,6 +290,14 @@ START_TEST(numbers_are_decimal_or_hex)
     expect_error("raw --bytes 1KBB > /dev/null", 2, "--bytes");
     ck_assert_int_eq(teagen("raw --bytes 1KiB > /dev/null"), 0);
     ck_assert_int_eq(teagen("raw --rounds 0x10 --bytes 16 > /dev/null"), 0);
+    /* an underflow (strtod's ERANGE) is still the nearest number: 0 or a subnormal */
+    ck_assert_int_eq(teagen("noise gradient --size 4x4 --x0 1e-400 --format raw -o - "
+                            "> /dev/null"), 0);
+    ck_assert_str_eq(err, "");
+    ck_assert_int_eq(teagen("sample normal --count 4 --mean 1e-320 -o - > /dev/null"), 0);
+    ck_assert_str_eq(err, "");
+    expect_error("noise gradient --size 4x4 --scale 1e-400 --format raw -o - > /dev/null", 2,
+                 "--scale: expected a positive number, got '1e-400'");
 }
 END_TEST
 
