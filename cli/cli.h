@@ -107,9 +107,12 @@ int cli_key_derives(const cli_keyopt *o);
 /* --seed S and --device D into o: 0, or the usage error's exit code after its message. */
 int cli_keyopt_seed(cli_keyopt *o, const char *arg);
 int cli_keyopt_device(cli_keyopt *o, const char *arg);
-/* Say the seed a derived key took from the OS, if it did; call once set-up has succeeded,
- * just before generating. */
+/* Say the seed a derived key took from the OS, if it did, and the notes kept by
+ * cli_note_later; call once set-up has succeeded, just before generating (so that a failure
+ * in the set-up stays one line). */
 void cli_announce(void);
+/* A note (cli_note's) for cli_announce to say; at most 4 are kept. */
+void cli_note_later(const char *fmt, ...);
 /* A seed from getrandom(), or /dev/urandom where that is missing: 0, or the exit code after a
  * one-line message. */
 int cli_os_seed(uint32_t *seed);

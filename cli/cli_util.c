@@ -345,12 +345,31 @@ int cli_parse_vec3(const char *s, float v[3])
 static int pending_note;
 static uint32_t pending_seed;
 
+/* Notes kept for cli_announce (a few lines of our own text). */
+#define LATER_MAX 4
+static char later[LATER_MAX][256];
+static int nlater;
+
+void cli_note_later(const char *fmt, ...)
+{
+    va_list ap;
+    if (nlater == LATER_MAX)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(later[nlater++], sizeof later[0], fmt, ap);
+    va_end(ap);
+}
+
 void cli_announce(void)
 {
+    int i;
     if (pending_note)
         cli_note("derived key: seed %lu (from the OS; repeat with --seed %lu)",
                  (unsigned long)pending_seed, (unsigned long)pending_seed);
     pending_note = 0;
+    for (i = 0; i < nlater; i++)
+        cli_note("%s", later[i]);
+    nlater = 0;
 }
 
 int cli_os_seed(uint32_t *seed)

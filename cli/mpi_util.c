@@ -182,6 +182,7 @@ void mpi_announce(const mpi_ctx *m, const cli_keyopt *ko, int os_seed)
     if (os_seed && m->rank == 0)
         cli_note("derived key: seed %lu (from the OS; repeat with --seed %lu)",
                  (unsigned long)ko->seed, (unsigned long)ko->seed);
+    cli_announce(); /* the notes the options kept (rank 0's hook says them) */
 }
 
 int mpi_cpu_only(const char *backend, const char *devices)

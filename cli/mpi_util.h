@@ -33,7 +33,8 @@ int mpi_failed(int err, const char *what);
  * always) drawn by rank 0 and broadcast (*os_seed says so, for the note). 0 or the agreed exit
  * code. */
 int mpi_seed(mpi_ctx *m, cli_keyopt *ko, int always, int *os_seed);
-/* Rank 0 prints the OS seed's note (as teagen's cli_announce). */
+/* Rank 0 prints the OS seed's note (as teagen's cli_announce) and the notes kept by
+ * cli_note_later. */
 void mpi_announce(const mpi_ctx *m, const cli_keyopt *ko, int os_seed);
 
 /* --backend and --devices: teagen-mpi's ranks run the C core. 0 or 2 after the message. */

@@ -321,9 +321,9 @@ int cli_noise_parse(int argc, char **argv, cli_noise_opts *o, const cli_extra *e
     for (a = 0; a < 2; a++) {
         uint32_t pa = p.periods[a] ? p.periods[a] : p.period;
         if (pa && !whole_periods(a ? h : w, g.dx, pa))
-            cli_note("warning: %s * scale is not a whole number of periods (%lu): the image "
-                     "does not tile",
-                     a ? "height" : "width", (unsigned long)pa);
+            cli_note_later("warning: %s * scale is not a whole number of periods (%lu): the "
+                           "image does not tile",
+                           a ? "height" : "width", (unsigned long)pa);
     }
     if ((uint64_t)w * h > ((uint64_t)1 << 30))
         return cli_usage("--size: at most 2^30 pixels in one image");

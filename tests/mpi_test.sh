@@ -164,6 +164,8 @@ usage 1 raw --bytes 100 --per-rank per/q
 no_temps per
 # No folder for the target:
 usage 1 raw --bytes 100 -o missing/x.bin
+# (the tiling warning, kept until the file is open, does not join the error)
+usage 1 noise gradient --size 8x8 --period 3 -o missing/x.npy
 # Every rank limited to 32 KiB files: the ranks whose parts lie beyond cannot write them (over
 # TCP: the limit would stop the shared-memory transport's own files too).
 echo keep > kept.bin
