@@ -118,8 +118,8 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
     unsigned threads = 0, have = 0;
     int have_count = 0, have_type = 0, force = 0, c, rc;
     const char *out = NULL, *backend = "auto", *devices = "all", *type_s = NULL;
-    const char *low_s = NULL, *high_s = NULL, *ext;
-    tn_format fmt = TN_FORMAT_NONE; /* --format's */
+    const char *low_s = NULL, *high_s = NULL;
+    tn_format fmt = TN_FORMAT_NONE, ext_fmt; /* --format's, the extension's */
     double mean = 0.0, sd = 1.0, lambda = 1.0, low = 0.0, high = 1.0;
     cli_out_kind ok;
     cli_common cm = {.rounds = &s.rounds, .ko = &ko, .counter = &s.counter, .threads = &threads,
@@ -198,14 +198,15 @@ int cli_sample_parse(int argc, char **argv, cli_sample_opts *o, const cli_extra 
         return cli_usage("--count: too many values for one file");
     if (!out || !*out)
         return cli_usage("sample: give the output with -o FILE.npy, FILE.raw or - (stdout)");
-    ext = strrchr(out, '.');
+    /* the extension as noise and render read it (tn_format_from_path: x.NPY is .npy) */
+    ext_fmt = tn_format_from_path(out);
     if (fmt != TN_FORMAT_NONE)
         ok = fmt == TN_FORMAT_NPY ? CLI_OUT_NPY : CLI_OUT_RAW;
     else if (strcmp(out, "-") == 0)
         ok = CLI_OUT_RAW;
-    else if (ext && strcmp(ext, ".npy") == 0)
+    else if (ext_fmt == TN_FORMAT_NPY)
         ok = CLI_OUT_NPY;
-    else if (ext && strcmp(ext, ".raw") == 0)
+    else if (ext_fmt == TN_FORMAT_RAW)
         ok = CLI_OUT_RAW;
     else
         return cli_usage("%s: unknown extension (use .npy, .raw, - for standard output, or "

@@ -489,6 +489,28 @@ START_TEST(bench_keeps_the_variant)
 }
 END_TEST
 
+/* sample reads the extension as noise and render do: in any case (X.NPY is .npy). */
+START_TEST(sample_extension_in_any_case)
+{
+    char a[8192], p[2200];
+    unsigned char *b;
+    size_t n;
+    snprintf(p, sizeof p, "%s/X.NPY", tn_test_dir);
+    snprintf(a, sizeof a, "sample normal --count 4 -o %s", p);
+    ck_assert_int_eq(teagen(a), 0);
+    b = tn_test_slurp(p, &n);
+    ck_assert_uint_gt(n, 6);
+    ck_assert_mem_eq(b, "\x93NUMPY", 6);
+    free(b);
+    snprintf(p, sizeof p, "%s/x.Raw", tn_test_dir);
+    snprintf(a, sizeof a, "sample normal --count 4 -o %s", p);
+    ck_assert_int_eq(teagen(a), 0);
+    b = tn_test_slurp(p, &n);
+    ck_assert_uint_eq(n, 4 * 8);
+    free(b);
+}
+END_TEST
+
 /* --frames numbers the file name's last component: a dot in a folder's name is no extension. */
 START_TEST(frame_names)
 {
@@ -605,6 +627,7 @@ int main(void)
     tcase_add_test(tc, images_to_stdout);
     tcase_add_test(tc, isa_from_the_environment);
     tcase_add_test(tc, bench_keeps_the_variant);
+    tcase_add_test(tc, sample_extension_in_any_case);
     tcase_add_test(tc, frame_names);
     suite_add_tcase(s, tc);
     return tn_test_run(s);
