@@ -66,6 +66,11 @@ int cli_main_option(const cli_cmd_table *p, int argc, char **argv, int *rc);
  * without Embree). */
 int cli_main_command(const cli_cmd_table *p, const char *arg, int *rc);
 
+/* TEANOISE_ISA, when set and not empty, must name a vector variant this build has and this
+ * CPU runs: the library ignores any other name (its documented rule) and would run its best
+ * variant instead of the one asked for. 0, or the usage exit code after its message. */
+int cli_check_isa(void);
+
 /* getopt_long with teagen's messages (opterr off): returns the next option, -1 at the end, or
  * '?' after printing the usage error for an unknown option, a missing value or a value given
  * to an option that takes none. */
@@ -79,7 +84,7 @@ int cli_parse_u32(const char *s, uint32_t *out);          /* decimal or 0x hex, 
 int cli_parse_size(const char *s, uint64_t *out);         /* bytes, with K/M/G/T suffix (2^10..) */
 int cli_parse_float(const char *s, float *out);           /* finite, |v| <= 3e38 */
 int cli_parse_double(const char *s, double *out);         /* finite */
-int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h); /* WxH, each 1..TN_GRID_SIDE_MAX */
+int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h); /* WxH, decimal, 1..TN_GRID_SIDE_MAX */
 int cli_parse_vec3(const char *s, float v[3]);            /* X,Y,Z */
 /* --format png|exr|pgm|npy|raw. Returns 0 on success. */
 int cli_parse_format(const char *s, tn_format *f);
@@ -102,9 +107,12 @@ int cli_key_derives(const cli_keyopt *o);
 /* --seed S and --device D into o: 0, or the usage error's exit code after its message. */
 int cli_keyopt_seed(cli_keyopt *o, const char *arg);
 int cli_keyopt_device(cli_keyopt *o, const char *arg);
-/* Say the seed a derived key took from the OS, if it did; call once set-up has succeeded,
- * just before generating. */
+/* Say the seed a derived key took from the OS, if it did, and the notes kept by
+ * cli_note_later; call once set-up has succeeded, just before generating (so that a failure
+ * in the set-up stays one line). */
 void cli_announce(void);
+/* A note (cli_note's) for cli_announce to say; at most 4 are kept. */
+void cli_note_later(const char *fmt, ...);
 /* A seed from getrandom(), or /dev/urandom where that is missing: 0, or the exit code after a
  * one-line message. */
 int cli_os_seed(uint32_t *seed);

@@ -4,6 +4,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -19,16 +20,46 @@ const char *cli_command;
 const char *cli_program = "teagen";
 cli_msg_fn cli_msg_hook;
 
+/* A longer message keeps its first and last MSG_PART bytes around "...": its end says why,
+ * after a file name that may be thousands of characters long. */
+#define MSG_PART 1000
+
 /* The whole line is formatted first and written at once: stderr is unbuffered, and a line in
  * pieces could interleave with another process's. Control characters (from arguments and file
  * names quoted in it) are escaped, so that a message stays one line and cannot drive the
  * terminal. */
 static void vmsg(int kind, int hint, const char *fmt, va_list ap)
 {
-    char line[2048], out[4 * sizeof line + 16];
-    size_t n, i, o = 0;
-    int k = vsnprintf(line, sizeof line, fmt, ap);
-    n = k < 0 ? 0 : (size_t)k < sizeof line ? (size_t)k : sizeof line - 1;
+    char line[2 * MSG_PART + 128], out[4 * sizeof line + 16], *full = NULL;
+    const char *text = line;
+    size_t n, i, o = 0, head, tail;
+    va_list aq;
+    int k;
+    va_copy(aq, ap);
+    k = vsnprintf(line, sizeof line, fmt, ap);
+    n = k < 0 ? 0 : (size_t)k;
+    if (n >= sizeof line) {
+        if ((full = malloc(n + 1)) != NULL && vsnprintf(full, n + 1, fmt, aq) == k)
+            text = full;
+        else
+            n = sizeof line - 1; /* no memory: the end is lost */
+    }
+    va_end(aq);
+    if (n > 2 * MSG_PART + 3) {
+        /* cut between UTF-8 characters, not inside one */
+        head = MSG_PART;
+        tail = n - MSG_PART;
+        while (head > 0 && ((unsigned char)text[head] & 0xC0) == 0x80)
+            head--;
+        while (tail < n && ((unsigned char)text[tail] & 0xC0) == 0x80)
+            tail++;
+        memmove(line, text, head);
+        memcpy(line + head, "...", 3);
+        memmove(line + head + 3, text + tail, n - tail);
+        n = head + 3 + (n - tail);
+        line[n] = '\0';
+    }
+    free(full);
     if (hint)
         snprintf(line + n, sizeof line - n, "; see '%s%s%s --help'", cli_program,
                  cli_command ? " " : "", cli_command ? cli_command : "");
@@ -87,26 +118,41 @@ int cli_status(tn_status st, const char *what)
     return cli_fail("%s: %s", what, tn_strerror(st));
 }
 
-/* The long option named by arg ("--name" or "--name=value"), or NULL. */
-static const struct option *long_named(const char *arg, const struct option *longopts)
+/* The long option that arg ("--name" or "--name=value") names as getopt_long reads it: the
+ * option of that exact name, else the one that name abbreviates. NULL for none; *others then
+ * counts the options it would abbreviate besides the first (an ambiguous abbreviation). */
+static const struct option *long_named(const char *arg, const struct option *longopts,
+                                       int *others)
 {
+    const struct option *lo, *first = NULL;
     size_t n;
+    *others = 0;
     if (strncmp(arg, "--", 2) != 0)
         return NULL;
     arg += 2;
     n = strcspn(arg, "=");
-    for (; longopts->name; longopts++)
-        if (strlen(longopts->name) == n && strncmp(longopts->name, arg, n) == 0)
-            return longopts;
-    return NULL;
+    if (n == 0) /* "--=VALUE" names no option */
+        return NULL;
+    for (lo = longopts; lo->name; lo++) {
+        if (strncmp(lo->name, arg, n) != 0)
+            continue;
+        if (strlen(lo->name) == n)
+            return lo;
+        if (first)
+            ++*others;
+        else
+            first = lo;
+    }
+    return *others ? NULL : first;
 }
 
 int cli_getopt(int argc, char **argv, const char *shortopts, const struct option *longopts)
 {
-    char spec[64], name[3] = {'-', 0, 0};
+    char spec[64], name[3] = {'-', 0, 0}, names[256];
     const char *arg, *who = cli_command ? cli_command : cli_program;
     const struct option *lo;
-    int c;
+    int c, others;
+    size_t n;
     /* A leading ':' makes getopt tell a missing value (':') from an unknown option ('?'). */
     snprintf(spec, sizeof spec, ":%s", shortopts);
     opterr = 0;
@@ -119,13 +165,22 @@ int cli_getopt(int argc, char **argv, const char *shortopts, const struct option
         name[1] = (char)optopt;
         arg = name;
     }
-    lo = long_named(arg, longopts);
-    if (c == ':')
-        cli_usage("%s: option '%.*s' needs a value", who, (int)strcspn(arg, "="), arg);
-    else if (lo && lo->has_arg == no_argument && strchr(arg, '='))
+    lo = long_named(arg, longopts, &others);
+    n = strcspn(arg, "=");
+    if (c == ':') {
+        cli_usage("%s: option '%.*s' needs a value", who, (int)n, arg);
+    } else if (lo && lo->has_arg == no_argument && strchr(arg, '=')) {
         cli_usage("%s: option '--%s' takes no value", who, lo->name);
-    else
+    } else if (others) {
+        names[0] = '\0';
+        for (lo = longopts; lo->name; lo++)
+            if (strncmp(lo->name, arg + 2, n - 2) == 0)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s--%s",
+                         names[0] ? ", " : "", lo->name);
+        cli_usage("%s: option '%.*s' is ambiguous (%s)", who, (int)n, arg, names);
+    } else {
         cli_usage("%s: unknown option '%s'", who, arg);
+    }
     return '?';
 }
 
@@ -227,7 +282,9 @@ int cli_parse_double(const char *s, double *out)
         return -1;
     errno = 0;
     v = strtod(s, &end);
-    if (errno || *end || !isfinite(v))
+    /* ERANGE also comes with an underflow (1e-400, or 1e-320 as a subnormal), whose result is
+     * still the nearest double: a number like any other; an overflow is not finite. */
+    if ((errno && !(errno == ERANGE && fabs(v) <= DBL_MIN)) || *end || !isfinite(v))
         return -1;
     *out = v;
     return 0;
@@ -251,7 +308,8 @@ int cli_parse_dims(const char *s, uint32_t *w, uint32_t *h)
         return -1;
     memcpy(buf, s, (size_t)(x - s));
     buf[x - s] = '\0';
-    if (cli_parse_u64(buf, &a) || cli_parse_u64(x + 1, &b))
+    /* Decimal only: after the 'x' a hex prefix would read "8x0x10" as 8x16. */
+    if (parse_digits(buf, 10, &a) || parse_digits(x + 1, 10, &b))
         return -1;
     if (a == 0 || b == 0 || a > TN_GRID_SIDE_MAX || b > TN_GRID_SIDE_MAX)
         return -1;
@@ -287,12 +345,31 @@ int cli_parse_vec3(const char *s, float v[3])
 static int pending_note;
 static uint32_t pending_seed;
 
+/* Notes kept for cli_announce (a few lines of our own text). */
+#define LATER_MAX 4
+static char later[LATER_MAX][256];
+static int nlater;
+
+void cli_note_later(const char *fmt, ...)
+{
+    va_list ap;
+    if (nlater == LATER_MAX)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(later[nlater++], sizeof later[0], fmt, ap);
+    va_end(ap);
+}
+
 void cli_announce(void)
 {
+    int i;
     if (pending_note)
         cli_note("derived key: seed %lu (from the OS; repeat with --seed %lu)",
                  (unsigned long)pending_seed, (unsigned long)pending_seed);
     pending_note = 0;
+    for (i = 0; i < nlater; i++)
+        cli_note("%s", later[i]);
+    nlater = 0;
 }
 
 int cli_os_seed(uint32_t *seed)

@@ -105,6 +105,11 @@ ok
 seed=$(sed -n 's/.*repeat with --seed \([0-9]*\).*/\1/p' seed.txt)
 "$teagen" raw --key derived --seed "$seed" --bytes 4099 -o want.bin
 cmp -s want.bin os.bin || fail "the OS seed: the file is not that of seed $seed"
+# A warning is said once, by rank 0, in teagen-mpi's name (width and height: two lines).
+"${mpirun[@]}" -n 2 "$tmpi" noise gradient --size 8x8 --period 3 -o warn.npy 2> warn.txt
+[ "$(grep -c '^teagen-mpi: warning: ' warn.txt)" = 2 ] && [ "$(wc -l < warn.txt)" = 2 ] ||
+  fail "the tiling warning: expected two lines from rank 0, got: $(cat warn.txt)"
+rm -f warn.npy
 # Threads: the node's cores shared among its ranks (rank 0 takes the odd one), unbound ranks
 # (mpirun binds up to two ranks to a core each by default, and then each runs one thread).
 cores=$(nproc)
@@ -141,6 +146,7 @@ usage() { # expected exit code, then teagen-mpi's arguments
     fail "teagen-mpi $*: not one line: $(cat err.txt)"
 }
 TEAGEN_MPI_CHUNK=1K usage 2 raw --bytes 10 -o x.bin
+TEANOISE_ISA=junk usage 2 raw --bytes 10 -o x.bin
 for args in "raw --bytes 0 -o x.bin" "raw --bytes 10 -o -" \
             "raw --bytes 10 -o x.bin --backend opencl" "raw --bytes 10 --per-rank p --key fixed" \
             "noise fbm -o x.png"; do
@@ -158,6 +164,8 @@ usage 1 raw --bytes 100 --per-rank per/q
 no_temps per
 # No folder for the target:
 usage 1 raw --bytes 100 -o missing/x.bin
+# (the tiling warning, kept until the file is open, does not join the error)
+usage 1 noise gradient --size 8x8 --period 3 -o missing/x.npy
 # Every rank limited to 32 KiB files: the ranks whose parts lie beyond cannot write them (over
 # TCP: the limit would stop the shared-memory transport's own files too).
 echo keep > kept.bin

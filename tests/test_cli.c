@@ -290,6 +290,14 @@ START_TEST(numbers_are_decimal_or_hex)
     expect_error("raw --bytes 1KBB > /dev/null", 2, "--bytes");
     ck_assert_int_eq(teagen("raw --bytes 1KiB > /dev/null"), 0);
     ck_assert_int_eq(teagen("raw --rounds 0x10 --bytes 16 > /dev/null"), 0);
+    /* an underflow (strtod's ERANGE) is still the nearest number: 0 or a subnormal */
+    ck_assert_int_eq(teagen("noise gradient --size 4x4 --x0 1e-400 --format raw -o - "
+                            "> /dev/null"), 0);
+    ck_assert_str_eq(err, "");
+    ck_assert_int_eq(teagen("sample normal --count 4 --mean 1e-320 -o - > /dev/null"), 0);
+    ck_assert_str_eq(err, "");
+    expect_error("noise gradient --size 4x4 --scale 1e-400 --format raw -o - > /dev/null", 2,
+                 "--scale: expected a positive number, got '1e-400'");
 }
 END_TEST
 
@@ -422,6 +430,112 @@ START_TEST(noise_npy_matches_library)
 }
 END_TEST
 
+/* TEANOISE_ISA names a variant the run must use: a name the build lacks or the CPU does not
+ * run is refused (the library alone would run its best variant); empty means unset. */
+START_TEST(isa_from_the_environment)
+{
+    static const char *const known[] = {"scalar", "baseline", "avx2", "avx512", "neon"};
+    char a[8192];
+    unsigned i, k;
+    snprintf(a, sizeof a, "TEANOISE_ISA=junk %s raw --bytes 8 > /dev/null", tn_test_teagen());
+    tn_test_assert_rejected(a, tn_test_sh(a, err, sizeof err), 2, err,
+                            "TEANOISE_ISA: unknown variant 'junk' (this build has scalar",
+                            tn_test_dir);
+    for (k = 0; k < sizeof known / sizeof known[0]; k++) {
+        int built = 0;
+        for (i = 0; i <= 8; i++)
+            built |= tn_isa_variant(i) && strcmp(tn_isa_variant(i), known[k]) == 0;
+        snprintf(a, sizeof a, "TEANOISE_ISA=%s %s raw --bytes 8 > /dev/null", known[k],
+                 tn_test_teagen());
+        if (tn_isa_available(known[k]) == 1) {
+            ck_assert_int_eq(tn_test_sh(a, err, sizeof err), 0);
+            ck_assert_str_eq(err, "");
+        } else {
+            tn_test_assert_rejected(a, tn_test_sh(a, err, sizeof err), 2, err,
+                                    built ? "does not run on this CPU (it runs scalar"
+                                          : "is not in this build (it has scalar",
+                                    tn_test_dir);
+        }
+    }
+    snprintf(a, sizeof a, "TEANOISE_ISA= %s raw --bytes 8 > /dev/null", tn_test_teagen());
+    ck_assert_int_eq(tn_test_sh(a, err, sizeof err), 0);
+    ck_assert_str_eq(err, "");
+}
+END_TEST
+
+/* teagen bench measures the variant TEANOISE_ISA asks for in every row, not only until the
+ * noise table's first comparison with scalar. The first vector variant the CPU runs (baseline
+ * on x86-64, not the best one there), which is quicker than scalar itself. */
+START_TEST(bench_keeps_the_variant)
+{
+    char a[8192], path[2048], want[64];
+    const char *v = "scalar";
+    unsigned char *out;
+    unsigned i;
+    size_t n;
+    for (i = 1; i <= 8 && strcmp(v, "scalar") == 0; i++)
+        if (tn_isa_variant(i) && tn_isa_available(tn_isa_variant(i)) == 1)
+            v = tn_isa_variant(i);
+    snprintf(path, sizeof path, "%s/bench.txt", tn_test_dir);
+    snprintf(a, sizeof a, "TEANOISE_ISA=%s %s bench --quick --only noise --threads 1 > %s", v,
+             tn_test_teagen(), path);
+    ck_assert_int_eq(tn_test_sh(a, err, sizeof err), 0);
+    out = tn_test_slurp(path, &n);
+    ck_assert_uint_gt(n, 0);
+    out[n - 1] = '\0';
+    snprintf(want, sizeof want, "s (%s variant)", v);
+    ck_assert_msg(strstr((char *)out, want) != NULL, "%s", (char *)out);
+    free(out);
+}
+END_TEST
+
+/* sample reads the extension as noise and render do: in any case (X.NPY is .npy). */
+START_TEST(sample_extension_in_any_case)
+{
+    char a[8192], p[2200];
+    unsigned char *b;
+    size_t n;
+    snprintf(p, sizeof p, "%s/X.NPY", tn_test_dir);
+    snprintf(a, sizeof a, "sample normal --count 4 -o %s", p);
+    ck_assert_int_eq(teagen(a), 0);
+    b = tn_test_slurp(p, &n);
+    ck_assert_uint_gt(n, 6);
+    ck_assert_mem_eq(b, "\x93NUMPY", 6);
+    free(b);
+    snprintf(p, sizeof p, "%s/x.Raw", tn_test_dir);
+    snprintf(a, sizeof a, "sample normal --count 4 -o %s", p);
+    ck_assert_int_eq(teagen(a), 0);
+    b = tn_test_slurp(p, &n);
+    ck_assert_uint_eq(n, 4 * 8);
+    free(b);
+}
+END_TEST
+
+/* --frames numbers the file name's last component: a dot in a folder's name is no extension. */
+START_TEST(frame_names)
+{
+#if TN_WITH_EMBREE
+    char a[8192], dir[2048], p[2200];
+    snprintf(dir, sizeof dir, "%s/out.d", tn_test_dir);
+    ck_assert_int_eq(mkdir(dir, 0755), 0);
+    snprintf(a, sizeof a, "cd %s && %s render --width 4 --height 4 --frames 2 --format png "
+             "-o out.d/f && %s render --width 4 --height 4 --frames 1 --format png -o ./g",
+             tn_test_dir, tn_test_teagen(), tn_test_teagen());
+    ck_assert_int_eq(tn_test_sh(a, err, sizeof err), 0);
+    snprintf(p, sizeof p, "%s/f_0000", dir);
+    ck_assert_int_eq(access(p, F_OK), 0);
+    snprintf(p, sizeof p, "%s/f_0001", dir);
+    ck_assert_int_eq(access(p, F_OK), 0);
+    snprintf(p, sizeof p, "%s/g_0000", tn_test_dir);
+    ck_assert_int_eq(access(p, F_OK), 0);
+    ck_assert_int_eq(tn_test_count_entries(dir), 2);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 2);
+#else
+    fprintf(stderr, "test_cli: built without Embree: frame_names skipped\n");
+#endif
+}
+END_TEST
+
 /* Whether a usage error's line ends with the hint to a --help. */
 static int ends_with_hint(const char *line)
 {
@@ -511,6 +625,10 @@ int main(void)
     tcase_add_test(tc, reject_table);
     tcase_add_test(tc, white_noise_defaults_to_6_rounds);
     tcase_add_test(tc, images_to_stdout);
+    tcase_add_test(tc, isa_from_the_environment);
+    tcase_add_test(tc, bench_keeps_the_variant);
+    tcase_add_test(tc, sample_extension_in_any_case);
+    tcase_add_test(tc, frame_names);
     suite_add_tcase(s, tc);
     return tn_test_run(s);
 }
