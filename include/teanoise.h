@@ -177,8 +177,8 @@ TN_API uint32_t tn_stream_word(const tn_stream *s, uint64_t index);
 
 /* Fill out[0..n) with words offset..offset+n of the stream. threads = 0 uses every core; the
  * result never depends on threads. Block counters wrap modulo 2^64 (counter + index / 2); the
- * index range itself may not: offset + n above 2^64 is TN_ERR_OVERFLOW (likewise bytes and
- * doubles for the functions below). */
+ * index range itself may not: offset + n above 2^64 is TN_ERR_OVERFLOW, and so is an n of more
+ * bytes than SIZE_MAX (likewise bytes, floats and doubles for the functions below). */
 TN_API tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t n,
                              unsigned threads);
 
@@ -856,8 +856,9 @@ TN_API size_t tn_dist_type_size(tn_dist_type type);
 /* Values offset .. offset + n - 1 of distribution d over stream s into out (n values of d's
  * type, aligned for it). threads = 0 uses every core; the result never depends on threads or on
  * the vector variant. Checks in order: s (NULL: TN_ERR_INVALID_ARGUMENT, rounds:
- * TN_ERR_ROUNDS), d (tn_dist_check), offset + n above 2^64 (TN_ERR_OVERFLOW; exactly 2^64 is
- * fine), then out (NULL or misaligned with n > 0: TN_ERR_INVALID_ARGUMENT). */
+ * TN_ERR_ROUNDS), d (tn_dist_check), offset + n above 2^64 or n values of more bytes than
+ * SIZE_MAX (TN_ERR_OVERFLOW; exactly 2^64 is fine), then out (NULL or misaligned with n > 0:
+ * TN_ERR_INVALID_ARGUMENT). */
 TN_API tn_status tn_fill_dist(const tn_stream *s, const tn_dist *d, uint64_t offset, void *out,
                               size_t n, unsigned threads);
 

@@ -129,15 +129,17 @@ static void fill_task(void *ctx, size_t task)
 }
 
 /* A request for items [offset, offset + n) of a stream of 2^64 items (words, bytes or doubles)
- * into out: the end may be 2^64 but no further, so no request wraps around, and out may be
- * NULL only when n is 0. */
-static tn_status check_request(const tn_stream *s, uint64_t offset, size_t n, const void *out)
+ * of `size` bytes each into out: the end may be 2^64 but no further, so no request wraps
+ * around; n items must fit in memory (n * size <= SIZE_MAX: larger counts are no buffer, and
+ * would wrap the task counts); out may be NULL only when n is 0. */
+static tn_status check_request(const tn_stream *s, uint64_t offset, size_t n, size_t size,
+                               const void *out)
 {
     if (!s)
         return TN_ERR_INVALID_ARGUMENT;
     if (!tn__rounds_ok(s->rounds))
         return TN_ERR_ROUNDS;
-    if (n > 0 && offset > UINT64_MAX - ((uint64_t)n - 1))
+    if ((n > 0 && offset > UINT64_MAX - ((uint64_t)n - 1)) || n > SIZE_MAX / size)
         return TN_ERR_OVERFLOW;
     return n > 0 && !out ? TN_ERR_INVALID_ARGUMENT : TN_OK;
 }
@@ -146,7 +148,7 @@ tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t
                       unsigned threads)
 {
     range_job j;
-    TN_TRY(check_request(s, offset, n, out));
+    TN_TRY(check_request(s, offset, n, sizeof(uint32_t), out));
     if (n == 0)
         return TN_OK;
     j = range_job_of(s, offset, out, n);
@@ -207,7 +209,7 @@ tn_status tn_fill_bytes(const tn_stream *s, uint64_t offset, void *out, size_t n
 {
     unsigned char *o = out;
     size_t head, mid;
-    TN_TRY(check_request(s, offset, nbytes, out));
+    TN_TRY(check_request(s, offset, nbytes, 1, out));
     if (nbytes == 0)
         return TN_OK;
     /* Head bytes up to a word boundary of the stream. */
@@ -262,7 +264,7 @@ static tn_status convert(const tn_stream *s, uint64_t offset, void *out, size_t 
                          unsigned threads, int dbl)
 {
     range_job j;
-    TN_TRY(check_request(s, offset, n, out));
+    TN_TRY(check_request(s, offset, n, dbl ? sizeof(double) : sizeof(float), out));
     if (n == 0)
         return TN_OK;
     j = range_job_of(s, offset, out, n);

@@ -500,6 +500,12 @@ START_TEST(bad_arguments)
     ck_assert_int_eq(tn_fill_dist(&s, &d, 0, NULL, 4, 1), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_fill_dist(&s, &d, 0, NULL, 0, 1), TN_OK);
     ck_assert_int_eq(tn_fill_dist(&s, &d, 0, (char *)buf + 4, 2, 1), TN_ERR_INVALID_ARGUMENT);
+    /* more values than memory holds (SIZE_MAX floats once wrapped the task count to TN_OK) */
+    ck_assert_int_eq(tn_fill_dist(&s, &d, 0, buf, SIZE_MAX / 8 + 1, 1), TN_ERR_OVERFLOW);
+    d = tn_dist_make(TN_DIST_NORMAL, TN_TYPE_F32, 0.0, 1.0);
+    ck_assert_int_eq(tn_fill_dist(&s, &d, 0, buf, SIZE_MAX, 0), TN_ERR_OVERFLOW);
+    ck_assert_int_eq(tn_fill_normal_f32(&s, 0, (float *)(void *)buf, SIZE_MAX / 4 + 1, 0.0f,
+                                        1.0f, 1), TN_ERR_OVERFLOW);
 }
 END_TEST
 

@@ -320,6 +320,16 @@ START_TEST(bad_arguments)
     ck_assert_int_eq(tn_fill_bytes(&s, UINT64_MAX - 1, w, 3, 1), TN_ERR_OVERFLOW);
     ck_assert_int_eq(tn_fill_double(&s, UINT64_MAX - 1, (double *)(void *)w, 2, 1), TN_OK);
     ck_assert_int_eq(tn_fill_float(&s, UINT64_MAX, (float *)(void *)w, 2, 1), TN_ERR_OVERFLOW);
+    /* Counts of more bytes than memory holds: no buffer is that large (SIZE_MAX words once
+     * wrapped the task count and returned TN_OK with nothing written). */
+    w[0] = 9;
+    ck_assert_int_eq(tn_fill_u32(&s, 0, w, SIZE_MAX, 1), TN_ERR_OVERFLOW);
+    ck_assert_int_eq(tn_fill_u32(&s, 0, w, SIZE_MAX / 4 + 1, 0), TN_ERR_OVERFLOW);
+    ck_assert_int_eq(tn_fill_float(&s, 0, (float *)(void *)w, SIZE_MAX / 4 + 1, 1),
+                     TN_ERR_OVERFLOW);
+    ck_assert_int_eq(tn_fill_double(&s, 0, (double *)(void *)w, SIZE_MAX / 8 + 1, 1),
+                     TN_ERR_OVERFLOW);
+    ck_assert_uint_eq(w[0], 9);
 }
 END_TEST
 
