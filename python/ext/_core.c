@@ -604,7 +604,9 @@ static PyObject *py_fixed_key(PyObject *self, PyObject *unused)
 /* tn_noise_fill's limits are checked before the image is allocated. */
 
 /* (kind, params, width, height, x0, y0, dx, dy, dims, z, w, threads, out): the origin (x0, y0,
- * z, w) in double precision, split by tn_grid_origin into cell offsets and float remainders. */
+ * z, w) in double precision, split by tn_grid_origin into cell offsets and float remainders;
+ * for simplex noise, whose skewed lattice takes no cell offsets, kept in float, as teagen
+ * noise does. */
 
 static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn_grid *g,
                      unsigned *threads, PyObject **out)
@@ -632,6 +634,15 @@ static int grid_args(PyObject *args, tn_noise_params *p, tn_noise_kind *kind, tn
     if ((st = tn_grid_origin(g, x0, y0, z, w)) != TN_OK) {
         raise_status(st, "noise_grid: the origin must be finite and within +-2**31");
         return 0;
+    }
+    if (*kind == TN_NOISE_SIMPLEX) {
+        int a;
+        g->x0 = (float)x0;
+        g->y0 = (float)y0;
+        g->z = (float)z;
+        g->w = (float)w;
+        for (a = 0; a < 4; a++)
+            g->cell[a] = 0;
     }
     return 1;
 }
@@ -710,10 +721,12 @@ static PyObject *py_noise_points(PyObject *self, PyObject *args)
         }
         cell[i] = cl[i];
     }
-    /* The same checks as a fill of these parameters (kind, dims, derivative). */
+    /* The same checks as a fill of these parameters (kind, dims, derivative, cell offsets). */
     {
         tn_grid g1 = tn_grid_make(1, 1, 1.0f);
         g1.dims = dims;
+        for (i = 0; i < 4; i++)
+            g1.cell[i] = cell[i];
         st = tn_noise_fill(&p, kind, &g1, probe, 1);
         if (st != TN_OK)
             return raise_status(st, "noise");

@@ -53,6 +53,11 @@ def test_bad_distribution_arguments():
         teanoise.normal(4, dtype=np.int32)
     with pytest.raises(ValueError, match="rounds"):
         teanoise.normal(4, rounds=0)
+    # Bounds beyond int64 are bad arguments too (they were an OverflowError without a message).
+    for low, high in ((0, 1 << 63), (-(1 << 63) - 1, 0)):
+        with pytest.raises(ValueError, match="^(low|high): expected an integer"):
+            teanoise.integers(4, low, high)
+    assert len(teanoise.integers(4, -(1 << 63), (1 << 63) - 1)) == 4
 
 
 def test_opencl_distributions():

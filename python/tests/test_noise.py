@@ -208,6 +208,33 @@ def test_cellular_options_equal_teagen(teagen, tmp_path, ret, dist):
                                                            x0=-2.5, z=0.75, jitter=0.6))
 
 
+@pytest.mark.parametrize("origin", [dict(x0=-2.5, y0=1.25), dict(z=1.75), dict(z=-0.5, w=2.25)])
+def test_simplex_origin_equals_teagen(teagen, tmp_path, origin):
+    # Simplex noise takes no cell offsets (its lattice is skewed): the origin stays in float,
+    # whatever its integer part, as teagen keeps it; it once raised NotImplementedError.
+    out = tmp_path / "s.npy"
+    args = [a for k, v in origin.items() for a in ("--" + k, v)]
+    teagen("noise", "simplex", "--size", "40x24", "--scale", "0.07", *args, "-o", out)
+    want = np.load(out)
+    img = teanoise.noise_grid("simplex", 40, 24, scale=0.07, **origin)
+    assert np.array_equal(img.view(np.uint32), want.view(np.uint32))
+    assert np.all(np.abs(img) <= 1.0) and np.ptp(img) > 0.1
+    xs, ys = grid_coords(40, 24, origin.get("x0", 0.0), origin.get("y0", 0.0), 0.07)
+    pts = teanoise.noise("simplex", xs[None, :], ys[:, None], origin.get("z"), origin.get("w"))
+    assert np.array_equal(img.view(np.uint32), pts.view(np.uint32))
+
+
+def test_rejected_not_silent():
+    # Cell offsets with simplex noise are refused, as by noise_grid with a period, not NaN.
+    with pytest.raises(NotImplementedError, match="^noise: "):
+        teanoise.noise("simplex", 0.5, 0.5, cell=(1,))
+    assert not np.isnan(teanoise.noise("simplex", 0.5, 0.5, cell=(0, 0)))
+    # A scale that is no number is an error, as teagen's --scale nan (it gave a blank image).
+    for bad in (float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="^scale: expected "):
+            teanoise.noise_grid("gradient", 4, 4, scale=bad)
+
+
 def test_cellular_bad_options():
     for kw in (dict(cell_return="f3"), dict(distance="cosine"), dict(jitter=1.5),
                dict(jitter=float("nan"))):

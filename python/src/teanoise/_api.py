@@ -124,8 +124,12 @@ def integers(n, low, high, *, dtype=np.int64, key="fixed", rounds=8, counter=0, 
              threads=0, backend="cpu", devices="all"):
     if isinstance(low, bool) or isinstance(high, bool):
         raise TypeError("low, high: expected integers")
-    return _dist("integer", n, dtype, 0.0, 0.0, operator.index(low), operator.index(high), key,
-                 rounds, counter, offset, threads, backend, devices)
+    low, high = operator.index(low), operator.index(high)
+    for name, v in (("low", low), ("high", high)):
+        if not -(1 << 63) <= v < 1 << 63:
+            raise ValueError("%s: expected an integer -2**63..2**63-1, got %d" % (name, v))
+    return _dist("integer", n, dtype, 0.0, 0.0, low, high, key, rounds, counter, offset,
+                 threads, backend, devices)
 
 
 uniform.__doc__ = ("``n`` values uniform in [low, high) of ``dtype`` (float32 or float64) from "
@@ -234,7 +238,8 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
     ``(x0 + i*scale, y0 + j*scale)`` lattice units, at ``z`` for 3D noise and ``(z, w)`` for 4D
     (``w`` alone: z = 0). The origin is taken in double precision: its integer parts shift the
     lattice (``tn_grid_origin``), so x0 = 4e6 stays smooth; sample coordinates are the
-    remainders plus i * scale, each step rounded to float as the library does. Equal to
+    remainders plus i * scale, each step rounded to float as the library does (simplex noise,
+    whose skewed lattice takes no cell offsets, keeps the origin in float, as teagen does). Equal to
     ``teagen noise KIND --size WxH --scale ... -o x.npy`` and to ``noise()`` at those points
     with ``cell`` the integer parts.
 
@@ -246,12 +251,13 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
     k = _kind(kind)
     if scale is None:
         scale = 1.0 if k == KINDS["white"] else 1.0 / 32.0
+    scale = _real("scale", scale)
     dims = 4 if w is not None else 3 if z is not None else 2
     args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal, weighted,
                        pingpong, warp, warp_scale, warp_octaves, derivative, cell_return,
                        distance, jitter),
             uint("width", width, 32), uint("height", height, 32), float(x0), float(y0),
-            float(scale), float(scale), dims, 0.0 if z is None else float(z),
+            scale, scale, dims, 0.0 if z is None else float(z),
             0.0 if w is None else float(w), threads_of(threads), out)
     if backend == "cpu":
         return _core.noise_fill(*args)
