@@ -468,7 +468,8 @@ TN_API tn_grid tn_grid_make(uint32_t width, uint32_t height, float scale);
 
 /* Put the grid's origin at the double-precision point (x0, y0, z, w): the integer parts
  * (floor) go to cell[], the remainders to x0, y0, z, w. TN_ERR_INVALID_ARGUMENT for a
- * non-finite coordinate or one beyond +-2^31. */
+ * non-finite coordinate or one of magnitude 2^31 - 1 or more. Simplex noise takes no cell
+ * offsets: set its grid's x0, y0, z, w directly instead. */
 TN_API tn_status tn_grid_origin(tn_grid *g, double x0, double y0, double z, double w);
 
 /* Fill out[j * width + i] with noise of `kind` at grid sample (i, j). Equal, bit for bit, to

@@ -17,7 +17,8 @@
  *   - contraction into fused multiply-add is off where you compile it: -ffp-contract=off for
  *     GCC and Clang (C and C++), --fmad=false for nvcc; OpenCL kernels get the pragma below. No
  *     fast-math option (-ffast-math, -cl-fast-relaxed-math, --use_fast_math).
- * Integer results (TEA, keys, stream words, hashes) need neither.
+ * Integer results (TEA, keys, stream words, hashes) need neither. On a C host the noise
+ * functions call floorf: link the maths library (-lm).
  *
  * The noise functions' bits are part of teanoise's version: they stay the same within a minor
  * version (TN_CORE_VERSION, equal to teanoise.h's TN_VERSION_NUMBER of the release whose bits
