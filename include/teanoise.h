@@ -159,7 +159,8 @@ TN_API uint32_t tn_device_id(const char *identity);
  * repeated or missing separators, too few or too many digits). */
 TN_API tn_status tn_key_parse(const char *text, tn_key *key);
 
-/* Format a key as 32 lower-case hex digits, word 0 first, into buf (at least 33 bytes). */
+/* Format a key as 32 lower-case hex digits, word 0 first, into buf (at least 33 bytes); a NULL
+ * key gives "", a NULL buf nothing. */
 TN_API void tn_key_format(const tn_key *key, char buf[33]);
 
 /* ---- counter streams --------------------------------------------------------------------- */
@@ -172,7 +173,7 @@ typedef struct tn_stream {
 } tn_stream;
 
 /* Word `index` of the stream (block counter + index / 2, word index & 1). Rounds outside 1..64
- * are clamped into that range. */
+ * are clamped into that range; a NULL s gives 0. */
 TN_API uint32_t tn_stream_word(const tn_stream *s, uint64_t index);
 
 /* Fill out[0..n) with words offset..offset+n of the stream. threads = 0 uses every core; the
@@ -404,9 +405,10 @@ TN_API tn_status tn_noise_params_check(const tn_noise_params *p);
  * tn_noise_params_check (they are not re-checked here; out-of-range rounds are clamped into
  * 1..64). Coordinates are lattice units: one integer cell per unit. Float coordinates resolve
  * 2^-24 of their magnitude: for |coordinate| beyond about 2^16 the noise turns blocky; put the
- * large part in the grid's cell offset (tn_grid_origin) instead. tn_gradient2/3 and tn_fbm2/3
- * ignore the fractal, warp and derivative fields (fBm is FBM with the octaves, lacunarity,
- * gain and weighted strength); tn_noise_point honours every field. */
+ * large part in the grid's cell offset (tn_grid_origin) instead. A NULL p gives NaN, here and
+ * in the simplex and cellular functions below. tn_gradient2/3 and tn_fbm2/3 ignore the
+ * fractal, warp and derivative fields (fBm is FBM with the octaves, lacunarity, gain and
+ * weighted strength); tn_noise_point honours every field. */
 TN_API float tn_white2(const tn_noise_params *p, float x, float y);
 TN_API float tn_white3(const tn_noise_params *p, float x, float y, float z);
 TN_API float tn_gradient2(const tn_noise_params *p, float x, float y);

@@ -56,6 +56,12 @@ tn_status tn_key_parse(const char *text, tn_key *key)
 
 void tn_key_format(const tn_key *key, char buf[33])
 {
+    if (!buf)
+        return;
+    if (!key) {
+        buf[0] = '\0';
+        return;
+    }
     snprintf(buf, 33, "%08lx%08lx%08lx%08lx", (unsigned long)key->k[0], (unsigned long)key->k[1],
              (unsigned long)key->k[2], (unsigned long)key->k[3]);
 }

@@ -275,21 +275,29 @@ tn_core_base tn__plain_base(const tn_noise_params *p)
 
 float tn_white2(const tn_noise_params *p, float x, float y)
 {
+    if (!p)
+        return NAN;
     return tn_core_white_at(2u, x, y, 0.0f, 0.0f, plain_base(p));
 }
 
 float tn_white3(const tn_noise_params *p, float x, float y, float z)
 {
+    if (!p)
+        return NAN;
     return tn_core_white_at(3u, x, y, z, 0.0f, plain_base(p));
 }
 
 float tn_gradient2(const tn_noise_params *p, float x, float y)
 {
+    if (!p)
+        return NAN;
     return tn_core_gradient_at(2u, x, y, 0.0f, 0.0f, plain_base(p));
 }
 
 float tn_gradient3(const tn_noise_params *p, float x, float y, float z)
 {
+    if (!p)
+        return NAN;
     return tn_core_gradient_at(3u, x, y, z, 0.0f, plain_base(p));
 }
 
@@ -301,12 +309,16 @@ static tn_core_fractal plain_fbm(const tn_noise_params *p)
 
 float tn_fbm2(const tn_noise_params *p, float x, float y)
 {
+    if (!p)
+        return NAN;
     return tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, 2u, x, y, 0.0f, 0.0f, plain_base(p),
                                 plain_fbm(p));
 }
 
 float tn_fbm3(const tn_noise_params *p, float x, float y, float z)
 {
+    if (!p)
+        return NAN;
     return tn_core_fractal_eval(TN_CORE_KIND_GRADIENT, 3u, x, y, z, 0.0f, plain_base(p),
                                 plain_fbm(p));
 }

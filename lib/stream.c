@@ -25,8 +25,11 @@ double tn_u64_to_double(uint64_t w)
 uint32_t tn_stream_word(const tn_stream *s, uint64_t index)
 {
     /* No status to return here: rounds out of 1..64 are clamped, as the noise point functions
-     * do. */
-    unsigned r = s->rounds < TN_ROUNDS_MIN ? TN_ROUNDS_MIN
+     * do, and a NULL stream gives 0. */
+    unsigned r;
+    if (!s)
+        return 0;
+    r = s->rounds < TN_ROUNDS_MIN ? TN_ROUNDS_MIN
                  : s->rounds > TN_ROUNDS_MAX ? TN_ROUNDS_MAX
                                              : s->rounds;
     tn_core_pair p = tn_core_block(s->counter + (index >> 1), tn__ckey(&s->key), r);

@@ -605,6 +605,17 @@ START_TEST(derivative_requests)
     p.derivative = 1;
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_WHITE, &g, out, 1), TN_ERR_UNSUPPORTED);
     ck_assert(isnan(tn_noise_point(&p, TN_NOISE_VALUE, 2, xs, NULL)));
+    /* No parameters: NaN from every point function, as from tn_noise_point (they crashed). */
+    ck_assert(isnan(tn_noise_point(NULL, TN_NOISE_GRADIENT, 2, xs, NULL)));
+    ck_assert(isnan(tn_white2(NULL, 0.5f, 0.5f)) && isnan(tn_white3(NULL, 0.5f, 0.5f, 0.5f)));
+    ck_assert(isnan(tn_gradient2(NULL, 0.5f, 0.5f)));
+    ck_assert(isnan(tn_gradient3(NULL, 0.5f, 0.5f, 0.5f)));
+    ck_assert(isnan(tn_fbm2(NULL, 0.5f, 0.5f)) && isnan(tn_fbm3(NULL, 0.5f, 0.5f, 0.5f)));
+    ck_assert(isnan(tn_simplex2(NULL, 0.5f, 0.5f)));
+    ck_assert(isnan(tn_simplex3(NULL, 0.5f, 0.5f, 0.5f)));
+    ck_assert(isnan(tn_simplex4(NULL, 0.5f, 0.5f, 0.5f, 0.5f)));
+    ck_assert(isnan(tn_cellular2(NULL, 0.5f, 0.5f)));
+    ck_assert(isnan(tn_cellular3(NULL, 0.5f, 0.5f, 0.5f)));
     /* Simplex has derivatives (2D, 3D), cellular none (tests/test_noise_sc.c has the rest). */
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_SIMPLEX, &g, out, 1), TN_OK);
     ck_assert_int_eq(tn_noise_fill(&p, TN_NOISE_CELLULAR, &g, out, 1), TN_ERR_UNSUPPORTED);

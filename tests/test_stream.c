@@ -308,6 +308,7 @@ START_TEST(bad_arguments)
     ck_assert_int_eq(tn_fill_float(&s, 0, (float *)(void *)w, 4, 1), TN_ERR_ROUNDS);
     ck_assert_uint_eq(w[0], 9);
     s.rounds = 8;
+    ck_assert_uint_eq(tn_stream_word(NULL, 3), 0); /* no status to give: 0, no crash */
     ck_assert_int_eq(tn_fill_u32(NULL, 0, w, 4, 1), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_fill_u32(&s, 0, NULL, 4, 1), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_fill_u32(&s, 0, NULL, 0, 1), TN_OK); /* nothing to do */

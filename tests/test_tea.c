@@ -189,6 +189,9 @@ START_TEST(key_text)
     ck_assert_uint_eq(k.k[3], 4);
     tn_key_format(&k, buf);
     ck_assert_str_eq(buf, "00000001000000020000000300000004");
+    tn_key_format(NULL, buf); /* no key: an empty text, no crash */
+    ck_assert_str_eq(buf, "");
+    tn_key_format(&k, NULL);
     ck_assert_int_eq(tn_key_parse("a341316cc8013ea4ad90777d7e95761", &k), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_key_parse("a341316cc8013ea4ad90777d7e95761e0", &k),
                      TN_ERR_INVALID_ARGUMENT);
