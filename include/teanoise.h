@@ -676,8 +676,8 @@ TN_API tn_status tn_cl_list_devices(tn_cl_id_mode mode, tn_cl_device_info *out, 
 
 /* Context options. Start from tn_cl_params_default(). */
 typedef struct tn_cl_params {
-    const unsigned *devices; /* list indices to open; NULL (or ndevices 0) = every device */
-    unsigned ndevices;       /* entries in devices */
+    const unsigned *devices; /* list indices to open (ndevices of them; NULL only with 0) */
+    unsigned ndevices;       /* entries in devices; 0 = every device */
     tn_cl_id_mode id_mode;   /* default TN_CL_IDS_AUTO */
     size_t chunk_bytes;      /* output per kernel launch and device buffer; default 64 MiB */
     unsigned blocks_per_item; /* stream blocks per work-item: 1, 2, 4, 8 (scalar blocks, one

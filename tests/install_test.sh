@@ -98,6 +98,24 @@ if [ "$render" = 1 ]; then
     fail "render_shared: not the staged library: $(tr '\n' ' ' <<< "$loads")"
   passed=$((passed + 1))
 fi
+# The EXAMPLE program of each installed section-3 page, as the page prints it, builds against
+# the install without a warning and runs: the stream page's words are teagen's.
+page_example() { sed -n '/^\.SH EXAMPLE/,/^\.SH /{/^\.nf/,/^\.fi/p}' "$1" |
+                 sed -e '/^\.nf/d' -e '/^\.fi/d' -e 's/\\-/-/g' -e 's/\\e/\\/g'; }
+mkdir man_examples
+for page in teanoise teanoise_render; do
+  [ "$page" = teanoise ] || [ "$render" = 1 ] || continue
+  page_example "$stage/opt/teanoise/share/man/man3/$page.3" > "man_examples/$page.c"
+  [ -s "man_examples/$page.c" ] || fail "$page.3: no EXAMPLE program"
+  cc ${TN_CC_FLAGS:-} -std=c99 -Wall -Wextra -Wpedantic -Werror "man_examples/$page.c" \
+     $(pc --cflags "$page") $(pc --libs "$page") -Wl,-rpath,"$lib" -o "man_examples/$page" \
+     >"man_examples/$page.log" 2>&1 || { cat "man_examples/$page.log" >&2; fail "$page.3: EXAMPLE build"; }
+  (cd man_examples && "./$page" > "$page.out") || fail "$page.3: EXAMPLE run"
+done
+[ "$(cat man_examples/teanoise.out)" = "$want" ] || fail "teanoise.3 EXAMPLE words differ from teagen's"
+[ -s man_examples/fbm.png ] && { [ "$render" = 0 ] || [ -s man_examples/fog.png ]; } ||
+  fail "a page's EXAMPLE wrote no image"
+passed=$((passed + 1))
 [ -f "$stage/opt/teanoise/include/teanoise_core.h" ] || fail "device header not installed"
 # The device header as a user's C++11 code includes it: its words and floats are the library's.
 c++ -std=c++11 -Wall -Wextra -pedantic -Werror -ffp-contract=off ${TN_CC_FLAGS:-} "$src/examples/core_cxx.cpp" \
