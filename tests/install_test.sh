@@ -109,10 +109,12 @@ for page in teanoise teanoise_render; do
   [ -s "man_examples/$page.c" ] || fail "$page.3: no EXAMPLE program"
   cc ${TN_CC_FLAGS:-} -std=c99 -Wall -Wextra -Wpedantic -Werror "man_examples/$page.c" \
      $(pc --cflags "$page") $(pc --libs "$page") -Wl,-rpath,"$lib" -o "man_examples/$page" \
-     >"man_examples/$page.log" 2>&1 || { cat "man_examples/$page.log" >&2; fail "$page.3: EXAMPLE build"; }
+     >"man_examples/$page.log" 2>&1 ||
+    { cat "man_examples/$page.log" >&2; fail "$page.3: EXAMPLE build"; }
   (cd man_examples && "./$page" > "$page.out") || fail "$page.3: EXAMPLE run"
 done
-[ "$(cat man_examples/teanoise.out)" = "$want" ] || fail "teanoise.3 EXAMPLE words differ from teagen's"
+[ "$(cat man_examples/teanoise.out)" = "$want" ] ||
+  fail "teanoise.3 EXAMPLE words differ from teagen's"
 [ -s man_examples/fbm.png ] && { [ "$render" = 0 ] || [ -s man_examples/fog.png ]; } ||
   fail "a page's EXAMPLE wrote no image"
 passed=$((passed + 1))
