@@ -53,6 +53,20 @@ def test_random_raw_shapes():
     assert bg.random_raw(5, output=False) is None
     assert bg.counter == 1 + 12 + 5
     assert np.array_equal(a.ravel(), blocks(13)[1:])
+    # Skipping is the same as drawing, mid-buffer and with a kept 32-bit half, and takes no time
+    # for any count (it once generated every skipped block).
+    for skip in (0, 1, 1000, 5000):
+        one, two = TEA(key=KEY), TEA(key=KEY)
+        for g in (one, two):
+            g.random_raw(7)
+            np.random.Generator(g).integers(0, 2**32, size=3, dtype=np.uint32)
+        one.random_raw(skip, output=False)
+        two.random_raw(skip)
+        assert one.state == two.state
+        assert np.array_equal(one.random_raw(2000), two.random_raw(2000))
+    far = TEA(key=KEY)
+    far.random_raw((1 << 31, 1 << 31), output=False)
+    assert far.counter == 1 << 62 and far.random_raw() == blocks(1, 1 << 62)[0]
 
 
 @pytest.mark.parametrize("k", [0, 1, 3, 1023, 1024, 1025, 5000])

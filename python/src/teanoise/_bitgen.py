@@ -209,12 +209,11 @@ class TEA(np.random.BitGenerator):
             n = 1 if size is None else int(np.prod(size, dtype=np.int64))
             if n < 0:
                 raise ValueError("negative dimensions are not allowed")
-            scratch = np.empty(min(n, 1 << 16), dtype=np.uint64)
+            # Counter mode: skipping n blocks is moving the counter (at once, for any n), the
+            # kept 32-bit half staying as the fill would leave it.
             with self.lock:
-                while n > 0:
-                    part = scratch[:min(n, scratch.size)]
-                    self._core.fill_raw(part, t)
-                    n -= part.size
+                k, r, c, has, u = self._core.get_state()
+                self._core.set_state(k, r, (c + n) & _M64, has, u)
             return None
         out = np.empty(1 if size is None else size, dtype=np.uint64)
         with self.lock:
