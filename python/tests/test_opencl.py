@@ -37,7 +37,7 @@ def test_stream(cl_devices):
 
 def test_noise(cl_devices):
     for kind, kw in (("fbm", dict(scale=0.02)), ("gradient", dict(z=1.5, scale=0.05)),
-                     ("white", dict(rounds=6))):
+                     ("white", dict(rounds=6)), ("simplex", dict(x0=-3.25, z=1.5, scale=0.05))):
         want = teanoise.noise_grid(kind, 150, 70, **kw)
         got = teanoise.noise_grid(kind, 150, 70, backend="opencl", **kw)
         assert np.array_equal(got.view(np.uint32), want.view(np.uint32))
