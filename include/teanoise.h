@@ -159,7 +159,8 @@ TN_API uint32_t tn_device_id(const char *identity);
  * repeated or missing separators, too few or too many digits). */
 TN_API tn_status tn_key_parse(const char *text, tn_key *key);
 
-/* Format a key as 32 lower-case hex digits, word 0 first, into buf (at least 33 bytes). */
+/* Format a key as 32 lower-case hex digits, word 0 first, into buf (at least 33 bytes); a NULL
+ * key gives "", a NULL buf nothing. */
 TN_API void tn_key_format(const tn_key *key, char buf[33]);
 
 /* ---- counter streams --------------------------------------------------------------------- */
@@ -172,13 +173,13 @@ typedef struct tn_stream {
 } tn_stream;
 
 /* Word `index` of the stream (block counter + index / 2, word index & 1). Rounds outside 1..64
- * are clamped into that range. */
+ * are clamped into that range; a NULL s gives 0. */
 TN_API uint32_t tn_stream_word(const tn_stream *s, uint64_t index);
 
 /* Fill out[0..n) with words offset..offset+n of the stream. threads = 0 uses every core; the
  * result never depends on threads. Block counters wrap modulo 2^64 (counter + index / 2); the
- * index range itself may not: offset + n above 2^64 is TN_ERR_OVERFLOW (likewise bytes and
- * doubles for the functions below). */
+ * index range itself may not: offset + n above 2^64 is TN_ERR_OVERFLOW, and so is an n of more
+ * bytes than SIZE_MAX (likewise bytes, floats and doubles for the functions below). */
 TN_API tn_status tn_fill_u32(const tn_stream *s, uint64_t offset, uint32_t *out, size_t n,
                              unsigned threads);
 
@@ -404,9 +405,10 @@ TN_API tn_status tn_noise_params_check(const tn_noise_params *p);
  * tn_noise_params_check (they are not re-checked here; out-of-range rounds are clamped into
  * 1..64). Coordinates are lattice units: one integer cell per unit. Float coordinates resolve
  * 2^-24 of their magnitude: for |coordinate| beyond about 2^16 the noise turns blocky; put the
- * large part in the grid's cell offset (tn_grid_origin) instead. tn_gradient2/3 and tn_fbm2/3
- * ignore the fractal, warp and derivative fields (fBm is FBM with the octaves, lacunarity,
- * gain and weighted strength); tn_noise_point honours every field. */
+ * large part in the grid's cell offset (tn_grid_origin) instead. A NULL p gives NaN, here and
+ * in the simplex and cellular functions below. tn_gradient2/3 and tn_fbm2/3 ignore the
+ * fractal, warp and derivative fields (fBm is FBM with the octaves, lacunarity, gain and
+ * weighted strength); tn_noise_point honours every field. */
 TN_API float tn_white2(const tn_noise_params *p, float x, float y);
 TN_API float tn_white3(const tn_noise_params *p, float x, float y, float z);
 TN_API float tn_gradient2(const tn_noise_params *p, float x, float y);
@@ -468,7 +470,8 @@ TN_API tn_grid tn_grid_make(uint32_t width, uint32_t height, float scale);
 
 /* Put the grid's origin at the double-precision point (x0, y0, z, w): the integer parts
  * (floor) go to cell[], the remainders to x0, y0, z, w. TN_ERR_INVALID_ARGUMENT for a
- * non-finite coordinate or one beyond +-2^31. */
+ * non-finite coordinate or one of magnitude 2^31 - 1 or more. Simplex noise takes no cell
+ * offsets: set its grid's x0, y0, z, w directly instead. */
 TN_API tn_status tn_grid_origin(tn_grid *g, double x0, double y0, double z, double w);
 
 /* Fill out[j * width + i] with noise of `kind` at grid sample (i, j). Equal, bit for bit, to
@@ -673,8 +676,8 @@ TN_API tn_status tn_cl_list_devices(tn_cl_id_mode mode, tn_cl_device_info *out, 
 
 /* Context options. Start from tn_cl_params_default(). */
 typedef struct tn_cl_params {
-    const unsigned *devices; /* list indices to open; NULL (or ndevices 0) = every device */
-    unsigned ndevices;       /* entries in devices */
+    const unsigned *devices; /* list indices to open (ndevices of them; NULL only with 0) */
+    unsigned ndevices;       /* entries in devices; 0 = every device */
     tn_cl_id_mode id_mode;   /* default TN_CL_IDS_AUTO */
     size_t chunk_bytes;      /* output per kernel launch and device buffer; default 64 MiB */
     unsigned blocks_per_item; /* stream blocks per work-item: 1, 2, 4, 8 (scalar blocks, one
@@ -856,8 +859,9 @@ TN_API size_t tn_dist_type_size(tn_dist_type type);
 /* Values offset .. offset + n - 1 of distribution d over stream s into out (n values of d's
  * type, aligned for it). threads = 0 uses every core; the result never depends on threads or on
  * the vector variant. Checks in order: s (NULL: TN_ERR_INVALID_ARGUMENT, rounds:
- * TN_ERR_ROUNDS), d (tn_dist_check), offset + n above 2^64 (TN_ERR_OVERFLOW; exactly 2^64 is
- * fine), then out (NULL or misaligned with n > 0: TN_ERR_INVALID_ARGUMENT). */
+ * TN_ERR_ROUNDS), d (tn_dist_check), offset + n above 2^64 or n values of more bytes than
+ * SIZE_MAX (TN_ERR_OVERFLOW; exactly 2^64 is fine), then out (NULL or misaligned with n > 0:
+ * TN_ERR_INVALID_ARGUMENT). */
 TN_API tn_status tn_fill_dist(const tn_stream *s, const tn_dist *d, uint64_t offset, void *out,
                               size_t n, unsigned threads);
 
