@@ -87,6 +87,16 @@ if [ "$render" = 1 ]; then
      "$lib/libteanoise_render.a" "$lib/libteanoise.a" \
      $(pc --static --libs teanoise_render | sed 's/-lteanoise_render//; s/-lteanoise//') \
      -o render_static || fail "render example: static build"
+  # A program that calls only the renderer (no NEEDED entry of its own for the core) starts
+  # from a prefix outside the loader's paths: the renderer finds the core beside itself.
+  printf '%s\n' '#include <teanoise_render.h>' 'int main(void)' '{' \
+    '    tn_render_params *p;' '    if (tn_render_params_create(&p) != TN_OK)' '        return 1;' \
+    '    tn_render_params_free(p);' '    return 0;' '}' > render_only.c
+  cc ${TN_CC_FLAGS:-} -std=c99 -Wall -Wextra -Wpedantic -Werror render_only.c \
+     $(pc --cflags teanoise_render) $(pc --libs teanoise_render) -Wl,--as-needed \
+     -Wl,-rpath,"$lib" -o render_only || fail "render-only program: build"
+  ./render_only 2> render_only.err ||
+    fail "a program calling only the render library does not start: $(head -c 300 render_only.err)"
   for prog in ./render_shared ./render_static cmake_shared/render_frame cmake_static/render_frame; do
     out=render_$(echo "$prog" | tr -c 'a-z0-9\n' _).raw
     "$prog" "$out" > /dev/null || fail "render example: $prog failed"

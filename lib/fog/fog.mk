@@ -59,10 +59,14 @@ $(RENDER_STATIC_LIB): $(RENDER_OBJS)
 	$(AR) rcs $@ $^
 
 # Linked against the shared core (its soname becomes a NEEDED entry); --no-undefined makes the
-# link fail if the renderer reached for anything libteanoise.so does not export.
+# link fail if the renderer reached for anything libteanoise.so does not export. RUNPATH
+# $ORIGIN: the core is found beside the renderer wherever both are installed, because a
+# program's own RUNPATH (-Wl,-rpath,PREFIX/lib) is not searched for its libraries' NEEDED
+# entries, and a program that calls only the renderer has no NEEDED entry for the core.
 $(RENDER_SHARED_LIB): $(RENDER_OBJS) lib/fog/teanoise_render.map lib/libteanoise.so
 	$(CC) -shared -Wl,-soname,$(RENDER_SONAME) -Wl,--version-script=lib/fog/teanoise_render.map \
-	    -Wl,--no-undefined $(ALL_LDFLAGS) -o $@ $(RENDER_OBJS) lib/libteanoise.so $(RENDER_DEPLIBS)
+	    -Wl,--no-undefined -Wl,-rpath,'$$ORIGIN' $(ALL_LDFLAGS) -o $@ $(RENDER_OBJS) \
+	    lib/libteanoise.so $(RENDER_DEPLIBS)
 
 lib/libteanoise_render.so: $(RENDER_SHARED_LIB)
 	ln -sf $(notdir $(RENDER_SHARED_LIB)) lib/$(RENDER_SONAME)
