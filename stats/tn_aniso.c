@@ -13,6 +13,7 @@
  * the profile at its radius times an Exp(1) variate, the same for k and -k: the periodogram of
  * an isotropic Gaussian field), averaged over draws; and with --keys K, the measure of the
  * 36 bins averaged over K images of K keys, whose bin noise is sqrt(K) times smaller. */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -245,10 +246,12 @@ int main(int argc, char **argv)
     long size = 4096, keys = 1, draws = 4;
     double scale = 1.0 / 16;
     const char *md = NULL, *only = NULL;
+    st_out o;
     FILE *out = stdout;
     float *f;
     size_t r;
-    int c;
+    int c, rc = ST_EXIT_OK;
+    st_prog = "tn_aniso";
     while ((c = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
         char *end;
         switch (c) {
@@ -275,17 +278,24 @@ int main(int argc, char **argv)
         case 'm': md = optarg; break;
         case 'o': only = optarg; break;
         case 'h': help(); return 0;
-        default: return 2;
+        default: return ST_EXIT_USAGE;
         }
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s'", argv[optind]);
+    if (only) {
+        for (r = 0; r < sizeof rows / sizeof rows[0] && !strstr(rows[r].name, only); r++)
+            ;
+        if (r == sizeof rows / sizeof rows[0])
+            return st_usage("--only: no row's name contains '%s'", only);
+    }
     f = malloc((size_t)size * size * sizeof *f);
     if (!f)
         return st_fail("out of memory");
-    if (md && !(out = fopen(md, "w"))) {
+    /* The table goes through st_out: every write is checked and a failed run leaves no file. */
+    if (md && !(out = st_out_open(&o, md))) {
         free(f);
-        return st_fail("cannot write %s", md);
+        return st_fail("cannot create %s: %s", md, st_out_why(&o));
     }
     fprintf(out, "| noise (%ldx%ld, scale %g, 4 rounds) | anisotropy | isotropic ref. (%ld draws) ",
             size, size, scale, draws);
@@ -306,10 +316,8 @@ int main(int argc, char **argv)
             continue;
         }
         if (st != TN_OK) {
-            free(f);
-            if (out != stdout)
-                fclose(out);
-            return st_fail("%s: %s", rows[r].name, tn_strerror(st));
+            rc = st_fail("%s: %s", rows[r].name, tn_strerror(st));
+            break;
         }
         fprintf(out, "| %s | %.3f | ", rows[r].name, res.ratio);
         if (draws)
@@ -317,12 +325,17 @@ int main(int argc, char **argv)
         if (keys > 1)
             fprintf(out, "| %.3f ", res.ratio_keys);
         fprintf(out, "| %u | %.3f | %.3f | %.3f |\n", res.peak, res.lo, res.hi, res.sd);
-        fflush(out);
-    }
-    if (out != stdout && fclose(out) != 0) {
-        free(f);
-        return st_fail("cannot write %s", md);
+        /* Row by row, so that a long run shows its progress and a full disk stops it. */
+        if (fflush(out) != 0) {
+            rc = st_fail("writing %s: %s", md ? md : "standard output", strerror(errno));
+            break;
+        }
     }
     free(f);
-    return 0;
+    if (md && st_out_close(&o, rc == ST_EXIT_OK) != 0 && rc == ST_EXIT_OK)
+        rc = st_fail("writing %s: %s", md, st_out_why(&o));
+    /* The rows were flushed one by one, so a failed write shows in the error flag. */
+    if (!md && (fflush(stdout) != 0 || ferror(stdout)) && rc == ST_EXIT_OK)
+        rc = st_fail("writing standard output: %s", strerror(errno));
+    return rc;
 }

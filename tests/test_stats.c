@@ -711,14 +711,47 @@ START_TEST(test_programs_reject_bad_usage)
         "tn_stats --key nothex", "tn_stats --tests bytes,nope", "tn_stats extra",
         "tn_stats --table --gen lcg", "tn_spectrum --size 15", "tn_spectrum --kind pink",
         "tn_spectrum --db 5,1", "tn_figures --only fig9", "tn_aniso --size 15",
-        "tn_aniso --scale 0", "tn_aniso extra", "tn_aniso --keys 0", "tn_aniso --draws 65"};
+        "tn_aniso --scale 0", "tn_aniso extra", "tn_aniso --keys 0", "tn_aniso --draws 65",
+        "tn_aniso --only nosuchrow", "tn_dist_stats --count 1000 --rounds 4 --figures .",
+        "tn_dist_stats --count 1000 --keys derived --figures .", "tn_dist_stats extra",
+        "tn_dist_accuracy extra", "tn_dist_accuracy --samples 0"};
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char prog[32];
         snprintf(cmdbuf, sizeof cmdbuf, "%s/stats/%s", srcdir(), bad[i]);
         ck_assert_msg(tn_test_sh(cmdbuf, err, sizeof err) == 2, "%s: not a usage error", bad[i]);
         ck_assert_msg(strchr(err, '\n') == err + strlen(err) - 1, "%s: not one line: %s", bad[i],
                       err);
+        /* The message names the program that printed it. */
+        snprintf(prog, sizeof prog, "%.*s: ", (int)strcspn(bad[i], " "), bad[i]);
+        ck_assert_msg(strncmp(err, prog, strlen(prog)) == 0, "%s: %s", bad[i], err);
     }
+    /* tn_aniso's table: a full disk or a closed standard output is a failure, and an --md that
+     * cannot be written is reported as the other programs report it. */
+    {
+        static const char *const full[] = {"--md /dev/full", "> /dev/full", ">&-",
+                                           "--md /nonexistent/x.md"};
+        static const char *const why[] = {
+            "tn_aniso: writing /dev/full: no space left on device",
+            "tn_aniso: writing standard output: ", "tn_aniso: writing standard output: ",
+            "tn_aniso: cannot create /nonexistent/x.md: no such file or directory"};
+        for (i = 0; i < sizeof full / sizeof full[0]; i++) {
+            snprintf(cmdbuf, sizeof cmdbuf,
+                     "%s/stats/tn_aniso --size 64 --draws 0 --only white %s", srcdir(), full[i]);
+            ck_assert_msg(tn_test_sh(cmdbuf, err, sizeof err) == 1, "tn_aniso %s: %s", full[i],
+                          err);
+            ck_assert_msg(strncmp(err, why[i], strlen(why[i])) == 0 &&
+                              strchr(err, '\n') == err + strlen(err) - 1,
+                          "tn_aniso %s: %s", full[i], err);
+        }
+    }
+    /* tn_dist_stats checks the figures' folder before the tables' work. */
+    snprintf(cmdbuf, sizeof cmdbuf,
+             "%s/stats/tn_dist_stats --count 1000 --rounds 8 --keys fixed --figures /nonexistent",
+             srcdir());
+    ck_assert_int_eq(tn_test_sh(cmdbuf, err, sizeof err), 1);
+    ck_assert_msg(strstr(err, "tn_dist_stats: output folder /nonexistent does not exist") == err,
+                  "%s", err);
     /* Too little input is a runtime failure with a reason, not a result. */
     snprintf(cmdbuf, sizeof cmdbuf, "%s/stats/tn_stats --stdin < /dev/null", srcdir());
     ck_assert_int_eq(tn_test_sh(cmdbuf, err, sizeof err), 1);
