@@ -76,6 +76,13 @@ static int read_raw(const char *path, uint32_t n, float **out)
             return st_fail("%s: value %zu is not finite", path, i);
         }
     }
+    /* A longer file is some other field (a wider image, another size): its first n * n values
+     * are not an n x n image. */
+    if (fread(b, 1, 1, f) == 1) {
+        fclose(f);
+        free(v);
+        return st_fail("%s holds more than %zu float32 values (%u x %u)", path, cnt, n, n);
+    }
     fclose(f);
     *out = v;
     return 0;

@@ -745,6 +745,26 @@ START_TEST(test_programs_reject_bad_usage)
                           "tn_aniso %s: %s", full[i], err);
         }
     }
+    /* tn_spectrum --input takes an N x N field only: too short or too long fails. */
+    {
+        char *dir = tn_test_tmpdir();
+        ck_assert(dir != NULL);
+        snprintf(cmdbuf, sizeof cmdbuf,
+                 "%s noise white --size 32x32 -o %s/f.raw && %s/stats/tn_spectrum --input "
+                 "%s/f.raw --size 32 > /dev/null", tn_test_teagen(), dir, srcdir(), dir);
+        ck_assert_msg(tn_test_sh(cmdbuf, err, sizeof err) == 0, "%s", err);
+        snprintf(cmdbuf, sizeof cmdbuf, "%s/stats/tn_spectrum --input %s/f.raw --size 16",
+                 srcdir(), dir);
+        ck_assert_int_eq(tn_test_sh(cmdbuf, err, sizeof err), 1);
+        ck_assert_msg(strstr(err, "holds more than 256 float32 values (16 x 16)") != NULL, "%s",
+                      err);
+        snprintf(cmdbuf, sizeof cmdbuf, "%s/stats/tn_spectrum --input %s/f.raw --size 64",
+                 srcdir(), dir);
+        ck_assert_int_eq(tn_test_sh(cmdbuf, err, sizeof err), 1);
+        ck_assert_msg(strstr(err, "holds fewer than 4096 float32 values (64 x 64)") != NULL, "%s",
+                      err);
+        tn_test_rmdir(dir);
+    }
     /* tn_dist_stats checks the figures' folder before the tables' work. */
     snprintf(cmdbuf, sizeof cmdbuf,
              "%s/stats/tn_dist_stats --count 1000 --rounds 8 --keys fixed --figures /nonexistent",
