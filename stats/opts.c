@@ -50,6 +50,12 @@ int st_parse_u32(const char *s, uint32_t *out)
     return cli_parse_u32(s, out);
 }
 
+int st_list_ok(const char *list)
+{
+    size_t n = strlen(list);
+    return n > 0 && list[0] != ',' && list[n - 1] != ',' && !strstr(list, ",,");
+}
+
 int st_key_resolve(const st_keyopt *o, tn_key *out)
 {
     if (strcmp(o->spec, "fixed") == 0) {

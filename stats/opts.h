@@ -25,6 +25,10 @@ int st_fail(const char *fmt, ...);
 int st_parse_u64(const char *s, int suffix, uint64_t lo, uint64_t hi, uint64_t *out);
 int st_parse_u32(const char *s, uint32_t *out);
 
+/* Whether a comma-separated option list has no empty item, which strtok would skip silently:
+ * not empty, no leading, trailing or doubled comma. */
+int st_list_ok(const char *list);
+
 /* A key: "fixed", "derived" (tn_device_key(device, seed)) or 32 hex digits. */
 typedef struct st_keyopt {
     const char *spec;

@@ -250,10 +250,30 @@ static int table_rows(FILE *md, const run *r, const int use_key[2], const unsign
     return rc;
 }
 
+/* --keys: "fixed", "derived" or both, comma-separated. */
+static int parse_keys(char *list, int use_key[2])
+{
+    char *tok;
+    use_key[0] = use_key[1] = 0;
+    if (!st_list_ok(list))
+        return -1;
+    for (tok = strtok(list, ","); tok; tok = strtok(NULL, ",")) {
+        if (strcmp(tok, "fixed") == 0)
+            use_key[0] = 1;
+        else if (strcmp(tok, "derived") == 0)
+            use_key[1] = 1;
+        else
+            return -1;
+    }
+    return 0;
+}
+
 static int parse_rounds(char *list, unsigned *out, size_t *n)
 {
     char *tok;
     *n = 0;
+    if (!st_list_ok(list))
+        return -1;
     for (tok = strtok(list, ","); tok; tok = strtok(NULL, ",")) {
         uint64_t r;
         if (*n >= 64 || st_parse_u64(tok, 0, TN_ROUNDS_MIN, TN_ROUNDS_MAX, &r) != 0)
@@ -292,9 +312,7 @@ int main(int argc, char **argv)
                 return st_usage("--rounds: expected a list like 4,8 of 1..64");
             break;
         case 'k':
-            use_key[0] = strstr(optarg, "fixed") != NULL;
-            use_key[1] = strstr(optarg, "derived") != NULL;
-            if (!use_key[0] && !use_key[1])
+            if (parse_keys(optarg, use_key) != 0)
                 return st_usage("--keys: expected fixed, derived or both");
             break;
         case 'T':

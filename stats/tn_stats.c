@@ -53,6 +53,8 @@ static int parse_tests(char *list, const st_test **out, size_t *n)
 {
     char *tok;
     *n = 0;
+    if (!st_list_ok(list))
+        return -1;
     for (tok = strtok(list, ","); tok; tok = strtok(NULL, ",")) {
         const st_test *t = st_test_find(tok);
         if (!t || *n >= 16)

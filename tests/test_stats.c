@@ -714,7 +714,10 @@ START_TEST(test_programs_reject_bad_usage)
         "tn_aniso --scale 0", "tn_aniso extra", "tn_aniso --keys 0", "tn_aniso --draws 65",
         "tn_aniso --only nosuchrow", "tn_dist_stats --count 1000 --rounds 4 --figures .",
         "tn_dist_stats --count 1000 --keys derived --figures .", "tn_dist_stats extra",
-        "tn_dist_accuracy extra", "tn_dist_accuracy --samples 0"};
+        "tn_dist_accuracy extra", "tn_dist_accuracy --samples 0",
+        /* Lists are strict: an empty item or a name that only contains a valid one. */
+        "tn_stats --tests bytes,,words", "tn_stats --tests bytes,", "tn_dist_stats --rounds 4,,5",
+        "tn_dist_stats --rounds ,4", "tn_dist_stats --keys fixedx", "tn_dist_stats --keys fixed,"};
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char prog[32];
