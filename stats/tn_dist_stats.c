@@ -337,8 +337,10 @@ int main(int argc, char **argv)
             ;
         if (i == nrounds || !use_key[0])
             return st_usage("--figures needs rounds 8 and the fixed key among --rounds and --keys");
-        if (stat(r.figdir, &sb) != 0 || !S_ISDIR(sb.st_mode))
+        if (stat(r.figdir, &sb) != 0)
             return st_fail("output folder %s does not exist", r.figdir);
+        if (!S_ISDIR(sb.st_mode))
+            return st_fail("output folder %s is not a folder", r.figdir);
     }
     r.n = (size_t)count;
     r.threads = (unsigned)threads;

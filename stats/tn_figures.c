@@ -504,8 +504,10 @@ int main(int argc, char **argv)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
     {
         struct stat sb;
-        if (stat(outdir, &sb) != 0 || !S_ISDIR(sb.st_mode))
+        if (stat(outdir, &sb) != 0)
             return st_fail("output folder %s does not exist", outdir);
+        if (!S_ISDIR(sb.st_mode))
+            return st_fail("output folder %s is not a folder", outdir);
     }
     keys[0] = TN_KEY_FIXED;
     keys[1] = tn_device_key(device, seed);

@@ -768,6 +768,11 @@ START_TEST(test_programs_reject_bad_usage)
                       err);
         tn_test_rmdir(dir);
     }
+    /* An output folder that is a file is named as such. */
+    snprintf(cmdbuf, sizeof cmdbuf, "%s/stats/tn_figures --out /dev/null --only fig5", srcdir());
+    ck_assert_int_eq(tn_test_sh(cmdbuf, err, sizeof err), 1);
+    ck_assert_msg(strstr(err, "tn_figures: output folder /dev/null is not a folder") == err, "%s",
+                  err);
     /* tn_dist_stats checks the figures' folder before the tables' work. */
     snprintf(cmdbuf, sizeof cmdbuf,
              "%s/stats/tn_dist_stats --count 1000 --rounds 8 --keys fixed --figures /nonexistent",
