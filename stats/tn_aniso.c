@@ -316,7 +316,10 @@ int main(int argc, char **argv)
             continue;
         }
         if (st != TN_OK) {
-            rc = st_fail("%s: %s", rows[r].name, tn_strerror(st));
+            /* The spectrum is normalised by the variance: a constant image (gradient noise
+             * sampled on its lattice points only, --scale 1) has none. */
+            rc = st_fail("%s: %s%s", rows[r].name, tn_strerror(st),
+                         st == TN_ERR_INVALID_ARGUMENT ? " (constant field?)" : "");
             break;
         }
         fprintf(out, "| %s | %.3f | ", rows[r].name, res.ratio);
