@@ -83,10 +83,12 @@ int st_opt_u32(const char *name, const char *arg, uint32_t *out)
     return ST_EXIT_OK;
 }
 
-int st_opt_key(const st_keyopt *o, tn_key *out)
+int st_opt_key(const st_keyopt *o, int derive_given, tn_key *out)
 {
     if (st_key_resolve(o, out) != 0)
         return st_usage("--key must be fixed, derived or 32 hex digits, not '%s'", o->spec);
+    if (derive_given && strcmp(o->spec, "derived") != 0)
+        return st_usage("--seed and --device need --key derived");
     return ST_EXIT_OK;
 }
 

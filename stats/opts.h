@@ -39,10 +39,12 @@ int st_key_resolve(const st_keyopt *o, tn_key *out); /* 0, or -1 on malformed te
 
 /* The options the programs share, each ST_EXIT_OK or ST_EXIT_USAGE after its message:
  * --rounds (TN_ROUNDS_MIN..TN_ROUNDS_MAX), a 32-bit number such as --device and --seed (name
- * without the dashes), and the key options resolved (after the options, for --key's message). */
+ * without the dashes), and the key options resolved (after the options, for --key's message);
+ * derive_given says --device or --seed was given, which, as in teagen, needs --key derived
+ * (they would otherwise be ignored without a word). */
 int st_opt_rounds(const char *arg, uint64_t *rounds);
 int st_opt_u32(const char *name, const char *arg, uint32_t *out);
-int st_opt_key(const st_keyopt *o, tn_key *out);
+int st_opt_key(const st_keyopt *o, int derive_given, tn_key *out);
 
 /* A short description of the key for reports: "fixed", "derived(d=1,s=2)" or the hex. */
 void st_key_describe(const st_keyopt *o, char *buf, unsigned cap);

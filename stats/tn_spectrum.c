@@ -195,6 +195,7 @@ int main(int argc, char **argv)
         {"table", no_argument, NULL, 't'},       {"md", required_argument, NULL, 'm'},
         {"help", no_argument, NULL, 'h'},        {NULL, 0, NULL, 0}};
     st_keyopt ko = ST_KEYOPT_INIT;
+    int derive_given = 0;
     tn_noise_kind kind = TN_NOISE_WHITE;
     uint64_t rounds = 4, size = 1024;
     float scale = 1.0f / 16.0f;
@@ -227,10 +228,12 @@ int main(int argc, char **argv)
         case 'd':
             if (st_opt_u32("device", optarg, &ko.device) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            derive_given = 1;
             break;
         case 's':
             if (st_opt_u32("seed", optarg, &ko.seed) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            derive_given = 1;
             break;
         case 'n':
             if (st_parse_u64(optarg, 0, 16, 8192, &size) != 0 || (size & 1))
@@ -257,7 +260,7 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
-    if (st_opt_key(&ko, &key) != ST_EXIT_OK)
+    if (st_opt_key(&ko, derive_given, &key) != ST_EXIT_OK)
         return ST_EXIT_USAGE;
     if (md_path && !table)
         return st_usage("--md needs --table");

@@ -94,6 +94,7 @@ int main(int argc, char **argv)
         {"md", required_argument, NULL, 'M'},      {"csv", required_argument, NULL, 'C'},
         {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     st_keyopt ko = ST_KEYOPT_INIT;
+    int derive_given = 0;
     int kind = ST_GEN_TEA, table = 0, verbose = 0, opt, rc = ST_EXIT_OK, key_given = 0;
     uint64_t rounds = 8, counter = 0, nsub = 64, words = 1u << 20, threads = 0;
     const char *md_path = NULL, *csv_path = NULL;
@@ -122,10 +123,12 @@ int main(int argc, char **argv)
         case 'd':
             if (st_opt_u32("device", optarg, &ko.device) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            derive_given = 1;
             break;
         case 's':
             if (st_opt_u32("seed", optarg, &ko.seed) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            derive_given = 1;
             break;
         case 'c':
             if (st_parse_u64(optarg, 0, 0, UINT64_MAX, &counter) != 0)
@@ -157,7 +160,7 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
-    if (st_opt_key(&ko, &key) != ST_EXIT_OK)
+    if (st_opt_key(&ko, derive_given, &key) != ST_EXIT_OK)
         return ST_EXIT_USAGE;
     if (md_path && !table)
         return st_usage("--md needs --table");

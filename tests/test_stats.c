@@ -717,7 +717,9 @@ START_TEST(test_programs_reject_bad_usage)
         "tn_dist_accuracy extra", "tn_dist_accuracy --samples 0",
         /* Lists are strict: an empty item or a name that only contains a valid one. */
         "tn_stats --tests bytes,,words", "tn_stats --tests bytes,", "tn_dist_stats --rounds 4,,5",
-        "tn_dist_stats --rounds ,4", "tn_dist_stats --keys fixedx", "tn_dist_stats --keys fixed,"};
+        "tn_dist_stats --rounds ,4", "tn_dist_stats --keys fixedx", "tn_dist_stats --keys fixed,",
+        /* A derivation's numbers without --key derived would be ignored, as teagen says. */
+        "tn_stats --seed 5", "tn_stats --key fixed --device 1", "tn_spectrum --seed 5"};
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char prog[32];
