@@ -94,7 +94,7 @@ int main(int argc, char **argv)
         {"md", required_argument, NULL, 'M'},      {"csv", required_argument, NULL, 'C'},
         {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     st_keyopt ko = ST_KEYOPT_INIT;
-    int derive_given = 0;
+    int derive_given = 0, stream_given = 0; /* --rounds or --counter */
     int kind = ST_GEN_TEA, table = 0, verbose = 0, opt, rc = ST_EXIT_OK, key_given = 0;
     uint64_t rounds = 8, counter = 0, nsub = 64, words = 1u << 20, threads = 0;
     const char *md_path = NULL, *csv_path = NULL;
@@ -118,6 +118,7 @@ int main(int argc, char **argv)
         case 'r':
             if (st_opt_rounds(optarg, &rounds) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            stream_given = 1;
             break;
         case 'k': ko.spec = optarg; key_given = 1; break;
         case 'd':
@@ -133,6 +134,7 @@ int main(int argc, char **argv)
         case 'c':
             if (st_parse_u64(optarg, 0, 0, UINT64_MAX, &counter) != 0)
                 return st_usage("--counter must be a 64-bit unsigned number, not '%s'", optarg);
+            stream_given = 1;
             break;
         case 'm':
             if (st_parse_u64(optarg, 0, 10, 100000, &nsub) != 0)
@@ -164,8 +166,12 @@ int main(int argc, char **argv)
         return ST_EXIT_USAGE;
     if (md_path && !table)
         return st_usage("--md needs --table");
-    if (table && (kind != ST_GEN_TEA || key_given || ntests))
-        return st_usage("--table chooses its own generators, keys and tests");
+    if (table && (kind != ST_GEN_TEA || key_given || derive_given || stream_given || ntests))
+        return st_usage("--table chooses its own generators, keys, rounds and tests");
+    /* The other sources have no key, rounds or counter: such options would be ignored. */
+    if (kind != ST_GEN_TEA && kind != ST_GEN_FIG3 && (key_given || derive_given || stream_given))
+        return st_usage("--gen %s takes no --key, --device, --seed, --rounds or --counter",
+                        st_gen_kind_name((st_gen_kind)kind));
     if (csv_path && !(csv = st_out_open(&csv_out, csv_path)))
         return st_fail("cannot create %s: %s", csv_path, st_out_why(&csv_out));
     if (md_path && !(md = st_out_open(&md_out, md_path))) {

@@ -719,7 +719,10 @@ START_TEST(test_programs_reject_bad_usage)
         "tn_stats --tests bytes,,words", "tn_stats --tests bytes,", "tn_dist_stats --rounds 4,,5",
         "tn_dist_stats --rounds ,4", "tn_dist_stats --keys fixedx", "tn_dist_stats --keys fixed,",
         /* A derivation's numbers without --key derived would be ignored, as teagen says. */
-        "tn_stats --seed 5", "tn_stats --key fixed --device 1", "tn_spectrum --seed 5"};
+        "tn_stats --seed 5", "tn_stats --key fixed --device 1", "tn_spectrum --seed 5",
+        /* Nor do sources without a key take one, or rounds, or a counter. */
+        "tn_stats --gen lcg --counter 5", "tn_stats --stdin --rounds 5", "tn_stats --gen counter "
+        "--key derived", "tn_stats --table --rounds 5"};
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char prog[32];
