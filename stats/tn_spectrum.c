@@ -195,7 +195,7 @@ int main(int argc, char **argv)
         {"table", no_argument, NULL, 't'},       {"md", required_argument, NULL, 'm'},
         {"help", no_argument, NULL, 'h'},        {NULL, 0, NULL, 0}};
     st_keyopt ko = ST_KEYOPT_INIT;
-    int derive_given = 0;
+    int derive_given = 0, noise_given = 0, db_given = 0; /* noise: --kind .. --scale */
     tn_noise_kind kind = TN_NOISE_WHITE;
     uint64_t rounds = 4, size = 1024;
     float scale = 1.0f / 16.0f;
@@ -219,12 +219,17 @@ int main(int argc, char **argv)
                 kind = TN_NOISE_GRADIENT;
             else
                 return st_usage("--kind must be white or gradient, not '%s'", optarg);
+            noise_given = 1;
             break;
         case 'r':
             if (st_opt_rounds(optarg, &rounds) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            noise_given = 1;
             break;
-        case 'K': ko.spec = optarg; break;
+        case 'K':
+            ko.spec = optarg;
+            noise_given = 1;
+            break;
         case 'd':
             if (st_opt_u32("device", optarg, &ko.device) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
@@ -243,6 +248,7 @@ int main(int argc, char **argv)
             scale = strtof(optarg, &end);
             if (end == optarg || *end || !isfinite(scale) || !(scale > 0.0f))
                 return st_usage("--scale must be a positive number, not '%s'", optarg);
+            noise_given = 1;
             break;
         case 'i': input = optarg; break;
         case 'c': csv_path = optarg; break;
@@ -251,6 +257,7 @@ int main(int argc, char **argv)
         case 'b':
             if (parse_range(optarg, &db_lo, &db_hi) != 0)
                 return st_usage("--db must be LO,HI with LO < HI, not '%s'", optarg);
+            db_given = 1;
             break;
         case 't': table = 1; break;
         case 'm': md_path = optarg; break;
@@ -264,6 +271,14 @@ int main(int argc, char **argv)
         return ST_EXIT_USAGE;
     if (md_path && !table)
         return st_usage("--md needs --table");
+    /* Options the run would ignore are refused. */
+    noise_given |= derive_given;
+    if (table && (noise_given || input || csv_path || plot_path || png_path || db_given))
+        return st_usage("--table takes only --size and --md");
+    if (input && noise_given)
+        return st_usage("--input takes no --kind, --rounds, --key, --device, --seed or --scale");
+    if (db_given && !png_path)
+        return st_usage("--db needs --png");
     if (table) {
         st_out o;
         FILE *md = stdout;

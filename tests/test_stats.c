@@ -722,7 +722,8 @@ START_TEST(test_programs_reject_bad_usage)
         "tn_stats --seed 5", "tn_stats --key fixed --device 1", "tn_spectrum --seed 5",
         /* Nor do sources without a key take one, or rounds, or a counter. */
         "tn_stats --gen lcg --counter 5", "tn_stats --stdin --rounds 5", "tn_stats --gen counter "
-        "--key derived", "tn_stats --table --rounds 5"};
+        "--key derived", "tn_stats --table --rounds 5", "tn_spectrum --table --kind gradient",
+        "tn_spectrum --input f.raw --rounds 5", "tn_spectrum --db -5,5"};
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char prog[32];
