@@ -45,7 +45,8 @@ static void help(const tn_render_params *p)
            "                  each coordinate within +-%.0f\n"
            "  --fov DEG       vertical field of view, 1..170 (default %g)\n"
            "  --frames N      N frames of a camera orbit about the target, written as\n"
-           "                  FILE_0000.png, FILE_0001.png, ... (with -o -, one after another)\n"
+           "                  FILE_0000.png, FILE_0001.png, ... (with -o -, a device or a\n"
+           "                  FIFO, one after another)\n"
            "  --spp N         samples per pixel, 1..%u (default %u)\n"
            "  --threads T     threads, 1..256 (default: every core)\n"
            "  --stats         print rays and fog steps per frame on stderr\n"
@@ -79,7 +80,7 @@ int cmd_render(int argc, char **argv)
     float *rgb = NULL, *tmp = NULL;
     size_t n;
     unsigned f, frames;
-    int rc, to_stdout;
+    int rc, to_stdout, in_place;
     char *path = NULL, label[96];
     cli_progress prog;
     tn_progress pr;
@@ -108,6 +109,23 @@ int cmd_render(int argc, char **argv)
         rc = cli_fail("out of memory for a %ux%u image", (unsigned)o.w, (unsigned)o.h);
         goto done;
     }
+    /* Frames go one after another into a target written in place (-o -, a device, a FIFO,
+     * /dev/stdout): FILE_0000 beside /dev/null would be a new file in /dev, and a FIFO's
+     * reader would see the end of its input after the first frame. Such a target is opened
+     * once, for all frames; for any other the trial output is thrown away unwritten. */
+    in_place = to_stdout;
+    if (o.frames && !to_stdout) {
+        st = cli_output_open(&out, o.out);
+        if (st == TN_OK && tn_output_temp_path(out)) {
+            cli_output_abort(out);
+            out = NULL;
+        } else if (st == TN_OK) {
+            in_place = 1;
+        } else if (st != TN_ERR_IS_DIRECTORY) { /* a folder FILE.png still takes FILE_0000.png */
+            rc = cli_output_fail(o.out, st);
+            goto done;
+        }
+    }
     cli_progress_begin(&prog, "render");
     pr = cli_progress_fn(&prog);
     frames = o.frames ? o.frames : 1;
@@ -115,7 +133,7 @@ int cmd_render(int argc, char **argv)
         tn_render_stats stats;
         const char *target = o.out;
         double t1 = now();
-        if (o.frames && !to_stdout) {
+        if (o.frames && !in_place) {
             free(path);
             if (!(path = cli_frame_path(o.out, f))) {
                 rc = cli_fail("out of memory");
@@ -125,7 +143,7 @@ int cmd_render(int argc, char **argv)
         }
         /* The target before the work, so that a wrong path fails at once; its temporary file
          * is removed if a signal stops the frame. */
-        if ((st = cli_output_open(&out, target)) != TN_OK) {
+        if (!out && (st = cli_output_open(&out, target)) != TN_OK) {
             rc = cli_output_fail(target, st);
             goto done;
         }
@@ -142,7 +160,9 @@ int cmd_render(int argc, char **argv)
             st = tn_render_frame(sc, p, rgb, n, &stats);
         if (st == TN_OK)
             st = cli_render_write(out, o.format, rgb, tmp, o.w, o.h, o.stats ? NULL : &pr);
-        if (st == TN_OK) {
+        /* Standard output is opened again for each frame (a duplicate of it), another target
+         * written in place only once. */
+        if (st == TN_OK && (to_stdout || !in_place || f + 1 == frames)) {
             st = cli_output_commit(out);
             out = NULL;
         }

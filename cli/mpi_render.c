@@ -84,6 +84,14 @@ int mpi_cmd_render(mpi_ctx *m, int argc, char **argv)
     }
     if (rc == CLI_OK && strcmp(o.out, "-") == 0)
         rc = cli_usage("render: the ranks write files, not stdout: -o FILE.png");
+    /* Nor into a target written in place (a device, a FIFO, /dev/stdout), whose frames would
+     * be FILE_0000 beside it (in /dev, say). The trial output is thrown away unwritten. */
+    if (rc == CLI_OK && o.frames) {
+        tn_output *out = NULL;
+        if (cli_output_open(&out, o.out) == TN_OK && !tn_output_temp_path(out))
+            rc = cli_usage("render: the ranks write files, not %s: -o FILE.png", o.out);
+        cli_output_abort(out);
+    }
     if ((rc = mpi_agree(m, rc)) != CLI_OK || (rc = mpi_seed(m, &o.ko, 0, &os_seed)) != CLI_OK) {
         tn_render_params_free(p);
         return rc;

@@ -767,6 +767,53 @@ START_TEST(fifo_reader_goes_away)
 }
 END_TEST
 
+/* render --frames into a FIFO: the frames one after another into it, as with -o -, not
+ * f_0000, f_0001 beside it (nor, for /dev/null, new files in /dev). */
+START_TEST(fifo_render_frames)
+{
+#if TN_WITH_EMBREE
+    char *fifo = path_in(tn_test_dir, "f");
+    const char *args[] = {"render", "--width", "4", "--height", "4", "--frames", "3",
+                          "--format", "raw", "-o", fifo, NULL};
+    unsigned char buf[1024];
+    int errfd = capture(), rfd, status;
+    child_opts o = std_to(CLOSED, CLOSED, errfd);
+    size_t got = 0;
+    pid_t pid;
+    ck_assert_int_eq(mkfifo(fifo, 0600), 0);
+    rfd = open(fifo, O_RDONLY | O_NONBLOCK);
+    ck_assert_int_ge(rfd, 0);
+    pid = spawn(&o, args);
+    while (got < 3 * 4 * 4 * 3 * 4) { /* three frames of 4 x 4 RGB float32 */
+        struct pollfd p = {rfd, POLLIN, 0};
+        ssize_t n;
+        ck_assert_int_eq(poll(&p, 1, 30000), 1);
+        n = read(rfd, buf + got, sizeof buf - got);
+        if (n < 0 && errno == EAGAIN)
+            continue;
+        ck_assert_int_ge(n, 0);
+        if (n == 0) { /* no writer yet, or the writer is done */
+            ck_assert_int_eq(waitpid(pid, &status, WNOHANG), 0);
+            nap(0.005);
+            continue;
+        }
+        got += (size_t)n;
+    }
+    status = reap(pid, 60);
+    captured(errfd, (char *)buf, sizeof buf);
+    ck_assert_msg(WIFEXITED(status) && WEXITSTATUS(status) == 0, "status %d (stderr: %s)",
+                  status, (char *)buf);
+    ck_assert_int_eq(read(rfd, buf, sizeof buf), 0); /* nothing more */
+    close(rfd);
+    ck_assert_int_eq(tn_test_count_entries(tn_test_dir), 1);
+    close(errfd);
+    free(fifo);
+#else
+    fprintf(stderr, "test_cli_io: built without Embree: fifo_render_frames skipped\n");
+#endif
+}
+END_TEST
+
 /* ---- closed standard descriptors --------------------------------------------------------- */
 
 START_TEST(closed_descriptors)
@@ -998,6 +1045,7 @@ int main(void)
     tcase_add_test(tc, signal_sample);
     tcase_add_test(tc, signal_render);
     tcase_add_test(tc, signal_render_frames);
+    tcase_add_test(tc, fifo_render_frames);
     tcase_add_test(tc, signal_per_device);
     tcase_add_test(tc, signal_bench_csv);
     tcase_add_test(tc, signal_ignored_stays_ignored);
