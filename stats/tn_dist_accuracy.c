@@ -21,7 +21,7 @@ static void help(void)
            "                 over all 2^27 angles (doubles and normals stay sampled)\n"
            "  --samples N    inputs per sampled function (default 10M; K/M/G suffixes)\n"
            "  --seed S       the samples' seed (default 1)\n"
-           "  --threads T    threads (default 0: every core)\n"
+           "  --threads T    threads, 0..64 (default 0: every core, at most 64)\n"
            "  --md FILE      write the table there instead of standard output\n");
 }
 

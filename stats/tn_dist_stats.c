@@ -29,7 +29,7 @@ static void help(void)
            "  --count N      values per draw (K/M/G suffixes; default 100000000)\n"
            "  --rounds LIST  comma-separated TEA rounds (default 4,5,6,7,8)\n"
            "  --keys LIST    fixed and/or derived (tn_device_key(1, 2010)); default both\n"
-           "  --threads T    threads (default 0: every core)\n"
+           "  --threads T    threads, 0..256 (default 0: every core)\n"
            "  --md FILE      write the tables there instead of standard output\n"
            "  --figures DIR  also write DIR/dist_normal.png and DIR/dist_exponential.png (float\n"
            "                 draws, rounds 8, fixed key: histogram against the density, log10)\n"

@@ -42,7 +42,7 @@ static void help(void)
         for (i = 0; i < n; i++)
             printf("                   %-7s %s\n", t[i].name, t[i].what);
     }
-    printf("  --threads T    generator threads (default 0: all cores)\n"
+    printf("  --threads T    generator threads, 0..256 (default 0: all cores)\n"
            "  --table        the results table (Markdown on stdout or --md FILE)\n"
            "  --csv FILE     also write every result as CSV\n"
            "  -v             p-value deciles (single run) or progress (table) on stderr\n\n"
