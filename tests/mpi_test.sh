@@ -149,7 +149,8 @@ TEAGEN_MPI_CHUNK=1K usage 2 raw --bytes 10 -o x.bin
 TEANOISE_ISA=junk usage 2 raw --bytes 10 -o x.bin
 for args in "raw --bytes 0 -o x.bin" "raw --bytes 10 -o -" \
             "raw --bytes 10 -o x.bin --backend opencl" "raw --bytes 10 --per-rank p --key fixed" \
-            "noise fbm -o x.png" "render --frames 2 --width 4 --height 4 --format png -o /dev/null"; do
+            "noise fbm -o x.png" \
+            "render --frames 2 --width 4 --height 4 --format png -o /dev/null"; do
   # shellcheck disable=SC2086
   usage 2 $args
 done
