@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "battery.h" /* verdict thresholds */
 #include "dist_tests.h"
@@ -28,7 +29,7 @@ static void help(void)
            "  --count N      values per draw (K/M/G suffixes; default 100000000)\n"
            "  --rounds LIST  comma-separated TEA rounds (default 4,5,6,7,8)\n"
            "  --keys LIST    fixed and/or derived (tn_device_key(1, 2010)); default both\n"
-           "  --threads T    threads (default 0: every core)\n"
+           "  --threads T    threads, 0..256 (default 0: every core)\n"
            "  --md FILE      write the tables there instead of standard output\n"
            "  --figures DIR  also write DIR/dist_normal.png and DIR/dist_exponential.png (float\n"
            "                 draws, rounds 8, fixed key: histogram against the density, log10)\n"
@@ -249,10 +250,30 @@ static int table_rows(FILE *md, const run *r, const int use_key[2], const unsign
     return rc;
 }
 
+/* --keys: "fixed", "derived" or both, comma-separated. */
+static int parse_keys(char *list, int use_key[2])
+{
+    char *tok;
+    use_key[0] = use_key[1] = 0;
+    if (!st_list_ok(list))
+        return -1;
+    for (tok = strtok(list, ","); tok; tok = strtok(NULL, ",")) {
+        if (strcmp(tok, "fixed") == 0)
+            use_key[0] = 1;
+        else if (strcmp(tok, "derived") == 0)
+            use_key[1] = 1;
+        else
+            return -1;
+    }
+    return 0;
+}
+
 static int parse_rounds(char *list, unsigned *out, size_t *n)
 {
     char *tok;
     *n = 0;
+    if (!st_list_ok(list))
+        return -1;
     for (tok = strtok(list, ","); tok; tok = strtok(NULL, ",")) {
         uint64_t r;
         if (*n >= 64 || st_parse_u64(tok, 0, TN_ROUNDS_MIN, TN_ROUNDS_MAX, &r) != 0)
@@ -291,9 +312,7 @@ int main(int argc, char **argv)
                 return st_usage("--rounds: expected a list like 4,8 of 1..64");
             break;
         case 'k':
-            use_key[0] = strstr(optarg, "fixed") != NULL;
-            use_key[1] = strstr(optarg, "derived") != NULL;
-            if (!use_key[0] && !use_key[1])
+            if (parse_keys(optarg, use_key) != 0)
                 return st_usage("--keys: expected fixed, derived or both");
             break;
         case 'T':
@@ -309,6 +328,20 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
+    /* The figures come from one draw; without it, or without their folder, they would fail or
+     * be missing only after the tables' hours of work. */
+    if (r.figdir) {
+        struct stat sb;
+        size_t i;
+        for (i = 0; i < nrounds && rounds[i] != 8; i++)
+            ;
+        if (i == nrounds || !use_key[0])
+            return st_usage("--figures needs rounds 8 and the fixed key among --rounds and --keys");
+        if (stat(r.figdir, &sb) != 0)
+            return st_fail("output folder %s does not exist", r.figdir);
+        if (!S_ISDIR(sb.st_mode))
+            return st_fail("output folder %s is not a folder", r.figdir);
+    }
     r.n = (size_t)count;
     r.threads = (unsigned)threads;
     r.buf = malloc(r.n * sizeof(double));

@@ -76,6 +76,13 @@ static int read_raw(const char *path, uint32_t n, float **out)
             return st_fail("%s: value %zu is not finite", path, i);
         }
     }
+    /* A longer file is some other field (a wider image, another size): its first n * n values
+     * are not an n x n image. */
+    if (fread(b, 1, 1, f) == 1) {
+        fclose(f);
+        free(v);
+        return st_fail("%s holds more than %zu float32 values (%u x %u)", path, cnt, n, n);
+    }
     fclose(f);
     *out = v;
     return 0;
@@ -188,6 +195,7 @@ int main(int argc, char **argv)
         {"table", no_argument, NULL, 't'},       {"md", required_argument, NULL, 'm'},
         {"help", no_argument, NULL, 'h'},        {NULL, 0, NULL, 0}};
     st_keyopt ko = ST_KEYOPT_INIT;
+    int derive_given = 0, noise_given = 0, db_given = 0; /* noise: --kind .. --scale */
     tn_noise_kind kind = TN_NOISE_WHITE;
     uint64_t rounds = 4, size = 1024;
     float scale = 1.0f / 16.0f;
@@ -211,19 +219,26 @@ int main(int argc, char **argv)
                 kind = TN_NOISE_GRADIENT;
             else
                 return st_usage("--kind must be white or gradient, not '%s'", optarg);
+            noise_given = 1;
             break;
         case 'r':
             if (st_opt_rounds(optarg, &rounds) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            noise_given = 1;
             break;
-        case 'K': ko.spec = optarg; break;
+        case 'K':
+            ko.spec = optarg;
+            noise_given = 1;
+            break;
         case 'd':
             if (st_opt_u32("device", optarg, &ko.device) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            derive_given = 1;
             break;
         case 's':
             if (st_opt_u32("seed", optarg, &ko.seed) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            derive_given = 1;
             break;
         case 'n':
             if (st_parse_u64(optarg, 0, 16, 8192, &size) != 0 || (size & 1))
@@ -233,6 +248,7 @@ int main(int argc, char **argv)
             scale = strtof(optarg, &end);
             if (end == optarg || *end || !isfinite(scale) || !(scale > 0.0f))
                 return st_usage("--scale must be a positive number, not '%s'", optarg);
+            noise_given = 1;
             break;
         case 'i': input = optarg; break;
         case 'c': csv_path = optarg; break;
@@ -241,6 +257,7 @@ int main(int argc, char **argv)
         case 'b':
             if (parse_range(optarg, &db_lo, &db_hi) != 0)
                 return st_usage("--db must be LO,HI with LO < HI, not '%s'", optarg);
+            db_given = 1;
             break;
         case 't': table = 1; break;
         case 'm': md_path = optarg; break;
@@ -250,10 +267,18 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
-    if (st_opt_key(&ko, &key) != ST_EXIT_OK)
+    if (st_opt_key(&ko, derive_given, &key) != ST_EXIT_OK)
         return ST_EXIT_USAGE;
     if (md_path && !table)
         return st_usage("--md needs --table");
+    /* Options the run would ignore are refused. */
+    noise_given |= derive_given;
+    if (table && (noise_given || input || csv_path || plot_path || png_path || db_given))
+        return st_usage("--table takes only --size and --md");
+    if (input && noise_given)
+        return st_usage("--input takes no --kind, --rounds, --key, --device, --seed or --scale");
+    if (db_given && !png_path)
+        return st_usage("--db needs --png");
     if (table) {
         st_out o;
         FILE *md = stdout;

@@ -42,7 +42,7 @@ static void help(void)
         for (i = 0; i < n; i++)
             printf("                   %-7s %s\n", t[i].name, t[i].what);
     }
-    printf("  --threads T    generator threads (default 0: all cores)\n"
+    printf("  --threads T    generator threads, 0..256 (default 0: all cores)\n"
            "  --table        the results table (Markdown on stdout or --md FILE)\n"
            "  --csv FILE     also write every result as CSV\n"
            "  -v             p-value deciles (single run) or progress (table) on stderr\n\n"
@@ -53,6 +53,8 @@ static int parse_tests(char *list, const st_test **out, size_t *n)
 {
     char *tok;
     *n = 0;
+    if (!st_list_ok(list))
+        return -1;
     for (tok = strtok(list, ","); tok; tok = strtok(NULL, ",")) {
         const st_test *t = st_test_find(tok);
         if (!t || *n >= 16)
@@ -92,6 +94,7 @@ int main(int argc, char **argv)
         {"md", required_argument, NULL, 'M'},      {"csv", required_argument, NULL, 'C'},
         {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     st_keyopt ko = ST_KEYOPT_INIT;
+    int derive_given = 0, stream_given = 0; /* --rounds or --counter */
     int kind = ST_GEN_TEA, table = 0, verbose = 0, opt, rc = ST_EXIT_OK, key_given = 0;
     uint64_t rounds = 8, counter = 0, nsub = 64, words = 1u << 20, threads = 0;
     const char *md_path = NULL, *csv_path = NULL;
@@ -115,19 +118,23 @@ int main(int argc, char **argv)
         case 'r':
             if (st_opt_rounds(optarg, &rounds) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            stream_given = 1;
             break;
         case 'k': ko.spec = optarg; key_given = 1; break;
         case 'd':
             if (st_opt_u32("device", optarg, &ko.device) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            derive_given = 1;
             break;
         case 's':
             if (st_opt_u32("seed", optarg, &ko.seed) != ST_EXIT_OK)
                 return ST_EXIT_USAGE;
+            derive_given = 1;
             break;
         case 'c':
             if (st_parse_u64(optarg, 0, 0, UINT64_MAX, &counter) != 0)
                 return st_usage("--counter must be a 64-bit unsigned number, not '%s'", optarg);
+            stream_given = 1;
             break;
         case 'm':
             if (st_parse_u64(optarg, 0, 10, 100000, &nsub) != 0)
@@ -155,12 +162,16 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
-    if (st_opt_key(&ko, &key) != ST_EXIT_OK)
+    if (st_opt_key(&ko, derive_given, &key) != ST_EXIT_OK)
         return ST_EXIT_USAGE;
     if (md_path && !table)
         return st_usage("--md needs --table");
-    if (table && (kind != ST_GEN_TEA || key_given || ntests))
-        return st_usage("--table chooses its own generators, keys and tests");
+    if (table && (kind != ST_GEN_TEA || key_given || derive_given || stream_given || ntests))
+        return st_usage("--table chooses its own generators, keys, rounds and tests");
+    /* The other sources have no key, rounds or counter: such options would be ignored. */
+    if (kind != ST_GEN_TEA && kind != ST_GEN_FIG3 && (key_given || derive_given || stream_given))
+        return st_usage("--gen %s takes no --key, --device, --seed, --rounds or --counter",
+                        st_gen_kind_name((st_gen_kind)kind));
     if (csv_path && !(csv = st_out_open(&csv_out, csv_path)))
         return st_fail("cannot create %s: %s", csv_path, st_out_why(&csv_out));
     if (md_path && !(md = st_out_open(&md_out, md_path))) {
