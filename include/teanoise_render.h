@@ -39,6 +39,7 @@ extern "C" {
 #define TN_RENDER_MAX_SIDE 16384u       /* pixels per side */
 #define TN_RENDER_MAX_PIXELS 67108864u  /* width * height, 2^26 */
 #define TN_RENDER_MAX_SPP 256u
+#define TN_RENDER_MAX_FRAME 16777215u  /* the last frame index: jitter counters hold 24 bits */
 #define TN_RENDER_STEP_MIN 1e-4f        /* fog step limits, world units */
 #define TN_RENDER_STEP_MAX 100.0f
 #define TN_RENDER_COORD_MAX 1e6f        /* |eye|, |at| per coordinate, world units */
@@ -92,7 +93,8 @@ TN_API void tn_render_get_key(const tn_render_params *p, tn_key *key, unsigned *
 TN_API tn_status tn_render_set_spp(tn_render_params *p, unsigned spp);
 TN_API unsigned tn_render_get_spp(const tn_render_params *p);
 /* A moving camera: frame `frame` of `frames` orbits the eye about the vertical axis through the
- * target, a full turn over `frames` (0 = the camera as set); the frame also picks the jitter. */
+ * target, a full turn over `frames` (0 = the camera as set); the frame also picks the jitter.
+ * frame is at most TN_RENDER_MAX_FRAME, and below frames unless frames is 0. */
 TN_API tn_status tn_render_set_path(tn_render_params *p, uint32_t frame, uint32_t frames);
 TN_API void tn_render_get_path(const tn_render_params *p, uint32_t *frame, uint32_t *frames);
 /* Threads, 0 (every core) .. 256. */

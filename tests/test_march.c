@@ -469,6 +469,10 @@ START_TEST(params_reject_bad_values)
     ck_assert_int_eq(tn_render_set_spp(p, 0), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_set_spp(p, TN_RENDER_MAX_SPP + 1), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_set_path(p, 5, 5), TN_ERR_INVALID_ARGUMENT);
+    /* past 2^24 - 1 a frame would reuse frame 0's jitter */
+    ck_assert_int_eq(tn_render_set_path(p, TN_RENDER_MAX_FRAME + 1, 0), TN_ERR_INVALID_ARGUMENT);
+    ck_assert_int_eq(tn_render_set_path(p, TN_RENDER_MAX_FRAME + 1, UINT32_MAX),
+                     TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_set_threads(p, 257), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_set_size(NULL, 10, 10), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_params_create(NULL), TN_ERR_INVALID_ARGUMENT);
@@ -478,6 +482,8 @@ START_TEST(params_reject_bad_values)
     ck_assert_uint_eq(w, 1080);
     ck_assert_uint_eq(h, 720);
     ck_assert_int_eq(tn_render_set_size(p, 16384, 4096), TN_OK);
+    ck_assert_int_eq(tn_render_set_path(p, TN_RENDER_MAX_FRAME, 0), TN_OK);
+    ck_assert_int_eq(tn_render_set_path(p, TN_RENDER_MAX_FRAME, TN_RENDER_MAX_FRAME + 1), TN_OK);
     tn_render_params_free(p);
     tn_render_params_free(q);
 }

@@ -164,7 +164,7 @@ tn_status tn_render_set_spp(tn_render_params *p, unsigned spp)
 
 tn_status tn_render_set_path(tn_render_params *p, uint32_t frame, uint32_t frames)
 {
-    if (!p || (frames != 0 && frame >= frames))
+    if (!p || frame > TN_RENDER_MAX_FRAME || (frames != 0 && frame >= frames))
         return TN_ERR_INVALID_ARGUMENT;
     p->frame = frame;
     p->frames = frames;
