@@ -28,10 +28,12 @@
 #define TN_CL_LAUNCH_BLOCKS ((uint64_t)1 << 29) /* 4 GiB */
 #define TN_CL_LAUNCH_SAMPLES ((uint64_t)1 << 24)
 
-/* Options that change floating-point results, which the bits depend on. */
+/* Options that change floating-point results, which the bits depend on
+ * (-cl-single-precision-constant rounds the double constants of the f64 distributions). */
 static const char *const bad_options[] = {
     "-cl-fast-relaxed-math",   "-cl-mad-enable",      "-cl-unsafe-math-optimizations",
     "-cl-finite-math-only",    "-cl-no-signed-zeros", "-cl-denorms-are-zero",
+    "-cl-single-precision-constant",
 };
 
 static int options_ok(const char *options)

@@ -56,7 +56,8 @@ typedef struct tn_cl_program tn_cl_program;
  * tn_cl_program_free). options (may be NULL) are appended to the build options: anything your
  * platform takes, except options that change floating-point results (-cl-fast-relaxed-math,
  * -cl-mad-enable, -cl-unsafe-math-optimizations, -cl-finite-math-only, -cl-no-signed-zeros,
- * -cl-denorms-are-zero) and anything naming teanoise's own macros (TN_...).
+ * -cl-denorms-are-zero, -cl-single-precision-constant) and anything naming teanoise's own
+ * macros (TN_...).
  * Returns TN_ERR_INVALID_ARGUMENT with *out NULL for a NULL out, context or device or refused
  * options. Otherwise *out is set (NULL only when it could not be allocated: TN_ERR_NOMEM), and
  * the status is TN_OK or why the program cannot be used: TN_ERR_INVALID_ARGUMENT (the device is

@@ -90,6 +90,9 @@ START_TEST(program_create_arguments)
                      TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_cl_program_create(&p, ctx, dev, "-cl-denorms-are-zero"),
                      TN_ERR_INVALID_ARGUMENT);
+    /* Built with it, PoCL's normal f64 values all differ from the C core's. */
+    ck_assert_int_eq(tn_cl_program_create(&p, ctx, dev, "-cl-single-precision-constant"),
+                     TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_cl_program_create(&p, ctx, dev, "-DTN_BPW=4"), TN_ERR_INVALID_ARGUMENT);
     ck_assert_ptr_null(p);
     tn_cl_program_free(NULL);
