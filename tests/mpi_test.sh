@@ -2,8 +2,9 @@
 # teagen-mpi and examples/mpi_pi under mpirun with 1, 2, 3 and 5 ranks (oversubscribed), against
 # the single-process teagen: the one-file outputs (raw, noise, sample, render frames) equal
 # teagen's byte for byte, --per-rank files equal `teagen raw --key derived --device r`, the
-# example prints the same estimate for every rank count, bad options give one line and exit 2
-# on every rank, and a rank that cannot write makes the run exit 1 with one line and no file.
+# example prints the same estimate for every rank count, bad options (the example's too) give one
+# line and exit 2 on every rank, and a rank that cannot write makes the run exit 1 with one line
+# and no file.
 #   bash tests/mpi_test.sh TEAGEN TEAGEN_MPI MPI_PI
 # Prints "mpi: N passed, 0 failed" or fails at the first difference.
 set -euo pipefail
@@ -133,6 +134,15 @@ case $want in "pi ~ 3.1"*) ;; *) fail "mpi_pi printed '$want'" ;; esac
 for n in 3 5; do
   got=$("${mpirun[@]}" -n "$n" "$pi" 300000 7)
   [ "$got" = "$want" ] || fail "mpi_pi -n $n: '$got', not '$want'"
+done
+# Bad arguments: one line, exit 2 on every rank, at once ("-5" once meant 2^64 - 5 points, a run
+# without end; "x" a seed of 0).
+for args in "-5" "abc" "0" "99999999999999999999999" "10 x" "10 4294967296" "1 2 3"; do
+  rc=0
+  # shellcheck disable=SC2086
+  timeout 60 "${mpirun[@]}" -n 2 "$pi" $args > out.txt 2> err.txt || rc=$?
+  [ "$rc" = 2 ] && [ "$(wc -l < err.txt)" = 1 ] && grep -q '^mpi_pi: usage: ' err.txt &&
+    [ ! -s out.txt ] || fail "mpi_pi $args: exit $rc, $(cat err.txt)"
 done
 ok
 
