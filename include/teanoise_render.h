@@ -43,6 +43,7 @@ extern "C" {
 #define TN_RENDER_STEP_MIN 1e-4f        /* fog step limits, world units */
 #define TN_RENDER_STEP_MAX 100.0f
 #define TN_RENDER_COORD_MAX 1e6f        /* |eye|, |at| per coordinate, world units */
+#define TN_RENDER_FLOOR_Y 0.01f         /* the floor's height: the eye must be above it */
 
 typedef struct tn_render_params tn_render_params; /* what to render (opaque) */
 typedef struct tn_render_scene tn_render_scene;   /* the built scene (opaque) */

@@ -458,6 +458,11 @@ START_TEST(params_reject_bad_values)
     ck_assert_int_eq(tn_render_set_camera(p, nan3, at2, 60.0f), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_set_camera(p, eye, at2, 0.5f), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_set_camera(p, eye, at2, 180.0f), TN_ERR_INVALID_ARGUMENT);
+    {
+        const float below[3] = {5.0f, -3.0f, -5.0f}, on[3] = {5.0f, TN_RENDER_FLOOR_Y, -5.0f};
+        ck_assert_int_eq(tn_render_set_camera(p, below, at2, 60.0f), TN_ERR_INVALID_ARGUMENT);
+        ck_assert_int_eq(tn_render_set_camera(p, on, at2, 60.0f), TN_ERR_INVALID_ARGUMENT);
+    }
     ck_assert_int_eq(tn_render_set_fog_noise(p, TN_NOISE_WHITE, 4), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_set_fog_noise(p, TN_NOISE_FBM, 0), TN_ERR_INVALID_ARGUMENT);
     ck_assert_int_eq(tn_render_set_fog_noise(p, TN_NOISE_FBM, 17), TN_ERR_INVALID_ARGUMENT);

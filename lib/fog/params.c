@@ -85,6 +85,9 @@ tn_status tn_render_set_camera(tn_render_params *p, const float eye[3], const fl
         if (!isfinite(eye[i]) || !isfinite(at[i]) || fabsf(eye[i]) > TN_RENDER_COORD_MAX ||
             fabsf(at[i]) > TN_RENDER_COORD_MAX)
             return TN_ERR_INVALID_ARGUMENT;
+    /* The floor is the ground: seen from below, it would be lit as from above. */
+    if (!(eye[1] > TN_RENDER_FLOOR_Y))
+        return TN_ERR_INVALID_ARGUMENT;
     /* The view must have a horizontal component: "up" is +y. */
     hx = at[0] - eye[0];
     hz = at[2] - eye[2];

@@ -77,7 +77,7 @@ static void quad(unsigned *idx, unsigned base)
 
 static tn_status add_floor(struct tn_render_scene *s, RTCScene sc)
 {
-    const float h = TN__FLOOR_HALF, y = 0.01f;
+    const float h = TN__FLOOR_HALF, y = TN_RENDER_FLOOR_Y;
     const float v[12] = {-h, y, -h, -h, y, h, h, y, h, h, y, -h};
     unsigned idx[6];
     quad(idx, 0);
