@@ -33,14 +33,15 @@ typedef void (*tn__task_fn)(void *ctx, size_t task);
 void tn__parallel(unsigned threads, size_t ntasks, tn__task_fn fn, void *ctx);
 
 /* tn_progress behind a mutex, for reports from worker threads: init with the total, add as
- * units finish, end once (which reports done == total if the adds fell short). */
+ * units finish, end once (which reports done == total if the adds fell short); init fails
+ * (TN_ERR_THREAD, nothing to end) only when the mutex cannot be made. */
 typedef struct tn__prog {
     tn_progress_fn fn;
     void *ctx;
     uint64_t done, total;
     pthread_mutex_t m;
 } tn__prog;
-void tn__prog_init(tn__prog *pr, const tn_progress *p, uint64_t total);
+tn_status tn__prog_init(tn__prog *pr, const tn_progress *p, uint64_t total);
 void tn__prog_add(tn__prog *pr, uint64_t n);
 void tn__prog_end(tn__prog *pr);
 

@@ -179,7 +179,7 @@ tn_status tn_noise_fill_rows(const tn_noise_params *p, tn_noise_kind kind, const
     j.octave = NULL;
     if (j.kv && j.req.derivative == 0 && j.req.warp.amp == 0.0f)
         j.octave = octave_kernels[j.req.kind];
-    tn__prog_init(&prog, progress, (uint64_t)g->width * rows);
+    TN_TRY(tn__prog_init(&prog, progress, (uint64_t)g->width * rows));
     j.prog = &prog;
     tn__parallel(threads, j.tiles_x * j.tiles_y, tile_task, &j);
     tn__prog_end(&prog);

@@ -1,14 +1,17 @@
 /* progress.c - serialised progress reports from worker threads (tn_progress). */
 #include "internal.h"
 
-void tn__prog_init(tn__prog *pr, const tn_progress *p, uint64_t total)
+tn_status tn__prog_init(tn__prog *pr, const tn_progress *p, uint64_t total)
 {
     pr->fn = (p && p->fn) ? p->fn : 0;
     pr->ctx = p ? p->ctx : 0;
     pr->done = 0;
     pr->total = total;
-    if (pr->fn)
-        pthread_mutex_init(&pr->m, 0);
+    if (pr->fn && pthread_mutex_init(&pr->m, 0) != 0) {
+        pr->fn = 0;
+        return TN_ERR_THREAD;
+    }
+    return TN_OK;
 }
 
 void tn__prog_add(tn__prog *pr, uint64_t n)

@@ -325,7 +325,12 @@ tn_status tn_render_frame(tn_render_scene *s, const tn_render_params *p, float *
         return TN_ERR_THREAD;
     }
     workers = p->threads ? p->threads : tn_default_threads();
-    tn__prog_init(&prog, &p->progress, (uint64_t)p->width * p->height);
+    if (tn__prog_init(&prog, &p->progress, (uint64_t)p->width * p->height) != TN_OK) {
+        pthread_mutex_destroy(&j.next_lock);
+        free(j.rays);
+        free(j.steps);
+        return TN_ERR_THREAD;
+    }
     j.prog = &prog;
     tn__parallel(workers, (size_t)workers < ntiles ? (size_t)workers : ntiles, render_worker, &j);
     tn__prog_end(&prog);
