@@ -50,6 +50,7 @@ DIST_STATS_PROGS := stats/tn_dist_stats stats/tn_dist_accuracy
 $(DIST_STATS_PROGS): stats/%: $(OBJDIR)/stats/%.o $(DIST_STATS_OBJS) $(STATS_OBJS) lib/libteanoise.a
 	$(CC) $(ALL_LDFLAGS) -o $@ $< $(DIST_STATS_OBJS) $(STATS_OBJS) lib/libteanoise.a $(FFTW_LIBS) $(LIB_DEPLIBS)
 stats-progs: $(DIST_STATS_PROGS)
+tests/test_stats: $(DIST_STATS_PROGS) # its usage cases run them too
 .PHONY: stats-dist
 stats-dist: $(DIST_STATS_PROGS)
 	bash stats/run_dist_stats.sh $(STATS_OUT)
