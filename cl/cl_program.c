@@ -406,7 +406,7 @@ tn_status tn_cl_enqueue_u32(tn_cl_program *p, cl_command_queue queue, cl_mem buf
     tn_stream at;
     TN_TRY(check_stream_call(p, queue, nwait, wait, done, s));
     /* tn_fill_u32's range: words index .. index + n - 1, the end may be 2^64. */
-    if ((n > 0 && index > UINT64_MAX - (n - 1)) || n > SIZE_MAX / 4)
+    if (!tn__range_fits(index, n, 4))
         return TN_ERR_OVERFLOW;
     /* Word index is word index & 1 of block counter + index / 2: the same stream from that
      * block on, from its byte 0 or 4. */
@@ -472,9 +472,7 @@ tn_status tn_cl_enqueue_dist(tn_cl_program *p, cl_command_queue queue, cl_mem bu
     TN_TRY(check_call(p, queue, nwait, wait, done));
     TN_TRY(tn__dist_request_check(s, d, offset, buf ? &stand_in : NULL, n, &dd));
     TN_TRY(check_queue(p, queue));
-    size = tn__dist_size(&dd);
-    if (n > SIZE_MAX / size)
-        return TN_ERR_OVERFLOW;
+    size = tn__dist_size(&dd); /* n values of it fit SIZE_MAX bytes: tn__dist_request_check */
     if (buf_offset_bytes % size != 0)
         return TN_ERR_INVALID_ARGUMENT;
     if (n == 0)

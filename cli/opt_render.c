@@ -131,7 +131,8 @@ int cli_render_params(const cli_render_opts *o, const tn_key *key, tn_render_par
         return cli_usage("render: %ux%u is too large (at most %u pixels in all)",
                          (unsigned)o->w, (unsigned)o->h, TN_RENDER_MAX_PIXELS);
     if (!(o->eye[1] > TN_RENDER_FLOOR_Y))
-        return cli_usage("render: --eye must lie above the floor (y > %g)", (double)TN_RENDER_FLOOR_Y);
+        return cli_usage("render: --eye must lie above the floor (y > %g)",
+                         (double)TN_RENDER_FLOOR_Y);
     if (tn_render_set_camera(p, o->eye, o->at, o->fov) != TN_OK) /* coordinates were checked */
         return cli_usage("render: --eye and --at must differ horizontally (the camera's up is +y)");
     if ((st = tn_render_set_fog(p, !o->no_fog, o->step)) != TN_OK ||

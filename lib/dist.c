@@ -154,7 +154,7 @@ tn_status tn__dist_request_check(const tn_stream *s, const tn_dist *d, uint64_t 
     if (!tn__rounds_ok(s->rounds))
         return TN_ERR_ROUNDS;
     TN_TRY(tn__dist_make(d, dd));
-    if ((n > 0 && offset > UINT64_MAX - ((uint64_t)n - 1)) || n > SIZE_MAX / tn__dist_size(dd))
+    if (!tn__range_fits(offset, n, tn__dist_size(dd)))
         return TN_ERR_OVERFLOW;
     if (n > 0 && (!out || (uintptr_t)out % tn__dist_size(dd) != 0))
         return TN_ERR_INVALID_ARGUMENT;

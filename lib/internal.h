@@ -25,6 +25,14 @@ static inline int tn__rounds_ok(unsigned rounds)
     return rounds >= TN_ROUNDS_MIN && rounds <= TN_ROUNDS_MAX;
 }
 
+/* Whether items [offset, offset + n) of a stream of 2^64 items, `size` bytes each, are a
+ * request: its end at most 2^64 (so that none wraps around) and n items at most SIZE_MAX
+ * bytes (a larger count is no buffer, and would wrap the task counts). Else TN_ERR_OVERFLOW. */
+static inline int tn__range_fits(uint64_t offset, uint64_t n, size_t size)
+{
+    return !(n > 0 && offset > UINT64_MAX - (n - 1)) && n <= SIZE_MAX / size;
+}
+
 /* Work split: fn(ctx, task) runs for every task in [0, ntasks) on up to `threads` threads
  * (0 = every core). Tasks are dealt round-robin, so which thread runs a task never changes
  * what it computes. Shares whose thread cannot be started run on the calling thread, so the

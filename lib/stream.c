@@ -132,9 +132,7 @@ static void fill_task(void *ctx, size_t task)
 }
 
 /* A request for items [offset, offset + n) of a stream of 2^64 items (words, bytes or doubles)
- * of `size` bytes each into out: the end may be 2^64 but no further, so no request wraps
- * around; n items must fit in memory (n * size <= SIZE_MAX: larger counts are no buffer, and
- * would wrap the task counts); out may be NULL only when n is 0. */
+ * of `size` bytes each into out (tn__range_fits); out may be NULL only when n is 0. */
 static tn_status check_request(const tn_stream *s, uint64_t offset, size_t n, size_t size,
                                const void *out)
 {
@@ -142,7 +140,7 @@ static tn_status check_request(const tn_stream *s, uint64_t offset, size_t n, si
         return TN_ERR_INVALID_ARGUMENT;
     if (!tn__rounds_ok(s->rounds))
         return TN_ERR_ROUNDS;
-    if ((n > 0 && offset > UINT64_MAX - ((uint64_t)n - 1)) || n > SIZE_MAX / size)
+    if (!tn__range_fits(offset, n, size))
         return TN_ERR_OVERFLOW;
     return n > 0 && !out ? TN_ERR_INVALID_ARGUMENT : TN_OK;
 }
