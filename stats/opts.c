@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 const char *st_prog = "tn_stats";
 
@@ -48,6 +49,16 @@ int st_parse_u64(const char *s, int suffix, uint64_t lo, uint64_t hi, uint64_t *
 int st_parse_u32(const char *s, uint32_t *out)
 {
     return cli_parse_u32(s, out);
+}
+
+int st_out_dir(const char *path)
+{
+    struct stat sb;
+    if (stat(path, &sb) != 0)
+        return st_fail("output folder %s does not exist", path);
+    if (!S_ISDIR(sb.st_mode))
+        return st_fail("output folder %s is not a folder", path);
+    return ST_EXIT_OK;
 }
 
 int st_list_ok(const char *list)

@@ -25,6 +25,10 @@ int st_fail(const char *fmt, ...);
 int st_parse_u64(const char *s, int suffix, uint64_t lo, uint64_t hi, uint64_t *out);
 int st_parse_u32(const char *s, uint32_t *out);
 
+/* An output folder that exists and is a folder: ST_EXIT_OK, or ST_EXIT_FAIL after saying which
+ * it is not. */
+int st_out_dir(const char *path);
+
 /* Whether a comma-separated option list has no empty item, which strtok would skip silently:
  * not empty, no leading, trailing or doubled comma. */
 int st_list_ok(const char *list);

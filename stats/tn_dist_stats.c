@@ -8,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "battery.h" /* verdict thresholds */
 #include "dist_tests.h"
@@ -331,16 +330,13 @@ int main(int argc, char **argv)
     /* The figures come from one draw; without it, or without their folder, they would fail or
      * be missing only after the tables' hours of work. */
     if (r.figdir) {
-        struct stat sb;
         size_t i;
         for (i = 0; i < nrounds && rounds[i] != 8; i++)
             ;
         if (i == nrounds || !use_key[0])
             return st_usage("--figures needs rounds 8 and the fixed key among --rounds and --keys");
-        if (stat(r.figdir, &sb) != 0)
-            return st_fail("output folder %s does not exist", r.figdir);
-        if (!S_ISDIR(sb.st_mode))
-            return st_fail("output folder %s is not a folder", r.figdir);
+        if (st_out_dir(r.figdir) != ST_EXIT_OK)
+            return ST_EXIT_FAIL;
     }
     r.n = (size_t)count;
     r.threads = (unsigned)threads;

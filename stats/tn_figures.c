@@ -16,7 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "canvas.h"
 #include "noisefig.h"
@@ -502,13 +501,8 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         return st_usage("unexpected argument '%s' (see --help)", argv[optind]);
-    {
-        struct stat sb;
-        if (stat(outdir, &sb) != 0)
-            return st_fail("output folder %s does not exist", outdir);
-        if (!S_ISDIR(sb.st_mode))
-            return st_fail("output folder %s is not a folder", outdir);
-    }
+    if (st_out_dir(outdir) != ST_EXIT_OK)
+        return ST_EXIT_FAIL;
     keys[0] = TN_KEY_FIXED;
     keys[1] = tn_device_key(device, seed);
     snprintf(key_label[0], sizeof key_label[0], "FIXED KEY");
