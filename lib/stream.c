@@ -99,14 +99,14 @@ static void words(uint32_t *out, uint64_t c0, uint64_t w, size_t n, tn_core_key 
 }
 
 /* A request over items [offset, offset + n) of a stream, for the threads' tasks: tn_fill_u32's
- * words (nt: with non-temporal stores) or convert's floats or doubles (dbl). */
+ * words (nt: with non-temporal stores). */
 typedef struct range_job {
     tn_core_key key;
     unsigned rounds;
     uint64_t c0, offset;
     void *out;
     size_t n;
-    int nt, dbl;
+    int nt;
 } range_job;
 
 static range_job range_job_of(const tn_stream *s, uint64_t offset, void *out, size_t n)
@@ -119,7 +119,6 @@ static range_job range_job_of(const tn_stream *s, uint64_t offset, void *out, si
     j.out = out;
     j.n = n;
     j.nt = 0;
-    j.dbl = 0;
     return j;
 }
 
@@ -237,41 +236,18 @@ tn_status tn_fill_bytes(const tn_stream *s, uint64_t offset, void *out, size_t n
     return TN_OK;
 }
 
-static void conv_task(void *ctx, size_t task)
-{
-    const range_job *j = ctx;
-    uint32_t tmp[2 * TN_TILE];
-    size_t begin = task * (TN_TASK_WORDS / 2);
-    size_t end = begin + TN_TASK_WORDS / 2 < j->n ? begin + TN_TASK_WORDS / 2 : j->n;
-    while (begin < end) {
-        size_t m = end - begin < TN_TILE ? end - begin : TN_TILE;
-        size_t i;
-        if (j->dbl) {
-            double *o = (double *)j->out + begin;
-            blocks(tmp, j->c0 + j->offset + begin, m, j->key, j->rounds, 0);
-            for (i = 0; i < m; i++)
-                o[i] = tn_u64_to_double(((uint64_t)tmp[2 * i + 1] << 32) | tmp[2 * i]);
-        } else {
-            float *o = (float *)j->out + begin;
-            words(tmp, j->c0, j->offset + begin, m, j->key, j->rounds, 0);
-            for (i = 0; i < m; i++)
-                o[i] = tn_core_u32_to_f32(tmp[i]);
-        }
-        begin += m;
-    }
-}
-
+/* Floats and doubles are the uniform distribution on [0, 1) of tn_fill_dist, bit for bit:
+ * 0 + u * 1 is u, and u never exceeds the largest value below 1 that caps it; so they take the
+ * distributions' vector kernel, which converts a tile of blocks while it is in L1. */
 static tn_status convert(const tn_stream *s, uint64_t offset, void *out, size_t n,
                          unsigned threads, int dbl)
 {
-    range_job j;
+    tn_dist d;
     TN_TRY(check_request(s, offset, n, dbl ? sizeof(double) : sizeof(float), out));
     if (n == 0)
         return TN_OK;
-    j = range_job_of(s, offset, out, n);
-    j.dbl = dbl;
-    tn__parallel(threads, (n + TN_TASK_WORDS / 2 - 1) / (TN_TASK_WORDS / 2), conv_task, &j);
-    return TN_OK;
+    d = tn_dist_make(TN_DIST_UNIFORM, dbl ? TN_TYPE_F64 : TN_TYPE_F32, 0.0, 1.0);
+    return tn_fill_dist(s, &d, offset, out, n, threads);
 }
 
 tn_status tn_fill_float(const tn_stream *s, uint64_t offset, float *out, size_t n,
