@@ -12,22 +12,24 @@
 
 #include "teanoise.h"
 
-#define NDIST 8
+#define NDIST 10
 #define MAXREPS 20
 
 static const char *const names[NDIST] = {
     "normal f32",      "normal f64",  "exponential f32", "exponential f64",
-    "uniform f32",     "uniform f64", "integers [0, 6) i64", "integers [0, 6) i32"};
+    "uniform f32",     "uniform f64", "integers [0, 6) i64", "integers [0, 6) i32",
+    "tn_fill_float",   "tn_fill_double"};
 
 /* numpy's call for each row (a preallocated out= where numpy takes one). */
 static const char *const numpy_calls[NDIST] = {
     "g.standard_normal(dtype=np.float32, out=f4)",      "g.standard_normal(out=f8)",
     "g.standard_exponential(dtype=np.float32, out=f4)", "g.standard_exponential(out=f8)",
     "g.random(dtype=np.float32, out=f4)",               "g.random(out=f8)",
-    "g.integers(0, 6, n)",            "g.integers(0, 6, n, dtype=np.int32)"};
+    "g.integers(0, 6, n)",            "g.integers(0, 6, n, dtype=np.int32)",
+    "g.random(dtype=np.float32, out=f4)",               "g.random(out=f8)"};
 
 /* The goals, as ratios to numpy (0: none). */
-static const double goal[NDIST] = {3.0, 2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0};
+static const double goal[NDIST] = {3.0, 2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0};
 
 static double now(void)
 {
@@ -46,7 +48,9 @@ static tn_status fill(int i, const tn_stream *s, void *buf, size_t n)
     case 4: return tn_fill_uniform_f32(s, 0, buf, n, 0.0f, 1.0f, 1);
     case 5: return tn_fill_uniform_f64(s, 0, buf, n, 0.0, 1.0, 1);
     case 6: return tn_fill_integers_i64(s, 0, buf, n, 0, 6, 1);
-    default: return tn_fill_integers_i32(s, 0, buf, n, 0, 6, 1);
+    case 7: return tn_fill_integers_i32(s, 0, buf, n, 0, 6, 1);
+    case 8: return tn_fill_float(s, 0, buf, n, 1);
+    default: return tn_fill_double(s, 0, buf, n, 1);
     }
 }
 

@@ -1848,10 +1848,16 @@ TN_CORE double tn_core_u52_to_f64(tn_u64 v)
 }
 
 /* (b >> 11) * 2^-53 of b = (y << 32) | x, as tn_fill_double: y 2^-32 + (x >> 11) 2^-53, exact. */
+TN_CORE double tn_core_u64_to_f64_b(tn_u64 b)
+{
+    return tn_core_u52_to_f64(b >> 32) * 2.3283064365386962890625e-10 /* 2^-32 */ +
+           tn_core_u52_to_f64((b & 0xFFFFFFFFu) >> 11) *
+               1.1102230246251565404236316680908203125e-16 /* 2^-53 */;
+}
+
 TN_CORE double tn_core_u64_to_f64(tn_u32 x, tn_u32 y)
 {
-    return tn_core_u52_to_f64(y) * 2.3283064365386962890625e-10 /* 2^-32 */ +
-           tn_core_u52_to_f64(x >> 11) * 1.1102230246251565404236316680908203125e-16 /* 2^-53 */;
+    return tn_core_u64_to_f64_b(((tn_u64)y << 32) | x);
 }
 
 /* The double functions come in two forms: over the block's words (x, y), and over the block
@@ -2005,10 +2011,15 @@ TN_CORE tn_core_f64x2 tn_core_sincos_turn_f64(tn_u32 x, tn_u32 y)
 
 /* Uniform in [lo, lo + scale) from block (x, y): lo + u * scale, u = tn_core_u64_to_f64,
  * capped at top. */
+TN_CORE double tn_core_uniform_f64_b(tn_u64 b, double lo, double scale, double top)
+{
+    double v = lo + tn_core_u64_to_f64_b(b) * scale;
+    return v < top ? v : top;
+}
+
 TN_CORE double tn_core_uniform_f64(tn_u32 x, tn_u32 y, double lo, double scale, double top)
 {
-    double v = lo + tn_core_u64_to_f64(x, y) * scale;
-    return v < top ? v : top;
+    return tn_core_uniform_f64_b(((tn_u64)y << 32) | x, lo, scale, top);
 }
 
 /* -log(open01(x, y)), in [0, 45.06]. */

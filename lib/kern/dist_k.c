@@ -112,13 +112,6 @@ static void int64_b(uint64_t *restrict o, const uint32_t *restrict w, size_t n, 
         o[i] = lo + tn_core_below_u64(w[2 * i], w[2 * i + 1], range);
 }
 
-static void uniform_f64(double *restrict o, const uint32_t *restrict w, size_t n, double lo,
-                        double scale, double top)
-{
-    size_t i;
-    for (i = 0; i < n; i++)
-        o[i] = tn_core_uniform_f64(w[2 * i], w[2 * i + 1], lo, scale, top);
-}
 
 /* Block j of the tile as the 64-bit number (y << 32) | x: on little-endian hosts the bytes of
  * its two words as they lie, one 64-bit load (the vectoriser then needs no 32-bit shuffles). */
@@ -131,6 +124,14 @@ static inline uint64_t block(const uint32_t *w, size_t j)
 #else
     return (uint64_t)w[2 * j + 1] << 32 | w[2 * j];
 #endif
+}
+
+static void uniform_f64(double *restrict o, const uint32_t *restrict w, size_t n, double lo,
+                        double scale, double top)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        o[i] = tn_core_uniform_f64_b(block(w, i), lo, scale, top);
 }
 
 /* l[i] = tn_core_neglog01_f64 of block step * i, i < n, in the three steps of tn_core_log_f64,
