@@ -14,7 +14,8 @@ after each part.
   random  Generator(TEA()).random(n) against Generator(PCG64()) and Generator(Philox()), for
           n = 2**23 and 2**16, into a preallocated out= and into a new array (M doubles/s);
           "TEA fill alone" is the vector fill of the same number of blocks into a preallocated
-          array (TEA's share of the work, without numpy's per-value call)
+          array (TEA's share of the work, without numpy's per-value call); "TEA().random
+          (bulk)" is TEA.random, the same doubles without numpy's per-value call
   noise   noise_grid(threads=1) against the C core's tn_noise_fill on the same image, called
           through ctypes in the make-built lib/libteanoise.so (M samples/s)
 Goals (issue 16): raw >= PCG64 and >= 2x Philox; random >= 0.8x PCG64; noise within 10%.
@@ -164,14 +165,17 @@ def main():
                               np.random.Generator(np.random.PCG64(1)),
                               np.random.Generator(np.random.Philox(1)))
                 buf = np.empty(n)
+                tb = teanoise.TEA(3)
                 if fresh:
                     fns = {"Generator(TEA()).random": lambda: gt.random(n),
                            "Generator(PCG64()).random": lambda: gp.random(n),
-                           "Generator(Philox()).random": lambda: gx.random(n)}
+                           "Generator(Philox()).random": lambda: gx.random(n),
+                           "TEA().random (bulk)": lambda: tb.random(n)}
                 else:
                     fns = {"Generator(TEA()).random": lambda: gt.random(n, out=buf),
                            "Generator(PCG64()).random": lambda: gp.random(n, out=buf),
-                           "Generator(Philox()).random": lambda: gx.random(n, out=buf)}
+                           "Generator(Philox()).random": lambda: gx.random(n, out=buf),
+                           "TEA().random (bulk)": lambda: tb.random(n, out=buf)}
                     raw, tf = np.empty(n, dtype=np.uint64), teanoise.TEA(2)
                     # The bench's own look behind the API: the fill of n blocks alone.
                     fns["TEA fill alone"] = lambda: tf._core.fill_raw(raw, 1)

@@ -468,6 +468,85 @@ static PyObject *TeaCore_fill_raw(TeaCore *t, PyObject *args)
     Py_RETURN_NONE;
 }
 
+/* The next out.size values of Generator(TEA).random into out, in bulk: float64 (a block a value,
+ * as tea_next_double) or float32 (a word a value, as numpy's next_float over tea_next32: the kept
+ * word first, then x and y of each block, the last block's y kept when the count ends inside
+ * it; uinteger keeps the last y taken, as there). What is left of the buffer goes first, the rest comes from tn_fill_double or
+ * tn_fill_float, and the state ends where the per-value calls would leave it. */
+static PyObject *TeaCore_fill_random(TeaCore *t, PyObject *args)
+{
+    PyArrayObject *out;
+    unsigned threads;
+    size_t n, i = 0, k, take;
+    tn_status st = TN_OK;
+    int f64;
+    if (!PyArg_ParseTuple(args, "O!O&", &PyArray_Type, &out, conv_uint, &threads))
+        return NULL;
+    f64 = PyArray_TYPE(out) == NPY_FLOAT64;
+    if ((!f64 && PyArray_TYPE(out) != NPY_FLOAT32) || !PyArray_ISCARRAY(out)) {
+        PyErr_SetString(PyExc_ValueError,
+                        "out must be a writable C-contiguous float64 or float32 array");
+        return NULL;
+    }
+    n = (size_t)PyArray_SIZE(out);
+    Py_BEGIN_ALLOW_THREADS
+    if (f64) {
+        double *o = PyArray_DATA(out);
+        take = (size_t)(t->end - t->next);
+        if (take > n)
+            take = n;
+        for (k = 0; k < take; k++)
+            o[k] = block_double(t->next[k]);
+        t->next += take;
+        if (n > take) {
+            tn_stream s = t->s;
+            s.counter = tea_counter(t);
+            st = tn_fill_double(&s, 0, o + take, n - take, threads);
+            if (st == TN_OK)
+                tea_set(t, &t->s.key, t->s.rounds, s.counter + (uint64_t)(n - take));
+        }
+    } else {
+        float *o = PyArray_DATA(out);
+        size_t whole;
+        if (t->has_uint32 && n > 0) {
+            o[i++] = tn_u32_to_float(t->uinteger);
+            t->has_uint32 = 0;
+        }
+        whole = (n - i) / 2;
+        take = (size_t)(t->end - t->next);
+        if (take > whole)
+            take = whole;
+        for (k = 0; k < take; k++) {
+            o[i++] = tn_u32_to_float((uint32_t)t->next[k]);
+            o[i++] = tn_u32_to_float((uint32_t)(t->next[k] >> 32));
+        }
+        t->next += take;
+        if (take > 0)
+            t->uinteger = (uint32_t)(t->next[-1] >> 32);
+        if (whole > take) {
+            tn_stream s = t->s;
+            size_t m = 2 * (whole - take);
+            s.counter = tea_counter(t);
+            st = tn_fill_float(&s, 0, o + i, m, threads);
+            if (st == TN_OK) {
+                tea_set(t, &t->s.key, t->s.rounds, s.counter + (uint64_t)(whole - take));
+                t->uinteger = tn_stream_word(&s, m - 1);
+                i += m;
+            }
+        }
+        if (st == TN_OK && i < n) {
+            uint64_t v = tea_next64(t);
+            o[i] = tn_u32_to_float((uint32_t)v);
+            t->has_uint32 = 1;
+            t->uinteger = (uint32_t)(v >> 32);
+        }
+    }
+    Py_END_ALLOW_THREADS
+    if (st != TN_OK)
+        return raise_status(st, "random");
+    Py_RETURN_NONE;
+}
+
 static PyObject *TeaCore_get_capsule(TeaCore *t, void *closure)
 {
     (void)closure;
@@ -483,6 +562,8 @@ static PyMethodDef TeaCore_methods[] = {
     {"advance", (PyCFunction)TeaCore_advance, METH_VARARGS, "advance(delta): blocks mod 2**64"},
     {"fill_raw", (PyCFunction)TeaCore_fill_raw, METH_VARARGS,
      "fill_raw(out, threads): the next out.size 64-bit values"},
+    {"fill_random", (PyCFunction)TeaCore_fill_random, METH_VARARGS,
+     "fill_random(out, threads): the next out.size values of Generator(TEA).random"},
     {NULL, NULL, 0, NULL}};
 
 static PyGetSetDef TeaCore_getset[] = {

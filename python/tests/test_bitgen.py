@@ -245,3 +245,56 @@ def test_pickle_keeps_the_kept_half_and_skips_in_bulk():
     bg.random_raw(200003, output=False)
     assert bg.counter == 1 + 200003
     assert bg.random_raw() == blocks(1, 200004)[0]
+
+
+def _after(prefix, bg):
+    """Draws that leave bg's buffer part used and, for "half", a kept 32-bit word."""
+    g = np.random.Generator(bg)
+    if prefix in ("some", "half"):
+        g.random(5)
+    if prefix == "half":
+        g.random(3, dtype=np.float32)
+    if prefix == "raw":
+        bg.random_raw(1024)  # the buffer is empty, the counter past it
+    return bg
+
+
+@pytest.mark.parametrize("prefix", ["fresh", "some", "half", "raw"])
+@pytest.mark.parametrize("n", [0, 1, 2, 3, 1018, 1019, 1024, 2049, 70001])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_bulk_random_is_generator_random(prefix, n, dtype):
+    # TEA.random gives Generator(TEA).random's values and leaves the same state, from any
+    # buffer position, with or without a kept 32-bit word, across refills and tasks.
+    bulk, one = (_after(prefix, TEA(key=KEY, counter=3)) for _ in range(2))
+    got = bulk.random(n, dtype=dtype, threads=2)
+    want = np.random.Generator(one).random(n, dtype=dtype)
+    assert got.dtype == want.dtype and np.array_equal(got.view(np.uint8), want.view(np.uint8))
+    assert bulk.state == one.state
+    assert np.array_equal(bulk.random_raw(1500), one.random_raw(1500))
+    assert np.array_equal(np.random.Generator(bulk).random(9, dtype=np.float32),
+                          np.random.Generator(one).random(9, dtype=np.float32))
+
+
+def test_bulk_random_values_and_arguments():
+    bg = TEA(key=KEY)
+    assert isinstance(bg.random(), float) and isinstance(bg.random(dtype=np.float32), float)
+    a = bg.random((2, 3))
+    assert a.shape == (2, 3) and a.dtype == np.float64
+    # blocks 0 (the double) and 1 (word x; y is kept, and doubles skip it) went first
+    assert np.array_equal(a.ravel(), doubles(blocks(8))[2:8])
+    buf = np.empty(4)
+    assert bg.random(out=buf) is buf and bg.random(4, out=buf) is buf
+    f = np.empty((2, 2), np.float32)
+    assert bg.random(dtype=np.float32, out=f) is f
+    # the kept word, then blocks 16 and 17 (its y kept again)
+    assert np.all((f >= 0) & (f < 1)) and bg.counter == 18 and bg.state["has_uint32"] == 1
+    for args, kw, err in [((), {"dtype": np.int32}, TypeError),
+                          ((), {"out": np.empty(3, np.float32)}, TypeError),
+                          ((), {"out": [0.0, 0.0]}, TypeError),
+                          ((5,), {"out": np.empty(4)}, ValueError),
+                          ((), {"out": np.empty(8)[::2]}, ValueError),
+                          ((-1,), {}, ValueError),
+                          ((3,), {"threads": -1}, ValueError)]:
+        with pytest.raises(err):
+            bg.random(*args, **kw)
+    assert bg.counter == 18  # a refused call draws nothing

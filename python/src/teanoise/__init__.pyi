@@ -62,6 +62,16 @@ class TEA(np.random.BitGenerator):
     @overload
     def random_raw(self, size: SupportsIndex | Sequence[SupportsIndex] | None = ..., *,
                    output: Literal[False], threads: int = ...) -> None: ...
+    @overload
+    def random(self, size: None = ..., dtype: npt.DTypeLike = ..., out: None = ..., *,
+               threads: int = ...) -> float: ...
+    @overload
+    def random(self, size: SupportsIndex | Sequence[SupportsIndex], dtype: npt.DTypeLike = ...,
+               out: None = ..., *, threads: int = ...) -> npt.NDArray[np.floating[Any]]: ...
+    @overload
+    def random(self, size: SupportsIndex | Sequence[SupportsIndex] | None = ...,
+               dtype: npt.DTypeLike = ..., *, out: npt.NDArray[np.floating[Any]],
+               threads: int = ...) -> npt.NDArray[np.floating[Any]]: ...
 
 def stream_bytes(n: int, *, key: _KeyLike = ..., rounds: int = ..., counter: int = ...,
                  offset: int = ..., threads: int = ..., backend: _Backend = ...,

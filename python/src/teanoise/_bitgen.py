@@ -220,6 +220,41 @@ class TEA(np.random.BitGenerator):
             self._core.fill_raw(out, t)
         return int(out[0]) if size is None else out
 
+    def random(self, size=None, dtype=np.float64, out=None, *, threads=1):
+        """What ``np.random.Generator(self).random(size, dtype, out)`` returns, in bulk.
+
+        The same values, and the generator left in the same state, but computed by the
+        library's vector fill rather than one call a value (several times faster). ``dtype``:
+        float64 (a block a value, its top 53 bits times 2**-53) or float32 (a 32-bit word a
+        value, its top 24 bits times 2**-24). ``out``: a C-contiguous array of that dtype to
+        fill (``size``, if given, must be its shape). ``threads`` (0 = every core) only changes
+        the speed."""
+        dt = np.dtype(dtype)
+        if dt not in (np.dtype(np.float64), np.dtype(np.float32)):
+            raise TypeError("Unsupported dtype %r for random" % (dt,))
+        t = threads_of(threads)
+        if out is None:
+            arr = np.empty(1 if size is None else size, dtype=dt)
+        else:
+            if not isinstance(out, np.ndarray):
+                raise TypeError("out must be a numpy array")
+            if out.dtype != dt:
+                raise TypeError("Supplied output array has the wrong type. Expected %s, got %s"
+                                % (dt, out.dtype))
+            if not out.flags.c_contiguous or not out.flags.writeable:
+                raise ValueError("Supplied output array must be C-contiguous and writable")
+            if size is not None:
+                shape = ((operator.index(size),) if np.ndim(size) == 0
+                         else tuple(operator.index(d) for d in size))
+                if shape != out.shape:
+                    raise ValueError("size must match out.shape when used together")
+            arr = out
+        with self.lock:
+            self._core.fill_random(arr, t)
+        if out is not None:
+            return out
+        return arr[0].item() if size is None else arr
+
     def __repr__(self):
         s = self.state
         return "TEA(key=%r, rounds=%d, counter=%d)" % (s["state"]["key"], s["state"]["rounds"],
