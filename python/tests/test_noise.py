@@ -172,6 +172,10 @@ def test_bad_noise_arguments():
                      lambda kw: teanoise.noise("cellular", 0.5, 0.5, **kw)):
             with pytest.raises(ValueError, match="^%s: expected " % name):
                 call({name: bad})
+    # The step between samples is positive, as teagen's --scale.
+    for bad in (0.0, -0.5, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="^scale: expected a finite number"):
+            teanoise.noise_grid("gradient", 4, 4, scale=bad)
     # The edges are allowed.
     teanoise.noise_grid("cellular", 4, 4, octaves=32, weighted=1.0, jitter=0.0, pingpong=1e6)
     with pytest.raises(ValueError, match="rounds must be between 1 and 64"):

@@ -251,7 +251,7 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
     k = _kind(kind)
     if scale is None:
         scale = 1.0 if k == KINDS["white"] else 1.0 / 32.0
-    scale = _real("scale", scale)
+    scale = _real("scale", scale, lo=0.0)  # teagen's --scale: a positive number
     dims = 4 if w is not None else 3 if z is not None else 2
     args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal, weighted,
                        pingpong, warp, warp_scale, warp_octaves, derivative, cell_return,
