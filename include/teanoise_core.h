@@ -154,7 +154,7 @@ TN_CORE tn_u32 tn_core_cell(float fl)
 TN_CORE float tn_core_frac(float x, float fl)
 {
     float t = x - fl;
-    return (t == t) ? t : 0.0f;
+    return (t >= t) ? t : 0.0f; /* false only for NaN; no ==, which -Wfloat-equal flags */
 }
 
 /* The cell index reduced modulo a tiling period (0 = no tiling); the neighbour is (i + 1) mod p. */
@@ -1654,7 +1654,7 @@ TN_CORE float tn_core_warp_axis(tn_u32 a, tn_u32 dims, float x, float y, float z
 TN_CORE float tn_core_noise_eval(tn_u32 kind, tn_u32 dims, float x, float y, float z, float w,
                                  tn_core_base b, tn_core_fractal f, tn_core_warp wp)
 {
-    if (wp.amp != 0.0f) {
+    if (!(wp.amp >= 0.0f && wp.amp <= 0.0f)) { /* amp != 0, NaN included */
         float wx = x + tn_core_warp_axis(0u, dims, x, y, z, w, b, wp);
         float wy = y + tn_core_warp_axis(1u, dims, x, y, z, w, b, wp);
         float wz = dims >= 3u ? z + tn_core_warp_axis(2u, dims, x, y, z, w, b, wp) : z;
@@ -1693,7 +1693,8 @@ static inline tn_core_fractal tn_core_fractal_make(tn_u32 type, tn_u32 octaves, 
     f.weighted = weighted;
     f.pingpong = pingpong;
     f.norm = tn_core_octave_norm(octaves, gain);
-    f.mul = (lacunarity >= 1.0f && lacunarity <= 65536.0f && lacunarity == floorf(lacunarity))
+    /* An integral lacunarity (floorf never exceeds it) multiplies tiling periods. */
+    f.mul = (lacunarity >= 1.0f && lacunarity <= 65536.0f && lacunarity <= floorf(lacunarity))
                 ? (tn_u32)lacunarity
                 : 1u;
     return f;

@@ -135,6 +135,24 @@ c++ -std=c++11 -Wall -Wextra -pedantic -Werror -ffp-contract=off ${TN_CC_FLAGS:-
   { cat core_cxx.log >&2; fail "C++11 build of the device header"; }
 ./core_cxx > core_cxx.out || { cat core_cxx.out >&2; fail "C++11 device header differs from the library"; }
 passed=$((passed + 1))
+# Every installed header compiles cleanly under the warnings users turn on.
+strict="-std=c99 -Wall -Wextra -Wpedantic -Wfloat-equal -Wshadow -Wconversion -Wsign-conversion
+  -Wcast-qual -Wdouble-promotion -Wstrict-prototypes -Wundef -Wredundant-decls -Werror"
+# teanoise_mpi.h needs mpi.h (as a system header: Open MPI's own would warn), where there is one.
+strict_not=""
+for h in "$stage"/opt/teanoise/include/*.h; do
+  name=$(basename "$h") extra=""
+  if [ "$name" = teanoise_mpi.h ]; then
+    command -v mpicc >/dev/null || { strict_not=" ($name not compiled: no mpicc)"; continue; }
+    extra=$(mpicc --showme:compile | sed 's/-I/-isystem /g')
+  fi
+  printf '#include <%s>\nint tn_user_main(void);\nint tn_user_main(void) { return 0; }\n' \
+    "$name" > strict.c
+  cc $strict $(pc --cflags teanoise) $extra ${TN_CC_FLAGS:-} -c strict.c -o strict.o \
+    >strict.log 2>&1 || { cat strict.log >&2; fail "$name warns under strict user flags"; }
+done
+[ -z "$strict_not" ] || echo "install: strict header check$strict_not"
+passed=$((passed + 1))
 # teanoise_cl.h is installed either way (its functions are stubs without OpenCL, exported alike).
 [ -f "$stage/opt/teanoise/include/teanoise_cl.h" ] || fail "teanoise_cl.h not installed"
 if [ "${TN_WITH_OPENCL:-1}" = 1 ]; then
