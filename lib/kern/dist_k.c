@@ -112,7 +112,6 @@ static void int64_b(uint64_t *restrict o, const uint32_t *restrict w, size_t n, 
         o[i] = lo + tn_core_below_u64(w[2 * i], w[2 * i + 1], range);
 }
 
-
 /* Block j of the tile as the 64-bit number (y << 32) | x: on little-endian hosts the bytes of
  * its two words as they lie, one 64-bit load (the vectoriser then needs no 32-bit shuffles). */
 static inline uint64_t block(const uint32_t *w, size_t j)

@@ -471,8 +471,9 @@ static PyObject *TeaCore_fill_raw(TeaCore *t, PyObject *args)
 /* The next out.size values of Generator(TEA).random into out, in bulk: float64 (a block a value,
  * as tea_next_double) or float32 (a word a value, as numpy's next_float over tea_next32: the kept
  * word first, then x and y of each block, the last block's y kept when the count ends inside
- * it; uinteger keeps the last y taken, as there). What is left of the buffer goes first, the rest comes from tn_fill_double or
- * tn_fill_float, and the state ends where the per-value calls would leave it. */
+ * it; uinteger keeps the last y taken, as there). What is left of the buffer goes first, the
+ * rest comes from tn_fill_double or tn_fill_float, and the state ends where the per-value calls
+ * would leave it. */
 static PyObject *TeaCore_fill_random(TeaCore *t, PyObject *args)
 {
     PyArrayObject *out;
