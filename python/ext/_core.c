@@ -471,8 +471,9 @@ static PyObject *TeaCore_fill_raw(TeaCore *t, PyObject *args)
 /* The next out.size values of Generator(TEA).random into out, in bulk: float64 (a block a value,
  * as tea_next_double) or float32 (a word a value, as numpy's next_float over tea_next32: the kept
  * word first, then x and y of each block, the last block's y kept when the count ends inside
- * it; uinteger keeps the last y taken, as there). What is left of the buffer goes first, the rest comes from tn_fill_double or
- * tn_fill_float, and the state ends where the per-value calls would leave it. */
+ * it; uinteger keeps the last y taken, as there). What is left of the buffer goes first, the
+ * rest comes from tn_fill_double or tn_fill_float, and the state ends where the per-value calls
+ * would leave it. */
 static PyObject *TeaCore_fill_random(TeaCore *t, PyObject *args)
 {
     PyArrayObject *out;
@@ -547,6 +548,25 @@ static PyObject *TeaCore_fill_random(TeaCore *t, PyObject *args)
     Py_RETURN_NONE;
 }
 
+/* numpy's BitGenerator._benchmark: cnt per-value calls of next_uint64 (or next_double), the
+ * loop numpy times; the state moves on as they would move it. */
+static PyObject *TeaCore_benchmark(TeaCore *t, PyObject *args)
+{
+    Py_ssize_t cnt, i;
+    int dbl;
+    if (!PyArg_ParseTuple(args, "np", &cnt, &dbl))
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    for (i = 0; i < cnt; i++) {
+        if (dbl)
+            (void)t->bitgen.next_double(t->bitgen.state);
+        else
+            (void)t->bitgen.next_uint64(t->bitgen.state);
+    }
+    Py_END_ALLOW_THREADS
+    Py_RETURN_NONE;
+}
+
 static PyObject *TeaCore_get_capsule(TeaCore *t, void *closure)
 {
     (void)closure;
@@ -564,6 +584,8 @@ static PyMethodDef TeaCore_methods[] = {
      "fill_raw(out, threads): the next out.size 64-bit values"},
     {"fill_random", (PyCFunction)TeaCore_fill_random, METH_VARARGS,
      "fill_random(out, threads): the next out.size values of Generator(TEA).random"},
+    {"benchmark", (PyCFunction)TeaCore_benchmark, METH_VARARGS,
+     "benchmark(cnt, double): cnt calls of next_uint64 or next_double"},
     {NULL, NULL, 0, NULL}};
 
 static PyGetSetDef TeaCore_getset[] = {

@@ -1,5 +1,6 @@
 """Streams, keys, noise arrays, image files and OpenCL devices."""
 
+import ctypes
 import operator
 import os
 import threading
@@ -9,7 +10,7 @@ from typing import Optional
 import numpy as np
 
 from . import _core
-from ._keys import hex_of, rounds_of, threads_of, uint, words_of
+from ._keys import hex_of, real, rounds_of, threads_of, uint, words_of
 
 KINDS = {"white": 0, "gradient": 1, "fbm": 2, "value": 3, "simplex": 4, "cellular": 5}
 FRACTALS = {None: 0, "none": 0, "fbm": 1, "ridged": 2, "billow": 3, "pingpong": 4}
@@ -72,8 +73,14 @@ _DIST_TYPES = {np.dtype(np.float32): 0, np.dtype(np.float64): 1, np.dtype(np.int
                np.dtype(np.int64): 3}
 
 
+# The names of each distribution's two real parameters, for messages.
+_DIST_PARAMS = {"uniform": ("low", "high"), "normal": ("mean", "sd"),
+                "exponential": ("rate", "p1"), "integer": ("p0", "p1")}
+
+
 def _dist(kind, n, dtype, p0, p1, low, high, key, rounds, counter, offset, threads, backend,
           devices):
+    n0, n1 = _DIST_PARAMS[kind]
     if not hasattr(_core, "fill_dist"):
         raise NotImplementedError("this build's C library has no distributions (tn_fill_dist)")
     try:
@@ -84,8 +91,8 @@ def _dist(kind, n, dtype, p0, p1, low, high, key, rounds, counter, offset, threa
         raise ValueError("dtype: expected %s for %s, got %r" % (
             "int32 or int64" if kind == "integer" else "float32 or float64", kind, dtype))
     args = (words_of(key), rounds_of(rounds), uint("counter", counter, 64),
-            uint("offset", offset, 64), _DIST_KINDS[kind], t, float(p0), float(p1), int(low),
-            int(high), uint("n", n, 64))
+            uint("offset", offset, 64), _DIST_KINDS[kind], t, real(n0, p0), real(n1, p1),
+            int(low), int(high), uint("n", n, 64))
     if backend == "cpu":
         return _core.fill_dist(threads_of(threads), *args)
     if backend == "opencl":
@@ -199,8 +206,9 @@ def _count(name, value):
 
 
 def _real(name, value, lo=None, hi=None, closed=False):
-    """value as a finite float, above lo (at least lo if closed) and at most hi."""
-    v = float(value)
+    """value as a finite float, above lo (at least lo if closed) and at most hi, all as the
+    float32 the library is given (1e39 is inf there, 1e-50 is 0), as teagen checks them."""
+    v = ctypes.c_float(real(name, value)).value
     ok = v == v and abs(v) != float("inf")
     if ok and lo is not None:
         ok = v >= lo if closed else v > lo
@@ -256,9 +264,9 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
     args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal, weighted,
                        pingpong, warp, warp_scale, warp_octaves, derivative, cell_return,
                        distance, jitter),
-            uint("width", width, 32), uint("height", height, 32), float(x0), float(y0),
-            scale, scale, dims, 0.0 if z is None else float(z),
-            0.0 if w is None else float(w), threads_of(threads), out)
+            uint("width", width, 32), uint("height", height, 32), real("x0", x0),
+            real("y0", y0), scale, scale, dims, 0.0 if z is None else real("z", z),
+            0.0 if w is None else real("w", w), threads_of(threads), out)
     if backend == "cpu":
         return _core.noise_fill(*args)
     if backend == "opencl":
@@ -277,22 +285,41 @@ def noise(kind, x, y, z=None, w=None, *, cell=(0, 0, 0, 0), octaves=6, lacunarit
     complex): the C point function ``tn_noise_point`` at every element, on the lattice shifted
     by ``cell`` (up to four integer cell offsets, x first). Rounds as for ``noise_grid``: 4, or
     6 for white noise. Returns a float32 array of the broadcast shape (a numpy float32 for
-    scalars). The GIL is released while computing."""
+    scalars). A NaN or infinite coordinate samples cell 0's lattice point, as the C core does
+    on every backend (no NaN comes out). The GIL is released while computing."""
     k = _kind(kind)
     if w is not None and z is None:
         z = 0.0
-    cells = tuple(int(c) for c in cell) + (0,) * (4 - len(cell))
-    if len(cells) != 4:
+    try:
+        cells = tuple(operator.index(c) for c in cell)
+    except TypeError:
+        raise TypeError("cell: expected up to four integer cell offsets, got %r" % (cell,)) \
+            from None
+    if len(cells) > 4:
         raise ValueError("cell: up to four offsets, got %r" % (cell,))
+    cells += (0,) * (4 - len(cells))
+    coords = [_coords(name, v) for name, v in (("x", x), ("y", y), ("z", z), ("w", w))]
     r = _core.noise_points(k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal,
                                       weighted, pingpong, warp, warp_scale, warp_octaves,
                                       derivative, cell_return, distance, jitter),
-                       x, y, z, w, cells)
+                       *coords, cells)
     return r[()] if r.ndim == 0 else r
 
 
-noise_grid.__doc__ += _NOISE_OPTS_DOC
-noise.__doc__ += _NOISE_OPTS_DOC
+def _coords(name, v):
+    """A coordinate argument as an array of real numbers (None stays None for z and w): bool,
+    int or float, which the C side casts to float32; anything else is a TypeError naming it."""
+    if v is None and name in ("z", "w"):
+        return None
+    a = np.asarray(v)
+    if a.dtype.kind not in "biuf":
+        raise TypeError("%s: expected real coordinates (bool, int or float), got %s"
+                        % (name, "None" if v is None else "dtype %s" % a.dtype))
+    return a
+
+
+noise_grid.__doc__ = (noise_grid.__doc__ or "") + _NOISE_OPTS_DOC
+noise.__doc__ = (noise.__doc__ or "") + _NOISE_OPTS_DOC
 
 
 # ---- files -------------------------------------------------------------------------------

@@ -162,7 +162,7 @@ class TEA(np.random.BitGenerator):
         return self.state["state"]["counter"]
 
     def __reduce__(self):
-        return _restore, (self.state, self._seed_seq)
+        return _restore, (self.state, self._seed_seq, type(self))
 
     # -- moving ----------------------------------------------------------------------------
 
@@ -183,7 +183,7 @@ class TEA(np.random.BitGenerator):
         """A new TEA at this one's position plus ``jumps * 2**48`` blocks (mod 2**64), same key
         and rounds, sharing this one's SeedSequence; this one does not move."""
         j = uint("jumps", jumps, 64)
-        bg = _restore(self.state, self._seed_seq)
+        bg = _restore(self.state, self._seed_seq, type(self))
         bg.advance((j * JUMP_BLOCKS) & _M64)
         return bg
 
@@ -206,9 +206,9 @@ class TEA(np.random.BitGenerator):
         without returning. ``threads`` (0 = every core) only changes the speed."""
         t = threads_of(threads)
         if not output:
-            n = 1 if size is None else int(np.prod(size, dtype=np.int64))
-            if n < 0:
-                raise ValueError("negative dimensions are not allowed")
+            n = 1
+            for d in (() if size is None else _shape(size)):
+                n *= d
             # Counter mode: skipping n blocks is moving the counter (at once, for any n), the
             # kept 32-bit half staying as the fill would leave it.
             with self.lock:
@@ -226,9 +226,9 @@ class TEA(np.random.BitGenerator):
         The same values, and the generator left in the same state, but computed by the
         library's vector fill rather than one call a value (several times faster). ``dtype``:
         float64 (a block a value, its top 53 bits times 2**-53) or float32 (a 32-bit word a
-        value, its top 24 bits times 2**-24). ``out``: a C-contiguous array of that dtype to
-        fill (``size``, if given, must be its shape). ``threads`` (0 = every core) only changes
-        the speed."""
+        value, its top 24 bits times 2**-24). ``out``: a contiguous array of that dtype (C or
+        Fortran order, filled in memory order as numpy fills it; ``size``, if given, must be
+        its shape). ``threads`` (0 = every core) only changes the speed."""
         dt = np.dtype(dtype)
         if dt not in (np.dtype(np.float64), np.dtype(np.float32)):
             raise TypeError("Unsupported dtype %r for random" % (dt,))
@@ -236,24 +236,37 @@ class TEA(np.random.BitGenerator):
         if out is None:
             arr = np.empty(1 if size is None else size, dtype=dt)
         else:
+            # numpy's checks, in numpy's order (check_output): layout, then dtype, then size.
             if not isinstance(out, np.ndarray):
                 raise TypeError("out must be a numpy array")
+            f = out.flags
+            if not ((f.c_contiguous or f.f_contiguous) and f.writeable and f.aligned and
+                    out.dtype.isnative):
+                raise ValueError("Supplied output array must be contiguous, writable, aligned, "
+                                 "and in machine byte-order.")
             if out.dtype != dt:
                 raise TypeError("Supplied output array has the wrong type. Expected %s, got %s"
                                 % (dt, out.dtype))
-            if not out.flags.c_contiguous or not out.flags.writeable:
-                raise ValueError("Supplied output array must be C-contiguous and writable")
-            if size is not None:
-                shape = ((operator.index(size),) if np.ndim(size) == 0
-                         else tuple(operator.index(d) for d in size))
-                if shape != out.shape:
-                    raise ValueError("size must match out.shape when used together")
-            arr = out
+            if size is not None and _shape(size) != out.shape:
+                raise ValueError("size must match out.shape when used together")
+            # Generator.random fills out in memory order; a Fortran-ordered array's transpose
+            # is the same memory in C order.
+            arr = out if f.c_contiguous else out.T
         with self.lock:
             self._core.fill_random(arr, t)
         if out is not None:
             return out
         return arr[0].item() if size is None else arr
+
+    def _benchmark(self, cnt, method="uint64"):
+        """numpy's benchmark hook: ``cnt`` one-value calls of next_uint64 ("uint64") or
+        next_double ("double"), under the lock. The base class's version would call through
+        its own, empty, bitgen_t."""
+        if method not in ("uint64", "double"):
+            raise ValueError("Unknown method")
+        n = operator.index(cnt)
+        with self.lock:
+            self._core.benchmark(n, method == "double")
 
     def __repr__(self):
         s = self.state
@@ -261,8 +274,24 @@ class TEA(np.random.BitGenerator):
                                                        s["state"]["counter"])
 
 
-def _restore(state, seed_seq):
-    """Rebuild a TEA from its state and SeedSequence (pickling, jumped)."""
-    bg = TEA(seed=seed_seq if seed_seq is not None else 0, rounds=state["state"]["rounds"])
+def _shape(size):
+    """size as the shape tuple np.empty(size) would make, with numpy's errors."""
+    try:
+        dims = (operator.index(size),)
+    except TypeError:
+        try:
+            dims = tuple(operator.index(d) for d in size)
+        except TypeError:
+            raise TypeError("expected a sequence of integers or a single integer, got %r"
+                            % (size,)) from None
+    if any(d < 0 for d in dims):
+        raise ValueError("negative dimensions are not allowed")
+    return dims
+
+
+def _restore(state, seed_seq, cls=None):
+    """Rebuild a TEA (or the subclass cls) from its state and SeedSequence (pickling, jumped)."""
+    cls = TEA if cls is None else cls
+    bg = cls(seed=seed_seq if seed_seq is not None else 0, rounds=state["state"]["rounds"])
     bg.state = state
     return bg

@@ -17,8 +17,10 @@ def words_of(key):
         if key == "fixed":
             return FIXED
         return _core.key_parse(key)
-    if isinstance(key, bool):
-        raise TypeError("key: expected 'fixed', 32 hex digits, an int or four words, got a bool")
+    if isinstance(key, (bool, bytes, bytearray, memoryview)):
+        # bytes would otherwise pass as a sequence of small ints: b"abcd" as four words
+        raise TypeError("key: expected 'fixed', 32 hex digits, an int or four words, got %r"
+                        % (key,))
     try:
         v = operator.index(key)
     except TypeError:
@@ -74,3 +76,14 @@ def threads_of(threads):
     if t > 256:
         raise ValueError("threads: expected 0 (every core) .. 256, got %d" % t)
     return t
+
+
+def real(name, value):
+    """value as a Python float: a real number (numpy scalars and 0-d arrays included), not text,
+    which float() would parse."""
+    if isinstance(value, (str, bytes, bytearray)):
+        raise TypeError("%s: expected a number, got %r" % (name, value))
+    try:
+        return float(value)
+    except TypeError:
+        raise TypeError("%s: expected a number, got %r" % (name, value)) from None
