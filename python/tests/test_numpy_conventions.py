@@ -130,3 +130,16 @@ def test_noise_cell_offsets_are_integers():
         teanoise.noise("gradient", 0.5, 0.5, cell=3)
     assert teanoise.noise("gradient", 0.5, 0.5, cell=(np.int64(2),)) == \
         teanoise.noise("gradient", 2.5, 0.5)
+
+
+def test_reinit_keeps_the_core_a_generator_uses():
+    # Generator copies the bitgen_t, whose state points into the core: __init__ again (as
+    # reseeding PCG64 in place) must not free it under the Generator.
+    bg = TEA(1)
+    g = np.random.Generator(bg)
+    addr = bg.ctypes.state_address
+    bg.__init__(key=KEY, counter=5)
+    assert bg.ctypes.state_address == addr
+    assert bg.state == TEA(key=KEY, counter=5).state
+    want = np.random.Generator(TEA(key=KEY, counter=5)).random(3000)
+    assert np.array_equal(g.random(3000), want)

@@ -72,9 +72,15 @@ class TEA(np.random.BitGenerator):
         else:
             super().__init__(seed)
             words = tuple(int(w) for w in self._seed_seq.generate_state(4, np.uint32))
-        self._core = _core.TeaCore(words, rounds, counter)
-        self._iface = None
-        self._cffi_iface = None
+        core = getattr(self, "_core", None)
+        if core is None:
+            self._core = _core.TeaCore(words, rounds, counter)
+            self._iface = None
+            self._cffi_iface = None
+        else:
+            # __init__ again (reseeding): a Generator over this TEA holds a copy of the bitgen_t
+            # whose state points into this core, so the core stays and takes the new state.
+            core.set_state(words, rounds, counter, 0, 0)
 
     # -- the C-level protocol ------------------------------------------------------------
 
