@@ -143,3 +143,14 @@ def test_reinit_keeps_the_core_a_generator_uses():
     assert bg.state == TEA(key=KEY, counter=5).state
     want = np.random.Generator(TEA(key=KEY, counter=5)).random(3000)
     assert np.array_equal(g.random(3000), want)
+
+
+def test_more_periods_than_axes_refused():
+    # A third period for 2D noise was ignored without a word; teagen --period refuses it.
+    with pytest.raises(ValueError, match="^period: 3 periods for 2D"):
+        teanoise.noise_grid("gradient", 8, 8, period=(8, 4, 2))
+    with pytest.raises(ValueError, match="^period: 4 periods for 3D"):
+        teanoise.noise("gradient", 0.3, 0.2, 0.1, period=(8, 4, 2, 2))
+    assert teanoise.noise_grid("gradient", 8, 8, z=0.5, period=(8, 4, 2)).shape == (8, 8)
+    assert teanoise.noise("gradient", 0.3, 0.2, period=(8, 4, 0, 0)) == \
+        teanoise.noise("gradient", 0.3, 0.2, period=(8, 4))

@@ -179,6 +179,13 @@ def _periods(period):
     return uint("period", period, 32), (0, 0, 0, 0)
 
 
+def _check_period_dims(period, dims):
+    """A per-axis period tuple tiles no axis the noise does not have (teagen --period refuses
+    more periods than axes; they would be ignored); 0 there (no tiling) is fine."""
+    if isinstance(period, (tuple, list)) and any(v != 0 for v in period[dims:]):
+        raise ValueError("period: %d periods for %dD noise" % (len(period), dims))
+
+
 def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, weighted=0.0,
             pingpong=2.0, warp=0.0, warp_scale=1.0, warp_octaves=1, derivative=None,
             cell_return="f1", distance="euclidean", jitter=1.0):
@@ -261,6 +268,7 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
         scale = 1.0 if k == KINDS["white"] else 1.0 / 32.0
     scale = _real("scale", scale, lo=0.0)  # teagen's --scale: a positive number
     dims = 4 if w is not None else 3 if z is not None else 2
+    _check_period_dims(period, dims)
     args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal, weighted,
                        pingpong, warp, warp_scale, warp_octaves, derivative, cell_return,
                        distance, jitter),
@@ -299,6 +307,7 @@ def noise(kind, x, y, z=None, w=None, *, cell=(0, 0, 0, 0), octaves=6, lacunarit
         raise ValueError("cell: up to four offsets, got %r" % (cell,))
     cells += (0,) * (4 - len(cells))
     coords = [_coords(name, v) for name, v in (("x", x), ("y", y), ("z", z), ("w", w))]
+    _check_period_dims(period, 4 if w is not None else 3 if z is not None else 2)
     r = _core.noise_points(k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal,
                                       weighted, pingpong, warp, warp_scale, warp_octaves,
                                       derivative, cell_return, distance, jitter),
