@@ -154,3 +154,17 @@ def test_more_periods_than_axes_refused():
     assert teanoise.noise_grid("gradient", 8, 8, z=0.5, period=(8, 4, 2)).shape == (8, 8)
     assert teanoise.noise("gradient", 0.3, 0.2, period=(8, 4, 0, 0)) == \
         teanoise.noise("gradient", 0.3, 0.2, period=(8, 4))
+
+
+def test_dimension_and_tiling_errors_say_what_is_wrong():
+    # The library says only "invalid argument" for these; the messages are teagen's.
+    with pytest.raises(ValueError, match="^derivative: 'z' needs 3D"):
+        teanoise.noise_grid("gradient", 4, 4, derivative="z")
+    with pytest.raises(ValueError, match="^derivative: 'z' needs 3D"):
+        teanoise.noise("gradient", 0.5, 0.5, derivative="z")
+    with pytest.raises(ValueError, match="^period: needs an integer lacunarity"):
+        teanoise.noise_grid("fbm", 4, 4, period=8, lacunarity=2.5)
+    with pytest.raises(ValueError, match="^period: with warp needs an integer warp_scale"):
+        teanoise.noise("gradient", 0.5, 0.5, period=(8, 8), warp=0.5, warp_scale=1.5)
+    assert teanoise.noise_grid("gradient", 4, 4, z=0.5, derivative="z").shape == (4, 4)
+    assert teanoise.noise_grid("fbm", 4, 4, period=8, lacunarity=3.0).shape == (4, 4)

@@ -179,11 +179,14 @@ def _periods(period):
     return uint("period", period, 32), (0, 0, 0, 0)
 
 
-def _check_period_dims(period, dims):
-    """A per-axis period tuple tiles no axis the noise does not have (teagen --period refuses
-    more periods than axes; they would be ignored); 0 there (no tiling) is fine."""
+def _check_dims(period, derivative, dims):
+    """What teagen checks against the noise's dimensions, with its messages: a per-axis period
+    tuple tiles no axis the noise does not have (they were ignored; 0 there, no tiling, is
+    fine), and d/dz needs 3D noise (the library only says "invalid argument")."""
     if isinstance(period, (tuple, list)) and any(v != 0 for v in period[dims:]):
         raise ValueError("period: %d periods for %dD noise" % (len(period), dims))
+    if derivative == "z" and dims != 3:
+        raise ValueError("derivative: 'z' needs 3D noise (give z)")
 
 
 def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, weighted=0.0,
@@ -193,11 +196,20 @@ def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, 
         rounds = _core.ROUNDS_WHITE_DEFAULT if kind == KINDS["white"] else \
             _core.ROUNDS_NOISE_DEFAULT
     per, pers = _periods(period)
+    lac = _real("lacunarity", lacunarity, 0.0)
+    amp, freq = _real("warp", warp), _real("warp_scale", warp_scale, 0.0)
+    # Tiling needs octaves (and warp octaves) whose periods are whole cells; teagen's messages.
+    if (per or any(pers)) and (lac != int(lac) or lac > 65536):
+        raise ValueError("period: needs an integer lacunarity (at most 65536), got %r"
+                         % (lacunarity,))
+    if (per or any(pers)) and amp != 0 and (freq != int(freq) or freq > 65536):
+        raise ValueError("period: with warp needs an integer warp_scale (at most 65536), got %r"
+                         % (warp_scale,))
     return (words_of(key), rounds_of(rounds), _count("octaves", octaves),
-            _real("lacunarity", lacunarity, 0.0), _real("gain", gain, 0.0), per, pers,
+            lac, _real("gain", gain, 0.0), per, pers,
             _choice("fractal", FRACTALS, fractal), _real("weighted", weighted, 0.0, 1.0, True),
-            _real("pingpong", pingpong, 0.0, 1e6), _real("warp", warp),
-            _real("warp_scale", warp_scale, 0.0), _count("warp_octaves", warp_octaves),
+            _real("pingpong", pingpong, 0.0, 1e6), amp,
+            freq, _count("warp_octaves", warp_octaves),
             _choice("derivative", DERIVATIVES, derivative),
             _choice("cell_return", CELL_RETURNS, cell_return),
             _choice("distance", DISTANCES, distance), _real("jitter", jitter, 0.0, 1.0, True))
@@ -268,7 +280,7 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
         scale = 1.0 if k == KINDS["white"] else 1.0 / 32.0
     scale = _real("scale", scale, lo=0.0)  # teagen's --scale: a positive number
     dims = 4 if w is not None else 3 if z is not None else 2
-    _check_period_dims(period, dims)
+    _check_dims(period, derivative, dims)
     args = (k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal, weighted,
                        pingpong, warp, warp_scale, warp_octaves, derivative, cell_return,
                        distance, jitter),
@@ -307,7 +319,7 @@ def noise(kind, x, y, z=None, w=None, *, cell=(0, 0, 0, 0), octaves=6, lacunarit
         raise ValueError("cell: up to four offsets, got %r" % (cell,))
     cells += (0,) * (4 - len(cells))
     coords = [_coords(name, v) for name, v in (("x", x), ("y", y), ("z", z), ("w", w))]
-    _check_period_dims(period, 4 if w is not None else 3 if z is not None else 2)
+    _check_dims(period, derivative, 4 if w is not None else 3 if z is not None else 2)
     r = _core.noise_points(k, _params(k, key, rounds, octaves, lacunarity, gain, period, fractal,
                                       weighted, pingpong, warp, warp_scale, warp_octaves,
                                       derivative, cell_return, distance, jitter),
