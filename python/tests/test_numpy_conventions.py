@@ -168,3 +168,13 @@ def test_dimension_and_tiling_errors_say_what_is_wrong():
         teanoise.noise("gradient", 0.5, 0.5, period=(8, 8), warp=0.5, warp_scale=1.5)
     assert teanoise.noise_grid("gradient", 4, 4, z=0.5, derivative="z").shape == (4, 4)
     assert teanoise.noise_grid("fbm", 4, 4, period=8, lacunarity=3.0).shape == (4, 4)
+
+
+def test_select_isa_names_the_variants():
+    with pytest.raises(ValueError, match="^select_isa: unknown variant 'sse9' .*scalar"):
+        teanoise.select_isa("sse9")
+    for name, runs in teanoise.isa_variants().items():
+        if not runs:
+            with pytest.raises(NotImplementedError, match="does not run on this CPU"):
+                teanoise.select_isa(name)
+    assert teanoise.isa() in teanoise.isa_variants()

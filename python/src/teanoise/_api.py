@@ -376,6 +376,13 @@ def isa_variants():
 def select_isa(name=None):
     """Use variant ``name`` from now on (None: the best one again); every variant gives the same
     bits. Not thread-safe: call it while no other thread is inside teanoise."""
+    if isinstance(name, str):
+        variants = isa_variants()
+        if name not in variants:
+            raise ValueError("select_isa: unknown variant %r (this build has %s)"
+                             % (name, ", ".join(variants)))
+        if not variants[name]:
+            raise NotImplementedError("select_isa: %r does not run on this CPU" % (name,))
     _core.isa_select(name)
 
 
