@@ -178,3 +178,11 @@ def test_select_isa_names_the_variants():
             with pytest.raises(NotImplementedError, match="does not run on this CPU"):
                 teanoise.select_isa(name)
     assert teanoise.isa() in teanoise.isa_variants()
+
+
+def test_devices_bool_is_not_an_index():
+    # devices=True was read as device 1 (an OpenCL error, or the wrong device).
+    for fn in (lambda: teanoise.stream_bytes(8, backend="opencl", devices=True),
+               lambda: teanoise.noise_grid("gradient", 4, 4, backend="opencl", devices=False)):
+        with pytest.raises(TypeError, match="^devices"):
+            fn()

@@ -435,6 +435,8 @@ _cl_contexts: dict = {}
 def _cl_context(devices):
     """A cached open context for ``devices``, its lock (a context serves one call at a time) and
     the device argument of its calls (-1: all of them, split)."""
+    if isinstance(devices, bool):  # operator.index(True) would be device 1
+        raise TypeError("devices: expected 'all', an index or a list of indices, got a bool")
     if isinstance(devices, str):
         if devices != "all":
             raise ValueError("devices: expected 'all', an index or a list of indices")
