@@ -548,6 +548,25 @@ static PyObject *TeaCore_fill_random(TeaCore *t, PyObject *args)
     Py_RETURN_NONE;
 }
 
+/* numpy's BitGenerator._benchmark: cnt per-value calls of next_uint64 (or next_double), the
+ * loop numpy times; the state moves on as they would move it. */
+static PyObject *TeaCore_benchmark(TeaCore *t, PyObject *args)
+{
+    Py_ssize_t cnt, i;
+    int dbl;
+    if (!PyArg_ParseTuple(args, "np", &cnt, &dbl))
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    for (i = 0; i < cnt; i++) {
+        if (dbl)
+            (void)t->bitgen.next_double(t->bitgen.state);
+        else
+            (void)t->bitgen.next_uint64(t->bitgen.state);
+    }
+    Py_END_ALLOW_THREADS
+    Py_RETURN_NONE;
+}
+
 static PyObject *TeaCore_get_capsule(TeaCore *t, void *closure)
 {
     (void)closure;
@@ -565,6 +584,8 @@ static PyMethodDef TeaCore_methods[] = {
      "fill_raw(out, threads): the next out.size 64-bit values"},
     {"fill_random", (PyCFunction)TeaCore_fill_random, METH_VARARGS,
      "fill_random(out, threads): the next out.size values of Generator(TEA).random"},
+    {"benchmark", (PyCFunction)TeaCore_benchmark, METH_VARARGS,
+     "benchmark(cnt, double): cnt calls of next_uint64 or next_double"},
     {NULL, NULL, 0, NULL}};
 
 static PyGetSetDef TeaCore_getset[] = {
