@@ -46,8 +46,10 @@ def test_stream_words():
 
 def test_noise_points():
     for kind, dims, r, k0, k1, k2, k3, period, octaves, lac, gain, x, y, z, want in kat("noise"):
+        # octaves given for a single-octave kind would ask for fBm, as teagen's --octaves does
         kw = dict(key="".join((k0, k1, k2, k3)), rounds=int(r), period=int(period),
-                  octaves=int(octaves), lacunarity=f32(lac), gain=f32(gain))
+                  octaves=int(octaves) if kind == "fbm" else None, lacunarity=f32(lac),
+                  gain=f32(gain))
         zz = f32(z) if dims == "3" else None
         got = teanoise.noise(kind, f32(x), f32(y), zz, **kw)
         assert isinstance(got, np.float32)
@@ -71,9 +73,12 @@ def test_noise_points_extended():
          gain, wgt, pp, wamp, wfreq, woct, deriv, x, y, z, w, want) in kat("noisex"):
         d = int(dims)
         pers = tuple(int(v) for v in (p0, p1, p2, p3))
-        kw = dict(key="".join((k0, k1, k2, k3)), rounds=int(r), octaves=int(octaves),
+        warped = f32(wamp) != 0
+        kw = dict(key="".join((k0, k1, k2, k3)), rounds=int(r),
+                  octaves=int(octaves) if fractal != "none" or kind == "fbm" else None,
                   lacunarity=f32(lac), gain=f32(gain), weighted=f32(wgt), pingpong=f32(pp),
-                  warp=f32(wamp), warp_scale=f32(wfreq), warp_octaves=int(woct),
+                  warp=f32(wamp), warp_scale=f32(wfreq) if warped else None,
+                  warp_octaves=int(woct) if warped else None,
                   fractal=fractal, derivative=[None, "x", "y", "z"][int(deriv)],
                   period=pers if any(pers) else None)
         got = teanoise.noise(kind, f32(x), f32(y), f32(z) if d >= 3 else None,

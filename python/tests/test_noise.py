@@ -172,6 +172,18 @@ def test_bad_noise_arguments():
                      lambda kw: teanoise.noise("cellular", 0.5, 0.5, **kw)):
             with pytest.raises(ValueError, match="^%s: expected " % name):
                 call({name: bad})
+    # teagen's combinations: octaves with fractal "none", a warp's options without a warp.
+    for call in (lambda kw: teanoise.noise_grid("value", 4, 4, **kw),
+                 lambda kw: teanoise.noise("value", 0.5, 0.5, **kw)):
+        with pytest.raises(ValueError, match="^octaves: needs a fractal"):
+            call(dict(octaves=3, fractal="none"))
+        for kw in (dict(warp_scale=2.0), dict(warp_octaves=2), dict(warp_scale=1.0, warp=0.0)):
+            with pytest.raises(ValueError, match="^warp_scale and warp_octaves need warp"):
+                call(kw)
+    # One octave unless asked: octaves makes fBm of a single-octave kind, fractal "none" not.
+    one = teanoise.noise_grid("value", 16, 8, scale=0.1)
+    assert np.array_equal(one, teanoise.noise_grid("value", 16, 8, scale=0.1, fractal="none"))
+    assert not np.array_equal(one, teanoise.noise_grid("value", 16, 8, scale=0.1, octaves=2))
     # The step between samples is positive, as teagen's --scale.
     for bad in (0.0, -0.5, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="^scale: expected a finite number"):

@@ -67,6 +67,10 @@ NOISE = [
     ("fbm", dict(scale=0.03125, period=4, octaves=4)),
     ("gradient", dict(scale=0.07, z=-7.75)),
     ("white", dict(scale=0.25, z=3.0, rounds=6)),
+    # octaves alone asks for fBm of any kind, as --octaves does; a warp with its options
+    ("value", dict(scale=0.05, octaves=3)),
+    ("cellular", dict(scale=0.05, octaves=2, gain=0.4)),
+    ("gradient", dict(scale=0.05, warp=0.5, warp_scale=2.0, warp_octaves=2)),
 ]
 
 
@@ -75,7 +79,7 @@ def test_noise(teagen, tmp_path, kind, kw):
     w, h = 67, 45
     args = ["noise", kind, "--backend", "cpu", "--size", "%dx%d" % (w, h)]
     for name, v in kw.items():
-        args += ["--" + name, v]
+        args += ["--" + name.replace("_", "-"), v]
     path = tmp_path / "x.npy"
     teagen(*args, "-o", path)
     want = np.load(path)

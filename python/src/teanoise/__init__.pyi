@@ -102,10 +102,10 @@ _CellReturn = Literal["f1", "f2", "f2-f1", "value"]
 _Distance = Literal["euclidean", "manhattan", "chebyshev"]
 def noise_grid(kind: _Kind, width: int, height: int, *, scale: float | None = ...,
                x0: float = ..., y0: float = ..., z: float | None = ..., w: float | None = ...,
-               octaves: int = ..., lacunarity: float = ..., gain: float = ...,
+               octaves: int | None = ..., lacunarity: float = ..., gain: float = ...,
                period: _Period = ..., fractal: _Fractal = ..., weighted: float = ...,
-               pingpong: float = ..., warp: float = ..., warp_scale: float = ...,
-               warp_octaves: int = ..., derivative: _Axis = ...,
+               pingpong: float = ..., warp: float = ..., warp_scale: float | None = ...,
+               warp_octaves: int | None = ..., derivative: _Axis = ...,
                cell_return: _CellReturn = ..., distance: _Distance = ..., jitter: float = ...,
                key: _KeyLike = ...,
                rounds: int | None = ..., threads: int = ..., backend: _Backend = ...,
@@ -113,18 +113,18 @@ def noise_grid(kind: _Kind, width: int, height: int, *, scale: float | None = ..
                out: npt.NDArray[np.float32] | None = ...) -> npt.NDArray[np.float32]: ...
 @overload
 def noise(kind: _Kind, x: float, y: float, z: float | None = ..., w: float | None = ..., *,
-          cell: tuple[int, ...] = ..., octaves: int = ..., lacunarity: float = ...,
+          cell: tuple[int, ...] = ..., octaves: int | None = ..., lacunarity: float = ...,
           gain: float = ..., period: _Period = ..., fractal: _Fractal = ...,
           weighted: float = ..., pingpong: float = ..., warp: float = ...,
-          warp_scale: float = ..., warp_octaves: int = ..., derivative: _Axis = ...,
+          warp_scale: float | None = ..., warp_octaves: int | None = ..., derivative: _Axis = ...,
           cell_return: _CellReturn = ..., distance: _Distance = ..., jitter: float = ...,
           key: _KeyLike = ..., rounds: int | None = ...) -> np.float32: ...
 @overload
 def noise(kind: _Kind, x: npt.ArrayLike, y: npt.ArrayLike, z: npt.ArrayLike | None = ...,
-          w: npt.ArrayLike | None = ..., *, cell: tuple[int, ...] = ..., octaves: int = ...,
+          w: npt.ArrayLike | None = ..., *, cell: tuple[int, ...] = ..., octaves: int | None = ...,
           lacunarity: float = ..., gain: float = ..., period: _Period = ...,
           fractal: _Fractal = ..., weighted: float = ..., pingpong: float = ...,
-          warp: float = ..., warp_scale: float = ..., warp_octaves: int = ...,
+          warp: float = ..., warp_scale: float | None = ..., warp_octaves: int | None = ...,
           derivative: _Axis = ..., cell_return: _CellReturn = ..., distance: _Distance = ...,
           jitter: float = ..., key: _KeyLike = ...,
           rounds: int | None = ...) -> npt.NDArray[np.float32] | np.float32: ...

@@ -190,14 +190,26 @@ def _check_dims(period, derivative, dims):
 
 
 def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, weighted=0.0,
-            pingpong=2.0, warp=0.0, warp_scale=1.0, warp_octaves=1, derivative=None,
+            pingpong=2.0, warp=0.0, warp_scale=None, warp_octaves=None, derivative=None,
             cell_return="f1", distance="euclidean", jitter=1.0):
+    # teagen's rules, after each value's own check: octaves given for a kind other than fbm
+    # asks for fBm, and is refused with fractal "none"; the warp's scale and octaves mean
+    # nothing without a warp.
+    oct_ = 6 if octaves is None else _count("octaves", octaves)
+    if octaves is not None and fractal is None and kind != KINDS["fbm"]:
+        fractal = "fbm"
+    elif octaves is not None and fractal == "none":
+        raise ValueError("octaves: needs a fractal; fractal='none' is one octave")
+    amp = _real("warp", warp)
+    freq = 1.0 if warp_scale is None else _real("warp_scale", warp_scale, 0.0)
+    woct = 1 if warp_octaves is None else _count("warp_octaves", warp_octaves)
+    if (warp_scale is not None or warp_octaves is not None) and amp == 0.0:
+        raise ValueError("warp_scale and warp_octaves need warp")
     if rounds is None:  # teagen's defaults: white noise is used as values and wants more
         rounds = _core.ROUNDS_WHITE_DEFAULT if kind == KINDS["white"] else \
             _core.ROUNDS_NOISE_DEFAULT
     per, pers = _periods(period)
     lac = _real("lacunarity", lacunarity, 0.0)
-    amp, freq = _real("warp", warp), _real("warp_scale", warp_scale, 0.0)
     # Tiling needs octaves (and warp octaves) whose periods are whole cells; teagen's messages.
     if (per or any(pers)) and (lac != int(lac) or lac > 65536):
         raise ValueError("period: needs an integer lacunarity (at most 65536), got %r"
@@ -205,11 +217,11 @@ def _params(kind, key, rounds, octaves, lacunarity, gain, period, fractal=None, 
     if (per or any(pers)) and amp != 0 and (freq != int(freq) or freq > 65536):
         raise ValueError("period: with warp needs an integer warp_scale (at most 65536), got %r"
                          % (warp_scale,))
-    return (words_of(key), rounds_of(rounds), _count("octaves", octaves),
+    return (words_of(key), rounds_of(rounds), oct_,
             lac, _real("gain", gain, 0.0), per, pers,
             _choice("fractal", FRACTALS, fractal), _real("weighted", weighted, 0.0, 1.0, True),
             _real("pingpong", pingpong, 0.0, 1e6), amp,
-            freq, _count("warp_octaves", warp_octaves),
+            freq, woct,
             _choice("derivative", DERIVATIVES, derivative),
             _choice("cell_return", CELL_RETURNS, cell_return),
             _choice("distance", DISTANCES, distance), _real("jitter", jitter, 0.0, 1.0, True))
@@ -244,10 +256,11 @@ def _real(name, value, lo=None, hi=None, closed=False):
 
 
 _NOISE_OPTS_DOC = """
-    Options as ``teagen noise``: ``fractal`` None (fbm for kind "fbm"), "fbm", "ridged",
-    "billow" or "pingpong" over any kind, with ``octaves`` (1..32), ``lacunarity``, ``gain``,
-    ``weighted`` (weighted strength, 0..1) and ``pingpong`` (its strength); ``warp`` (domain
-    warp amplitude in lattice units, 0 = off) with ``warp_scale`` and ``warp_octaves``;
+    Options as ``teagen noise``: ``fractal`` None (fbm for kind "fbm", or when ``octaves`` is
+    given), "none", "fbm", "ridged", "billow" or "pingpong" over any kind, with ``octaves``
+    (1..32, 6 when not given), ``lacunarity``, ``gain``, ``weighted`` (weighted strength,
+    0..1) and ``pingpong`` (its strength); ``warp`` (domain warp amplitude in lattice units,
+    0 = off) with ``warp_scale`` (1) and ``warp_octaves`` (1), which need a warp;
     ``period`` None, one period for every axis, or a tuple per axis (8, 4) (the lacunarity
     must then be an integer); ``derivative`` None or "x", "y", "z" (gradient noise and its fBm:
     the analytic derivative instead of the value); for cellular noise ``cell_return`` "f1",
@@ -255,9 +268,9 @@ _NOISE_OPTS_DOC = """
     ``jitter`` (0..1, the feature points' spread in their cells); ``key``, ``rounds``."""
 
 
-def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=None, octaves=6,
+def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=None, octaves=None,
                lacunarity=2.0, gain=0.5, period=None, fractal=None, weighted=0.0,
-               pingpong=2.0, warp=0.0, warp_scale=1.0, warp_octaves=1, derivative=None,
+               pingpong=2.0, warp=0.0, warp_scale=None, warp_octaves=None, derivative=None,
                cell_return="f1", distance="euclidean", jitter=1.0,
                key="fixed", rounds=None, threads=0, backend="cpu", devices="all", out=None):
     """A float32 image of shape (height, width): pixel (j, i) is noise of ``kind`` ("white",
@@ -296,9 +309,9 @@ def noise_grid(kind, width, height, *, scale=None, x0=0.0, y0=0.0, z=None, w=Non
     raise ValueError("backend: expected 'cpu' or 'opencl', got %r" % (backend,))
 
 
-def noise(kind, x, y, z=None, w=None, *, cell=(0, 0, 0, 0), octaves=6, lacunarity=2.0,
+def noise(kind, x, y, z=None, w=None, *, cell=(0, 0, 0, 0), octaves=None, lacunarity=2.0,
           gain=0.5, period=None, fractal=None, weighted=0.0, pingpong=2.0, warp=0.0,
-          warp_scale=1.0, warp_octaves=1, derivative=None, cell_return="f1",
+          warp_scale=None, warp_octaves=None, derivative=None, cell_return="f1",
           distance="euclidean", jitter=1.0, key="fixed", rounds=None):
     """Noise of ``kind`` at coordinates ``x``, ``y`` (and ``z`` for 3D, ``z``, ``w`` for 4D),
     broadcast together, cast to float32 as C would (same-kind casting: ints and floats, not
