@@ -154,7 +154,7 @@ TN_CORE tn_u32 tn_core_cell(float fl)
 TN_CORE float tn_core_frac(float x, float fl)
 {
     float t = x - fl;
-    return (t >= t) ? t : 0.0f; /* false only for NaN; no ==, which -Wfloat-equal flags */
+    return isnan(t) ? 0.0f : t;
 }
 
 /* The cell index reduced modulo a tiling period (0 = no tiling); the neighbour is (i + 1) mod p. */
